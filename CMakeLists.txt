@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.20)
+project(eva VERSION 0.1.0 LANGUAGES CXX)
+
+# Offline analysis of quadrotor trajectories with a re-implementation of the
+# EVA planner (ICRA 2021). See README.md.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(EVA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(EVA_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(PNG REQUIRED)
+# PCL's CMake config fails on VTK's MPI target on Debian; its pkg-config file works.
+pkg_check_modules(PCL_IO REQUIRED IMPORTED_TARGET pcl_io)
+pkg_check_modules(OCTOMAP REQUIRED IMPORTED_TARGET octomap)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+
+set(EVA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+add_subdirectory(lib)
+add_subdirectory(cli)
+
+if(EVA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

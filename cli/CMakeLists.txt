@@ -1,0 +1,11 @@
+add_executable(eva_cli
+  main.cc
+  map_options.cc
+  map_gen.cc
+  map_info.cc
+  map_query.cc
+  map_slice.cc
+)
+set_target_properties(eva_cli PROPERTIES OUTPUT_NAME eva)
+target_compile_options(eva_cli PRIVATE ${EVA_WARNINGS})
+target_link_libraries(eva_cli PRIVATE eva CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,16 @@
+// The subcommands of the `eva` executable. Each Add* function registers its
+// subcommand on `parent`; the callback parses nothing itself, calls the
+// library and formats the result. Errors are thrown as eva::Error and turned
+// into exit code 2 by main.cc.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace eva::cli {
+
+void AddMapGen(CLI::App* parent);
+void AddMapInfo(CLI::App* parent);
+void AddMapQuery(CLI::App* parent);
+void AddMapSlice(CLI::App* parent);
+
+}  // namespace eva::cli

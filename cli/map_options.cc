@@ -1,0 +1,49 @@
+#include "map_options.h"
+
+#include <iostream>
+
+#include "eva/common/error.h"
+
+namespace eva::cli {
+
+void MapArguments::Register(CLI::App* app) {
+  app->add_option("map", path, "Map file: .pcd, .bt/.ot, a mesh (.obj .stl .ply .dae ...) or a "
+                               "scenario .yaml")
+      ->required();
+  app->add_option("--resolution", resolution_m,
+                  "Voxel size in metres (default: the scenario's, the OctoMap tree's, or 0.1)");
+  app->add_option("--inflate", inflation_radius_m, "Obstacle inflation radius in metres")
+      ->capture_default_str();
+  app->add_option("--bounds", bounds, "Grid bounds: xmin ymin zmin xmax ymax zmax (metres)")
+      ->expected(6);
+  app->add_flag("--fill", fill, "Meshes: fill the inside of closed surfaces");
+  app->add_option("--max-memory-gb", max_memory_gb, "Refuse grids needing more memory (GB)")
+      ->capture_default_str();
+}
+
+MapLoadOptions MapArguments::ToOptions() const {
+  MapLoadOptions o;
+  if (resolution_m != 0.0) o.resolution_m = resolution_m;
+  o.inflation_radius_m = inflation_radius_m;
+  if (bounds.size() == 6) {
+    o.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(bounds[0], bounds[1], bounds[2]),
+                                   Eigen::Vector3d(bounds[3], bounds[4], bounds[5]));
+  }
+  o.fill_closed_meshes = fill;
+  o.memory_budget_bytes = max_memory_gb * 1e9;
+  std::string error;
+  if (!o.IsValid(&error)) throw Error(error);
+  return o;
+}
+
+MapWithField LoadMapWithField(const MapArguments& args) {
+  MapWithField m;
+  m.map = LoadMap(args.path, args.ToOptions());
+  std::cerr << "eva: loaded " << m.map.summary.path << " (" << m.map.summary.format << ", "
+            << m.map.grid.spec().DimsString() << " voxels at " << m.map.grid.spec().resolution_m
+            << " m)\n";
+  m.esdf = Esdf::Compute(m.map.grid, &m.esdf_summary);
+  return m;
+}
+
+}  // namespace eva::cli

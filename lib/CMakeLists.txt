@@ -1,0 +1,24 @@
+add_library(eva
+  common/atomic_file.cc
+  common/rgb_image.cc
+  map/grid_spec.cc
+  map/occupancy_grid.cc
+  map/obstacle_geometry.cc
+  map/triangle_box_overlap.cc
+  map/distance_transform.cc
+  map/esdf.cc
+  map/esdf_interpolator.cc
+  map/map_loader.cc
+  map/pcd_io.cc
+  map/mesh_loader.cc
+  map/octomap_loader.cc
+  map/scenario.cc
+  map/map_generators.cc
+  map/esdf_slice_image.cc
+)
+target_include_directories(eva PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(eva PRIVATE ${EVA_WARNINGS})
+target_link_libraries(eva
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp PNG::PNG PkgConfig::PCL_IO PkgConfig::OCTOMAP PkgConfig::ASSIMP)

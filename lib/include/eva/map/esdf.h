@@ -1,0 +1,63 @@
+// Esdf: the exact signed Euclidean distance field of an OccupancyGrid.
+//
+// Value at each voxel centre, in metres:
+//   free voxel:      +(distance from its centre to the nearest occupied centre) - res/2
+//   occupied voxel:  -((distance from its centre to the nearest free centre) - res/2)
+// The half-voxel offset puts the zero level on the faces between free and
+// occupied voxels, so the field has unit slope across a surface (the
+// centre-to-centre distance alone would jump by 2 res there). Distances are
+// exact Euclidean (separable transform of Felzenszwalb & Huttenlocher), not
+// chamfer or quasi-Euclidean approximations.
+//
+// When the grid (or the box being recomputed) holds no occupied voxel, every
+// value is +far_distance_m(); with no free voxel, -far_distance_m(). The far
+// distance is the grid's diagonal plus a voxel: longer than any real one.
+//
+// Values are stored as float (4 bytes per voxel). Continuous queries with
+// gradient and Hessian: see esdf_interpolator.h.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "eva/map/grid_spec.h"
+#include "eva/map/occupancy_grid.h"
+
+namespace eva {
+
+struct EsdfSummary {
+  int64_t voxels = 0;           // Voxels computed (the whole grid or the box).
+  int64_t occupied_voxels = 0;  // Occupied voxels among them.
+  double build_ms = 0.0;        // Wall time of the transform.
+  float min_distance_m = 0.0f;  // Over the voxels computed.
+  float max_distance_m = 0.0f;
+};
+
+class Esdf {
+ public:
+  Esdf() = default;
+
+  // The field of the whole grid.
+  static Esdf Compute(const OccupancyGrid& grid, EsdfSummary* summary = nullptr);
+
+  // Recomputes the voxels in the box [lo, hi) (voxel indices, clipped to the
+  // grid) from the occupancy inside that box only, as a local map update
+  // does; voxels outside the box keep their values. `grid` must have the spec
+  // this field was computed for (throws eva::Error otherwise).
+  void RecomputeBox(const OccupancyGrid& grid, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
+                    EsdfSummary* summary = nullptr);
+
+  const GridSpec& spec() const { return spec_; }
+  const std::vector<float>& values() const { return values_; }
+  float At(const Eigen::Vector3i& v) const { return values_[spec_.Index(v)]; }
+  float At(int64_t index) const { return values_[index]; }
+  double far_distance_m() const { return far_distance_m_; }
+
+ private:
+  explicit Esdf(const GridSpec& spec);
+  GridSpec spec_;
+  std::vector<float> values_;
+  double far_distance_m_ = 0.0;
+};
+
+}  // namespace eva

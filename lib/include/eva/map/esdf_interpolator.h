@@ -1,0 +1,64 @@
+// EsdfInterpolator: continuous distance, gradient and Hessian of an Esdf.
+//
+// kTricubic (default): the tensor product of Catmull-Rom cubic kernels over the
+// 4 x 4 x 4 voxel centres around the query. It reproduces the voxel values at
+// the centres, is C1 (distance and gradient continuous everywhere; the Hessian
+// is piecewise polynomial and may jump across the planes of voxel centres), and
+// returns the exact derivatives of the interpolant: the full Hessian that the
+// EASA term's derivative needs. Reproduces quadratic fields exactly away from
+// the border.
+//
+// kTrilinear: the 8-centre trilinear interpolant used by the original EVA
+// planner. C0 only: its gradient jumps across the planes of voxel centres. Its
+// returned Hessian is the exact Hessian of the trilinear interpolant: the
+// diagonal is zero, only the mixed terms are non-zero (the original code's
+// "diagonal Hessian" is a finite difference of gradients, not a derivative).
+//
+// Outside the grid (and in the half-voxel border beyond the outermost centres)
+// the query is projected onto the box of voxel centres: the field is extended
+// constant along each axis on which the point lies outside, and the gradient
+// and Hessian components along those axes are zero. `in_bounds` reports
+// whether the point lies inside the grid's box. Never returns NaN.
+//
+// Cost: about 60-90 ns per tricubic query with Hessian on one core
+// (tests/bench/esdf_bench). Holds a reference: the Esdf must outlive it.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "eva/map/esdf.h"
+
+namespace eva {
+
+enum class Interpolation { kTricubic, kTrilinear };
+
+// Parses "tricubic" or "trilinear"; throws eva::Error otherwise.
+Interpolation ParseInterpolation(const std::string& name);
+
+struct DistanceSample {
+  double distance_m = 0.0;
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();  // d distance / d p (unitless).
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();   // d2 distance / d p2 (1/m).
+  bool in_bounds = false;
+};
+
+class EsdfInterpolator {
+ public:
+  explicit EsdfInterpolator(const Esdf& esdf, Interpolation interpolation = Interpolation::kTricubic)
+      : esdf_(&esdf), interpolation_(interpolation) {}
+
+  DistanceSample Evaluate(const Eigen::Vector3d& p_m) const;
+  double Distance(const Eigen::Vector3d& p_m) const { return Evaluate(p_m).distance_m; }
+
+  Interpolation interpolation() const { return interpolation_; }
+  const Esdf& esdf() const { return *esdf_; }
+
+ private:
+  DistanceSample EvaluateTricubic(const Eigen::Vector3d& u, const bool clamped[3]) const;
+  DistanceSample EvaluateTrilinear(const Eigen::Vector3d& u, const bool clamped[3]) const;
+
+  const Esdf* esdf_;
+  Interpolation interpolation_;
+};
+
+}  // namespace eva

@@ -1,0 +1,73 @@
+#include "eva/map/esdf.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "eva/common/error.h"
+#include "map/distance_transform.h"
+
+namespace eva {
+
+Esdf::Esdf(const GridSpec& spec)
+    : spec_(spec),
+      values_(spec.NumVoxels(), 0.0f),
+      far_distance_m_((spec.dims.cast<double>().norm() + 1.0) * spec.resolution_m) {}
+
+Esdf Esdf::Compute(const OccupancyGrid& grid, EsdfSummary* summary) {
+  Esdf esdf(grid.spec());
+  esdf.RecomputeBox(grid, Eigen::Vector3i::Zero(), grid.spec().dims, summary);
+  return esdf;
+}
+
+void Esdf::RecomputeBox(const OccupancyGrid& grid, const Eigen::Vector3i& lo_in,
+                        const Eigen::Vector3i& hi_in, EsdfSummary* summary) {
+  if (grid.spec().dims != spec_.dims || grid.spec().origin_m != spec_.origin_m ||
+      grid.spec().resolution_m != spec_.resolution_m) {
+    throw Error("ESDF update: the occupancy grid does not match the field's grid");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const Eigen::Vector3i lo = lo_in.cwiseMax(0).cwiseMin(spec_.dims);
+  const Eigen::Vector3i hi = hi_in.cwiseMax(lo).cwiseMin(spec_.dims);
+  const Eigen::Vector3i box = hi - lo;
+
+  std::vector<float> to_occupied;
+  std::vector<float> to_free;
+  internal::SquaredDistanceTransform(spec_, grid.cells().data(), 1, lo, hi, &to_occupied);
+  internal::SquaredDistanceTransform(spec_, grid.cells().data(), 0, lo, hi, &to_free);
+
+  const float res = static_cast<float>(spec_.resolution_m);
+  const float half = 0.5f * res;
+  const float far = static_cast<float>(far_distance_m_);
+  float min_d = far;
+  float max_d = -far;
+  int64_t occupied = 0;
+  int64_t b = 0;
+  for (int k = 0; k < box.z(); ++k) {
+    for (int j = 0; j < box.y(); ++j) {
+      const int64_t row = spec_.Index(lo.x(), lo.y() + j, lo.z() + k);
+      for (int i = 0; i < box.x(); ++i, ++b) {
+        float d;
+        if (grid.cells()[row + i] != 0) {
+          ++occupied;
+          d = to_free[b] == internal::kNoSeed ? -far : half - std::sqrt(to_free[b]) * res;
+        } else {
+          d = to_occupied[b] == internal::kNoSeed ? far : std::sqrt(to_occupied[b]) * res - half;
+        }
+        values_[row + i] = d;
+        min_d = std::min(min_d, d);
+        max_d = std::max(max_d, d);
+      }
+    }
+  }
+  if (summary != nullptr) {
+    summary->voxels = b;
+    summary->occupied_voxels = occupied;
+    summary->min_distance_m = b > 0 ? min_d : 0.0f;
+    summary->max_distance_m = b > 0 ? max_d : 0.0f;
+    summary->build_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+}
+
+}  // namespace eva

@@ -1,0 +1,187 @@
+#include "eva/map/esdf_interpolator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "eva/common/error.h"
+
+namespace eva {
+namespace {
+
+// Position u along one axis, in voxel-centre units (u = 0 at the first
+// centre), split into a cell index and a fraction t in [0, 1].
+struct AxisCell {
+  int index = 0;
+  double t = 0.0;
+};
+
+AxisCell LocateAxis(double u, int n) {
+  AxisCell c;
+  if (n <= 1) return c;
+  c.index = std::min(static_cast<int>(std::floor(u)), n - 2);
+  c.t = u - c.index;
+  return c;
+}
+
+// Catmull-Rom weights for samples at offsets -1, 0, 1, 2 and their first and
+// second derivatives with respect to t.
+struct CubicWeights {
+  double w[4], dw[4], ddw[4];
+};
+
+CubicWeights CatmullRom(double t) {
+  const double t2 = t * t;
+  const double t3 = t2 * t;
+  CubicWeights k;
+  k.w[0] = 0.5 * (-t3 + 2.0 * t2 - t);
+  k.w[1] = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0);
+  k.w[2] = 0.5 * (-3.0 * t3 + 4.0 * t2 + t);
+  k.w[3] = 0.5 * (t3 - t2);
+  k.dw[0] = 0.5 * (-3.0 * t2 + 4.0 * t - 1.0);
+  k.dw[1] = 0.5 * (9.0 * t2 - 10.0 * t);
+  k.dw[2] = 0.5 * (-9.0 * t2 + 8.0 * t + 1.0);
+  k.dw[3] = 0.5 * (3.0 * t2 - 2.0 * t);
+  k.ddw[0] = -3.0 * t + 2.0;
+  k.ddw[1] = 9.0 * t - 5.0;
+  k.ddw[2] = -9.0 * t + 4.0;
+  k.ddw[3] = 3.0 * t - 1.0;
+  return k;
+}
+
+}  // namespace
+
+Interpolation ParseInterpolation(const std::string& name) {
+  if (name == "tricubic") return Interpolation::kTricubic;
+  if (name == "trilinear") return Interpolation::kTrilinear;
+  throw Error("unknown interpolation '" + name + "' (expected tricubic or trilinear)");
+}
+
+DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m) const {
+  const GridSpec& spec = esdf_->spec();
+  Eigen::Vector3d u = (p_m - spec.origin_m) / spec.resolution_m - Eigen::Vector3d::Constant(0.5);
+  bool clamped[3];
+  bool in_bounds = true;
+  for (int a = 0; a < 3; ++a) {
+    const double hi = spec.dims[a] - 1.0;
+    // A NaN coordinate is projected to the first centre instead of propagating.
+    const double ua = std::isnan(u[a]) ? 0.0 : u[a];
+    clamped[a] = !(ua >= 0.0 && ua <= hi);
+    u[a] = std::clamp(ua, 0.0, hi);
+    in_bounds = in_bounds && ua >= -0.5 && ua < hi + 0.5;
+  }
+  DistanceSample s = interpolation_ == Interpolation::kTricubic ? EvaluateTricubic(u, clamped)
+                                                                : EvaluateTrilinear(u, clamped);
+  s.in_bounds = in_bounds;
+  return s;
+}
+
+DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u,
+                                                  const bool clamped[3]) const {
+  const GridSpec& spec = esdf_->spec();
+  const float* f = esdf_->values().data();
+  const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
+  const AxisCell cx = LocateAxis(u.x(), nx), cy = LocateAxis(u.y(), ny), cz = LocateAxis(u.z(), nz);
+  const CubicWeights wx = CatmullRom(cx.t), wy = CatmullRom(cy.t), wz = CatmullRom(cz.t);
+  int64_t ox[4], oy[4], oz[4];
+  for (int a = 0; a < 4; ++a) {
+    ox[a] = std::clamp(cx.index - 1 + a, 0, nx - 1);
+    oy[a] = static_cast<int64_t>(std::clamp(cy.index - 1 + a, 0, ny - 1)) * nx;
+    oz[a] = static_cast<int64_t>(std::clamp(cz.index - 1 + a, 0, nz - 1)) * nx * ny;
+  }
+  // Contract x, then y, then z, keeping the derivative orders needed for the
+  // value, gradient and Hessian.
+  double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hyy = 0, hzz = 0, hxy = 0, hxz = 0, hyz = 0;
+  for (int c = 0; c < 4; ++c) {
+    double b00 = 0, b01 = 0, b02 = 0, b10 = 0, b11 = 0, b20 = 0;  // b[x order][y order]
+    for (int b = 0; b < 4; ++b) {
+      const float* row = f + oz[c] + oy[b];
+      const double s0 = row[ox[0]], s1 = row[ox[1]], s2 = row[ox[2]], s3 = row[ox[3]];
+      const double a0 = wx.w[0] * s0 + wx.w[1] * s1 + wx.w[2] * s2 + wx.w[3] * s3;
+      const double a1 = wx.dw[0] * s0 + wx.dw[1] * s1 + wx.dw[2] * s2 + wx.dw[3] * s3;
+      const double a2 = wx.ddw[0] * s0 + wx.ddw[1] * s1 + wx.ddw[2] * s2 + wx.ddw[3] * s3;
+      b00 += wy.w[b] * a0;
+      b01 += wy.dw[b] * a0;
+      b02 += wy.ddw[b] * a0;
+      b10 += wy.w[b] * a1;
+      b11 += wy.dw[b] * a1;
+      b20 += wy.w[b] * a2;
+    }
+    v += wz.w[c] * b00;
+    gx += wz.w[c] * b10;
+    gy += wz.w[c] * b01;
+    gz += wz.dw[c] * b00;
+    hxx += wz.w[c] * b20;
+    hyy += wz.w[c] * b02;
+    hzz += wz.ddw[c] * b00;
+    hxy += wz.w[c] * b11;
+    hxz += wz.dw[c] * b10;
+    hyz += wz.dw[c] * b01;
+  }
+  const double inv = 1.0 / spec.resolution_m;
+  const double inv2 = inv * inv;
+  DistanceSample s;
+  s.distance_m = v;
+  s.gradient = Eigen::Vector3d(gx, gy, gz) * inv;
+  s.hessian << hxx, hxy, hxz, hxy, hyy, hyz, hxz, hyz, hzz;
+  s.hessian *= inv2;
+  for (int a = 0; a < 3; ++a) {
+    if (!clamped[a]) continue;
+    s.gradient[a] = 0.0;
+    s.hessian.row(a).setZero();
+    s.hessian.col(a).setZero();
+  }
+  return s;
+}
+
+DistanceSample EsdfInterpolator::EvaluateTrilinear(const Eigen::Vector3d& u,
+                                                   const bool clamped[3]) const {
+  const GridSpec& spec = esdf_->spec();
+  const float* f = esdf_->values().data();
+  const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
+  const AxisCell cx = LocateAxis(u.x(), nx), cy = LocateAxis(u.y(), ny), cz = LocateAxis(u.z(), nz);
+  const int64_t x0 = cx.index, x1 = std::min(cx.index + 1, nx - 1);
+  const int64_t y0 = static_cast<int64_t>(cy.index) * nx,
+                y1 = static_cast<int64_t>(std::min(cy.index + 1, ny - 1)) * nx;
+  const int64_t z0 = static_cast<int64_t>(cz.index) * nx * ny,
+                z1 = static_cast<int64_t>(std::min(cz.index + 1, nz - 1)) * nx * ny;
+  // c[i][j][k]: the value at corner (i, j, k) of the cell.
+  double c[2][2][2];
+  const int64_t xs[2] = {x0, x1}, ys[2] = {y0, y1}, zs[2] = {z0, z1};
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k) c[i][j][k] = f[zs[k] + ys[j] + xs[i]];
+  const double tx = cx.t, ty = cy.t, tz = cz.t;
+  auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
+  // Edges along x, then faces, then the value; derivatives by the product rule.
+  double ex[2][2], dex[2][2];
+  for (int j = 0; j < 2; ++j)
+    for (int k = 0; k < 2; ++k) {
+      ex[j][k] = lerp(c[0][j][k], c[1][j][k], tx);
+      dex[j][k] = c[1][j][k] - c[0][j][k];
+    }
+  const double fz0 = lerp(ex[0][0], ex[1][0], ty), fz1 = lerp(ex[0][1], ex[1][1], ty);
+  const double v = lerp(fz0, fz1, tz);
+  const double dx_z0 = lerp(dex[0][0], dex[1][0], ty), dx_z1 = lerp(dex[0][1], dex[1][1], ty);
+  const double dy_z0 = ex[1][0] - ex[0][0], dy_z1 = ex[1][1] - ex[0][1];
+  const double gx = lerp(dx_z0, dx_z1, tz);
+  const double gy = lerp(dy_z0, dy_z1, tz);
+  const double gz = fz1 - fz0;
+  const double hxy = lerp(dex[1][0] - dex[0][0], dex[1][1] - dex[0][1], tz);
+  const double hxz = dx_z1 - dx_z0;
+  const double hyz = dy_z1 - dy_z0;
+  const double inv = 1.0 / spec.resolution_m;
+  DistanceSample s;
+  s.distance_m = v;
+  s.gradient = Eigen::Vector3d(gx, gy, gz) * inv;
+  s.hessian << 0.0, hxy, hxz, hxy, 0.0, hyz, hxz, hyz, 0.0;
+  s.hessian *= inv * inv;
+  for (int a = 0; a < 3; ++a) {
+    if (!clamped[a]) continue;
+    s.gradient[a] = 0.0;
+    s.hessian.row(a).setZero();
+    s.hessian.col(a).setZero();
+  }
+  return s;
+}
+
+}  // namespace eva
