@@ -10,7 +10,7 @@ void MapArguments::Register(CLI::App* app) {
   app->add_option("map", path, "Map file: .pcd, .bt/.ot, a mesh (.obj .stl .ply .dae ...) or a "
                                "scenario .yaml")
       ->required();
-  app->add_option("--resolution", resolution_m,
+  resolution_option = app->add_option("--resolution", resolution_m,
                   "Voxel size in metres (default: the scenario's, the OctoMap tree's, or 0.1)");
   app->add_option("--inflate", inflation_radius_m, "Obstacle inflation radius in metres")
       ->capture_default_str();
@@ -23,7 +23,7 @@ void MapArguments::Register(CLI::App* app) {
 
 MapLoadOptions MapArguments::ToOptions() const {
   MapLoadOptions o;
-  if (resolution_m != 0.0) o.resolution_m = resolution_m;
+  if (resolution_option != nullptr && resolution_option->count() > 0) o.resolution_m = resolution_m;
   o.inflation_radius_m = inflation_radius_m;
   if (bounds.size() == 6) {
     o.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(bounds[0], bounds[1], bounds[2]),

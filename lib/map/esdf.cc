@@ -20,6 +20,19 @@ Esdf Esdf::Compute(const OccupancyGrid& grid, EsdfSummary* summary) {
   return esdf;
 }
 
+Esdf Esdf::FromValues(const GridSpec& spec, std::vector<float> values) {
+  if (static_cast<int64_t>(values.size()) != spec.NumVoxels()) {
+    throw Error("ESDF values: " + std::to_string(values.size()) + " values for a grid of " +
+                std::to_string(spec.NumVoxels()) + " voxels");
+  }
+  for (float v : values) {
+    if (!std::isfinite(v)) throw Error("ESDF values: a value is not finite");
+  }
+  Esdf esdf(spec);
+  esdf.values_ = std::move(values);
+  return esdf;
+}
+
 void Esdf::RecomputeBox(const OccupancyGrid& grid, const Eigen::Vector3i& lo_in,
                         const Eigen::Vector3i& hi_in, EsdfSummary* summary) {
   if (grid.spec().dims != spec_.dims || grid.spec().origin_m != spec_.origin_m ||

@@ -65,10 +65,14 @@ GridSpec GridSpec::AlignedAround(const Eigen::Vector3d& min_m, const Eigen::Vect
   GridSpec spec;
   spec.resolution_m = resolution_m;
   for (int a = 0; a < 3; ++a) {
-    const double lo = std::floor(min_m[a] / resolution_m);
-    const double hi = std::floor(max_m[a] / resolution_m) + 1.0;
-    spec.origin_m[a] = lo * resolution_m;
-    spec.dims[a] = VoxelCount(hi - lo);
+    // Round near-integers (1.2 / 0.1 = 11.999999999999998) to the integer;
+    // the origin never exceeds min_m, so VoxelOf (which the rasterizer uses)
+    // puts min_m inside; then grow until it puts max_m inside too.
+    const double lo = std::floor(min_m[a] / resolution_m + 1e-9);
+    spec.origin_m[a] = std::min(lo * resolution_m, min_m[a]);
+    int n = std::max(1, VoxelCount(std::floor(max_m[a] / resolution_m + 1e-9) + 1.0 - lo));
+    while (std::floor((max_m[a] - spec.origin_m[a]) / resolution_m) >= n) ++n;
+    spec.dims[a] = n;
   }
   return spec;
 }

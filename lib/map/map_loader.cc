@@ -97,8 +97,9 @@ LoadedMap LoadMap(const std::string& path, const MapLoadOptions& options_in) {
     spec = GridSpec::FromBounds(options.bounds->min(), options.bounds->max(), res);
   } else {
     Eigen::AlignedBox3d box = obstacles.Bounds();
-    // Box obstacles end on their max face: keep that face out of a new voxel.
-    if (!obstacles.boxes.empty()) box.max() -= Eigen::Vector3d::Constant(1e-9 * res);
+    // Box obstacles end on their max face: keep that face out of a new voxel
+    // (by more than AlignedAround's rounding tolerance of 1e-9 voxel).
+    if (!obstacles.boxes.empty()) box.max() -= Eigen::Vector3d::Constant(1e-6 * res);
     if (summary.format == "mesh" && options.fill_closed_meshes) {
       box.min() -= Eigen::Vector3d::Constant(res);
       box.max() += Eigen::Vector3d::Constant(res);

@@ -4,11 +4,33 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "eva/common/error.h"
 
 namespace eva {
+
+namespace {
+
+// assimp 5.2's PLY reader loops forever on a header without end_header, so
+// PLY headers are checked before assimp sees them.
+void CheckPlyHeader(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext != ".ply") return;
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (int i = 0; i < 1000 && std::getline(in, line); ++i) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (i == 0 && line != "ply") throw Error(path + ": not a PLY file (no 'ply' magic line)");
+    if (line == "end_header") return;
+  }
+  throw Error(path + ": PLY header has no end_header line");
+}
+
+}  // namespace
 
 bool IsMeshExtensionSupported(const std::string& extension) {
   if (extension.empty()) return false;
@@ -20,6 +42,7 @@ std::vector<Triangle> ReadMeshTriangles(const std::string& path, MeshReadSummary
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
   if (std::filesystem::file_size(path, ec) == 0) throw Error(path + ": empty file");
+  CheckPlyHeader(path);
   Assimp::Importer importer;
   const aiScene* scene =
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices |

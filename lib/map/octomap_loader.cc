@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 
 #include "eva/common/error.h"
 
@@ -31,6 +32,35 @@ std::vector<Eigen::AlignedBox3d> OccupiedBoxes(const Tree& tree, OctomapReadSumm
   return boxes;
 }
 
+// The text header both file kinds start with: a magic line, then "id",
+// "size" (the node count) and "res" lines up to "data".
+struct OctomapHeader {
+  std::string id;
+  int64_t size = -1;
+};
+
+OctomapHeader ReadHeader(const std::string& path, const std::string& magic) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind(magic, 0) != 0) {
+    throw Error(path + ": not an OctoMap file (missing the '" + magic + "' header)");
+  }
+  OctomapHeader h;
+  for (int i = 0; i < 20 && std::getline(in, line); ++i) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "data") {
+      if (h.id.empty() || h.size < 0) break;
+      return h;
+    }
+    if (key == "id") words >> h.id;
+    if (key == "size" && !(words >> h.size)) h.size = -1;
+  }
+  throw Error(path + ": OctoMap header is incomplete (needs id, size and data lines)");
+}
+
 }  // namespace
 
 std::vector<Eigen::AlignedBox3d> ReadOctomapOccupiedBoxes(const std::string& path,
@@ -43,34 +73,27 @@ std::vector<Eigen::AlignedBox3d> ReadOctomapOccupiedBoxes(const std::string& pat
 
   OctomapReadSummary s;
   std::vector<Eigen::AlignedBox3d> boxes;
+  // OctoMap's readers report a short body only on the console; a failed stream
+  // or a node count that differs from the header's is how it shows here.
+  const char* truncated = ": OctoMap tree is truncated or corrupt (";
   if (ext == ".bt") {
+    const OctomapHeader header = ReadHeader(path, "# Octomap OcTree binary file");
     std::ifstream in(path, std::ios::binary);
-    std::string first_line;
-    std::getline(in, first_line);
-    if (first_line.rfind("# Octomap OcTree binary file", 0) != 0) {
-      throw Error(path + ": not an OctoMap binary tree (missing '# Octomap OcTree binary file' "
-                         "header)");
-    }
-    in.seekg(0);
     octomap::OcTree tree(0.1);
-    // readBinary returns false on a bad header; a truncated body leaves the
-    // stream failed, which is checked as well.
-    if (!tree.readBinary(in) || in.bad() || (in.fail() && !in.eof())) {
-      throw Error(path + ": OctoMap binary tree is truncated or corrupt");
+    if (!tree.readBinary(in) || in.fail() || static_cast<int64_t>(tree.size()) != header.size) {
+      throw Error(path + truncated + std::to_string(tree.size()) + " of " +
+                  std::to_string(header.size) + " nodes read)");
     }
-    if (in.eof() && in.fail()) throw Error(path + ": OctoMap binary tree is truncated");
     s.tree_type = "OcTree";
     boxes = OccupiedBoxes(tree, &s);
   } else {
+    const OctomapHeader header = ReadHeader(path, "# Octomap OcTree file");
     std::ifstream in(path, std::ios::binary);
-    std::string first_line;
-    std::getline(in, first_line);
-    if (first_line.rfind("# Octomap OcTree file", 0) != 0) {
-      throw Error(path + ": not an OctoMap tree (missing '# Octomap OcTree file' header)");
-    }
-    in.seekg(0);
     std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
-    if (!tree || in.bad()) throw Error(path + ": OctoMap tree is truncated or corrupt");
+    if (!tree || in.fail() || static_cast<int64_t>(tree->size()) != header.size) {
+      throw Error(path + truncated + (tree ? std::to_string(tree->size()) : std::string("no")) +
+                  " of " + std::to_string(header.size) + " nodes read)");
+    }
     s.tree_type = tree->getTreeType();
     if (auto* t = dynamic_cast<octomap::OcTree*>(tree.get())) {
       boxes = OccupiedBoxes(*t, &s);

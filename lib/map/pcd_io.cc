@@ -6,10 +6,14 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
@@ -46,19 +50,139 @@ size_t ScalarSize(uint8_t datatype) {
   }
 }
 
-std::string EncodingOf(const std::string& path) {
-  // The DATA line of the header names the encoding; PCL does not report it.
+// What eva checks of a PCD file before PCL parses it: PCL's reader trusts the
+// header and crashes on some malformed files, so the header's consistency and
+// the data's size are verified first.
+struct PcdLayout {
+  std::string encoding;
+  int64_t points = 0;
+};
+
+int64_t ParseCount(const std::string& path, const std::string& key, const std::string& value) {
+  size_t used = 0;
+  long long v = -1;
+  try {
+    v = std::stoll(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != value.size() || v < 0 || v > (1LL << 40)) {
+    throw Error(path + ": PCD header: " + key + " must be a non-negative integer, got '" + value +
+                "'");
+  }
+  return v;
+}
+
+PcdLayout CheckPcdFile(const std::string& path, uint64_t file_size) {
   std::ifstream in(path, std::ios::binary);
+  std::map<std::string, std::vector<std::string>> header;
   std::string line;
-  for (int i = 0; i < 64 && std::getline(in, line); ++i) {
-    if (line.rfind("DATA", 0) == 0) {
-      std::string enc = line.substr(4);
-      enc.erase(0, enc.find_first_not_of(" \t"));
-      enc.erase(enc.find_last_not_of(" \t\r") + 1);
-      return enc;
+  uint64_t data_offset = 0;
+  bool have_data = false;
+  int header_lines = 0;
+  for (int number = 1; number <= 100 && std::getline(in, line); ++number) {
+    header_lines = number;
+    data_offset += line.size() + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string key, word;
+    words >> key;
+    std::vector<std::string> values;
+    while (words >> word) values.push_back(word);
+    static const char* kKeys[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT",
+                                  "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
+      throw Error(path + ":" + std::to_string(number) + ": not a PCD header line: '" +
+                  line.substr(0, 60) + "'");
+    }
+    header[key == "COLUMNS" ? "FIELDS" : key] = values;
+    if (key == "DATA") {
+      have_data = true;
+      break;
     }
   }
-  return "";
+  if (!have_data) throw Error(path + ": not a PCD file (no DATA line in the header)");
+  for (const char* key : {"FIELDS", "SIZE", "TYPE", "WIDTH"}) {
+    if (header[key].empty()) throw Error(path + ": PCD header has no " + std::string(key) + " line");
+  }
+  const size_t fields = header["FIELDS"].size();
+  std::vector<std::string> counts = header["COUNT"];
+  if (counts.empty()) counts.assign(fields, "1");
+  if (header["SIZE"].size() != fields || header["TYPE"].size() != fields || counts.size() != fields) {
+    throw Error(path + ": PCD header: FIELDS, SIZE, TYPE and COUNT list different numbers of entries");
+  }
+  int64_t step = 0;
+  for (size_t i = 0; i < fields; ++i) {
+    const int64_t size = ParseCount(path, "SIZE", header["SIZE"][i]);
+    const std::string& type = header["TYPE"][i];
+    const bool ok = (type == "F" && (size == 4 || size == 8)) ||
+                    ((type == "I" || type == "U") && (size == 1 || size == 2 || size == 4 || size == 8));
+    if (!ok) throw Error(path + ": PCD header: field '" + header["FIELDS"][i] + "' has TYPE " + type +
+                         " with SIZE " + header["SIZE"][i]);
+    const int64_t count = ParseCount(path, "COUNT", counts[i]);
+    if (count < 1 || count > 100000) throw Error(path + ": PCD header: COUNT out of range");
+    step += size * count;
+  }
+  const int64_t width = ParseCount(path, "WIDTH", header["WIDTH"][0]);
+  const int64_t height = header["HEIGHT"].empty() ? 1 : ParseCount(path, "HEIGHT", header["HEIGHT"][0]);
+  PcdLayout layout;
+  layout.points = width * height;
+  if (!header["POINTS"].empty() && ParseCount(path, "POINTS", header["POINTS"][0]) != layout.points) {
+    throw Error(path + ": PCD header: POINTS differs from WIDTH x HEIGHT");
+  }
+  layout.encoding = header["DATA"].empty() ? "" : header["DATA"][0];
+  const uint64_t data = static_cast<uint64_t>(layout.points) * static_cast<uint64_t>(step);
+  if (layout.encoding == "binary") {
+    if (data_offset + data > file_size) {
+      throw Error(path + ": PCD data truncated: " + std::to_string(layout.points) + " points need " +
+                  std::to_string(data) + " bytes, the file holds " +
+                  std::to_string(file_size - std::min(file_size, data_offset)));
+    }
+  } else if (layout.encoding == "binary_compressed") {
+    uint32_t sizes[2] = {0, 0};
+    in.seekg(static_cast<std::streamoff>(data_offset));
+    in.read(reinterpret_cast<char*>(sizes), sizeof(sizes));
+    if (!in || data_offset + 8 + sizes[0] > file_size) {
+      throw Error(path + ": PCD compressed data truncated");
+    }
+    if (sizes[1] != data) throw Error(path + ": PCD compressed data does not match the header");
+  } else if (layout.encoding == "ascii") {
+    // PCL's ascii reader turns a malformed number into a silent value, so
+    // every data line is checked: the right number of tokens, all numbers.
+    int64_t values_per_point = 0;
+    for (const auto& c : counts) values_per_point += ParseCount(path, "COUNT", c);
+    int64_t rows = 0;
+    int number = header_lines;
+    while (std::getline(in, line)) {
+      ++number;
+      std::istringstream words(line);
+      std::string word;
+      int64_t tokens = 0;
+      while (words >> word) {
+        char* end = nullptr;
+        std::strtod(word.c_str(), &end);
+        if (end == word.c_str() || *end != '\0') {
+          throw Error(path + ":" + std::to_string(number) + ": '" + word.substr(0, 40) +
+                      "' is not a number");
+        }
+        ++tokens;
+      }
+      if (tokens == 0) continue;
+      if (tokens != values_per_point) {
+        throw Error(path + ":" + std::to_string(number) + ": " + std::to_string(tokens) +
+                    " values, the header declares " + std::to_string(values_per_point));
+      }
+      ++rows;
+    }
+    if (rows != layout.points) {
+      throw Error(path + ": PCD data truncated: " + std::to_string(rows) + " of " +
+                  std::to_string(layout.points) + " points present");
+    }
+  } else {
+    throw Error(path + ": PCD header: unknown DATA encoding '" + layout.encoding + "'");
+  }
+  return layout;
 }
 
 }  // namespace
@@ -66,7 +190,9 @@ std::string EncodingOf(const std::string& path) {
 std::vector<Eigen::Vector3d> ReadPcdPoints(const std::string& path, PcdReadSummary* summary) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
-  if (std::filesystem::file_size(path, ec) == 0) throw Error(path + ": empty file");
+  const uint64_t file_size = std::filesystem::file_size(path, ec);
+  if (file_size == 0) throw Error(path + ": empty file");
+  const PcdLayout layout = CheckPcdFile(path, file_size);
 
   pcl::PCLPointCloud2 cloud;
   pcl::PCDReader reader;
@@ -124,7 +250,7 @@ std::vector<Eigen::Vector3d> ReadPcdPoints(const std::string& path, PcdReadSumma
   if (summary != nullptr) {
     summary->points_in_file = n;
     summary->skipped_points = skipped;
-    summary->encoding = EncodingOf(path);
+    summary->encoding = layout.encoding;
     summary->fields = names;
   }
   return points;

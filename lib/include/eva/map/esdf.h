@@ -40,6 +40,11 @@ class Esdf {
   // The field of the whole grid.
   static Esdf Compute(const OccupancyGrid& grid, EsdfSummary* summary = nullptr);
 
+  // A field with the given values at the voxel centres (x fastest), e.g. a
+  // field computed elsewhere or an analytic one. Throws eva::Error when the
+  // count does not match the grid or a value is not finite.
+  static Esdf FromValues(const GridSpec& spec, std::vector<float> values);
+
   // Recomputes the voxels in the box [lo, hi) (voxel indices, clipped to the
   // grid) from the occupancy inside that box only, as a local map update
   // does; voxels outside the box keep their values. `grid` must have the spec

@@ -1,0 +1,39 @@
+// Running the real `eva` binary from a test.
+#pragma once
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace eva::test {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+inline std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `eva ARGS` in `dir` (shell syntax allowed in args).
+inline CommandResult RunEva(const std::string& dir, const std::string& args) {
+  const std::string out = dir + "/.stdout", err = dir + "/.stderr";
+  const std::string command = "cd '" + dir + "' && '" + std::string(EVA_BINARY) + "' " + args +
+                              " > '" + out + "' 2> '" + err + "'";
+  const int status = std::system(command.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = Slurp(out);
+  r.err = Slurp(err);
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return r;
+}
+
+}  // namespace eva::test

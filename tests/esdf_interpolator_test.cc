@@ -1,0 +1,133 @@
+#include "eva/map/esdf_interpolator.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "test_util.h"
+
+namespace eva {
+namespace {
+
+// A field sampled from f at the voxel centres.
+template <typename F>
+Esdf SampledField(const GridSpec& spec, F f) {
+  std::vector<float> values(spec.NumVoxels());
+  for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
+    values[i] = static_cast<float>(f(spec.Centre(spec.VoxelOfIndex(i))));
+  }
+  return Esdf::FromValues(spec, std::move(values));
+}
+
+GridSpec TestSpec() { return GridSpec::FromBounds({-1.0, 0.5, 0.0}, {1.0, 2.1, 1.2}, 0.1); }
+
+// Random points at least `margin` metres inside the grid.
+std::vector<Eigen::Vector3d> RandomPoints(const GridSpec& spec, double margin, int n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d p;
+    for (int a = 0; a < 3; ++a) {
+      std::uniform_real_distribution<double> u(spec.origin_m[a] + margin,
+                                               spec.MaxCorner()[a] - margin);
+      p[a] = u(rng);
+    }
+    points.push_back(p);
+  }
+  return points;
+}
+
+Esdf ForestField() {
+  const OccupancyGrid grid = test::RandomGrid({20, 16, 12}, 0.1, 0.01, 3);
+  return Esdf::Compute(grid);
+}
+
+TEST(EsdfInterpolatorTest, ExactOnVoxelCentres) {
+  const Esdf esdf = ForestField();
+  for (Interpolation kind : {Interpolation::kTricubic, Interpolation::kTrilinear}) {
+    const EsdfInterpolator interp(esdf, kind);
+    for (int64_t i = 0; i < esdf.spec().NumVoxels(); i += 7) {
+      const Eigen::Vector3d c = esdf.spec().Centre(esdf.spec().VoxelOfIndex(i));
+      ASSERT_NEAR(interp.Distance(c), esdf.At(i), 1e-6) << "voxel " << i;
+    }
+  }
+}
+
+TEST(EsdfInterpolatorTest, TricubicReproducesQuadraticFieldsWithTheirDerivatives) {
+  // Catmull-Rom reproduces polynomials of degree 2: value, gradient and the
+  // full Hessian of a quadratic are exact away from the border.
+  const GridSpec spec = TestSpec();
+  Eigen::Matrix3d a;
+  a << 0.7, 0.2, -0.3, 0.2, -0.4, 0.1, -0.3, 0.1, 0.9;
+  const Eigen::Vector3d b(0.3, -0.5, 0.8);
+  const auto f = [&](const Eigen::Vector3d& p) { return 0.5 * p.dot(a * p) + b.dot(p) + 0.25; };
+  const Esdf esdf = SampledField(spec, f);
+  const EsdfInterpolator interp(esdf);
+  for (const auto& p : RandomPoints(spec, 0.25, 200, 5)) {
+    const DistanceSample s = interp.Evaluate(p);
+    EXPECT_TRUE(s.in_bounds);
+    EXPECT_NEAR(s.distance_m, f(p), 2e-6);
+    EXPECT_LT((s.gradient - (a * p + b)).norm(), 2e-5);
+    EXPECT_LT((s.hessian - a).norm(), 5e-4);
+  }
+}
+
+TEST(EsdfInterpolatorTest, GradientAndHessianMatchFiniteDifferences) {
+  const Esdf esdf = ForestField();
+  const double h = 1e-5;
+  for (Interpolation kind : {Interpolation::kTricubic, Interpolation::kTrilinear}) {
+    const EsdfInterpolator interp(esdf, kind);
+    for (const auto& p : RandomPoints(esdf.spec(), 0.2, 300, 7)) {
+      const DistanceSample s = interp.Evaluate(p);
+      EXPECT_TRUE(s.hessian.isApprox(s.hessian.transpose()));
+      for (int a = 0; a < 3; ++a) {
+        const Eigen::Vector3d e = Eigen::Vector3d::Unit(a) * h;
+        const DistanceSample plus = interp.Evaluate(p + e), minus = interp.Evaluate(p - e);
+        const double fd_gradient = (plus.distance_m - minus.distance_m) / (2 * h);
+        EXPECT_NEAR(s.gradient[a], fd_gradient, 1e-4) << "at " << p.transpose() << " axis " << a;
+        const Eigen::Vector3d fd_hessian_col = (plus.gradient - minus.gradient) / (2 * h);
+        EXPECT_LT((s.hessian.col(a) - fd_hessian_col).norm(), 1e-2 * (1 + s.hessian.norm()))
+            << "at " << p.transpose() << " axis " << a;
+      }
+    }
+  }
+}
+
+TEST(EsdfInterpolatorTest, TricubicGradientIsContinuousAcrossCellPlanesTrilinearIsNot) {
+  const Esdf esdf = ForestField();
+  const EsdfInterpolator cubic(esdf, Interpolation::kTricubic);
+  const EsdfInterpolator linear(esdf, Interpolation::kTrilinear);
+  double cubic_jump = 0.0, linear_jump = 0.0;
+  for (const auto& p0 : RandomPoints(esdf.spec(), 0.3, 200, 9)) {
+    // Move p onto the plane of voxel centres along x, then step across it.
+    Eigen::Vector3d p = p0;
+    const double res = esdf.spec().resolution_m;
+    const double u = (p.x() - esdf.spec().origin_m.x()) / res - 0.5;
+    p.x() = esdf.spec().origin_m.x() + (std::round(u) + 0.5) * res;
+    const Eigen::Vector3d e(1e-7, 0, 0);
+    cubic_jump = std::max(cubic_jump, (cubic.Evaluate(p + e).gradient - cubic.Evaluate(p - e).gradient).norm());
+    linear_jump = std::max(linear_jump, (linear.Evaluate(p + e).gradient - linear.Evaluate(p - e).gradient).norm());
+  }
+  EXPECT_LT(cubic_jump, 1e-4);
+  EXPECT_GT(linear_jump, 0.1);  // The check above can tell a jump when there is one.
+}
+
+TEST(EsdfInterpolatorTest, OutsideTheGridProjectsOntoTheNearestCentre) {
+  const Esdf esdf = ForestField();
+  const GridSpec& spec = esdf.spec();
+  const EsdfInterpolator interp(esdf);
+  const Eigen::Vector3d inside = spec.Centre(Eigen::Vector3i(0, 5, 6));
+  const Eigen::Vector3d outside = inside - Eigen::Vector3d(3.0, 0, 0);
+  const DistanceSample s = interp.Evaluate(outside);
+  EXPECT_FALSE(s.in_bounds);
+  EXPECT_NEAR(s.distance_m, esdf.At(Eigen::Vector3i(0, 5, 6)), 1e-6);
+  EXPECT_EQ(s.gradient.x(), 0.0);
+  EXPECT_EQ(s.hessian.row(0).norm(), 0.0);
+  EXPECT_TRUE(interp.Evaluate(inside).in_bounds);
+  const DistanceSample nan = interp.Evaluate(Eigen::Vector3d(std::nan(""), 1.0, 0.5));
+  EXPECT_TRUE(std::isfinite(nan.distance_m));
+  EXPECT_FALSE(nan.in_bounds);
+}
+
+}  // namespace
+}  // namespace eva

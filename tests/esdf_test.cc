@@ -1,0 +1,123 @@
+#include "eva/map/esdf.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "eva/common/error.h"
+#include "test_util.h"
+
+namespace eva {
+namespace {
+
+// Brute force: the signed distance of voxel v, considering only voxels in the
+// box [lo, hi), by the definition in esdf.h.
+double BruteForceSigned(const OccupancyGrid& grid, const Eigen::Vector3i& v,
+                        const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, double far) {
+  const GridSpec& s = grid.spec();
+  const bool inside = grid.IsOccupied(v);
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = lo.z(); k < hi.z(); ++k)
+    for (int j = lo.y(); j < hi.y(); ++j)
+      for (int i = lo.x(); i < hi.x(); ++i) {
+        if (grid.IsOccupied(Eigen::Vector3i(i, j, k)) == inside) continue;
+        best = std::min(best, (Eigen::Vector3i(i, j, k) - v).cast<double>().squaredNorm());
+      }
+  if (std::isinf(best)) return inside ? -far : far;
+  const double d = std::sqrt(best) * s.resolution_m - 0.5 * s.resolution_m;
+  return inside ? -d : d;
+}
+
+void ExpectMatchesBruteForce(const OccupancyGrid& grid, const Esdf& esdf, const Eigen::Vector3i& lo,
+                             const Eigen::Vector3i& hi) {
+  for (int k = lo.z(); k < hi.z(); ++k)
+    for (int j = lo.y(); j < hi.y(); ++j)
+      for (int i = lo.x(); i < hi.x(); ++i) {
+        const Eigen::Vector3i v(i, j, k);
+        const double expected = BruteForceSigned(grid, v, lo, hi, esdf.far_distance_m());
+        ASSERT_NEAR(esdf.At(v), expected, 2e-6 * std::max(1.0, std::abs(expected)))
+            << "voxel " << v.transpose();
+      }
+}
+
+struct RandomCase {
+  Eigen::Vector3i dims;
+  double fill;
+  uint32_t seed;
+};
+
+class EsdfRandomTest : public ::testing::TestWithParam<RandomCase> {};
+
+TEST_P(EsdfRandomTest, EqualsBruteForceNearestObstacle) {
+  const RandomCase c = GetParam();
+  const OccupancyGrid grid = test::RandomGrid(c.dims, 0.1, c.fill, c.seed);
+  EsdfSummary summary;
+  const Esdf esdf = Esdf::Compute(grid, &summary);
+  EXPECT_EQ(summary.voxels, grid.spec().NumVoxels());
+  EXPECT_EQ(summary.occupied_voxels, grid.CountOccupied());
+  ExpectMatchesBruteForce(grid, esdf, Eigen::Vector3i::Zero(), c.dims);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Grids, EsdfRandomTest,
+    ::testing::Values(RandomCase{{13, 9, 7}, 0.02, 1}, RandomCase{{13, 9, 7}, 0.1, 2},
+                      RandomCase{{20, 17, 11}, 0.01, 3}, RandomCase{{20, 17, 11}, 0.5, 4},
+                      RandomCase{{9, 11, 13}, 0.9, 5}, RandomCase{{37, 6, 5}, 0.03, 6},
+                      RandomCase{{1, 30, 4}, 0.05, 7}, RandomCase{{40, 1, 1}, 0.05, 8},
+                      RandomCase{{3, 3, 40}, 0.02, 9}));
+
+TEST(EsdfTest, SubBoxUsesOnlyObstaclesInsideAndKeepsTheRest) {
+  const OccupancyGrid grid = test::RandomGrid({24, 19, 10}, 0.2, 0.04, 11);
+  Esdf esdf = Esdf::Compute(grid);
+  const Esdf before = esdf;
+  const Eigen::Vector3i lo(5, 3, 2), hi(17, 12, 9);
+  EsdfSummary summary;
+  esdf.RecomputeBox(grid, lo, hi, &summary);
+  EXPECT_EQ(summary.voxels, 12 * 9 * 7);
+  ExpectMatchesBruteForce(grid, esdf, lo, hi);
+  int changed_outside = 0;
+  for (int64_t i = 0; i < grid.spec().NumVoxels(); ++i) {
+    const Eigen::Vector3i v = grid.spec().VoxelOfIndex(i);
+    const bool in_box = (v.array() >= lo.array()).all() && (v.array() < hi.array()).all();
+    if (!in_box && esdf.At(i) != before.At(i)) ++changed_outside;
+  }
+  EXPECT_EQ(changed_outside, 0);
+}
+
+TEST(EsdfTest, EmptyAndFullGridsGiveTheFarDistance) {
+  GridSpec spec = GridSpec::FromBounds({0, 0, 0}, {1, 2, 3}, 0.1);
+  OccupancyGrid empty(spec);
+  const Esdf e = Esdf::Compute(empty);
+  EXPECT_GT(e.far_distance_m(), (spec.MaxCorner() - spec.origin_m).norm());
+  EXPECT_EQ(e.At(Eigen::Vector3i(3, 4, 5)), static_cast<float>(e.far_distance_m()));
+  OccupancyGrid full(spec);
+  for (int64_t i = 0; i < spec.NumVoxels(); ++i) full.SetOccupied(i);
+  EXPECT_EQ(Esdf::Compute(full).At(Eigen::Vector3i(0, 0, 0)), -static_cast<float>(e.far_distance_m()));
+}
+
+TEST(EsdfTest, SingleObstacleGivesTheClosedFormDistance) {
+  // One occupied voxel at the centre of a 21^3 grid: d(v) = |v - c| res - res/2.
+  GridSpec spec = GridSpec::FromBounds({0, 0, 0}, {2.1, 2.1, 2.1}, 0.1);
+  OccupancyGrid grid(spec);
+  grid.SetOccupied(Eigen::Vector3i(10, 10, 10));
+  const Esdf esdf = Esdf::Compute(grid);
+  EXPECT_NEAR(esdf.At(Eigen::Vector3i(10, 10, 10)), -0.05, 1e-6);
+  EXPECT_NEAR(esdf.At(Eigen::Vector3i(11, 10, 10)), 0.05, 1e-6);
+  EXPECT_NEAR(esdf.At(Eigen::Vector3i(0, 0, 0)), std::sqrt(300.0) * 0.1 - 0.05, 1e-5);
+  EXPECT_NEAR(esdf.At(Eigen::Vector3i(13, 14, 10)), 0.5 - 0.05, 1e-6);
+}
+
+TEST(EsdfTest, RejectsAMismatchedGridAndBadValues) {
+  const OccupancyGrid a = test::RandomGrid({5, 5, 5}, 0.1, 0.1, 1);
+  const OccupancyGrid b = test::RandomGrid({6, 5, 5}, 0.1, 0.1, 1);
+  Esdf esdf = Esdf::Compute(a);
+  EXPECT_THROW(esdf.RecomputeBox(b, {0, 0, 0}, {5, 5, 5}), Error);
+  EXPECT_THROW(Esdf::FromValues(a.spec(), std::vector<float>(3, 0.0f)), Error);
+  std::vector<float> values(a.spec().NumVoxels(), 1.0f);
+  values[7] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(Esdf::FromValues(a.spec(), values), Error);
+}
+
+}  // namespace
+}  // namespace eva

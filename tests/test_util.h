@@ -1,0 +1,40 @@
+// Helpers shared by the tests: paths to shipped data and scratch folders,
+// and brute-force references.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <random>
+#include <string>
+
+#include "eva/map/occupancy_grid.h"
+
+namespace eva::test {
+
+inline std::string SourcePath(const std::string& relative) {
+  return std::string(EVA_SOURCE_DIR) + "/" + relative;
+}
+
+// A fresh, empty folder for one test.
+inline std::string ScratchDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("eva_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+// A grid with each voxel occupied with probability `fill`.
+inline OccupancyGrid RandomGrid(const Eigen::Vector3i& dims, double resolution, double fill,
+                                uint32_t seed) {
+  GridSpec spec;
+  spec.origin_m = Eigen::Vector3d(-1.0, 2.0, 0.5);
+  spec.resolution_m = resolution;
+  spec.dims = dims;
+  OccupancyGrid grid(spec);
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution occupied(fill);
+  for (int64_t i = 0; i < spec.NumVoxels(); ++i) grid.SetOccupied(i, occupied(rng));
+  return grid;
+}
+
+}  // namespace eva::test
