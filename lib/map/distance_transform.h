@@ -1,18 +1,25 @@
-// Exact squared Euclidean distance transform (Felzenszwalb & Huttenlocher,
-// "Distance Transforms of Sampled Functions", ToC 2012), internal to the map
-// layer.
+// Exact squared Euclidean distance transform of a binary grid (Felzenszwalb &
+// Huttenlocher, "Distance Transforms of Sampled Functions", ToC 2012),
+// internal to the map layer.
 //
 // For a box of voxels [lo, hi) of a grid, computes for every voxel v of the box
-// the squared distance, in voxel units, from its centre to the nearest centre
-// of a seed voxel inside the same box: min over seeds s of |v - s|^2. Seeds are
-// the voxels whose occupancy byte equals `seed_value`. Voxels with no seed in
-// the box get kNoSeed. The result is exact: squared distances are integers,
-// represented exactly while they stay below 2^24 (boxes up to 2000 voxels
-// along their diagonal).
+// the squared distance, in voxel units, from its centre to the centre of the
+// nearest voxel of the other kind inside the same box: for a free voxel the
+// nearest occupied one, for an occupied voxel the nearest free one. That is
+// both halves of a signed field in one buffer: the distance to occupied voxels
+// is 0 on occupied voxels and the distance to free voxels is 0 on free ones,
+// so each voxel stores only the half that is not known to be 0, and every
+// line is gathered once for both. Voxels with no voxel of the other kind in
+// the box get kNoSeed.
 //
-// Separable: a linear scan along x, then the lower envelope of parabolas along
-// y and along z; each line is O(n). Lines along y and z are gathered in
-// blocks of 16 neighbouring x so that memory is read a cache line at a time.
+// Exact integer arithmetic: the lower envelope of parabolas is built and read
+// with cross-multiplied comparisons instead of floating-point intersection
+// abscissae (which also keeps divisions off the critical path). Squared
+// distances are stored as floats, exact while below 2^24 (boxes up to 2800
+// voxels along the diagonal). Separable: linear scans along x, then the
+// envelope along y and along z, in blocks of neighbouring x lines so that
+// memory is read a cache line at a time. A line with no voxel of one kind
+// skips that kind's envelope.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,10 +33,10 @@ namespace eva::internal {
 
 inline constexpr float kNoSeed = std::numeric_limits<float>::infinity();
 
-// `occupancy` holds spec.NumVoxels() bytes. `squared_distance` is resized to
-// the box's voxel count and laid out x fastest over the box.
-void SquaredDistanceTransform(const GridSpec& spec, const uint8_t* occupancy, uint8_t seed_value,
-                              const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
-                              std::vector<float>* squared_distance);
+// `occupancy` holds spec.NumVoxels() bytes (0 free, non-zero occupied).
+// `squared` is resized to the box's voxel count, laid out x fastest.
+void SquaredDistanceToOtherKind(const GridSpec& spec, const uint8_t* occupancy,
+                                const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
+                                std::vector<float>* squared);
 
 }  // namespace eva::internal

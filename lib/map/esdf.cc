@@ -9,10 +9,20 @@
 
 namespace eva {
 
+namespace {
+
+// The signed distance of a voxel from its squared distance (voxel units) to
+// the nearest voxel of the other kind; see esdf.h for the convention.
+inline float SignedDistance(float squared, bool occupied, float resolution, float far) {
+  if (squared == internal::kNoSeed) return occupied ? -far : far;
+  const float d = std::sqrt(squared) * resolution - 0.5f * resolution;
+  return occupied ? -d : d;
+}
+
+}  // namespace
+
 Esdf::Esdf(const GridSpec& spec)
-    : spec_(spec),
-      values_(spec.NumVoxels(), 0.0f),
-      far_distance_m_((spec.dims.cast<double>().norm() + 1.0) * spec.resolution_m) {}
+    : spec_(spec), far_distance_m_((spec.dims.cast<double>().norm() + 1.0) * spec.resolution_m) {}
 
 Esdf Esdf::Compute(const OccupancyGrid& grid, EsdfSummary* summary) {
   Esdf esdf(grid.spec());
@@ -43,15 +53,18 @@ void Esdf::RecomputeBox(const OccupancyGrid& grid, const Eigen::Vector3i& lo_in,
   const Eigen::Vector3i lo = lo_in.cwiseMax(0).cwiseMin(spec_.dims);
   const Eigen::Vector3i hi = hi_in.cwiseMax(lo).cwiseMin(spec_.dims);
   const Eigen::Vector3i box = hi - lo;
+  const bool whole_grid = lo == Eigen::Vector3i::Zero() && hi == spec_.dims;
 
-  std::vector<float> to_occupied;
-  std::vector<float> to_free;
-  internal::SquaredDistanceTransform(spec_, grid.cells().data(), 1, lo, hi, &to_occupied);
-  internal::SquaredDistanceTransform(spec_, grid.cells().data(), 0, lo, hi, &to_free);
+  // The whole grid is transformed straight into the field's own storage (no
+  // second buffer to allocate and fault in); a sub-box goes through a scratch.
+  std::vector<float> squared;
+  internal::SquaredDistanceToOtherKind(spec_, grid.cells().data(), lo, hi, &squared);
 
   const float res = static_cast<float>(spec_.resolution_m);
-  const float half = 0.5f * res;
   const float far = static_cast<float>(far_distance_m_);
+  if (!whole_grid && static_cast<int64_t>(values_.size()) != spec_.NumVoxels()) {
+    values_.assign(spec_.NumVoxels(), far);
+  }
   float min_d = far;
   float max_d = -far;
   int64_t occupied = 0;
@@ -59,20 +72,19 @@ void Esdf::RecomputeBox(const OccupancyGrid& grid, const Eigen::Vector3i& lo_in,
   for (int k = 0; k < box.z(); ++k) {
     for (int j = 0; j < box.y(); ++j) {
       const int64_t row = spec_.Index(lo.x(), lo.y() + j, lo.z() + k);
+      const uint8_t* cells = grid.cells().data() + row;
+      float* out = whole_grid ? squared.data() + b : values_.data() + row;
       for (int i = 0; i < box.x(); ++i, ++b) {
-        float d;
-        if (grid.cells()[row + i] != 0) {
-          ++occupied;
-          d = to_free[b] == internal::kNoSeed ? -far : half - std::sqrt(to_free[b]) * res;
-        } else {
-          d = to_occupied[b] == internal::kNoSeed ? far : std::sqrt(to_occupied[b]) * res - half;
-        }
-        values_[row + i] = d;
+        const bool occ = cells[i] != 0;
+        occupied += occ;
+        const float d = SignedDistance(squared[b], occ, res, far);
+        out[i] = d;
         min_d = std::min(min_d, d);
         max_d = std::max(max_d, d);
       }
     }
   }
+  if (whole_grid) values_ = std::move(squared);
   if (summary != nullptr) {
     summary->voxels = b;
     summary->occupied_voxels = occupied;

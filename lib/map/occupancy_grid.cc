@@ -17,12 +17,13 @@ int64_t OccupancyGrid::CountOccupied() const {
 int64_t OccupancyGrid::Inflate(double radius_m) {
   const double r_voxels = radius_m / spec_.resolution_m;
   if (!(r_voxels >= 1.0) || cells_.empty()) return 0;
+  // On free voxels: the squared distance to the nearest occupied one.
   std::vector<float> squared;
-  internal::SquaredDistanceTransform(spec_, cells_.data(), 1, Eigen::Vector3i::Zero(), spec_.dims,
-                                     &squared);
+  internal::SquaredDistanceToOtherKind(spec_, cells_.data(), Eigen::Vector3i::Zero(), spec_.dims,
+                                       &squared);
   // Squared distances are integers; the small tolerance keeps r = 0.1 m at
   // 0.1 m resolution from losing the six face neighbours to rounding.
-  const float limit = static_cast<float>(r_voxels * r_voxels * (1.0 + 1e-9) + 1e-6);
+  const float limit = static_cast<float>(std::floor(r_voxels * r_voxels * (1.0 + 1e-9) + 1e-6));
   int64_t added = 0;
   for (size_t i = 0; i < cells_.size(); ++i) {
     if (cells_[i] == 0 && squared[i] <= limit) {

@@ -1,1 +1,9 @@
+find_package(benchmark REQUIRED)
+pkg_check_modules(DYNAMICEDT3D REQUIRED IMPORTED_TARGET dynamicEDT3D)
 
+# Benchmarks are built with the project but never run by ctest.
+add_executable(esdf_bench esdf_bench.cc)
+target_compile_options(esdf_bench PRIVATE ${EVA_WARNINGS})
+target_compile_definitions(esdf_bench PRIVATE EVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(esdf_bench PRIVATE eva benchmark::benchmark PkgConfig::DYNAMICEDT3D
+                                         PkgConfig::OCTOMAP)

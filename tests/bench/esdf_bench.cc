@@ -1,0 +1,150 @@
+// ESDF build and query speed, with OctoMap's DynamicEDT3D building the same
+// grids in the same run as the reference.
+//
+//   build/tests/bench/esdf_bench
+//
+// Grids: the paper's 40 x 5 x 3 m forest (0.16 pillars/m^2) at 0.1 m, 600k
+// voxels, and maps/kr_forest_70.pcd at 0.1 m, 3.2M voxels, both inflated by
+// 0.1 m. eva computes the signed field (two exact transforms); DynamicEDT3D
+// computes the unsigned distance (initializeMap + update, no distance limit).
+// After the runs the program prints Mvoxels/s of both and their ratio.
+#include <benchmark/benchmark.h>
+#include <dynamicEDT3D/dynamicEDT3D.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "eva/map/esdf.h"
+#include "eva/map/esdf_interpolator.h"
+#include "eva/map/map_generators.h"
+#include "eva/map/map_loader.h"
+#include "eva/map/obstacle_geometry.h"
+
+namespace {
+
+const eva::OccupancyGrid& Grid(const std::string& name) {
+  static std::map<std::string, eva::OccupancyGrid> grids;
+  auto it = grids.find(name);
+  if (it != grids.end()) return it->second;
+  eva::OccupancyGrid grid;
+  if (name == "forest") {
+    eva::MapGeneratorOptions o;
+    const eva::GeneratedMap map = eva::GenerateMap(eva::MapKind::kForest, o, "forest.pcd");
+    grid = eva::OccupancyGrid(eva::GridSpec::FromBounds(map.scenario.bounds->min(),
+                                                        map.scenario.bounds->max(), 0.1));
+    eva::ObstacleGeometry g;
+    g.points = map.points;
+    eva::Rasterize(g, &grid);
+    grid.Inflate(0.1);
+  } else {
+    grid = eva::LoadMap(std::string(EVA_SOURCE_DIR) + "/maps/kr_forest_70.pcd").grid;
+  }
+  return grids.emplace(name, std::move(grid)).first->second;
+}
+
+void SetVoxelCounters(benchmark::State& state, const eva::OccupancyGrid& grid) {
+  state.counters["Mvoxels/s"] = benchmark::Counter(
+      static_cast<double>(grid.spec().NumVoxels()) / 1e6, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_EvaSignedEsdf(benchmark::State& state, const std::string& name) {
+  const eva::OccupancyGrid& grid = Grid(name);
+  for (auto _ : state) {
+    eva::Esdf esdf = eva::Esdf::Compute(grid);
+    benchmark::DoNotOptimize(esdf.values().data());
+  }
+  SetVoxelCounters(state, grid);
+}
+
+void BM_DynamicEdt3d(benchmark::State& state, const std::string& name) {
+  const eva::OccupancyGrid& grid = Grid(name);
+  const Eigen::Vector3i d = grid.spec().dims;
+  // DynamicEDT3D takes bool*** indexed [x][y][z], allocated level by level
+  // with new[] (its destructor deletes them).
+  const auto make_map = [&] {
+    bool*** map = new bool**[d.x()];
+    for (int x = 0; x < d.x(); ++x) {
+      map[x] = new bool*[d.y()];
+      for (int y = 0; y < d.y(); ++y) {
+        map[x][y] = new bool[d.z()];
+        for (int z = 0; z < d.z(); ++z) map[x][y][z] = grid.IsOccupied(Eigen::Vector3i(x, y, z));
+      }
+    }
+    return map;
+  };
+  const int max_squared = d.squaredNorm() + 1;
+  for (auto _ : state) {
+    state.PauseTiming();
+    bool*** map = make_map();
+    state.ResumeTiming();
+    DynamicEDT3D edt(max_squared);
+    edt.initializeMap(d.x(), d.y(), d.z(), map);
+    edt.update(true);
+    benchmark::DoNotOptimize(edt.getDistance(d.x() / 2, d.y() / 2, d.z() / 2));
+  }
+  SetVoxelCounters(state, grid);
+}
+
+void BM_Query(benchmark::State& state, eva::Interpolation interpolation) {
+  const eva::OccupancyGrid& grid = Grid("forest");
+  const eva::Esdf esdf = eva::Esdf::Compute(grid);
+  const eva::EsdfInterpolator interp(esdf, interpolation);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> ux(-19.5, 19.5), uy(-2.3, 2.3), uz(0.2, 2.8);
+  std::vector<Eigen::Vector3d> points(4096);
+  for (auto& p : points) p = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
+  size_t i = 0;
+  for (auto _ : state) {
+    const eva::DistanceSample s = interp.Evaluate(points[i++ & 4095]);
+    benchmark::DoNotOptimize(s);
+  }
+}
+
+// Records each benchmark's time per iteration for the ratio printed at the end.
+class RecordingReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      seconds_[r.benchmark_name()] = r.GetAdjustedRealTime() /
+                                     benchmark::GetTimeUnitMultiplier(r.time_unit);
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  double Seconds(const std::string& name) const {
+    auto it = seconds_.find(name);
+    return it == seconds_.end() ? 0.0 : it->second;
+  }
+
+ private:
+  std::map<std::string, double> seconds_;
+};
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_EvaSignedEsdf, forest, std::string("forest"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DynamicEdt3d, forest, std::string("forest"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EvaSignedEsdf, kr_forest_70, std::string("kr_forest_70"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DynamicEdt3d, kr_forest_70, std::string("kr_forest_70"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Query, tricubic_with_hessian, eva::Interpolation::kTricubic);
+BENCHMARK_CAPTURE(BM_Query, trilinear, eva::Interpolation::kTrilinear);
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RecordingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  for (const std::string name : {"forest", "kr_forest_70"}) {
+    const double eva_s = reporter.Seconds("BM_EvaSignedEsdf/" + name);
+    const double edt_s = reporter.Seconds("BM_DynamicEdt3d/" + name);
+    if (eva_s <= 0.0 || edt_s <= 0.0) continue;
+    const double voxels = static_cast<double>(Grid(name).spec().NumVoxels());
+    std::printf("%-13s eva signed %6.1f Mvoxels/s, DynamicEDT3D unsigned %6.1f Mvoxels/s: eva is %.1fx faster\n",
+                name.c_str(), voxels / eva_s / 1e6, voxels / edt_s / 1e6, edt_s / eva_s);
+  }
+  benchmark::Shutdown();
+  return 0;
+}
