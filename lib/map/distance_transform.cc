@@ -5,82 +5,79 @@
 namespace eva::internal {
 namespace {
 
-constexpr int kBlock = 16;              // Lines gathered together along y and z.
-constexpr int64_t kNone = INT64_MAX;    // No seed, in the integer envelope.
+constexpr int kBlock = 16;  // Lines gathered together along y and z.
 
 // Buffers of the 1-D transforms, sized to the longest line.
 struct LineWorkspace {
-  std::vector<int32_t> vertex;  // Abscissae of the parabolas of the envelope.
-  std::vector<int64_t> height;  // f(v) + v^2 of those parabolas.
-  std::vector<int64_t> f;       // One channel of one line.
-  std::vector<int64_t> out;
-  std::vector<float> lines;     // kBlock gathered lines of values.
+  std::vector<int32_t> vertex;    // Abscissae of the parabolas of the envelope.
+  std::vector<int64_t> height;    // f(v) + v^2 of those parabolas.
+  std::vector<float> lines;       // kBlock gathered lines of values.
   std::vector<uint8_t> occupied;  // And their occupancy.
   void Resize(int n) {
-    vertex.resize(n);
-    height.resize(n);
-    f.resize(n);
-    out.resize(n);
+    vertex.resize(n + 2);
+    height.resize(n + 2);
     lines.resize(static_cast<size_t>(n) * kBlock);
     occupied.resize(static_cast<size_t>(n) * kBlock);
   }
 };
 
-// out[q] = min_p (f[p] + (q - p)^2) over p with f[p] != kNone; kNone if none.
+// The lower envelope of the parabolas y = F_p - 2 p x + x^2 (F_p = f[p] + p^2)
+// over one run of a line, built left to right and read at integer x.
 //
-// Parabola p is F_p + x^2 - 2 p x with F_p = f[p] + p^2. Parabolas r < p
-// intersect at s(r, p) = (F_p - F_r) / (2 (p - r)). Adding q pops p (whose
-// left boundary is s(r, p)) when s(p, q) <= s(r, p), i.e. when
+// Parabolas r < p intersect at s(r, p) = (F_p - F_r) / (2 (p - r)). Adding q
+// pops p (whose left boundary is s(r, p)) when s(p, q) <= s(r, p), i.e. when
 // (F_q - F_p)(p - r) <= (F_p - F_r)(q - p); reading, the envelope moves past
 // p to its successor t when s(p, t) < x, i.e. F_t - F_p < 2 x (t - p).
-void Envelope1d(const int64_t* f, int n, int64_t* out, LineWorkspace* ws) {
-  int32_t* v = ws->vertex.data();
-  int64_t* h = ws->height.data();
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    if (f[q] == kNone) continue;
-    const int64_t fq = f[q] + static_cast<int64_t>(q) * q;
-    while (k >= 1) {
-      const int64_t p = v[k], r = v[k - 1];
-      if ((fq - h[k]) * (p - r) > (h[k] - h[k - 1]) * (q - p)) break;
-      --k;
+class Envelope {
+ public:
+  Envelope(int32_t* vertex, int64_t* height) : v_(vertex), h_(height) {}
+  void Add(int32_t q, int64_t fq_plus_q2) {
+    while (k_ >= 1) {
+      const int64_t p = v_[k_], r = v_[k_ - 1];
+      if ((fq_plus_q2 - h_[k_]) * (p - r) > (h_[k_] - h_[k_ - 1]) * (q - p)) break;
+      --k_;
     }
-    ++k;
-    v[k] = q;
-    h[k] = fq;
+    ++k_;
+    v_[k_] = q;
+    h_[k_] = fq_plus_q2;
   }
-  if (k < 0) {
-    std::fill(out, out + n, kNone);
-    return;
+  bool Empty() const { return k_ < 0; }
+  // Squared distance at x; calls must come with increasing x.
+  int64_t At(int64_t x) {
+    while (read_ < k_ && h_[read_ + 1] - h_[read_] < 2 * x * (v_[read_ + 1] - v_[read_])) ++read_;
+    const int64_t d = x - v_[read_];
+    return d * d + h_[read_] - static_cast<int64_t>(v_[read_]) * v_[read_];
   }
-  const int last = k;
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (k < last && h[k + 1] - h[k] < 2LL * q * (v[k + 1] - v[k])) ++k;
-    const int64_t dq = q - v[k];
-    out[q] = dq * dq + (h[k] - static_cast<int64_t>(v[k]) * v[k]);
-  }
-}
 
-// One gathered line: values (each voxel's own half) and occupancy. Runs the
-// envelope of each kind present on the line, in place.
+ private:
+  int32_t* v_;
+  int64_t* h_;
+  int k_ = -1;
+  int read_ = 0;
+};
+
+// One gathered line, in place: values (each voxel's own half, see the header)
+// and occupancy. A maximal run [a, b] of voxels of one kind needs only its own
+// values and the two voxels of the other kind that bound it (distance 0 there):
+// every voxel of the other kind farther out, and every voxel of another run,
+// is farther from all of the run than those two. So each run is transformed
+// on its own, and each voxel is visited once.
 void TransformLine(float* values, const uint8_t* occupied, int n, LineWorkspace* ws) {
-  bool any_free = false, any_occupied = false;
-  for (int q = 0; q < n; ++q) (occupied[q] ? any_occupied : any_free) = true;
-  for (int kind = 0; kind < 2; ++kind) {
-    // kind 0: distance to occupied, stored on free voxels (seeds: occupied, f = 0);
-    // kind 1: distance to free, stored on occupied voxels.
-    const bool stored_on_occupied = kind == 1;
-    if (!(stored_on_occupied ? any_occupied : any_free)) continue;
-    for (int q = 0; q < n; ++q) {
-      const bool own = (occupied[q] != 0) == stored_on_occupied;
-      ws->f[q] = !own ? 0 : values[q] == kNoSeed ? kNone : static_cast<int64_t>(values[q]);
+  int a = 0;
+  while (a < n) {
+    const bool kind = occupied[a] != 0;
+    int b = a;
+    while (b + 1 < n && (occupied[b + 1] != 0) == kind) ++b;
+    Envelope env(ws->vertex.data(), ws->height.data());
+    if (a > 0) env.Add(a - 1, static_cast<int64_t>(a - 1) * (a - 1));
+    for (int p = a; p <= b; ++p) {
+      if (values[p] != kNoSeed) env.Add(p, static_cast<int64_t>(values[p]) + static_cast<int64_t>(p) * p);
     }
-    Envelope1d(ws->f.data(), n, ws->out.data(), ws);
-    for (int q = 0; q < n; ++q) {
-      if ((occupied[q] != 0) != stored_on_occupied) continue;
-      values[q] = ws->out[q] == kNone ? kNoSeed : static_cast<float>(ws->out[q]);
+    if (b + 1 < n) env.Add(b + 1, static_cast<int64_t>(b + 1) * (b + 1));
+    if (!env.Empty()) {
+      for (int q = a; q <= b; ++q) values[q] = static_cast<float>(env.At(q));
     }
+    a = b + 1;
   }
 }
 

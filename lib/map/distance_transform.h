@@ -18,8 +18,9 @@
 // distances are stored as floats, exact while below 2^24 (boxes up to 2800
 // voxels along the diagonal). Separable: linear scans along x, then the
 // envelope along y and along z, in blocks of neighbouring x lines so that
-// memory is read a cache line at a time. A line with no voxel of one kind
-// skips that kind's envelope.
+// memory is read a cache line at a time. Along a line, each maximal run of
+// voxels of one kind is transformed on its own (bounded by the two voxels of
+// the other kind around it), so every voxel is visited once per axis.
 #pragma once
 
 #include <Eigen/Core>

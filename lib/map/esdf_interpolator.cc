@@ -29,7 +29,7 @@ struct CubicWeights {
   double w[4], dw[4], ddw[4];
 };
 
-CubicWeights CatmullRom(double t) {
+inline CubicWeights CatmullRom(double t) {
   const double t2 = t * t;
   const double t3 = t2 * t;
   CubicWeights k;

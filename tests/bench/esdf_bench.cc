@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 #include <dynamicEDT3D/dynamicEDT3D.h>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -88,14 +89,20 @@ void BM_DynamicEdt3d(benchmark::State& state, const std::string& name) {
   SetVoxelCounters(state, grid);
 }
 
-void BM_Query(benchmark::State& state, eva::Interpolation interpolation) {
+// Queries at 4096 points, either scattered uniformly over the forest (each
+// query touches cold memory) or along a path with 5 cm steps, as the points of
+// a planning horizon are.
+void BM_Query(benchmark::State& state, eva::Interpolation interpolation, bool along_path) {
   const eva::OccupancyGrid& grid = Grid("forest");
   const eva::Esdf esdf = eva::Esdf::Compute(grid);
   const eva::EsdfInterpolator interp(esdf, interpolation);
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> ux(-19.5, 19.5), uy(-2.3, 2.3), uz(0.2, 2.8);
   std::vector<Eigen::Vector3d> points(4096);
-  for (auto& p : points) p = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
+  for (size_t k = 0; k < points.size(); ++k) {
+    points[k] = along_path ? Eigen::Vector3d(-19.5 + 0.05 * (k % 780), std::sin(0.01 * k), 1.0 + 0.3 * std::cos(0.013 * k))
+                           : Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
+  }
   size_t i = 0;
   for (auto _ : state) {
     const eva::DistanceSample s = interp.Evaluate(points[i++ & 4095]);
@@ -130,8 +137,10 @@ BENCHMARK_CAPTURE(BM_EvaSignedEsdf, kr_forest_70, std::string("kr_forest_70"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_DynamicEdt3d, kr_forest_70, std::string("kr_forest_70"))
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Query, tricubic_with_hessian, eva::Interpolation::kTricubic);
-BENCHMARK_CAPTURE(BM_Query, trilinear, eva::Interpolation::kTrilinear);
+BENCHMARK_CAPTURE(BM_Query, tricubic_with_hessian_along_path, eva::Interpolation::kTricubic, true);
+BENCHMARK_CAPTURE(BM_Query, tricubic_with_hessian_scattered, eva::Interpolation::kTricubic, false);
+BENCHMARK_CAPTURE(BM_Query, trilinear_along_path, eva::Interpolation::kTrilinear, true);
+BENCHMARK_CAPTURE(BM_Query, trilinear_scattered, eva::Interpolation::kTrilinear, false);
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
