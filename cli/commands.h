@@ -12,5 +12,7 @@ void AddMapGen(CLI::App* parent);
 void AddMapInfo(CLI::App* parent);
 void AddMapQuery(CLI::App* parent);
 void AddMapSlice(CLI::App* parent);
+// Commands whose run can complete with a negative verdict set *exit_code (1).
+void AddPlanReference(CLI::App* parent, int* exit_code);
 
 }  // namespace eva::cli

@@ -17,6 +17,10 @@ int main(int argc, char** argv) {
   eva::cli::AddMapInfo(map);
   eva::cli::AddMapQuery(map);
   eva::cli::AddMapSlice(map);
+  int exit_code = 0;
+  CLI::App* plan = app.add_subcommand("plan", "Plan with the EVA planner's layers");
+  plan->require_subcommand(1);
+  eva::cli::AddPlanReference(plan, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -35,5 +39,5 @@ int main(int argc, char** argv) {
     std::cerr << "eva: internal error: " << e.what() << "\n";
     return 3;
   }
-  return 0;
+  return exit_code;
 }

@@ -6,10 +6,13 @@
 
 namespace eva::cli {
 
-void MapArguments::Register(CLI::App* app) {
-  app->add_option("map", path, "Map file: .pcd, .bt/.ot, a mesh (.obj .stl .ply .dae ...) or a "
-                               "scenario .yaml")
-      ->required();
+void MapArguments::Register(CLI::App* app, bool positional) {
+  const char* help = "Map file: .pcd, .bt/.ot, a mesh (.obj .stl .ply .dae ...) or a scenario .yaml";
+  if (positional) {
+    app->add_option("map", path, help)->required();
+  } else {
+    app->add_option("--map", path, help);
+  }
   resolution_option = app->add_option("--resolution", resolution_m,
                   "Voxel size in metres (default: the scenario's, the OctoMap tree's, or 0.1)");
   app->add_option("--inflate", inflation_radius_m, "Obstacle inflation radius in metres")

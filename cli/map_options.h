@@ -19,8 +19,9 @@ struct MapArguments {
   bool fill = false;
   double max_memory_gb = 4.0;
 
-  // Registers MAP (positional) and the loading options on `app`.
-  void Register(CLI::App* app);
+  // Registers the map (positional MAP, or --map when not `positional`) and
+  // the loading options on `app`.
+  void Register(CLI::App* app, bool positional = true);
   MapLoadOptions ToOptions() const;
 };
 

@@ -15,10 +15,19 @@ add_library(eva
   map/scenario.cc
   map/map_generators.cc
   map/esdf_slice_image.cc
+  path/astar.cc
+  path/guide_path.cc
+  plan/similarity_residual.cc
+  plan/collision_residual.cc
+  plan/smoothness_residual.cc
+  plan/reference_trajectory.cc
+  plan/low_level_mpc.cc
+  plan/reference_planner.cc
+  map/polyline_clearance.cc
 )
 target_include_directories(eva PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(eva PRIVATE ${EVA_WARNINGS})
 target_link_libraries(eva
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp PNG::PNG PkgConfig::PCL_IO PkgConfig::OCTOMAP PkgConfig::ASSIMP)
+  PRIVATE Ceres::ceres yaml-cpp PNG::PNG PkgConfig::PCL_IO PkgConfig::OCTOMAP PkgConfig::ASSIMP)

@@ -29,6 +29,36 @@ void CheckOutputPath(const std::string& path, bool overwrite) {
   }
 }
 
+void CheckOutputDirectory(const std::string& dir, const std::vector<std::string>& file_names,
+                          bool overwrite) {
+  if (dir.empty()) throw Error("output folder is empty");
+  std::error_code ec;
+  const fs::path d(dir);
+  if (fs::exists(d, ec)) {
+    if (!fs::is_directory(d, ec)) throw Error(dir + ": exists and is not a folder");
+    if (::access(d.c_str(), W_OK) != 0) throw Error(dir + ": folder is not writable");
+    for (const auto& name : file_names) {
+      if (fs::exists(d / name, ec) && !overwrite) {
+        throw Error((d / name).string() + ": already exists (pass --force to overwrite it)");
+      }
+    }
+    return;
+  }
+  fs::path parent = d.parent_path();
+  if (parent.empty()) parent = ".";
+  while (!parent.empty() && !fs::exists(parent, ec)) parent = parent.parent_path();
+  if (parent.empty()) parent = ".";
+  if (!fs::is_directory(parent, ec) || ::access(parent.c_str(), W_OK) != 0) {
+    throw Error(dir + ": cannot create the folder (" + parent.string() + " is not a writable folder)");
+  }
+}
+
+void CreateOutputDirectory(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(dir + ": cannot create the folder: " + ec.message());
+}
+
 void WriteFileAtomically(const std::string& path, bool overwrite,
                          const std::function<void(const std::string& temporary_path)>& write) {
   CheckOutputPath(path, overwrite);

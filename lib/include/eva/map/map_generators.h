@@ -47,9 +47,11 @@ struct MapGeneratorOptions {
 
   // forest
   double density_per_m2 = 0.16;  // Pillars per square metre of footprint.
-  double min_radius_m = 0.2;
-  double max_radius_m = 0.4;
-  double min_gap_m = 0.6;        // Free space between any two pillars.
+  double min_radius_m = 0.15;
+  double max_radius_m = 0.3;
+  // Free space between any two pillars: 0.8 m leaves room for the default
+  // planner (0.1 m inflation on each side plus 0.3 m A* clearance on each).
+  double min_gap_m = 0.8;
   double clear_radius_m = 1.5;   // No pillar within this horizontal distance of start/goal.
   // gate
   double gate_width_m = 1.0;

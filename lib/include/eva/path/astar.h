@@ -1,0 +1,97 @@
+// A* guide path search on the voxel grid of an Esdf (paper Sec. IV-A, first
+// layer).
+//
+// Nodes are voxels, 26-connected, with edge cost the Euclidean distance
+// between centres. A voxel is blocked when the ESDF at its centre is below
+// `clearance_m` (the original planner's margin of 0.3 m), or when its centre
+// lies outside the optional height band. The heuristic is the exact
+// 26-connected (octile) distance, admissible and consistent, so the path is a
+// shortest one on this graph; ties in f = g + h are broken towards the larger
+// g (the node nearer the goal), which keeps the result optimal and expands
+// fewer nodes in open space. The search is bounded in expanded nodes and in
+// time; it reports why it stopped.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eva/map/esdf.h"
+
+namespace eva {
+
+struct AStarOptions {
+  double clearance_m = 0.3;          // Voxels closer than this to obstacles are blocked.
+  std::optional<double> min_z_m;     // Height band: voxel centres below are blocked.
+  std::optional<double> max_z_m;     // Voxel centres above are blocked.
+  // f = g + weight h. 1 (default): optimal paths. Above 1 (weighted A*):
+  // paths at most `weight` times longer than the shortest, found with far
+  // fewer expansions.
+  double heuristic_weight = 1.0;
+  int64_t max_expansions = 20'000'000;
+  double max_time_s = 5.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+enum class AStarStatus {
+  kSuccess,
+  kStartOutsideMap,
+  kGoalOutsideMap,
+  kStartBlocked,
+  kGoalBlocked,
+  kNoPath,            // The reachable free space was exhausted.
+  kExpansionLimit,
+  kTimeLimit,
+};
+
+std::string AStarStatusName(AStarStatus status);
+
+struct AStarSummary {
+  AStarStatus status = AStarStatus::kNoPath;
+  std::string message;       // One sentence; names the start or goal when it is at fault.
+  int64_t expansions = 0;
+  double time_ms = 0.0;
+  double path_length_m = 0.0;  // Along the voxel centres.
+
+  bool ok() const { return status == AStarStatus::kSuccess; }
+};
+
+// A search that keeps its per-voxel buffers between calls, so that repeated
+// searches on one map (the replanning loop) do not pay for allocating and
+// faulting in memory each time: stamps mark what the current search has
+// touched, nothing is cleared. Holds a reference to the Esdf, which must
+// outlive it; the field may change between searches (nothing is cached).
+class AStarSearch {
+ public:
+  AStarSearch(const Esdf& esdf, const AStarOptions& options);
+
+  // Finds a path of voxels from the voxel containing `start_m` to the voxel
+  // containing `goal_m`: a shortest one with heuristic_weight 1. On success
+  // `path` holds the voxels from start to goal (inclusive); otherwise it is
+  // empty.
+  AStarSummary Find(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,
+                    std::vector<Eigen::Vector3i>* path);
+
+ private:
+  const Esdf* esdf_;
+  AStarOptions options_;
+  int64_t stride_y_ = 0, stride_z_ = 0;  // Of the grid padded by one voxel.
+  uint32_t round_ = 0;
+  std::vector<uint32_t> stamp_;  // state_, g_, parent_ are valid where stamp_ == round_.
+  std::vector<uint8_t> state_;
+  std::vector<double> g_;
+  std::vector<int64_t> parent_;
+};
+
+// One search with a fresh AStarSearch.
+AStarSummary FindPath(const Esdf& esdf, const Eigen::Vector3d& start_m,
+                      const Eigen::Vector3d& goal_m, const AStarOptions& options,
+                      std::vector<Eigen::Vector3i>* path);
+
+// True when A* with these options may enter voxel v (inside the grid, clear
+// of obstacles, inside the height band).
+bool IsTraversable(const Esdf& esdf, const Eigen::Vector3i& v, const AStarOptions& options);
+
+}  // namespace eva

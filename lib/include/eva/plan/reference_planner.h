@@ -1,0 +1,77 @@
+// PlanReference: the first two layers of the paper's framework end to end,
+// from a start and a goal to the reference trajectory rho(theta):
+//   A* on the ESDF grid (astar.h) -> shortened, uniformly resampled guide
+//   points (guide_path.h) at spacing = reference speed x dt -> Low-level MPC
+//   (low_level_mpc.h).
+// Reports each layer's summary and the clearance of the guide and of the
+// reference, sampled every quarter voxel.
+//
+// The paper's Low-level MPC has only a soft collision term, so smoothing can
+// cut a corner closer to an obstacle than the guide was. eva checks the
+// reference against `reference_clearance_m` and, while it is closer, solves
+// again from the last solution with the collision weight multiplied by
+// `collision_weight_growth`, at most `max_clearance_retries` times; the summary
+// says how many re-solves it took and whether the clearance was reached.
+#pragma once
+
+#include <vector>
+
+#include "eva/map/esdf.h"
+#include "eva/map/esdf_interpolator.h"
+#include "eva/path/astar.h"
+#include "eva/path/guide_path.h"
+#include "eva/plan/low_level_mpc.h"
+#include "eva/plan/reference_trajectory.h"
+
+namespace eva {
+
+struct ReferencePlannerOptions {
+  AStarOptions astar;
+  LowLevelMpcOptions mpc;
+  double reference_speed_mps = 2.0;  // Guide spacing = speed x mpc.dt_s (0.1 m by default).
+  // Required ESDF along the reference. A* keeps 0.3 m at voxel centres; in a
+  // passage just wide enough for that, no path keeps more than about 0.3 m
+  // minus half a voxel diagonal between the centres, hence 0.2 m.
+  double reference_clearance_m = 0.2;
+  double collision_weight_growth = 2.0;
+  int max_clearance_retries = 3;
+  Interpolation interpolation = Interpolation::kTricubic;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct ReferencePlan {
+  AStarSummary astar;
+  std::vector<Eigen::Vector3i> cells;  // The A* voxel path.
+  GuidePath guide;
+  LowLevelMpcSummary mpc;
+  ReferenceTrajectory reference;       // Empty unless astar.ok().
+  double guide_min_clearance_m = 0.0;
+  double reference_min_clearance_m = 0.0;
+  int clearance_retries = 0;        // Re-solves with a heavier collision weight.
+  bool clearance_reached = false;   // reference_min_clearance_m >= reference_clearance_m.
+  double total_ms = 0.0;
+
+  bool ok() const { return astar.ok(); }
+};
+
+// Plans references on one map, keeping the A* buffers between plans (see
+// AStarSearch). Holds a reference to the Esdf, which must outlive it. Throws
+// eva::Error for invalid options; a failed search is reported in plan.astar,
+// not thrown.
+class ReferencePlanner {
+ public:
+  ReferencePlanner(const Esdf& esdf, const ReferencePlannerOptions& options);
+  ReferencePlan Plan(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m);
+
+ private:
+  const Esdf* esdf_;
+  ReferencePlannerOptions options_;
+  AStarSearch search_;
+};
+
+// One plan with a fresh ReferencePlanner.
+ReferencePlan PlanReference(const Esdf& esdf, const Eigen::Vector3d& start_m,
+                            const Eigen::Vector3d& goal_m, const ReferencePlannerOptions& options);
+
+}  // namespace eva

@@ -1,0 +1,40 @@
+// ReferenceTrajectory rho(theta): the output of the Low-level MPC, the path the
+// High-level MPCC tracks (paper Sec. IV-C).
+//
+// Knots p_0 .. p_M at theta_i = i dt, theta in [0, M dt] being time along the
+// reference (seconds). Between knots the first-order model of the Low-level
+// MPC moves at the constant input velocity u_i = (p_i - p_{i-1}) / dt, so the
+// position is the piecewise-linear interpolation of the knots and the
+// derivative is piecewise constant: this is the model's own trajectory, not an
+// approximation of it. Outside [0, M dt] the position is clamped to the first
+// or last knot and the derivative is zero.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace eva {
+
+class ReferenceTrajectory {
+ public:
+  ReferenceTrajectory() = default;
+  // At least one knot; dt_s > 0 (throws eva::Error otherwise).
+  ReferenceTrajectory(std::vector<Eigen::Vector3d> knots_m, double dt_s);
+
+  const std::vector<Eigen::Vector3d>& knots() const { return knots_; }
+  double dt_s() const { return dt_s_; }
+  double duration_s() const { return dt_s_ * (static_cast<double>(knots_.size()) - 1.0); }
+  int horizon() const { return static_cast<int>(knots_.size()) - 1; }  // M.
+
+  Eigen::Vector3d Position(double theta_s) const;
+  // d rho / d theta (m/s): the input of the segment containing theta (the
+  // segment to the right at a knot, the last one at the end).
+  Eigen::Vector3d Derivative(double theta_s) const;
+  double LengthM() const;
+
+ private:
+  std::vector<Eigen::Vector3d> knots_;
+  double dt_s_ = 0.05;
+};
+
+}  // namespace eva

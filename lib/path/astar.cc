@@ -1,0 +1,232 @@
+#include "eva/path/astar.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+
+#include "eva/common/error.h"
+
+namespace eva {
+namespace {
+
+// The exact length of the shortest 26-connected path between two voxels in
+// free space, in voxel units: sqrt(3) d1 + sqrt(2) (d2 - d1) + (d3 - d2) for
+// the sorted absolute offsets d1 <= d2 <= d3.
+double OctileDistance(const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+  int d[3] = {std::abs(a.x() - b.x()), std::abs(a.y() - b.y()), std::abs(a.z() - b.z())};
+  std::sort(d, d + 3);
+  return std::sqrt(3.0) * d[0] + std::sqrt(2.0) * (d[1] - d[0]) + (d[2] - d[1]);
+}
+
+struct OpenEntry {
+  double f;
+  double g;
+  int64_t index;
+  // Smallest f first; among equal f, the largest g.
+  bool operator<(const OpenEntry& o) const { return f != o.f ? f > o.f : g < o.g; }
+};
+
+std::string Point(const Eigen::Vector3d& p) {
+  std::ostringstream s;
+  s.precision(4);
+  s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return s.str();
+}
+
+}  // namespace
+
+bool AStarOptions::IsValid(std::string* error) const {
+  std::string e;
+  if (!std::isfinite(clearance_m)) e = "clearance must be finite";
+  else if (max_expansions <= 0) e = "max expansions must be positive";
+  else if (!(heuristic_weight >= 1.0) || !std::isfinite(heuristic_weight)) e = "heuristic weight must be at least 1";
+  else if (!(max_time_s > 0.0)) e = "max time must be positive";
+  else if (min_z_m && max_z_m && !(*max_z_m > *min_z_m)) e = "height band is empty";
+  if (e.empty()) return true;
+  if (error != nullptr) *error = e;
+  return false;
+}
+
+std::string AStarStatusName(AStarStatus status) {
+  switch (status) {
+    case AStarStatus::kSuccess: return "success";
+    case AStarStatus::kStartOutsideMap: return "start_outside_map";
+    case AStarStatus::kGoalOutsideMap: return "goal_outside_map";
+    case AStarStatus::kStartBlocked: return "start_blocked";
+    case AStarStatus::kGoalBlocked: return "goal_blocked";
+    case AStarStatus::kNoPath: return "no_path";
+    case AStarStatus::kExpansionLimit: return "expansion_limit";
+    case AStarStatus::kTimeLimit: return "time_limit";
+  }
+  return "unknown";
+}
+
+bool IsTraversable(const Esdf& esdf, const Eigen::Vector3i& v, const AStarOptions& options) {
+  const GridSpec& spec = esdf.spec();
+  if (!spec.Contains(v)) return false;
+  if (esdf.At(v) < options.clearance_m) return false;
+  const double z = spec.Centre(v).z();
+  if (options.min_z_m && z < *options.min_z_m) return false;
+  if (options.max_z_m && z > *options.max_z_m) return false;
+  return true;
+}
+
+AStarSearch::AStarSearch(const Esdf& esdf, const AStarOptions& options)
+    : esdf_(&esdf), options_(options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw Error("A*: " + error);
+  // The grid padded by one voxel on every side: the padding lies outside the
+  // map, hence is blocked, so neighbour offsets need no bounds checks.
+  const Eigen::Vector3i pd = esdf.spec().dims + Eigen::Vector3i::Constant(2);
+  stride_y_ = pd.x();
+  stride_z_ = static_cast<int64_t>(pd.x()) * pd.y();
+  const int64_t n = stride_z_ * pd.z();
+  stamp_.assign(n, 0);
+  state_.resize(n);
+  g_.resize(n);
+  parent_.resize(n);
+}
+
+AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,
+                               std::vector<Eigen::Vector3i>* path) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto elapsed_ms = [&] {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
+  path->clear();
+  AStarSummary summary;
+  const Esdf& esdf = *esdf_;
+  const AStarOptions& options = options_;
+  const GridSpec& spec = esdf.spec();
+  const Eigen::Vector3i start = spec.VoxelOf(start_m), goal = spec.VoxelOf(goal_m);
+  const auto fail = [&](AStarStatus status, const std::string& message) {
+    summary.status = status;
+    summary.message = message;
+    summary.time_ms = elapsed_ms();
+    return summary;
+  };
+  if (!start_m.allFinite() || !spec.Contains(start)) {
+    return fail(AStarStatus::kStartOutsideMap, "start " + Point(start_m) + " lies outside the map");
+  }
+  if (!goal_m.allFinite() || !spec.Contains(goal)) {
+    return fail(AStarStatus::kGoalOutsideMap, "goal " + Point(goal_m) + " lies outside the map");
+  }
+  const auto blocked_message = [&](const char* what, const Eigen::Vector3d& p,
+                                   const Eigen::Vector3i& v) {
+    std::ostringstream s;
+    s.precision(3);
+    if (esdf.At(v) >= options.clearance_m) {
+      s << what << " " << Point(p) << " lies outside the height band";
+    } else {
+      s << what << " " << Point(p) << " is blocked: its voxel is " << esdf.At(v)
+        << " m from the nearest obstacle, the clearance is " << options.clearance_m << " m";
+    }
+    return s.str();
+  };
+  if (!IsTraversable(esdf, start, options)) {
+    return fail(AStarStatus::kStartBlocked, blocked_message("start", start_m, start));
+  }
+  if (!IsTraversable(esdf, goal, options)) {
+    return fail(AStarStatus::kGoalBlocked, blocked_message("goal", goal_m, goal));
+  }
+
+  if (++round_ == 0) {  // Stamps wrapped around: forget them all once.
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    round_ = 1;
+  }
+  const int64_t sy = stride_y_, sz = stride_z_;
+  const auto padded = [&](const Eigen::Vector3i& v) {
+    return (v.x() + 1) + (v.y() + 1) * sy + (v.z() + 1) * sz;
+  };
+  const auto unpadded = [&](int64_t index) {
+    const int k = static_cast<int>(index / sz);
+    const int64_t rest = index - k * sz;
+    return Eigen::Vector3i(static_cast<int>(rest % sy) - 1, static_cast<int>(rest / sy) - 1, k - 1);
+  };
+  enum State : uint8_t { kBlocked, kUnseen, kOpen, kClosed };
+  // The state of voxel i in this search, classified on first touch.
+  const auto state = [&](int64_t i) -> uint8_t& {
+    if (stamp_[i] != round_) {
+      stamp_[i] = round_;
+      state_[i] = IsTraversable(esdf, unpadded(i), options) ? kUnseen : kBlocked;
+    }
+    return state_[i];
+  };
+  struct Neighbour {
+    int64_t offset;
+    double cost;
+  };
+  Neighbour neighbours[26];
+  int count = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        neighbours[count++] = {dx + dy * sy + dz * sz,
+                               std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz))};
+      }
+
+  std::priority_queue<OpenEntry> open;
+  const int64_t start_index = padded(start), goal_index = padded(goal);
+  state(start_index) = kOpen;
+  g_[start_index] = 0.0;
+  parent_[start_index] = -1;
+  open.push({options.heuristic_weight * OctileDistance(start, goal), 0.0, start_index});
+  bool found = false;
+  while (!open.empty()) {
+    const OpenEntry top = open.top();
+    open.pop();
+    uint8_t& top_state = state(top.index);
+    if (top_state == kClosed) continue;
+    top_state = kClosed;
+    if (top.index == goal_index) {
+      found = true;
+      break;
+    }
+    if (++summary.expansions >= options.max_expansions) {
+      return fail(AStarStatus::kExpansionLimit,
+                  "A* stopped after " + std::to_string(summary.expansions) + " expansions");
+    }
+    if ((summary.expansions & 1023) == 0 && elapsed_ms() > 1e3 * options.max_time_s) {
+      return fail(AStarStatus::kTimeLimit, "A* stopped at its time limit");
+    }
+    for (const Neighbour& nb : neighbours) {
+      const int64_t wi = top.index + nb.offset;
+      uint8_t& ws = state(wi);
+      if (ws == kBlocked || ws == kClosed) continue;
+      const double gw = top.g + nb.cost;
+      if (ws == kOpen && gw >= g_[wi]) continue;
+      ws = kOpen;
+      g_[wi] = gw;
+      parent_[wi] = top.index;
+      open.push({gw + options.heuristic_weight * OctileDistance(unpadded(wi), goal), gw, wi});
+    }
+  }
+  if (!found) {
+    std::ostringstream msg;
+    msg << "no path from start " << Point(start_m) << " to goal " << Point(goal_m)
+        << " keeps the clearance of " << options.clearance_m << " m";
+    return fail(AStarStatus::kNoPath, msg.str());
+  }
+  for (int64_t i = goal_index; i >= 0; i = parent_[i]) path->push_back(unpadded(i));
+  std::reverse(path->begin(), path->end());
+  for (size_t i = 1; i < path->size(); ++i) {
+    summary.path_length_m += ((*path)[i] - (*path)[i - 1]).cast<double>().norm() * spec.resolution_m;
+  }
+  summary.status = AStarStatus::kSuccess;
+  summary.message = "found a path of " + std::to_string(path->size()) + " voxels";
+  summary.time_ms = elapsed_ms();
+  return summary;
+}
+
+AStarSummary FindPath(const Esdf& esdf, const Eigen::Vector3d& start_m,
+                      const Eigen::Vector3d& goal_m, const AStarOptions& options,
+                      std::vector<Eigen::Vector3i>* path) {
+  AStarSearch search(esdf, options);
+  return search.Find(start_m, goal_m, path);
+}
+
+}  // namespace eva

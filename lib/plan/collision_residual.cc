@@ -1,0 +1,25 @@
+#include "plan/collision_residual.h"
+
+#include <cmath>
+
+#include "plan/collision_hinge.h"
+
+namespace eva::internal {
+
+CollisionResidual::CollisionResidual(const EsdfInterpolator* esdf, double threshold_m, double weight)
+    : esdf_(esdf), threshold_m_(threshold_m), sqrt_weight_(std::sqrt(weight)) {}
+
+bool CollisionResidual::Evaluate(double const* const* parameters, double* residuals,
+                                 double** jacobians) const {
+  const Eigen::Map<const Eigen::Vector3d> p(parameters[0]);
+  const DistanceSample s = esdf_->Evaluate(p);
+  const HingeValue h = CollisionHinge(s.distance_m, threshold_m_);
+  residuals[0] = sqrt_weight_ * h.residual;
+  if (jacobians != nullptr && jacobians[0] != nullptr) {
+    Eigen::Map<Eigen::RowVector3d> j(jacobians[0]);
+    j = sqrt_weight_ * h.derivative * s.gradient.transpose();
+  }
+  return true;
+}
+
+}  // namespace eva::internal

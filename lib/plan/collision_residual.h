@@ -1,0 +1,27 @@
+// Collision term J_c of the Low-level MPC (paper eqs. Jc, Fc): for one stage i,
+//   r = sqrt(weight) max(0, c_thr - c(p_i))   (1 residual, metres),
+// so that r^2 = kappa_2 F_c(c(p_i)), with c the interpolated ESDF. Parameter
+// block: p_i (3). Analytic Jacobian: -sqrt(weight) grad c(p_i) where the hinge
+// is active, 0 elsewhere. Outside the grid the ESDF's projection policy holds
+// (see esdf_interpolator.h). Holds a pointer: the interpolator must outlive it.
+#pragma once
+
+#include <ceres/sized_cost_function.h>
+
+#include "eva/map/esdf_interpolator.h"
+
+namespace eva::internal {
+
+class CollisionResidual : public ceres::SizedCostFunction<1, 3> {
+ public:
+  CollisionResidual(const EsdfInterpolator* esdf, double threshold_m, double weight);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  const EsdfInterpolator* esdf_;
+  double threshold_m_;
+  double sqrt_weight_;
+};
+
+}  // namespace eva::internal

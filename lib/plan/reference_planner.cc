@@ -1,0 +1,82 @@
+#include "eva/plan/reference_planner.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "eva/common/error.h"
+#include "eva/map/polyline_clearance.h"
+
+namespace eva {
+
+bool ReferencePlannerOptions::IsValid(std::string* error) const {
+  if (!astar.IsValid(error) || !mpc.IsValid(error)) return false;
+  std::string e;
+  if (!(reference_speed_mps > 0.0) || !std::isfinite(reference_speed_mps)) {
+    e = "reference speed must be positive";
+  } else if (!std::isfinite(reference_clearance_m)) {
+    e = "reference clearance must be finite";
+  } else if (!(collision_weight_growth > 1.0) || !std::isfinite(collision_weight_growth)) {
+    e = "collision weight growth must exceed 1";
+  } else if (max_clearance_retries < 0) {
+    e = "clearance retries must be zero or positive";
+  }
+  if (e.empty()) return true;
+  if (error != nullptr) *error = e;
+  return false;
+}
+
+namespace {
+
+const ReferencePlannerOptions& Validated(const ReferencePlannerOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw Error(error);
+  return options;
+}
+
+}  // namespace
+
+ReferencePlanner::ReferencePlanner(const Esdf& esdf, const ReferencePlannerOptions& options)
+    : esdf_(&esdf), options_(Validated(options)), search_(esdf, options.astar) {}
+
+ReferencePlan ReferencePlanner::Plan(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ReferencePlan plan;
+  plan.astar = search_.Find(start_m, goal_m, &plan.cells);
+  if (plan.astar.ok()) {
+    GuidePathOptions guide_options;
+    guide_options.spacing_m = options_.reference_speed_mps * options_.mpc.dt_s;
+    plan.guide = MakeGuidePath(*esdf_, plan.cells, start_m, goal_m, options_.astar, guide_options);
+    const EsdfInterpolator interp(*esdf_, options_.interpolation);
+    const double step = 0.25 * esdf_->spec().resolution_m;
+    plan.guide_min_clearance_m = MinimumClearance(interp, plan.guide.points, step).min_distance_m;
+    LowLevelMpcOptions mpc = options_.mpc;
+    std::vector<Eigen::Vector3d> initial = plan.guide.points;
+    while (true) {
+      LowLevelMpcSummary summary;
+      plan.reference = SolveLowLevelMpc(interp, plan.guide.points, mpc, &summary, &initial);
+      const double solve_ms = plan.mpc.solve_ms + summary.solve_ms;
+      const int iterations = plan.mpc.iterations + summary.iterations;
+      plan.mpc = summary;
+      plan.mpc.solve_ms = solve_ms;  // Over all solves.
+      plan.mpc.iterations = iterations;
+      plan.reference_min_clearance_m =
+          MinimumClearance(interp, plan.reference.knots(), step).min_distance_m;
+      plan.clearance_reached = plan.reference_min_clearance_m >= options_.reference_clearance_m;
+      if (plan.clearance_reached || plan.clearance_retries >= options_.max_clearance_retries) break;
+      ++plan.clearance_retries;
+      mpc.collision_weight *= options_.collision_weight_growth;
+      initial = plan.reference.knots();
+    }
+  }
+  plan.total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return plan;
+}
+
+ReferencePlan PlanReference(const Esdf& esdf, const Eigen::Vector3d& start_m,
+                            const Eigen::Vector3d& goal_m, const ReferencePlannerOptions& options) {
+  ReferencePlanner planner(esdf, options);
+  return planner.Plan(start_m, goal_m);
+}
+
+}  // namespace eva

@@ -1,0 +1,80 @@
+#include "eva/path/guide_path.h"
+
+#include <gtest/gtest.h>
+
+#include "eva/common/error.h"
+#include "test_util.h"
+
+namespace eva {
+namespace {
+
+// An empty 6 x 4 x 1 m box and a wall with a door, as in the A* tests.
+Esdf DoorMap() {
+  const GridSpec spec = GridSpec::FromBounds({0, 0, 0}, {6, 4, 1}, 0.1);
+  OccupancyGrid grid(spec);
+  for (int k = 0; k < spec.dims.z(); ++k)
+    for (int j = 0; j < 25; ++j)
+      for (int i = 29; i <= 30; ++i) grid.SetOccupied({i, j, k});
+  return Esdf::Compute(grid);
+}
+
+TEST(GuidePathTest, UniformSpacingExactEndsNoDuplicatesAndTraversable) {
+  const Esdf esdf = DoorMap();
+  AStarOptions astar;
+  const Eigen::Vector3d start(0.52, 0.61, 0.47), goal(5.43, 0.77, 0.52);
+  std::vector<Eigen::Vector3i> cells;
+  ASSERT_TRUE(FindPath(esdf, start, goal, astar, &cells).ok());
+  GuidePathOptions options;
+  options.spacing_m = 0.1;
+  const GuidePath guide = MakeGuidePath(esdf, cells, start, goal, astar, options);
+  ASSERT_GE(guide.points.size(), 3u);
+  EXPECT_EQ(guide.points.front(), start);
+  EXPECT_EQ(guide.points.back(), goal);
+  EXPECT_LT(guide.vertices.size(), cells.size() / 4);  // Shortened.
+  // Equal arc-length spacing, at most the requested one.
+  const double expected = guide.length_m / (guide.points.size() - 1);
+  EXPECT_LE(expected, 0.1 + 1e-12);
+  EXPECT_GT(expected, 0.09);
+  double along = 0.0;
+  for (size_t i = 1; i < guide.points.size(); ++i) {
+    const double step = (guide.points[i] - guide.points[i - 1]).norm();
+    EXPECT_GT(step, 1e-6);     // No duplicates.
+    EXPECT_LE(step, expected + 1e-9);  // Chords never exceed the arc.
+    along += step;
+  }
+  EXPECT_NEAR(along, guide.length_m, 0.05);  // Only corners are cut.
+  for (size_t i = 1; i < guide.vertices.size(); ++i) {
+    EXPECT_TRUE(SegmentIsTraversable(esdf, guide.vertices[i - 1], guide.vertices[i], astar));
+  }
+  // The polyline is no longer than the voxel path and at least the straight line.
+  EXPECT_LE(guide.length_m, FindPath(esdf, start, goal, astar, &cells).path_length_m + 0.2);
+  EXPECT_GE(guide.length_m, (goal - start).norm());
+}
+
+TEST(GuidePathTest, StraightLineInFreeSpaceIsOneSegment) {
+  const Esdf esdf = DoorMap();
+  AStarOptions astar;
+  std::vector<Eigen::Vector3i> cells;
+  const Eigen::Vector3d start(0.5, 3.5, 0.5), goal(5.5, 3.5, 0.5);
+  ASSERT_TRUE(FindPath(esdf, start, goal, astar, &cells).ok());
+  const GuidePath guide = MakeGuidePath(esdf, cells, start, goal, astar, GuidePathOptions());
+  EXPECT_EQ(guide.vertices.size(), 2u);
+  EXPECT_NEAR(guide.length_m, 5.0, 1e-12);
+  EXPECT_EQ(guide.points.size(), 51u);
+  EXPECT_NEAR(guide.points[10].x(), 1.5, 1e-12);
+}
+
+TEST(GuidePathTest, StartEqualToGoalGivesOnePointAndBadSpacingIsRefused) {
+  const Esdf esdf = DoorMap();
+  AStarOptions astar;
+  std::vector<Eigen::Vector3i> cells;
+  const Eigen::Vector3d p(1.0, 1.0, 0.5);
+  ASSERT_TRUE(FindPath(esdf, p, p, astar, &cells).ok());
+  EXPECT_EQ(MakeGuidePath(esdf, cells, p, p, astar, GuidePathOptions()).points.size(), 1u);
+  GuidePathOptions bad;
+  bad.spacing_m = 0.0;
+  EXPECT_THROW(MakeGuidePath(esdf, cells, p, p, astar, bad), Error);
+}
+
+}  // namespace
+}  // namespace eva
