@@ -113,6 +113,9 @@ int Run(ReferenceArguments args) {
                 {"vertices", plan.guide.vertices.size()},
                 {"length_m", plan.guide.length_m},
                 {"min_clearance_m", plan.guide_min_clearance_m}};
+  j["reference_clearance"] = {{"required_m", args.planner.reference_clearance_m},
+                              {"reached", plan.clearance_reached},
+                              {"retries", plan.clearance_retries}};
   j["reference"] = {{"horizon", plan.reference.horizon()},
                     {"dt_s", plan.reference.dt_s()},
                     {"duration_s", plan.reference.duration_s()},
@@ -164,6 +167,9 @@ void AddPlanReference(CLI::App* parent, int* exit_code) {
   cmd->add_option("--max-expansions", o.astar.max_expansions, "A*: node expansion limit")
       ->capture_default_str();
   cmd->add_option("--speed", o.reference_speed_mps, "Reference speed (m/s): guide spacing / dt")
+      ->capture_default_str();
+  cmd->add_option("--local-range", o.local_range_m,
+                  "Crop the guide at +- this many metres in x, y from the start (0: whole way)")
       ->capture_default_str();
   cmd->add_option("--dt", o.mpc.dt_s, "Low-level MPC step (s)")->capture_default_str();
   cmd->add_option("--similarity-weight", o.mpc.similarity_weight, "kappa_1")->capture_default_str();

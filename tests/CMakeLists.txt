@@ -37,6 +37,8 @@ target_link_libraries(low_level_residuals_test PRIVATE Ceres::ceres)
 eva_add_test(low_level_mpc_test)
 eva_add_test(cli_map_test)
 add_dependencies(cli_map_test eva_cli)
+eva_add_test(cli_plan_test)
+add_dependencies(cli_plan_test eva_cli)
 
 if(EVA_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "eva/common/error.h"
 #include "test_util.h"
 
@@ -49,6 +51,37 @@ TEST(GuidePathTest, UniformSpacingExactEndsNoDuplicatesAndTraversable) {
   // The polyline is no longer than the voxel path and at least the straight line.
   EXPECT_LE(guide.length_m, FindPath(esdf, start, goal, astar, &cells).path_length_m + 0.2);
   EXPECT_GE(guide.length_m, (goal - start).norm());
+}
+
+TEST(GuidePathTest, SegmentTraversalAgreesWithDenseSampling) {
+  // Reference: samples every hundredth of a voxel; a segment is traversable
+  // iff all of them lie in traversable voxels (up to grazing corners, skipped
+  // by requiring agreement of the reference at two sampling densities).
+  const OccupancyGrid grid = test::RandomGrid({20, 20, 8}, 0.1, 0.02, 9);
+  const Esdf esdf = Esdf::Compute(grid);
+  AStarOptions astar;
+  astar.clearance_m = 0.0;
+  const auto sampled = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, int per_voxel) {
+    const int n = std::max(1, static_cast<int>((b - a).norm() / 0.1 * per_voxel));
+    for (int k = 0; k <= n; ++k) {
+      if (!IsTraversable(esdf, esdf.spec().VoxelOf(a + (b - a) * (double(k) / n)), astar)) return false;
+    }
+    return true;
+  };
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> ux(-0.95, 0.95), uy(2.05, 3.95), uz(0.55, 1.25);
+  int checked = 0, free_segments = 0;
+  for (int t = 0; t < 2000; ++t) {
+    const Eigen::Vector3d a(ux(rng), uy(rng), uz(rng)), b(ux(rng), uy(rng), uz(rng));
+    const bool coarse = sampled(a, b, 100), fine = sampled(a, b, 400);
+    if (coarse != fine) continue;
+    ++checked;
+    free_segments += fine;
+    ASSERT_EQ(SegmentIsTraversable(esdf, a, b, astar), fine) << a.transpose() << " -> " << b.transpose();
+  }
+  EXPECT_GT(checked, 1900);
+  EXPECT_GT(free_segments, 100);
+  EXPECT_LT(free_segments, checked - 100);
 }
 
 TEST(GuidePathTest, StraightLineInFreeSpaceIsOneSegment) {

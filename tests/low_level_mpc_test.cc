@@ -26,6 +26,7 @@ TEST(LowLevelMpcTest, WithoutObstaclesItSolvesTheQuadraticProblemInClosedForm) {
   std::vector<Eigen::Vector3d> guide;
   for (int i = 0; i <= 40; ++i) guide.emplace_back(0.1 * i, 0.3 * ((i / 5) % 2), 0.5 + 0.01 * i);
   LowLevelMpcOptions options;
+  options.function_tolerance = 1e-12;  // Solve to the optimum, not to the default tolerance.
   LowLevelMpcSummary summary;
   const ReferenceTrajectory ref = SolveLowLevelMpc(interp, guide, options, &summary);
   ASSERT_TRUE(summary.converged) << summary.termination;
@@ -49,7 +50,7 @@ TEST(LowLevelMpcTest, WithoutObstaclesItSolvesTheQuadraticProblemInClosedForm) {
     for (int i = 0; i < m; ++i) g(i) = guide[i + 1][axis];
     const Eigen::VectorXd rhs = options.similarity_weight * g - ks * d.transpose() * (d0 * guide[0][axis]);
     const Eigen::VectorXd p = h.ldlt().solve(rhs);
-    for (int i = 0; i < m; ++i) EXPECT_NEAR(ref.knots()[i + 1][axis], p(i), 2e-5) << axis << " " << i;
+    for (int i = 0; i < m; ++i) EXPECT_NEAR(ref.knots()[i + 1][axis], p(i), 1e-7) << axis << " " << i;
   }
 }
 

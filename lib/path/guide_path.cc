@@ -1,6 +1,7 @@
 #include "eva/path/guide_path.h"
 
 #include <cmath>
+#include <limits>
 
 #include "eva/common/error.h"
 
@@ -8,14 +9,36 @@ namespace eva {
 
 bool SegmentIsTraversable(const Esdf& esdf, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                           const AStarOptions& options) {
+  // Every voxel the segment passes through, each once, in order (the voxel
+  // traversal of Amanatides and Woo, "A Fast Voxel Traversal Algorithm for
+  // Ray Tracing", Eurographics 1987).
   const GridSpec& spec = esdf.spec();
-  const double length = (b - a).norm();
-  const int samples = std::max(1, static_cast<int>(std::ceil(length / (0.25 * spec.resolution_m))));
-  for (int k = 0; k <= samples; ++k) {
-    const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(k) / samples);
-    if (!IsTraversable(esdf, spec.VoxelOf(p), options)) return false;
+  Eigen::Vector3i v = spec.VoxelOf(a);
+  const Eigen::Vector3i last = spec.VoxelOf(b);
+  if (!IsTraversable(esdf, v, options)) return false;
+  const Eigen::Vector3d d = b - a;
+  const Eigen::Vector3d ua = (a - spec.origin_m) / spec.resolution_m;  // In voxel units.
+  Eigen::Vector3i step;
+  Eigen::Vector3d t_max, t_delta;  // Along the segment, as fractions of its length.
+  for (int k = 0; k < 3; ++k) {
+    const double dk = d[k] / spec.resolution_m;
+    step[k] = dk > 0 ? 1 : (dk < 0 ? -1 : 0);
+    t_delta[k] = step[k] != 0 ? 1.0 / std::abs(dk) : std::numeric_limits<double>::infinity();
+    const double boundary = step[k] > 0 ? v[k] + 1.0 : v[k];
+    t_max[k] = step[k] != 0 ? (boundary - ua[k]) / dk : std::numeric_limits<double>::infinity();
   }
-  return true;
+  // At most one step per voxel face crossed; the bound guards against rounding.
+  const int max_steps = (last - v).cwiseAbs().sum() + 3;
+  for (int n = 0; n < max_steps && v != last; ++n) {
+    int k = 0;
+    if (t_max[1] < t_max[k]) k = 1;
+    if (t_max[2] < t_max[k]) k = 2;
+    if (t_max[k] > 1.0) break;  // Past the end of the segment.
+    v[k] += step[k];
+    t_max[k] += t_delta[k];
+    if (!IsTraversable(esdf, v, options)) return false;
+  }
+  return IsTraversable(esdf, last, options);
 }
 
 GuidePath MakeGuidePath(const Esdf& esdf, const std::vector<Eigen::Vector3i>& cells,

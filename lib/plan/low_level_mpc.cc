@@ -99,6 +99,7 @@ ReferenceTrajectory SolveLowLevelMpc(const EsdfInterpolator& esdf,
     solver.max_num_iterations = options.max_iterations;
     solver.max_solver_time_in_seconds = options.max_time_s;
     solver.function_tolerance = options.function_tolerance;
+    solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
     solver.num_threads = 1;
     solver.logging_type = ceres::SILENT;
     ceres::Solver::Summary result;

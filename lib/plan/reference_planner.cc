@@ -13,6 +13,8 @@ bool ReferencePlannerOptions::IsValid(std::string* error) const {
   std::string e;
   if (!(reference_speed_mps > 0.0) || !std::isfinite(reference_speed_mps)) {
     e = "reference speed must be positive";
+  } else if (!(local_range_m >= 0.0) || !std::isfinite(local_range_m)) {
+    e = "local range must be zero or positive";
   } else if (!std::isfinite(reference_clearance_m)) {
     e = "reference clearance must be finite";
   } else if (!(collision_weight_growth > 1.0) || !std::isfinite(collision_weight_growth)) {
@@ -46,6 +48,15 @@ ReferencePlan ReferencePlanner::Plan(const Eigen::Vector3d& start_m, const Eigen
     GuidePathOptions guide_options;
     guide_options.spacing_m = options_.reference_speed_mps * options_.mpc.dt_s;
     plan.guide = MakeGuidePath(*esdf_, plan.cells, start_m, goal_m, options_.astar, guide_options);
+    if (options_.local_range_m > 0.0) {
+      auto& points = plan.guide.points;
+      for (size_t i = 1; i < points.size(); ++i) {
+        if ((points[i] - start_m).head<2>().cwiseAbs().maxCoeff() > options_.local_range_m) {
+          points.resize(i + 1);
+          break;
+        }
+      }
+    }
     const EsdfInterpolator interp(*esdf_, options_.interpolation);
     const double step = 0.25 * esdf_->spec().resolution_m;
     plan.guide_min_clearance_m = MinimumClearance(interp, plan.guide.points, step).min_distance_m;

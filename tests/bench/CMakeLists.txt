@@ -7,3 +7,7 @@ target_compile_options(esdf_bench PRIVATE ${EVA_WARNINGS})
 target_compile_definitions(esdf_bench PRIVATE EVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(esdf_bench PRIVATE eva benchmark::benchmark PkgConfig::DYNAMICEDT3D
                                          PkgConfig::OCTOMAP)
+
+add_executable(reference_bench reference_bench.cc)
+target_compile_options(reference_bench PRIVATE ${EVA_WARNINGS})
+target_link_libraries(reference_bench PRIVATE eva benchmark::benchmark)

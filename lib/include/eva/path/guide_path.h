@@ -3,8 +3,8 @@
 // the guiding path").
 //
 // Shortening: from the first vertex, the path jumps to the last later vertex
-// still visible from it, where a segment is visible when every sample on it,
-// at a quarter voxel apart, lies in a voxel A* may enter. The first and last
+// still visible from it, where a segment is visible when every voxel it
+// passes through is one A* may enter. The first and last
 // vertices are the exact start and goal points, not their voxel centres.
 // Resampling: points at equal arc-length spacing along the whole shortened
 // polyline, the spacing being the largest not above `spacing_m` that divides
@@ -31,7 +31,7 @@ struct GuidePath {
   double length_m = 0.0;                  // Of the shortened polyline.
 };
 
-// True when every sample of the segment lies in a voxel A* may enter.
+// True when every voxel the segment passes through is one A* may enter.
 bool SegmentIsTraversable(const Esdf& esdf, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                           const AStarOptions& options);
 

@@ -32,7 +32,7 @@ struct LowLevelMpcOptions {
   double collision_threshold_m = 0.7;  // c_thr of F_c.
   int max_iterations = 100;            // Levenberg-Marquardt iterations.
   double max_time_s = 1.0;             // Solver time limit.
-  double function_tolerance = 1e-7;    // Relative cost change that ends the solve.
+  double function_tolerance = 1e-6;    // Relative cost change that ends the solve.
 
   bool IsValid(std::string* error) const;
 };

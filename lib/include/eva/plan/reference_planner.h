@@ -29,6 +29,10 @@ struct ReferencePlannerOptions {
   AStarOptions astar;
   LowLevelMpcOptions mpc;
   double reference_speed_mps = 2.0;  // Guide spacing = speed x mpc.dt_s (0.1 m by default).
+  // Local reference: above 0, the guide ends at its first point outside the
+  // box start +- local_range_m in x and y, as in the original planner (10 m),
+  // which replans it every 2 s. 0 (default): the whole way to the goal.
+  double local_range_m = 0.0;
   // Required ESDF along the reference. A* keeps 0.3 m at voxel centres; in a
   // passage just wide enough for that, no path keeps more than about 0.3 m
   // minus half a voxel diagonal between the centres, hence 0.2 m.

@@ -1,0 +1,93 @@
+// End-to-end tests of `eva plan reference` through the real binary.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cli_test_util.h"
+#include "eva/map/esdf_interpolator.h"
+#include "eva/map/map_loader.h"
+#include "test_util.h"
+
+namespace eva {
+namespace {
+
+namespace fs = std::filesystem;
+
+int CountLines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+
+TEST(CliPlanTest, ReferenceOnAGeneratedForestWritesGuideReferenceAndSummary) {
+  const std::string dir = test::ScratchDir("cli_plan");
+  ASSERT_EQ(test::RunEva(dir, "map gen forest --density 0.16 --seed 4 --out f.pcd").exit_code, 0);
+  const auto r = test::RunEva(dir, "plan reference --scenario f.yaml --out ref");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::Slurp(dir + "/ref/summary.json"));
+  EXPECT_EQ(j["astar"]["status"], "success");
+  const int points = j["guide"]["points"].get<int>();
+  EXPECT_EQ(CountLines(test::Slurp(dir + "/ref/guide.csv")), points + 1);
+  EXPECT_EQ(CountLines(test::Slurp(dir + "/ref/reference.csv")), points + 1);
+  EXPECT_EQ(j["reference"]["horizon"].get<int>(), points - 1);
+  EXPECT_GE(j["guide"]["length_m"].get<double>(), 38.0);  // Start to goal is 38 m.
+  EXPECT_LT(j["guide"]["length_m"].get<double>(), 42.0);
+  EXPECT_GE(j["reference"]["min_clearance_m"].get<double>(), 0.2);
+  EXPECT_TRUE(j["low_level_mpc"]["converged"].get<bool>());
+  for (const char* key : {"time_ms", "iterations"}) EXPECT_TRUE(j["low_level_mpc"].contains(key));
+  EXPECT_TRUE(j["astar"].contains("time_ms"));
+
+  // The reference's distance column is the map's ESDF at its knots.
+  const LoadedMap m = LoadMap(dir + "/f.yaml");
+  const Esdf esdf = Esdf::Compute(m.grid);
+  const EsdfInterpolator interp(esdf);
+  std::istringstream rows(test::Slurp(dir + "/ref/reference.csv"));
+  std::string line;
+  std::getline(rows, line);
+  EXPECT_EQ(line, "theta,x,y,z,dx,dy,dz,distance");
+  std::getline(rows, line);
+  std::getline(rows, line);
+  double v[8];
+  char comma;
+  std::istringstream fields(line);
+  for (int k = 0; k < 8; ++k) fields >> v[k] >> comma;
+  EXPECT_DOUBLE_EQ(v[0], 0.05);
+  EXPECT_NEAR(v[7], interp.Distance({v[1], v[2], v[3]}), 1e-6);
+}
+
+TEST(CliPlanTest, BadStartGoalNoPathAndExistingResults) {
+  const std::string dir = test::ScratchDir("cli_plan_bad");
+  ASSERT_EQ(test::RunEva(dir, "map gen gate --gate-width 0.3 --out gate.pcd").exit_code, 0);
+  // The 0.3 m gate is narrower than the clearance allows: the run completes, no path.
+  auto r = test::RunEva(dir, "plan reference --scenario gate.yaml --out none");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("no path"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(test::Slurp(dir + "/none/summary.json"));
+  EXPECT_EQ(j["astar"]["status"], "no_path");
+  EXPECT_FALSE(fs::exists(dir + "/none/reference.csv"));
+
+  r = test::RunEva(dir, "plan reference --map gate.yaml --start 0 0 1 --goal 19 0 1 --out bad");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("start (0, 0, 1) is blocked"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/bad"));
+  r = test::RunEva(dir, "plan reference --map gate.yaml --start -19 0 1 --goal 50 0 1 --out bad");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("goal (50, 0, 1) lies outside the map"), std::string::npos) << r.err;
+  r = test::RunEva(dir, "plan reference --map gate.yaml --start -19 0 1 --out bad");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--goal"), std::string::npos) << r.err;
+  r = test::RunEva(dir, "plan reference --scenario gate.yaml --dt 0 --out bad");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("dt"), std::string::npos) << r.err;
+
+  ASSERT_EQ(test::RunEva(dir, "map gen gate --out wide.pcd").exit_code, 0);
+  ASSERT_EQ(test::RunEva(dir, "plan reference --scenario wide.yaml --out ok").exit_code, 0);
+  const std::string before = test::Slurp(dir + "/ok/reference.csv");
+  r = test::RunEva(dir, "plan reference --scenario wide.yaml --c-thr 0.9 --out ok");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("already exists"), std::string::npos) << r.err;
+  EXPECT_EQ(test::Slurp(dir + "/ok/reference.csv"), before);
+  ASSERT_EQ(test::RunEva(dir, "plan reference --scenario wide.yaml --c-thr 0.9 --out ok --force").exit_code, 0);
+  EXPECT_NE(test::Slurp(dir + "/ok/reference.csv"), before);
+}
+
+}  // namespace
+}  // namespace eva
