@@ -1,6 +1,7 @@
 add_executable(eva_cli
   main.cc
   map_options.cc
+  points_csv.cc
   map_gen.cc
   map_info.cc
   map_query.cc

@@ -1,7 +1,5 @@
 // eva map query MAP (--points FILE.csv | x y z): interpolated distance and
 // gradient at points, as CSV on stdout.
-#include <cmath>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -10,6 +8,7 @@
 #include "eva/common/error.h"
 #include "eva/map/esdf_interpolator.h"
 #include "map_options.h"
+#include "points_csv.h"
 
 namespace eva::cli {
 namespace {
@@ -21,49 +20,6 @@ struct QueryArguments {
   std::vector<double> xyz;
   bool hessian = false;
 };
-
-// Reads "x,y,z" rows (commas or white space; '#' comments and a header line
-// allowed).
-std::vector<Eigen::Vector3d> ReadPointsCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open the points file");
-  std::vector<Eigen::Vector3d> points;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    for (char& c : line) {
-      if (c == ',' || c == ';' || c == '\t' || c == '\r') c = ' ';
-    }
-    std::istringstream fields(line);
-    std::string a, b, c, extra;
-    if (!(fields >> a)) continue;  // Blank line.
-    if (points.empty() && number == 1 && !std::isdigit(static_cast<unsigned char>(a[0])) &&
-        a[0] != '-' && a[0] != '+' && a[0] != '.') {
-      continue;  // Header.
-    }
-    if (!(fields >> b >> c) || (fields >> extra)) {
-      throw Error(path + ":" + std::to_string(number) + ": expected 3 numbers x,y,z");
-    }
-    Eigen::Vector3d p;
-    const std::string* parts[3] = {&a, &b, &c};
-    for (int i = 0; i < 3; ++i) {
-      size_t used = 0;
-      try {
-        p[i] = std::stod(*parts[i], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != parts[i]->size() || !std::isfinite(p[i])) {
-        throw Error(path + ":" + std::to_string(number) + ": '" + *parts[i] +
-                    "' is not a finite number");
-      }
-    }
-    points.push_back(p);
-  }
-  if (points.empty()) throw Error(path + ": no points");
-  return points;
-}
 
 void Run(const QueryArguments& args) {
   std::vector<Eigen::Vector3d> points;

@@ -1,4 +1,5 @@
 // eva map slice MAP --z Z --out slice.png: a picture of the ESDF at a height.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -6,6 +7,7 @@
 #include "eva/common/atomic_file.h"
 #include "eva/map/esdf_slice_image.h"
 #include "map_options.h"
+#include "points_csv.h"
 
 namespace eva::cli {
 namespace {
@@ -14,14 +16,25 @@ struct SliceArguments {
   MapArguments map;
   SliceImageOptions image;
   std::string interpolation = "tricubic";
+  std::vector<std::string> paths;
   std::string out;
   bool force = false;
 };
+
+// Distinct colours for overlaid paths.
+Rgb OverlayColour(size_t i) {
+  static const Rgb kColours[] = {{230, 30, 30}, {0, 220, 255}, {255, 140, 0}, {255, 0, 255}};
+  return kColours[i % 4];
+}
 
 void Run(const SliceArguments& args) {
   CheckOutputPath(args.out, args.force);  // Before the work, not after.
   SliceImageOptions options = args.image;
   options.interpolation = ParseInterpolation(args.interpolation);
+  for (size_t i = 0; i < args.paths.size(); ++i) {
+    options.overlays.push_back({ReadPointsCsv(args.paths[i]), OverlayColour(i),
+                                std::filesystem::path(args.paths[i]).stem().string()});
+  }
   const MapWithField m = LoadMapWithField(args.map);
   const RgbImage image = RenderEsdfSlice(m.esdf, options);
   image.WritePng(args.out, args.force);
@@ -42,6 +55,8 @@ void AddMapSlice(CLI::App* parent) {
   cmd->add_option("--pixels-per-voxel", args->image.pixels_per_voxel,
                   "Pixels per voxel (default: automatic)");
   cmd->add_option("--interp", args->interpolation, "tricubic or trilinear")->capture_default_str();
+  cmd->add_option("--path", args->paths,
+                  "CSV of points to draw over the slice (x,y,z columns; repeatable)");
   cmd->add_flag("--force", args->force, "Overwrite an existing output file");
   cmd->callback([args] { Run(*args); });
 }

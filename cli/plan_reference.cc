@@ -1,9 +1,11 @@
 // eva plan reference: A* guide path and Low-level MPC reference on a map.
 //   eva plan reference --map MAP (--scenario S.yaml | --start X Y Z --goal X Y Z) --out DIR
-// Writes DIR/guide.csv, DIR/reference.csv and DIR/summary.json. Exit 2 when
+// Writes DIR/guide.csv, DIR/reference.csv, DIR/summary.json and a picture,
+// DIR/reference.png. Exit 2 when
 // the start or goal is outside the map or blocked, 1 when no path exists.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -11,6 +13,7 @@
 #include "commands.h"
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
+#include "eva/map/esdf_slice_image.h"
 #include "eva/plan/reference_planner.h"
 #include "map_options.h"
 
@@ -79,7 +82,8 @@ int Run(ReferenceArguments args) {
   args.planner.interpolation = ParseInterpolation(args.interpolation);
   std::string error;
   if (!args.planner.IsValid(&error)) throw Error(error);
-  const std::vector<std::string> files = {"guide.csv", "reference.csv", "summary.json"};
+  const std::vector<std::string> files = {"guide.csv", "reference.csv", "summary.json",
+                                          "reference.png"};
   CheckOutputDirectory(args.out, files, args.force);
 
   const MapWithField m = LoadMapWithField(map_args);
@@ -134,6 +138,14 @@ int Run(ReferenceArguments args) {
   WriteFileAtomically(dir + "guide.csv", args.force, GuideCsv(plan.guide));
   WriteFileAtomically(dir + "reference.csv", args.force, ReferenceCsv(plan.reference, interp));
   WriteFileAtomically(dir + "summary.json", args.force, j.dump(2) + "\n");
+  // A picture: the ESDF at the start's height with the guide and the reference.
+  SliceImageOptions picture;
+  picture.z_m = std::clamp(start.z(), m.esdf.spec().origin_m.z(),
+                           m.esdf.spec().MaxCorner().z() - 1e-6);
+  picture.max_distance_m = 2.0;
+  picture.overlays.push_back({plan.guide.points, {0, 220, 255}, "guide (A*)"});
+  picture.overlays.push_back({plan.reference.knots(), {230, 30, 30}, "reference (Low-level MPC)"});
+  RenderEsdfSlice(m.esdf, picture).WritePng(dir + "reference.png", args.force);
   std::cerr.precision(3);
   std::cerr << "eva: A* " << plan.astar.expansions << " expansions in " << plan.astar.time_ms
             << " ms, guide " << plan.guide.length_m << " m (" << plan.guide.points.size()

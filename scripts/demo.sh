@@ -2,7 +2,9 @@
 # The main job on the data that ships with eva: install packages, build, then
 # generate the paper's benchmark worlds, load them and the shipped real maps
 # (PCD, OctoMap), print a table of what was read and how fast the distance
-# field was built, and draw ESDF slices. Results go to out/demo/.
+# field was built, draw ESDF slices, and plan the reference trajectory (A*
+# guide path + Low-level MPC) across each world, with a table of the results
+# and a picture of each. Results go to out/demo/.
 #   scripts/demo.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,23 +32,16 @@ for map in "${maps[@]}"; do
 done
 
 echo "eva demo: drawing ESDF slices" >&2
-for map in "$OUT"/forest_0.40.yaml "$OUT"/gate.yaml "$OUT"/ring.yaml "$OUT"/gap.yaml; do
-  name=$(basename "$map" .yaml)
-  "$EVA" map slice "$map" --z 1.0 --max-distance 2 --out "$OUT/slice_$name.png" --force
-done
 "$EVA" map slice maps/kr_forest_70.pcd --z 13.5 --max-distance 2 --out "$OUT/slice_kr_forest_70.png" --force
 "$EVA" map slice maps/octomap_geb079.bt --z 1.0 --max-distance 2 --out "$OUT/slice_geb079.png" --force
 
-python3 - "$OUT/maps.jsonl" <<'PY'
-import json, os, sys
-rows = [json.loads(line) for line in open(sys.argv[1]) if line.strip()]
-head = f"{'map':<22} {'format':<8} {'read':>8} {'grid':>13} {'res m':>6} {'occupied':>9} {'ESDF ms':>8} {'Mvox/s':>7} {'d min m':>8} {'d max m':>8}"
-print(head)
-print("-" * len(head))
-for r in rows:
-    grid = "x".join(str(d) for d in r["dims"])
-    rate = r["voxels"] / r["esdf_ms"] / 1e3 if r["esdf_ms"] > 0 else float("nan")
-    print(f"{os.path.basename(r['path']):<22} {r['format']:<8} {r['points']:>8} {grid:>13} {r['resolution']:>6.2f} "
-          f"{r['occupied_voxels']:>9} {r['esdf_ms']:>8.1f} {rate:>7.1f} {r['min_distance']:>8.3f} {r['max_distance']:>8.3f}")
-PY
-echo "eva demo: results in $OUT (maps.jsonl, slice_*.png)" >&2
+echo "eva demo: planning references (A* + Low-level MPC) from start to goal" >&2
+for name in forest_0.04 forest_0.16 forest_0.28 forest_0.40 gate ring gap; do
+  status=0
+  "$EVA" plan reference --scenario "$OUT/$name.yaml" --out "$OUT/reference_$name" --force || status=$?
+  if [ "$status" -gt 1 ]; then exit "$status"; fi
+done
+
+python3 scripts/demo_tables.py "$OUT"
+echo "eva demo: results in $OUT (maps.jsonl, slice_*.png, reference_*/ with guide.csv," \
+     "reference.csv, summary.json and reference.png)" >&2

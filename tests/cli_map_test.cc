@@ -100,7 +100,7 @@ TEST(CliMapTest, BadInputExitsTwoWithAClearMessageAndNoOutput) {
       {"flat bounds", "map info ok.pcd --bounds 0 0 0 1 1 0", "bounds"},
       {"too large", "map info ok.pcd --bounds -1e4 -1e4 0 1e4 1e4 10", "memory budget"},
       {"bad interp", "map query ok.pcd 0 0 1 --interp cubic", "unknown interpolation"},
-      {"bad points line", "map query ok.pcd --points bad_points.csv", "bad_points.csv:2"},
+      {"bad points line", "map query ok.pcd --points bad_points.csv", "bad_points.csv:2: 'one'"},
       {"slice outside", "map slice ok.yaml --z 7 --out s.png", "outside the map"},
       {"slice into no folder", "map slice ok.yaml --z 1 --out nofolder/s.png", "does not exist"},
       {"gen bad kind", "map gen maze --out m.pcd", "unknown map kind"},

@@ -26,7 +26,7 @@ TEST(EsdfSliceImageTest, ColoursObstaclesAndDistancesAndWritesAValidPng) {
   o.pixels_per_voxel = 4;
   o.max_distance_m = 1.0;
   const RgbImage image = RenderEsdfSlice(esdf, o);
-  EXPECT_EQ(image.width(), 420);  // The legend's minimum width; the map is 160 px.
+  EXPECT_EQ(image.width(), 520);  // The legend's minimum width; the map is 160 px.
   EXPECT_EQ(image.height(), 20 * 4 + 20 + 64);
   // Map pixel (px, py) sits at image (10 + px, 10 + py); y is flipped.
   const auto pixel_at = [&](double x, double y) {
@@ -42,6 +42,17 @@ TEST(EsdfSliceImageTest, ColoursObstaclesAndDistancesAndWritesAValidPng) {
   const Rgb near = pixel_at(2.35, 1.05);  // About 0.25 m away.
   const Rgb expected = ColourMap(0.25);
   EXPECT_NEAR(near.g, expected.g, 12);
+
+  // An overlay is drawn where its points are.
+  SliceImageOptions with_path = o;
+  with_path.overlays.push_back({{{0.5, 0.5, 0.5}, {3.5, 0.5, 0.5}}, {255, 0, 0}, "path"});
+  const RgbImage drawn = RenderEsdfSlice(esdf, with_path);
+  const int row = 10 + static_cast<int>((2.0 - 0.5) / 0.1 * 4);
+  const Rgb on_path = drawn.At(10 + static_cast<int>(2.0 / 0.1 * 4), row - 1);
+  EXPECT_EQ(on_path.r, 255);
+  EXPECT_EQ(on_path.g, 0);
+  const Rgb off_path = drawn.At(10 + static_cast<int>(2.0 / 0.1 * 4), row - 20);
+  EXPECT_NE(off_path.r == 255 && off_path.g == 0, true);
 
   const std::string path = test::ScratchDir("slice_png") + "/s.png";
   image.WritePng(path, false);

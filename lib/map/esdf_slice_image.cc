@@ -73,13 +73,34 @@ RgbImage RenderEsdfSlice(const Esdf& esdf, const SliceImageOptions& options) {
   if (top <= 0.0) top = spec.resolution_m;
 
   const int margin = 10, bar_h = 14, strip_h = 64;
-  const int width = std::max(map_w + 2 * margin, 420);
+  const int width = std::max(map_w + 2 * margin, 520);
   RgbImage image(width, map_h + 2 * margin + strip_h);
   for (int py = 0; py < map_h; ++py)
     for (int px = 0; px < map_w; ++px) {
       const double v = d[static_cast<size_t>(py) * map_w + px];
       image.Set(margin + px, margin + py, v <= 0.0 ? kObstacle : ColourMap(v / top));
     }
+
+  // Overlays: 2-pixel lines between consecutive points, a square at the start.
+  const auto to_pixel = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector2d(margin + (p.x() - spec.origin_m.x()) / spec.resolution_m * scale,
+                           margin + map_h - (p.y() - spec.origin_m.y()) / spec.resolution_m * scale);
+  };
+  for (const SliceOverlay& overlay : options.overlays) {
+    for (size_t i = 0; i + 1 < overlay.polyline_m.size(); ++i) {
+      const Eigen::Vector2d a = to_pixel(overlay.polyline_m[i]), b = to_pixel(overlay.polyline_m[i + 1]);
+      const int steps = std::max(1, static_cast<int>(std::ceil((b - a).lpNorm<Eigen::Infinity>())));
+      for (int k = 0; k <= steps; ++k) {
+        const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(k) / steps);
+        image.FillRect(static_cast<int>(std::floor(q.x())) - 1, static_cast<int>(std::floor(q.y())) - 1,
+                       2, 2, overlay.colour);
+      }
+    }
+    if (!overlay.polyline_m.empty()) {
+      const Eigen::Vector2d s0 = to_pixel(overlay.polyline_m.front());
+      image.FillRect(static_cast<int>(s0.x()) - 3, static_cast<int>(s0.y()) - 3, 7, 7, overlay.colour);
+    }
+  }
 
   // Legend: colour bar, ticks at 0, top/2, top; the slice height; obstacles.
   const int bar_x = margin, bar_y = map_h + 2 * margin, bar_w = std::min(width - 2 * margin, 400);
@@ -97,7 +118,11 @@ RgbImage RenderEsdfSlice(const Esdf& esdf, const SliceImageOptions& options) {
   int x = bar_x;
   x += image.DrawText(x, text_y, "distance [m] at z = " + Fixed(options.z_m, 2) + " m   ", kInk);
   image.FillRect(x, text_y, 7, 7, kObstacle);
-  image.DrawText(x + 10, text_y, "obstacle", kInk);
+  x += 10 + image.DrawText(x + 10, text_y, "obstacle   ", kInk);
+  for (const SliceOverlay& overlay : options.overlays) {
+    image.FillRect(x, text_y + 3, 14, 2, overlay.colour);
+    x += 18 + image.DrawText(x + 18, text_y, overlay.label + "   ", kInk);
+  }
   return image;
 }
 

@@ -62,7 +62,7 @@ struct MapGeneratorOptions {
   double ring_radius_m = 0.8;       // From the ring's centre to the tube's centre.
   double ring_tube_radius_m = 0.15;
   // gap
-  double gap_width_m = 0.8;
+  double gap_width_m = 1.0;        // Passable with the default inflation and A* clearance.
   double gap_offset_m = 1.0;        // y of the gap's centre.
   double block_distance_m = 1.5;    // From the wall to the block's near face.
   Eigen::Vector2d block_size_m{1.0, 2.0};  // Along x and y.
