@@ -69,14 +69,20 @@ DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m) const {
     u[a] = std::clamp(ua, 0.0, hi);
     in_bounds = in_bounds && ua >= -0.5 && ua < hi + 0.5;
   }
-  DistanceSample s = interpolation_ == Interpolation::kTricubic ? EvaluateTricubic(u, clamped)
-                                                                : EvaluateTrilinear(u, clamped);
+  DistanceSample s = interpolation_ == Interpolation::kTricubic ? EvaluateTricubic(u)
+                                                                : EvaluateTrilinear(u);
   s.in_bounds = in_bounds;
+  // Projected axes: the extended field is constant along them.
+  for (int a = 0; a < 3; ++a) {
+    if (!clamped[a]) continue;
+    s.gradient[a] = 0.0;
+    s.hessian.row(a).setZero();
+    s.hessian.col(a).setZero();
+  }
   return s;
 }
 
-DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u,
-                                                  const bool clamped[3]) const {
+DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u) const {
   const GridSpec& spec = esdf_->spec();
   const float* f = esdf_->values().data();
   const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
@@ -124,17 +130,10 @@ DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u,
   s.gradient = Eigen::Vector3d(gx, gy, gz) * inv;
   s.hessian << hxx, hxy, hxz, hxy, hyy, hyz, hxz, hyz, hzz;
   s.hessian *= inv2;
-  for (int a = 0; a < 3; ++a) {
-    if (!clamped[a]) continue;
-    s.gradient[a] = 0.0;
-    s.hessian.row(a).setZero();
-    s.hessian.col(a).setZero();
-  }
   return s;
 }
 
-DistanceSample EsdfInterpolator::EvaluateTrilinear(const Eigen::Vector3d& u,
-                                                   const bool clamped[3]) const {
+DistanceSample EsdfInterpolator::EvaluateTrilinear(const Eigen::Vector3d& u) const {
   const GridSpec& spec = esdf_->spec();
   const float* f = esdf_->values().data();
   const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
@@ -175,12 +174,6 @@ DistanceSample EsdfInterpolator::EvaluateTrilinear(const Eigen::Vector3d& u,
   s.gradient = Eigen::Vector3d(gx, gy, gz) * inv;
   s.hessian << 0.0, hxy, hxz, hxy, 0.0, hyz, hxz, hyz, 0.0;
   s.hessian *= inv * inv;
-  for (int a = 0; a < 3; ++a) {
-    if (!clamped[a]) continue;
-    s.gradient[a] = 0.0;
-    s.hessian.row(a).setZero();
-    s.hessian.col(a).setZero();
-  }
   return s;
 }
 

@@ -54,8 +54,9 @@ class EsdfInterpolator {
   const Esdf& esdf() const { return *esdf_; }
 
  private:
-  DistanceSample EvaluateTricubic(const Eigen::Vector3d& u, const bool clamped[3]) const;
-  DistanceSample EvaluateTrilinear(const Eigen::Vector3d& u, const bool clamped[3]) const;
+  // At u, in voxel-centre units, already projected onto the grid's centres.
+  DistanceSample EvaluateTricubic(const Eigen::Vector3d& u) const;
+  DistanceSample EvaluateTrilinear(const Eigen::Vector3d& u) const;
 
   const Esdf* esdf_;
   Interpolation interpolation_;
