@@ -8,8 +8,9 @@
 #include "eva/common/error.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"eva: what would the EVA planner have planned here, and how does it compare with "
-               "what was flown?"};
+  CLI::App app{
+      "eva: what would the EVA planner have planned here, and how does it compare with "
+      "what was flown?"};
   app.require_subcommand(1);
   CLI::App* map = app.add_subcommand("map", "Load, inspect, query, draw and generate maps");
   map->require_subcommand(1);

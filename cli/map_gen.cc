@@ -34,7 +34,8 @@ void Run(GenArguments args) {
     o.max_radius_m = args.radius[1];
   }
   namespace fs = std::filesystem;
-  if (fs::path(args.out).extension() != ".pcd") throw Error(args.out + ": the output must be a .pcd file");
+  if (fs::path(args.out).extension() != ".pcd")
+    throw Error(args.out + ": the output must be a .pcd file");
   const std::string yaml = fs::path(args.out).replace_extension(".yaml").string();
   CheckOutputPath(args.out, args.force);
   CheckOutputPath(yaml, args.force);
@@ -59,13 +60,15 @@ void AddMapGen(CLI::App* parent) {
   cmd->add_option("--seed", o.seed, "Random seed")->capture_default_str();
   cmd->add_option("--resolution", o.resolution_m, "Lattice spacing of the points (metres)")
       ->capture_default_str();
-  cmd->add_option("--start", args->start, "Start X Y Z (default 1 m inside the -x end)")->expected(3);
+  cmd->add_option("--start", args->start, "Start X Y Z (default 1 m inside the -x end)")
+      ->expected(3);
   cmd->add_option("--goal", args->goal, "Goal X Y Z (default 1 m inside the +x end)")->expected(3);
   cmd->add_option("--density", o.density_per_m2, "forest: pillars per m^2")->capture_default_str();
   cmd->add_option("--radius", args->radius, "forest: pillar radius MIN MAX (metres)")->expected(2);
   cmd->add_option("--min-gap", o.min_gap_m, "forest: free space between pillars (m)")
       ->capture_default_str();
-  cmd->add_option("--clear-radius", o.clear_radius_m, "forest: clear zone around start and goal (m)")
+  cmd->add_option("--clear-radius", o.clear_radius_m,
+                  "forest: clear zone around start and goal (m)")
       ->capture_default_str();
   cmd->add_option("--gate-width", o.gate_width_m, "gate: opening width (m)")->capture_default_str();
   cmd->add_option("--gate-height", o.gate_height_m, "gate: opening height (m)")

@@ -1,9 +1,8 @@
 // eva map info MAP: what was read, the grid, and its distance field.
-#include <nlohmann/json.hpp>
-
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "map_options.h"

@@ -7,14 +7,16 @@
 namespace eva::cli {
 
 void MapArguments::Register(CLI::App* app, bool positional) {
-  const char* help = "Map file: .pcd, .bt/.ot, a mesh (.obj .stl .ply .dae ...) or a scenario .yaml";
+  const char* help =
+      "Map file: .pcd, .bt/.ot, a mesh (.obj .stl .ply .dae ...) or a scenario .yaml";
   if (positional) {
     app->add_option("map", path, help)->required();
   } else {
     app->add_option("--map", path, help);
   }
-  resolution_option = app->add_option("--resolution", resolution_m,
-                  "Voxel size in metres (default: the scenario's, the OctoMap tree's, or 0.1)");
+  resolution_option =
+      app->add_option("--resolution", resolution_m,
+                      "Voxel size in metres (default: the scenario's, the OctoMap tree's, or 0.1)");
   app->add_option("--inflate", inflation_radius_m, "Obstacle inflation radius in metres")
       ->capture_default_str();
   app->add_option("--bounds", bounds, "Grid bounds: xmin ymin zmin xmax ymax zmax (metres)")

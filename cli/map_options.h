@@ -12,10 +12,10 @@ namespace eva::cli {
 
 struct MapArguments {
   std::string path;
-  double resolution_m = 0.1;       // Used only when --resolution is given.
+  double resolution_m = 0.1;  // Used only when --resolution is given.
   CLI::Option* resolution_option = nullptr;
   double inflation_radius_m = 0.1;
-  std::vector<double> bounds;      // xmin ymin zmin xmax ymax zmax, or empty.
+  std::vector<double> bounds;  // xmin ymin zmin xmax ymax zmax, or empty.
   bool fill = false;
   double max_memory_gb = 4.0;
 

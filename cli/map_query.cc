@@ -50,8 +50,8 @@ void Run(const QueryArguments& args) {
         << "," << s.gradient.y() << "," << s.gradient.z();
     if (args.hessian) {
       const Eigen::Matrix3d& h = s.hessian;
-      out << "," << h(0, 0) << "," << h(0, 1) << "," << h(0, 2) << "," << h(1, 1) << ","
-          << h(1, 2) << "," << h(2, 2);
+      out << "," << h(0, 0) << "," << h(0, 1) << "," << h(0, 2) << "," << h(1, 1) << "," << h(1, 2)
+          << "," << h(2, 2);
     }
     out << "\n";
   }

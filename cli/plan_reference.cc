@@ -3,11 +3,10 @@
 // Writes DIR/guide.csv, DIR/reference.csv, DIR/summary.json and a picture,
 // DIR/reference.png. Exit 2 when
 // the start or goal is outside the map or blocked, 1 when no path exists.
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "commands.h"
@@ -140,8 +139,8 @@ int Run(ReferenceArguments args) {
   WriteFileAtomically(dir + "summary.json", args.force, j.dump(2) + "\n");
   // A picture: the ESDF at the start's height with the guide and the reference.
   SliceImageOptions picture;
-  picture.z_m = std::clamp(start.z(), m.esdf.spec().origin_m.z(),
-                           m.esdf.spec().MaxCorner().z() - 1e-6);
+  picture.z_m =
+      std::clamp(start.z(), m.esdf.spec().origin_m.z(), m.esdf.spec().MaxCorner().z() - 1e-6);
   picture.max_distance_m = 2.0;
   picture.overlays.push_back({plan.guide.points, {0, 220, 255}, "guide (A*)"});
   picture.overlays.push_back({plan.reference.knots(), {230, 30, 30}, "reference (Low-level MPC)"});
@@ -152,16 +151,16 @@ int Run(ReferenceArguments args) {
             << " points), min clearance " << plan.guide_min_clearance_m << " m\n"
             << "eva: " << plan.mpc.BriefReport() << "\n"
             << "eva: reference " << plan.reference.LengthM() << " m over "
-            << plan.reference.duration_s() << " s, min clearance "
-            << plan.reference_min_clearance_m << " m; wrote " << args.out << "/\n";
+            << plan.reference.duration_s() << " s, min clearance " << plan.reference_min_clearance_m
+            << " m; wrote " << args.out << "/\n";
   return 0;
 }
 
 }  // namespace
 
 void AddPlanReference(CLI::App* parent, int* exit_code) {
-  auto* cmd = parent->add_subcommand("reference",
-                                     "A* guide path and Low-level MPC reference trajectory");
+  auto* cmd =
+      parent->add_subcommand("reference", "A* guide path and Low-level MPC reference trajectory");
   auto args = std::make_shared<ReferenceArguments>();
   ReferencePlannerOptions& o = args->planner;
   args->map.Register(cmd, /*required=*/false);

@@ -49,7 +49,8 @@ TEST(AStarTest, PathLengthEqualsDijkstraOnRandomGrids) {
     const Esdf esdf = Esdf::Compute(grid);
     std::mt19937 rng(seed);
     for (int trial = 0; trial < 5; ++trial) {
-      const Eigen::Vector3i s(rng() % 14, rng() % 11, rng() % 6), g(rng() % 14, rng() % 11, rng() % 6);
+      const Eigen::Vector3i s(rng() % 14, rng() % 11, rng() % 6),
+          g(rng() % 14, rng() % 11, rng() % 6);
       if (!IsTraversable(esdf, s, options) || !IsTraversable(esdf, g, options)) continue;
       std::vector<Eigen::Vector3i> path;
       const AStarSummary summary =
@@ -84,7 +85,8 @@ TEST(AStarTest, WeightedHeuristicStaysWithinItsBound) {
       const Eigen::Vector3i s(t, 1, 1), g(29 - t, 18, 2);
       if (!IsTraversable(esdf, s, options) || !IsTraversable(esdf, g, options)) continue;
       std::vector<Eigen::Vector3i> path;
-      const AStarSummary summary = FindPath(esdf, grid.spec().Centre(s), grid.spec().Centre(g), options, &path);
+      const AStarSummary summary =
+          FindPath(esdf, grid.spec().Centre(s), grid.spec().Centre(g), options, &path);
       const double reference = DijkstraLength(esdf, s, g, options);
       if (std::isinf(reference)) continue;
       ASSERT_TRUE(summary.ok());
@@ -129,21 +131,28 @@ TEST(AStarTest, ClearErrorsForBadStartAndGoalAndLimits) {
   const Esdf esdf = WallMap(true);
   AStarOptions options;
   std::vector<Eigen::Vector3i> path;
-  EXPECT_EQ(FindPath(esdf, {-1, 1, 0.5}, {3.5, 1, 0.5}, options, &path).status, AStarStatus::kStartOutsideMap);
-  EXPECT_EQ(FindPath(esdf, {0.5, 1, 0.5}, {3.5, 9, 0.5}, options, &path).status, AStarStatus::kGoalOutsideMap);
+  EXPECT_EQ(FindPath(esdf, {-1, 1, 0.5}, {3.5, 1, 0.5}, options, &path).status,
+            AStarStatus::kStartOutsideMap);
+  EXPECT_EQ(FindPath(esdf, {0.5, 1, 0.5}, {3.5, 9, 0.5}, options, &path).status,
+            AStarStatus::kGoalOutsideMap);
   const AStarSummary blocked = FindPath(esdf, {1.95, 0.5, 0.5}, {3.5, 1, 0.5}, options, &path);
   EXPECT_EQ(blocked.status, AStarStatus::kStartBlocked);
-  EXPECT_NE(blocked.message.find("start (1.95, 0.5, 0.5) is blocked"), std::string::npos) << blocked.message;
-  EXPECT_EQ(FindPath(esdf, {0.5, 1, 0.5}, {2.0, 0.5, 0.5}, options, &path).status, AStarStatus::kGoalBlocked);
+  EXPECT_NE(blocked.message.find("start (1.95, 0.5, 0.5) is blocked"), std::string::npos)
+      << blocked.message;
+  EXPECT_EQ(FindPath(esdf, {0.5, 1, 0.5}, {2.0, 0.5, 0.5}, options, &path).status,
+            AStarStatus::kGoalBlocked);
   options.max_expansions = 10;
-  EXPECT_EQ(FindPath(esdf, {0.5, 1, 0.5}, {3.5, 1, 0.5}, options, &path).status, AStarStatus::kExpansionLimit);
+  EXPECT_EQ(FindPath(esdf, {0.5, 1, 0.5}, {3.5, 1, 0.5}, options, &path).status,
+            AStarStatus::kExpansionLimit);
   options = AStarOptions();
   options.min_z_m = 0.3;
   options.max_z_m = 0.6;
   const AStarSummary band = FindPath(esdf, {0.5, 1, 0.5}, {3.5, 1, 0.5}, options, &path);
   ASSERT_TRUE(band.ok());
-  for (const auto& v : path) EXPECT_TRUE(esdf.spec().Centre(v).z() >= 0.3 && esdf.spec().Centre(v).z() <= 0.6);
-  EXPECT_EQ(FindPath(esdf, {0.5, 1, 0.9}, {3.5, 1, 0.5}, options, &path).status, AStarStatus::kStartBlocked);
+  for (const auto& v : path)
+    EXPECT_TRUE(esdf.spec().Centre(v).z() >= 0.3 && esdf.spec().Centre(v).z() <= 0.6);
+  EXPECT_EQ(FindPath(esdf, {0.5, 1, 0.9}, {3.5, 1, 0.5}, options, &path).status,
+            AStarStatus::kStartBlocked);
 }
 
 TEST(AStarTest, ReusedSearchGivesTheSameAnswers) {

@@ -1,9 +1,9 @@
 // End-to-end tests of `eva map ...` through the real binary.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
 #include "eva/map/esdf_interpolator.h"
@@ -82,8 +82,9 @@ TEST(CliMapTest, BadInputExitsTwoWithAClearMessageAndNoOutput) {
   std::ofstream(dir + "/map.xyz") << "1 2 3\n";
   std::ofstream(dir + "/empty.pcd").close();
   std::ofstream(dir + "/garbage.bt") << "not an octree\n";
-  std::ofstream(dir + "/nan.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                                    "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nnan 0 0\n0 nan 0\n";
+  std::ofstream(dir + "/nan.pcd")
+      << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+         "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nnan 0 0\n0 nan 0\n";
   std::ofstream(dir + "/bad_points.csv") << "0,0,1\n1,one,1\n";
   ASSERT_EQ(test::RunEva(dir, "map gen gate --out ok.pcd").exit_code, 0);
   fs::copy_file(dir + "/ok.pcd", dir + "/cut.pcd");
@@ -110,7 +111,8 @@ TEST(CliMapTest, BadInputExitsTwoWithAClearMessageAndNoOutput) {
       {"missing argument", "map info", ""},
   };
   for (const BadCase& c : cases) {
-    const size_t files_before = std::distance(fs::directory_iterator(dir), fs::directory_iterator());
+    const size_t files_before =
+        std::distance(fs::directory_iterator(dir), fs::directory_iterator());
     const auto r = test::RunEva(dir, c.args);
     EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.err;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.name << ": " << r.err;

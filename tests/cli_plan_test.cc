@@ -1,9 +1,9 @@
 // End-to-end tests of `eva plan reference` through the real binary.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
 #include "eva/map/esdf_interpolator.h"
@@ -15,7 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int CountLines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+int CountLines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
 
 TEST(CliPlanTest, ReferenceOnAGeneratedForestWritesGuideReferenceAndSummary) {
   const std::string dir = test::ScratchDir("cli_plan");
@@ -85,7 +87,9 @@ TEST(CliPlanTest, BadStartGoalNoPathAndExistingResults) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("already exists"), std::string::npos) << r.err;
   EXPECT_EQ(test::Slurp(dir + "/ok/reference.csv"), before);
-  ASSERT_EQ(test::RunEva(dir, "plan reference --scenario wide.yaml --c-thr 0.9 --out ok --force").exit_code, 0);
+  ASSERT_EQ(test::RunEva(dir, "plan reference --scenario wide.yaml --c-thr 0.9 --out ok --force")
+                .exit_code,
+            0);
   EXPECT_NE(test::Slurp(dir + "/ok/reference.csv"), before);
 }
 

@@ -1,11 +1,12 @@
 // Running the real `eva` binary from a test.
 #pragma once
 
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace eva::test {
 

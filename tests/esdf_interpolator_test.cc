@@ -22,7 +22,8 @@ Esdf SampledField(const GridSpec& spec, F f) {
 GridSpec TestSpec() { return GridSpec::FromBounds({-1.0, 0.5, 0.0}, {1.0, 2.1, 1.2}, 0.1); }
 
 // Random points at least `margin` metres inside the grid.
-std::vector<Eigen::Vector3d> RandomPoints(const GridSpec& spec, double margin, int n, uint32_t seed) {
+std::vector<Eigen::Vector3d> RandomPoints(const GridSpec& spec, double margin, int n,
+                                          uint32_t seed) {
   std::mt19937 rng(seed);
   std::vector<Eigen::Vector3d> points;
   for (int i = 0; i < n; ++i) {
@@ -105,8 +106,10 @@ TEST(EsdfInterpolatorTest, TricubicGradientIsContinuousAcrossCellPlanesTrilinear
     const double u = (p.x() - esdf.spec().origin_m.x()) / res - 0.5;
     p.x() = esdf.spec().origin_m.x() + (std::round(u) + 0.5) * res;
     const Eigen::Vector3d e(1e-7, 0, 0);
-    cubic_jump = std::max(cubic_jump, (cubic.Evaluate(p + e).gradient - cubic.Evaluate(p - e).gradient).norm());
-    linear_jump = std::max(linear_jump, (linear.Evaluate(p + e).gradient - linear.Evaluate(p - e).gradient).norm());
+    cubic_jump = std::max(cubic_jump,
+                          (cubic.Evaluate(p + e).gradient - cubic.Evaluate(p - e).gradient).norm());
+    linear_jump = std::max(
+        linear_jump, (linear.Evaluate(p + e).gradient - linear.Evaluate(p - e).gradient).norm());
   }
   EXPECT_LT(cubic_jump, 1e-4);
   EXPECT_GT(linear_jump, 0.1);  // The check above can tell a jump when there is one.

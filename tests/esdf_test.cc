@@ -93,7 +93,8 @@ TEST(EsdfTest, EmptyAndFullGridsGiveTheFarDistance) {
   EXPECT_EQ(e.At(Eigen::Vector3i(3, 4, 5)), static_cast<float>(e.far_distance_m()));
   OccupancyGrid full(spec);
   for (int64_t i = 0; i < spec.NumVoxels(); ++i) full.SetOccupied(i);
-  EXPECT_EQ(Esdf::Compute(full).At(Eigen::Vector3i(0, 0, 0)), -static_cast<float>(e.far_distance_m()));
+  EXPECT_EQ(Esdf::Compute(full).At(Eigen::Vector3i(0, 0, 0)),
+            -static_cast<float>(e.far_distance_m()));
 }
 
 TEST(EsdfTest, SingleObstacleGivesTheClosedFormDistance) {

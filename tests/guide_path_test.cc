@@ -40,7 +40,7 @@ TEST(GuidePathTest, UniformSpacingExactEndsNoDuplicatesAndTraversable) {
   double along = 0.0;
   for (size_t i = 1; i < guide.points.size(); ++i) {
     const double step = (guide.points[i] - guide.points[i - 1]).norm();
-    EXPECT_GT(step, 1e-6);     // No duplicates.
+    EXPECT_GT(step, 1e-6);             // No duplicates.
     EXPECT_LE(step, expected + 1e-9);  // Chords never exceed the arc.
     along += step;
   }
@@ -64,7 +64,8 @@ TEST(GuidePathTest, SegmentTraversalAgreesWithDenseSampling) {
   const auto sampled = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, int per_voxel) {
     const int n = std::max(1, static_cast<int>((b - a).norm() / 0.1 * per_voxel));
     for (int k = 0; k <= n; ++k) {
-      if (!IsTraversable(esdf, esdf.spec().VoxelOf(a + (b - a) * (double(k) / n)), astar)) return false;
+      if (!IsTraversable(esdf, esdf.spec().VoxelOf(a + (b - a) * (double(k) / n)), astar))
+        return false;
     }
     return true;
   };
@@ -77,7 +78,8 @@ TEST(GuidePathTest, SegmentTraversalAgreesWithDenseSampling) {
     if (coarse != fine) continue;
     ++checked;
     free_segments += fine;
-    ASSERT_EQ(SegmentIsTraversable(esdf, a, b, astar), fine) << a.transpose() << " -> " << b.transpose();
+    ASSERT_EQ(SegmentIsTraversable(esdf, a, b, astar), fine)
+        << a.transpose() << " -> " << b.transpose();
   }
   EXPECT_GT(checked, 1900);
   EXPECT_GT(free_segments, 100);

@@ -40,7 +40,10 @@ TEST(LowLevelMpcTest, WithoutObstaclesItSolvesTheQuadraticProblemInClosedForm) {
   Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m - 1, m);
   Eigen::VectorXd d0 = Eigen::VectorXd::Zero(m - 1);  // Coefficient of the fixed p_0.
   for (int i = 1; i <= m - 1; ++i) {
-    if (i - 1 >= 1) d(i - 1, i - 2) = 1.0; else d0(i - 1) = 1.0;
+    if (i - 1 >= 1)
+      d(i - 1, i - 2) = 1.0;
+    else
+      d0(i - 1) = 1.0;
     d(i - 1, i - 1) = -2.0;
     d(i - 1, i) = 1.0;
   }
@@ -48,9 +51,11 @@ TEST(LowLevelMpcTest, WithoutObstaclesItSolvesTheQuadraticProblemInClosedForm) {
   for (int axis = 0; axis < 3; ++axis) {
     Eigen::VectorXd g(m);
     for (int i = 0; i < m; ++i) g(i) = guide[i + 1][axis];
-    const Eigen::VectorXd rhs = options.similarity_weight * g - ks * d.transpose() * (d0 * guide[0][axis]);
+    const Eigen::VectorXd rhs =
+        options.similarity_weight * g - ks * d.transpose() * (d0 * guide[0][axis]);
     const Eigen::VectorXd p = h.ldlt().solve(rhs);
-    for (int i = 0; i < m; ++i) EXPECT_NEAR(ref.knots()[i + 1][axis], p(i), 1e-7) << axis << " " << i;
+    for (int i = 0; i < m; ++i)
+      EXPECT_NEAR(ref.knots()[i + 1][axis], p(i), 1e-7) << axis << " " << i;
   }
 }
 
@@ -60,7 +65,8 @@ OccupancyGrid ForestGrid(double density, uint32_t seed, Scenario* scenario) {
   o.seed = seed;
   const GeneratedMap map = GenerateMap(MapKind::kForest, o, "f.pcd");
   *scenario = map.scenario;
-  OccupancyGrid grid(GridSpec::FromBounds(map.scenario.bounds->min(), map.scenario.bounds->max(), 0.1));
+  OccupancyGrid grid(
+      GridSpec::FromBounds(map.scenario.bounds->min(), map.scenario.bounds->max(), 0.1));
   ObstacleGeometry g;
   g.points = map.points;
   Rasterize(g, &grid);
@@ -78,7 +84,8 @@ void ExpectGoodReference(const ReferencePlan& plan, const ReferencePlannerOption
   EXPECT_GE(plan.reference_min_clearance_m, options.reference_clearance_m) << what;
   // The guide keeps A*'s clearance at voxel centres; between them the
   // interpolated field may be up to half a voxel diagonal closer.
-  EXPECT_GE(plan.guide_min_clearance_m, options.astar.clearance_m - 0.5 * std::sqrt(3.0) * 0.1) << what;
+  EXPECT_GE(plan.guide_min_clearance_m, options.astar.clearance_m - 0.5 * std::sqrt(3.0) * 0.1)
+      << what;
   // Close to the guide: within 0.4 m everywhere.
   double max_offset = 0.0;
   for (size_t i = 0; i < plan.guide.points.size(); ++i) {
@@ -86,7 +93,8 @@ void ExpectGoodReference(const ReferencePlan& plan, const ReferencePlannerOption
   }
   EXPECT_LT(max_offset, 0.4) << what;
   EXPECT_EQ(plan.reference.knots().front(), plan.guide.points.front());
-  EXPECT_NEAR(plan.reference.duration_s(), options.mpc.dt_s * (plan.guide.points.size() - 1), 1e-12);
+  EXPECT_NEAR(plan.reference.duration_s(), options.mpc.dt_s * (plan.guide.points.size() - 1),
+              1e-12);
 }
 
 TEST(LowLevelMpcTest, ForestsOfEveryPaperDensityGiveCollisionFreeReferences) {
@@ -139,7 +147,8 @@ TEST(LowLevelMpcTest, InvalidOptionsAreRefused) {
   o.smoothness_weight = -1.0;
   EXPECT_THROW(SolveLowLevelMpc(interp, {{0.1, 0.1, 0.1}}, o, nullptr), Error);
   EXPECT_THROW(SolveLowLevelMpc(interp, {}, LowLevelMpcOptions(), nullptr), Error);
-  EXPECT_THROW(SolveLowLevelMpc(interp, {{0.1, std::nan(""), 0.1}}, LowLevelMpcOptions(), nullptr), Error);
+  EXPECT_THROW(SolveLowLevelMpc(interp, {{0.1, std::nan(""), 0.1}}, LowLevelMpcOptions(), nullptr),
+               Error);
 }
 
 TEST(ReferenceTrajectoryTest, IsTheFirstOrderModelsTrajectory) {

@@ -14,7 +14,8 @@
 namespace eva::internal {
 namespace {
 
-void ExpectJacobiansMatch(const ceres::CostFunction& cost, std::vector<std::vector<double>> blocks) {
+void ExpectJacobiansMatch(const ceres::CostFunction& cost,
+                          std::vector<std::vector<double>> blocks) {
   ceres::NumericDiffOptions numeric;
   // GradientChecker differentiates by Ridders extrapolation, whose first step
   // (1e-2 of the parameter by default) spans several voxels of a piecewise

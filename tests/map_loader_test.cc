@@ -23,7 +23,8 @@ std::string ExpectError(const std::string& path, const MapLoadOptions& o = {}) {
 
 TEST(MapLoaderTest, GivenBoundsDropAndCountPointsOutside) {
   const std::string path = test::ScratchDir("loader_bounds") + "/p.pcd";
-  WritePcdPoints(path, {{0.05, 0.05, 0.05}, {0.95, 0.95, 0.95}, {1.5, 0.5, 0.5}, {-0.2, 0, 0}}, false);
+  WritePcdPoints(path, {{0.05, 0.05, 0.05}, {0.95, 0.95, 0.95}, {1.5, 0.5, 0.5}, {-0.2, 0, 0}},
+                 false);
   MapLoadOptions o;
   o.bounds = Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
   o.inflation_radius_m = 0.0;
@@ -81,8 +82,9 @@ TEST(MapLoaderTest, BadInputNamesTheFileAndTheProblem) {
 TEST(MapLoaderTest, ScenarioSuppliesMapBoundsAndResolution) {
   const std::string dir = test::ScratchDir("loader_scenario");
   WritePcdPoints(dir + "/m.pcd", {{0.3, 0.3, 0.3}}, false);
-  std::ofstream(dir + "/s.yaml") << "map: m.pcd\nbounds: {min: [0, 0, 0], max: [2, 1, 1]}\n"
-                                    "resolution: 0.25\nstart: [0.1, 0.1, 0.1]\ngoal: [1.9, 0.9, 0.9]\n";
+  std::ofstream(dir + "/s.yaml")
+      << "map: m.pcd\nbounds: {min: [0, 0, 0], max: [2, 1, 1]}\n"
+         "resolution: 0.25\nstart: [0.1, 0.1, 0.1]\ngoal: [1.9, 0.9, 0.9]\n";
   const LoadedMap m = LoadMap(dir + "/s.yaml");
   ASSERT_TRUE(m.scenario.has_value());
   EXPECT_EQ(m.grid.spec().dims, Eigen::Vector3i(8, 4, 4));

@@ -1,11 +1,11 @@
 #include "eva/map/mesh_loader.h"
 
-#include <assimp/Exporter.hpp>
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
 
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 #include <filesystem>
 #include <fstream>
 
@@ -85,12 +85,12 @@ TEST(MeshLoaderTest, ReadsFilesWrittenByAssimpsExporters) {
   ASSERT_NE(scene, nullptr);
   Assimp::Exporter exporter;
   const std::pair<const char*, const char*> formats[] = {
-      {"stl", "ascii.stl"}, {"stlb", "binary.stl"}, {"ply", "ascii.ply"},
+      {"stl", "ascii.stl"},   {"stlb", "binary.stl"},  {"ply", "ascii.ply"},
       {"plyb", "binary.ply"}, {"collada", "cube.dae"}, {"obj", "again.obj"}};
   for (const auto& [format, name] : formats) {
     const std::string path = dir + "/" + name;
-    ASSERT_EQ(exporter.Export(scene, format, path), AI_SUCCESS) << format << ": "
-                                                                 << exporter.GetErrorString();
+    ASSERT_EQ(exporter.Export(scene, format, path), AI_SUCCESS)
+        << format << ": " << exporter.GetErrorString();
     ExpectCube(LoadMap(path, CubeOptions(false)).grid, false);
   }
 }
@@ -114,7 +114,8 @@ TEST(MeshLoaderTest, BadMeshesGiveAClearError) {
   Assimp::Exporter exporter;
   ASSERT_EQ(exporter.Export(importer.ReadFile(obj, 0), "stlb", dir + "/cut.stl"), AI_SUCCESS);
   std::filesystem::resize_file(dir + "/cut.stl", 300);
-  std::ofstream(dir + "/noise.ply") << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n";
+  std::ofstream(dir + "/noise.ply")
+      << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n";
   std::ofstream(dir + "/empty.stl").close();
   std::ofstream(dir + "/points.obj") << "v 0 0 0\nv 1 0 0\n";
   for (const std::string name : {"cut.stl", "noise.ply", "empty.stl", "points.obj", "none.obj"}) {

@@ -42,7 +42,8 @@ octomap::OcTree SmallTree() {
   // A pruned 0.2 m block (4^3 finest voxels) and single voxels.
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
-      for (int k = 0; k < 4; ++k) tree.updateNode(0.025 + 0.05 * i, 0.025 + 0.05 * j, 0.025 + 0.05 * k, true);
+      for (int k = 0; k < 4; ++k)
+        tree.updateNode(0.025 + 0.05 * i, 0.025 + 0.05 * j, 0.025 + 0.05 * k, true);
   tree.updateNode(1.025, -0.475, 0.325, true);
   tree.updateNode(0.525, -0.225, 0.125, false);  // Free: not an obstacle.
   tree.updateInnerOccupancy();

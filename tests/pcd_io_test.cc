@@ -102,7 +102,7 @@ TEST(PcdIoTest, BadFilesGiveAClearError) {
   std::ofstream(dir + "/garbage.pcd") << "this is not a point cloud\n1 2 3\n";
   ExpectErrorMentioning(dir + "/garbage.pcd", "PCD");
   std::ofstream(dir + "/noz.pcd") << "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\n"
-                                      "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n";
+                                     "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n";
   ExpectErrorMentioning(dir + "/noz.pcd", "'z'");
   const std::string ascii_header =
       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
@@ -113,7 +113,8 @@ TEST(PcdIoTest, BadFilesGiveAClearError) {
   ExpectErrorMentioning(dir + "/short.pcd", "1 of 2 points");
   std::ofstream(dir + "/wide.pcd") << ascii_header << "1 2 3\n1 2 3 4\n";
   ExpectErrorMentioning(dir + "/wide.pcd", ":11: 4 values");
-  std::ofstream(dir + "/types.pcd") << "FIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n";
+  std::ofstream(dir + "/types.pcd")
+      << "FIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n";
   ExpectErrorMentioning(dir + "/types.pcd", "TYPE F with SIZE 3");
   // A binary file cut in the middle of its data.
   const std::string full = dir + "/full.pcd";

@@ -52,13 +52,15 @@ TEST(ScenarioTest, ErrorsNameTheFieldAndLine) {
   EXPECT_NE(nan.find("finite"), std::string::npos) << nan;
   const std::string two = ErrorOf(dir, "map: m.pcd\nstart: [0, 0, 0]\ngoal: [1, 1]\n");
   EXPECT_NE(two.find("'goal' (line 3)"), std::string::npos) << two;
-  const std::string word = ErrorOf(dir, "map: m.pcd\nstart: [0, 0, 0]\ngoal: [1, 1, 1]\nresolution: fine\n");
+  const std::string word =
+      ErrorOf(dir, "map: m.pcd\nstart: [0, 0, 0]\ngoal: [1, 1, 1]\nresolution: fine\n");
   EXPECT_NE(word.find("'resolution' (line 4) must be a number"), std::string::npos) << word;
   EXPECT_NE(ErrorOf(dir, "map: m.pcd\nstart: [0, 0, 0]\ngoal: [1, 1, 1]\nresolution: -0.1\n")
                 .find("positive"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(dir, "map: m.pcd\nstart: [0, 0, 0]\ngoal: [1, 1, 1]\n"
-                         "bounds: {min: [0, 0, 0], max: [1, 0, 1]}\n")
+  EXPECT_NE(ErrorOf(dir,
+                    "map: m.pcd\nstart: [0, 0, 0]\ngoal: [1, 1, 1]\n"
+                    "bounds: {min: [0, 0, 0], max: [1, 0, 1]}\n")
                 .find("no volume along y"),
             std::string::npos);
   EXPECT_NE(ErrorOf(dir, "map: [unclosed\n").find("not valid YAML"), std::string::npos);

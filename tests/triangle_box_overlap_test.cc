@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <random>
 
 namespace eva::internal {
@@ -34,7 +33,8 @@ bool SampledOverlap(const Eigen::Vector3d& c, const Eigen::Vector3d& h, const Ei
     const double s0 = normal.dot(p0 - a), s1 = normal.dot(p1 - a);
     if (s0 * s1 > 0) continue;
     const Eigen::Vector3d x = p0 + (p1 - p0) * (s0 / (s0 - s1));
-    const Eigen::Vector3d w0 = (b - a).cross(x - a), w1 = (d - b).cross(x - b), w2 = (a - d).cross(x - d);
+    const Eigen::Vector3d w0 = (b - a).cross(x - a), w1 = (d - b).cross(x - b),
+                          w2 = (a - d).cross(x - d);
     if (w0.dot(normal) >= 0 && w1.dot(normal) >= 0 && w2.dot(normal) >= 0) return true;
   }
   return false;
@@ -46,7 +46,8 @@ TEST(TriangleBoxOverlapTest, AgreesWithSamplingOnRandomTriangles) {
   const Eigen::Vector3d c(0, 0, 0), h(0.5, 0.5, 0.5);
   int overlaps = 0, checked = 0;
   for (int t = 0; t < 3000; ++t) {
-    const Eigen::Vector3d a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng)), d(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng)),
+        d(u(rng), u(rng), u(rng));
     const bool exact = TriangleOverlapsBox(c, h, a, b, d);
     // Skip grazing cases where sampling is unreliable: compare with a box
     // shrunk and grown by 2 %.
@@ -65,8 +66,8 @@ TEST(TriangleBoxOverlapTest, AgreesWithSamplingOnRandomTriangles) {
 TEST(TriangleBoxOverlapTest, LargeTriangleThroughTheBoxWithNoVertexInside) {
   EXPECT_TRUE(TriangleOverlapsBox({0, 0, 0}, {0.05, 0.05, 0.05}, {-10, -10, 0.01}, {10, -10, 0.01},
                                   {0, 10, 0.01}));
-  EXPECT_FALSE(TriangleOverlapsBox({0, 0, 0}, {0.05, 0.05, 0.05}, {-10, -10, 0.06},
-                                   {10, -10, 0.06}, {0, 10, 0.06}));
+  EXPECT_FALSE(TriangleOverlapsBox({0, 0, 0}, {0.05, 0.05, 0.05}, {-10, -10, 0.06}, {10, -10, 0.06},
+                                   {0, 10, 0.06}));
   // A triangle touching the box's face counts as overlapping.
   EXPECT_TRUE(TriangleOverlapsBox({0, 0, 0}, {0.05, 0.05, 0.05}, {-1, -1, 0.05}, {1, -1, 0.05},
                                   {0, 1, 0.05}));

@@ -23,7 +23,8 @@ void CheckOutputPath(const std::string& path, bool overwrite) {
     if (!overwrite) throw Error(path + ": already exists (pass --force to overwrite it)");
   }
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir, ec)) throw Error(path + ": folder " + dir.string() + " does not exist");
+  if (!fs::is_directory(dir, ec))
+    throw Error(path + ": folder " + dir.string() + " does not exist");
   if (::access(dir.c_str(), W_OK) != 0) {
     throw Error(path + ": folder " + dir.string() + " is not writable");
   }
@@ -49,7 +50,8 @@ void CheckOutputDirectory(const std::string& dir, const std::vector<std::string>
   while (!parent.empty() && !fs::exists(parent, ec)) parent = parent.parent_path();
   if (parent.empty()) parent = ".";
   if (!fs::is_directory(parent, ec) || ::access(parent.c_str(), W_OK) != 0) {
-    throw Error(dir + ": cannot create the folder (" + parent.string() + " is not a writable folder)");
+    throw Error(dir + ": cannot create the folder (" + parent.string() +
+                " is not a writable folder)");
   }
 }
 

@@ -71,7 +71,8 @@ void TransformLine(float* values, const uint8_t* occupied, int n, LineWorkspace*
     Envelope env(ws->vertex.data(), ws->height.data());
     if (a > 0) env.Add(a - 1, static_cast<int64_t>(a - 1) * (a - 1));
     for (int p = a; p <= b; ++p) {
-      if (values[p] != kNoSeed) env.Add(p, static_cast<int64_t>(values[p]) + static_cast<int64_t>(p) * p);
+      if (values[p] != kNoSeed)
+        env.Add(p, static_cast<int64_t>(values[p]) + static_cast<int64_t>(p) * p);
     }
     if (b + 1 < n) env.Add(b + 1, static_cast<int64_t>(b + 1) * (b + 1));
     if (!env.Empty()) {
@@ -87,7 +88,8 @@ void TransformAlongAxis(const GridSpec& spec, const uint8_t* occupancy, const Ei
   const int n = box[axis];
   const int other_axis = axis == 1 ? 2 : 1;
   const int64_t box_stride[3] = {1, box.x(), static_cast<int64_t>(box.x()) * box.y()};
-  const int64_t grid_stride[3] = {1, spec.dims.x(), static_cast<int64_t>(spec.dims.x()) * spec.dims.y()};
+  const int64_t grid_stride[3] = {1, spec.dims.x(),
+                                  static_cast<int64_t>(spec.dims.x()) * spec.dims.y()};
   const uint8_t* grid_base = occupancy + spec.Index(lo);
   for (int o = 0; o < box[other_axis]; ++o) {
     for (int x0 = 0; x0 < box.x(); x0 += kBlock) {

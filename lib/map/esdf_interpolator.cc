@@ -69,8 +69,8 @@ DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m) const {
     u[a] = std::clamp(ua, 0.0, hi);
     in_bounds = in_bounds && ua >= -0.5 && ua < hi + 0.5;
   }
-  DistanceSample s = interpolation_ == Interpolation::kTricubic ? EvaluateTricubic(u)
-                                                                : EvaluateTrilinear(u);
+  DistanceSample s =
+      interpolation_ == Interpolation::kTricubic ? EvaluateTricubic(u) : EvaluateTrilinear(u);
   s.in_bounds = in_bounds;
   // Projected axes: the extended field is constant along them.
   for (int a = 0; a < 3; ++a) {

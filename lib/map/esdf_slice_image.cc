@@ -24,9 +24,9 @@ std::string Fixed(double v, int digits) {
 
 Rgb ColourMap(double t) {
   // Viridis sampled at nine evenly spaced points, linearly interpolated.
-  static const double kStops[9][3] = {
-      {68, 1, 84},    {71, 44, 122},  {59, 81, 139},  {44, 113, 142}, {33, 144, 141},
-      {39, 173, 129}, {92, 200, 99},  {170, 220, 50}, {253, 231, 37}};
+  static const double kStops[9][3] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},
+                                      {44, 113, 142}, {33, 144, 141}, {39, 173, 129},
+                                      {92, 200, 99},  {170, 220, 50}, {253, 231, 37}};
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 8.0;
   const int i = std::min(static_cast<int>(t), 7);
   const double f = t - i;
@@ -83,22 +83,25 @@ RgbImage RenderEsdfSlice(const Esdf& esdf, const SliceImageOptions& options) {
 
   // Overlays: 2-pixel lines between consecutive points, a square at the start.
   const auto to_pixel = [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector2d(margin + (p.x() - spec.origin_m.x()) / spec.resolution_m * scale,
-                           margin + map_h - (p.y() - spec.origin_m.y()) / spec.resolution_m * scale);
+    return Eigen::Vector2d(
+        margin + (p.x() - spec.origin_m.x()) / spec.resolution_m * scale,
+        margin + map_h - (p.y() - spec.origin_m.y()) / spec.resolution_m * scale);
   };
   for (const SliceOverlay& overlay : options.overlays) {
     for (size_t i = 0; i + 1 < overlay.polyline_m.size(); ++i) {
-      const Eigen::Vector2d a = to_pixel(overlay.polyline_m[i]), b = to_pixel(overlay.polyline_m[i + 1]);
+      const Eigen::Vector2d a = to_pixel(overlay.polyline_m[i]),
+                            b = to_pixel(overlay.polyline_m[i + 1]);
       const int steps = std::max(1, static_cast<int>(std::ceil((b - a).lpNorm<Eigen::Infinity>())));
       for (int k = 0; k <= steps; ++k) {
         const Eigen::Vector2d q = a + (b - a) * (static_cast<double>(k) / steps);
-        image.FillRect(static_cast<int>(std::floor(q.x())) - 1, static_cast<int>(std::floor(q.y())) - 1,
-                       2, 2, overlay.colour);
+        image.FillRect(static_cast<int>(std::floor(q.x())) - 1,
+                       static_cast<int>(std::floor(q.y())) - 1, 2, 2, overlay.colour);
       }
     }
     if (!overlay.polyline_m.empty()) {
       const Eigen::Vector2d s0 = to_pixel(overlay.polyline_m.front());
-      image.FillRect(static_cast<int>(s0.x()) - 3, static_cast<int>(s0.y()) - 3, 7, 7, overlay.colour);
+      image.FillRect(static_cast<int>(s0.x()) - 3, static_cast<int>(s0.y()) - 3, 7, 7,
+                     overlay.colour);
     }
   }
 

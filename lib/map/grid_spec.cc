@@ -27,8 +27,8 @@ void CheckBox(const Eigen::Vector3d& min_m, const Eigen::Vector3d& max_m) {
   for (int a = 0; a < 3; ++a) {
     if (!(max_m[a] > min_m[a])) {
       std::ostringstream msg;
-      msg << "bounds have no volume along " << "xyz"[a] << ": min " << min_m[a] << " m, max "
-          << max_m[a] << " m";
+      msg << "bounds have no volume along "
+          << "xyz"[a] << ": min " << min_m[a] << " m, max " << max_m[a] << " m";
       throw Error(msg.str());
     }
   }
@@ -105,8 +105,8 @@ void GridSpec::CheckMemoryBudget(double budget_bytes, const std::string& what) c
     std::ostringstream msg;
     msg.precision(3);
     msg << what << ": a grid of " << DimsString() << " voxels at " << resolution_m
-        << " m would need " << need / 1e9 << " GB, over the memory budget of "
-        << budget_bytes / 1e9 << " GB (raise it with --max-memory-gb or coarsen --resolution)";
+        << " m would need " << need / 1e9 << " GB, over the memory budget of " << budget_bytes / 1e9
+        << " GB (raise it with --max-memory-gb or coarsen --resolution)";
     throw Error(msg.str());
   }
 }

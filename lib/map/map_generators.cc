@@ -83,11 +83,12 @@ std::vector<Solid> Forest(const MapGeneratorOptions& o, const Eigen::Vector3d& s
 
 std::vector<Solid> Gate(const MapGeneratorOptions& o, std::map<std::string, std::string>* params) {
   const double hx = 0.5 * o.wall_thickness_m, w = 0.5 * o.size_m.y(), h = o.size_m.z();
-  const double g0 = o.gate_offset_m - 0.5 * o.gate_width_m, g1 = o.gate_offset_m + 0.5 * o.gate_width_m;
+  const double g0 = o.gate_offset_m - 0.5 * o.gate_width_m,
+               g1 = o.gate_offset_m + 0.5 * o.gate_width_m;
   std::vector<Solid> solids = {
-      Box({-hx, -w, 0.0}, {hx, g0, h}),                 // Left of the opening.
-      Box({-hx, g1, 0.0}, {hx, w, h}),                  // Right of the opening.
-      Box({-hx, g0, o.gate_height_m}, {hx, g1, h}),     // Above it.
+      Box({-hx, -w, 0.0}, {hx, g0, h}),              // Left of the opening.
+      Box({-hx, g1, 0.0}, {hx, w, h}),               // Right of the opening.
+      Box({-hx, g0, o.gate_height_m}, {hx, g1, h}),  // Above it.
   };
   (*params)["gate_width"] = Num(o.gate_width_m);
   (*params)["gate_height"] = Num(o.gate_height_m);
@@ -140,10 +141,14 @@ MapKind ParseMapKind(const std::string& name) {
 
 std::string MapKindName(MapKind kind) {
   switch (kind) {
-    case MapKind::kForest: return "forest";
-    case MapKind::kGate: return "gate";
-    case MapKind::kRing: return "ring";
-    case MapKind::kGap: return "gap";
+    case MapKind::kForest:
+      return "forest";
+    case MapKind::kGate:
+      return "gate";
+    case MapKind::kRing:
+      return "ring";
+    case MapKind::kGap:
+      return "gap";
   }
   return "";
 }
@@ -160,7 +165,8 @@ bool MapGeneratorOptions::IsValid(MapKind kind, std::string* error) const {
     msg << "density must be between 0 and 10 obstacles per m^2, got " << density_per_m2;
   } else if (kind == MapKind::kForest &&
              (!positive(min_radius_m) || !(max_radius_m >= min_radius_m) ||
-              !std::isfinite(max_radius_m) || 2 * max_radius_m >= std::min(size_m.x(), size_m.y()))) {
+              !std::isfinite(max_radius_m) ||
+              2 * max_radius_m >= std::min(size_m.x(), size_m.y()))) {
     msg << "pillar radii must satisfy 0 < min <= max < half the footprint's width";
   } else if (kind == MapKind::kForest && (!std::isfinite(min_gap_m) || min_gap_m < 0.0 ||
                                           !std::isfinite(clear_radius_m) || clear_radius_m < 0.0)) {
@@ -172,8 +178,9 @@ bool MapGeneratorOptions::IsValid(MapKind kind, std::string* error) const {
   } else if (kind == MapKind::kRing &&
              (!positive(ring_tube_radius_m) || !(ring_radius_m > ring_tube_radius_m))) {
     msg << "ring radius must exceed its tube radius, both positive";
-  } else if (kind == MapKind::kGap && (!positive(block_size_m.x()) || !positive(block_size_m.y()) ||
-                                       !std::isfinite(block_distance_m) || block_distance_m < 0.0)) {
+  } else if (kind == MapKind::kGap &&
+             (!positive(block_size_m.x()) || !positive(block_size_m.y()) ||
+              !std::isfinite(block_distance_m) || block_distance_m < 0.0)) {
     msg << "gap block size must be positive and its distance zero or positive";
   } else {
     return true;
@@ -189,10 +196,10 @@ GeneratedMap GenerateMap(MapKind kind, const MapGeneratorOptions& o,
   const Eigen::Vector3d lo(-0.5 * o.size_m.x(), -0.5 * o.size_m.y(), 0.0);
   const Eigen::Vector3d hi(0.5 * o.size_m.x(), 0.5 * o.size_m.y(), o.size_m.z());
   const double z_fly = std::min(1.0, 0.5 * o.size_m.z());
-  const Eigen::Vector3d start = o.start_m.allFinite() ? o.start_m
-                                                      : Eigen::Vector3d(lo.x() + 1.0, 0.0, z_fly);
-  const Eigen::Vector3d goal = o.goal_m.allFinite() ? o.goal_m
-                                                    : Eigen::Vector3d(hi.x() - 1.0, 0.0, z_fly);
+  const Eigen::Vector3d start =
+      o.start_m.allFinite() ? o.start_m : Eigen::Vector3d(lo.x() + 1.0, 0.0, z_fly);
+  const Eigen::Vector3d goal =
+      o.goal_m.allFinite() ? o.goal_m : Eigen::Vector3d(hi.x() - 1.0, 0.0, z_fly);
   const Eigen::AlignedBox3d world(lo, hi);
   if (!world.contains(start) || !world.contains(goal)) {
     throw Error(MapKindName(kind) + ": start and goal must lie inside the map");
@@ -204,10 +211,18 @@ GeneratedMap GenerateMap(MapKind kind, const MapGeneratorOptions& o,
   s.generator["seed"] = std::to_string(o.seed);
   std::vector<Solid> solids;
   switch (kind) {
-    case MapKind::kForest: solids = Forest(o, start, goal, &s.generator); break;
-    case MapKind::kGate: solids = Gate(o, &s.generator); break;
-    case MapKind::kRing: solids = Ring(o, start, &s.generator); break;
-    case MapKind::kGap: solids = Gap(o, &s.generator); break;
+    case MapKind::kForest:
+      solids = Forest(o, start, goal, &s.generator);
+      break;
+    case MapKind::kGate:
+      solids = Gate(o, &s.generator);
+      break;
+    case MapKind::kRing:
+      solids = Ring(o, start, &s.generator);
+      break;
+    case MapKind::kGap:
+      solids = Gap(o, &s.generator);
+      break;
   }
   out.obstacles = static_cast<int>(solids.size());
 
@@ -215,7 +230,8 @@ GeneratedMap GenerateMap(MapKind kind, const MapGeneratorOptions& o,
   std::vector<uint8_t> inside(spec.NumVoxels(), 0);
   for (const Solid& solid : solids) {
     const Eigen::Vector3i vlo = spec.VoxelOf(solid.min_m).cwiseMax(0);
-    const Eigen::Vector3i vhi = spec.VoxelOf(solid.max_m).cwiseMin(spec.dims - Eigen::Vector3i::Ones());
+    const Eigen::Vector3i vhi =
+        spec.VoxelOf(solid.max_m).cwiseMin(spec.dims - Eigen::Vector3i::Ones());
     for (int k = vlo.z(); k <= vhi.z(); ++k)
       for (int j = vlo.y(); j <= vhi.y(); ++j)
         for (int i = vlo.x(); i <= vhi.x(); ++i) {

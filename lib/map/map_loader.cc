@@ -19,7 +19,8 @@ constexpr double kDefaultResolutionM = 0.1;
 
 std::string LowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -59,7 +60,8 @@ LoadedMap LoadMap(const std::string& path, const MapLoadOptions& options_in) {
     if (!options.bounds) options.bounds = result.scenario->bounds;
     if (!options.resolution_m) options.resolution_m = result.scenario->resolution_m;
     const std::string inner = LowerExtension(map_path);
-    if (inner == ".yaml" || inner == ".yml") throw Error(path + ": the map of a scenario cannot be a scenario");
+    if (inner == ".yaml" || inner == ".yml")
+      throw Error(path + ": the map of a scenario cannot be a scenario");
   }
 
   const std::string map_ext = LowerExtension(map_path);

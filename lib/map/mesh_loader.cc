@@ -1,10 +1,10 @@
 #include "eva/map/mesh_loader.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <filesystem>
 #include <fstream>
 
@@ -18,7 +18,8 @@ namespace {
 // PLY headers are checked before assimp sees them.
 void CheckPlyHeader(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext != ".ply") return;
   std::ifstream in(path, std::ios::binary);
   std::string line;

@@ -49,7 +49,8 @@ RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, OccupancyGrid* gri
       const double umin = (box.min()[a] - spec.origin_m[a]) / spec.resolution_m - 0.5;
       const double umax = (box.max()[a] - spec.origin_m[a]) / spec.resolution_m - 0.5;
       lo[a] = std::max(0, static_cast<int>(std::ceil(std::clamp(umin, -1e9, 1e9))));
-      hi[a] = std::min(spec.dims[a] - 1, static_cast<int>(std::ceil(std::clamp(umax, -1e9, 1e9))) - 1);
+      hi[a] =
+          std::min(spec.dims[a] - 1, static_cast<int>(std::ceil(std::clamp(umax, -1e9, 1e9))) - 1);
     }
     if ((lo.array() > hi.array()).any()) {
       ++summary.boxes_outside;

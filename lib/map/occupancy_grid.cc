@@ -10,8 +10,8 @@ namespace eva {
 OccupancyGrid::OccupancyGrid(const GridSpec& spec) : spec_(spec), cells_(spec.NumVoxels(), 0) {}
 
 int64_t OccupancyGrid::CountOccupied() const {
-  return static_cast<int64_t>(std::count_if(cells_.begin(), cells_.end(),
-                                            [](uint8_t c) { return c != 0; }));
+  return static_cast<int64_t>(
+      std::count_if(cells_.begin(), cells_.end(), [](uint8_t c) { return c != 0; }));
 }
 
 int64_t OccupancyGrid::Inflate(double radius_m) {

@@ -64,7 +64,7 @@ OctomapHeader ReadHeader(const std::string& path, const std::string& magic) {
 }  // namespace
 
 std::vector<Eigen::AlignedBox3d> ReadOctomapOccupiedBoxes(const std::string& path,
-                                                         OctomapReadSummary* summary) {
+                                                          OctomapReadSummary* summary) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
   const auto size = std::filesystem::file_size(path, ec);

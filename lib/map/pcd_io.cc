@@ -24,29 +24,67 @@ namespace {
 // Reads one scalar field of PCL type `datatype` as a double.
 double ReadScalar(const uint8_t* p, uint8_t datatype) {
   switch (datatype) {
-    case pcl::PCLPointField::INT8: { int8_t v; std::memcpy(&v, p, 1); return v; }
-    case pcl::PCLPointField::UINT8: { uint8_t v; std::memcpy(&v, p, 1); return v; }
-    case pcl::PCLPointField::INT16: { int16_t v; std::memcpy(&v, p, 2); return v; }
-    case pcl::PCLPointField::UINT16: { uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case pcl::PCLPointField::INT32: { int32_t v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::UINT32: { uint32_t v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::FLOAT64: { double v; std::memcpy(&v, p, 8); return v; }
-    default: return std::nan("");
+    case pcl::PCLPointField::INT8: {
+      int8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case pcl::PCLPointField::UINT8: {
+      uint8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case pcl::PCLPointField::INT16: {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::UINT16: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::INT32: {
+      int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::UINT32: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::FLOAT32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::FLOAT64: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
+    default:
+      return std::nan("");
   }
 }
 
 size_t ScalarSize(uint8_t datatype) {
   switch (datatype) {
     case pcl::PCLPointField::INT8:
-    case pcl::PCLPointField::UINT8: return 1;
+    case pcl::PCLPointField::UINT8:
+      return 1;
     case pcl::PCLPointField::INT16:
-    case pcl::PCLPointField::UINT16: return 2;
+    case pcl::PCLPointField::UINT16:
+      return 2;
     case pcl::PCLPointField::INT32:
     case pcl::PCLPointField::UINT32:
-    case pcl::PCLPointField::FLOAT32: return 4;
-    case pcl::PCLPointField::FLOAT64: return 8;
-    default: return 0;
+    case pcl::PCLPointField::FLOAT32:
+      return 4;
+    case pcl::PCLPointField::FLOAT64:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -90,8 +128,8 @@ PcdLayout CheckPcdFile(const std::string& path, uint64_t file_size) {
     words >> key;
     std::vector<std::string> values;
     while (words >> word) values.push_back(word);
-    static const char* kKeys[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT",
-                                  "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    static const char* kKeys[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
+                                  "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
     if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
       throw Error(path + ":" + std::to_string(number) + ": not a PCD header line: '" +
                   line.substr(0, 60) + "'");
@@ -104,39 +142,46 @@ PcdLayout CheckPcdFile(const std::string& path, uint64_t file_size) {
   }
   if (!have_data) throw Error(path + ": not a PCD file (no DATA line in the header)");
   for (const char* key : {"FIELDS", "SIZE", "TYPE", "WIDTH"}) {
-    if (header[key].empty()) throw Error(path + ": PCD header has no " + std::string(key) + " line");
+    if (header[key].empty())
+      throw Error(path + ": PCD header has no " + std::string(key) + " line");
   }
   const size_t fields = header["FIELDS"].size();
   std::vector<std::string> counts = header["COUNT"];
   if (counts.empty()) counts.assign(fields, "1");
-  if (header["SIZE"].size() != fields || header["TYPE"].size() != fields || counts.size() != fields) {
-    throw Error(path + ": PCD header: FIELDS, SIZE, TYPE and COUNT list different numbers of entries");
+  if (header["SIZE"].size() != fields || header["TYPE"].size() != fields ||
+      counts.size() != fields) {
+    throw Error(path +
+                ": PCD header: FIELDS, SIZE, TYPE and COUNT list different numbers of entries");
   }
   int64_t step = 0;
   for (size_t i = 0; i < fields; ++i) {
     const int64_t size = ParseCount(path, "SIZE", header["SIZE"][i]);
     const std::string& type = header["TYPE"][i];
-    const bool ok = (type == "F" && (size == 4 || size == 8)) ||
-                    ((type == "I" || type == "U") && (size == 1 || size == 2 || size == 4 || size == 8));
-    if (!ok) throw Error(path + ": PCD header: field '" + header["FIELDS"][i] + "' has TYPE " + type +
-                         " with SIZE " + header["SIZE"][i]);
+    const bool ok =
+        (type == "F" && (size == 4 || size == 8)) ||
+        ((type == "I" || type == "U") && (size == 1 || size == 2 || size == 4 || size == 8));
+    if (!ok)
+      throw Error(path + ": PCD header: field '" + header["FIELDS"][i] + "' has TYPE " + type +
+                  " with SIZE " + header["SIZE"][i]);
     const int64_t count = ParseCount(path, "COUNT", counts[i]);
     if (count < 1 || count > 100000) throw Error(path + ": PCD header: COUNT out of range");
     step += size * count;
   }
   const int64_t width = ParseCount(path, "WIDTH", header["WIDTH"][0]);
-  const int64_t height = header["HEIGHT"].empty() ? 1 : ParseCount(path, "HEIGHT", header["HEIGHT"][0]);
+  const int64_t height =
+      header["HEIGHT"].empty() ? 1 : ParseCount(path, "HEIGHT", header["HEIGHT"][0]);
   PcdLayout layout;
   layout.points = width * height;
-  if (!header["POINTS"].empty() && ParseCount(path, "POINTS", header["POINTS"][0]) != layout.points) {
+  if (!header["POINTS"].empty() &&
+      ParseCount(path, "POINTS", header["POINTS"][0]) != layout.points) {
     throw Error(path + ": PCD header: POINTS differs from WIDTH x HEIGHT");
   }
   layout.encoding = header["DATA"].empty() ? "" : header["DATA"][0];
   const uint64_t data = static_cast<uint64_t>(layout.points) * static_cast<uint64_t>(step);
   if (layout.encoding == "binary") {
     if (data_offset + data > file_size) {
-      throw Error(path + ": PCD data truncated: " + std::to_string(layout.points) + " points need " +
-                  std::to_string(data) + " bytes, the file holds " +
+      throw Error(path + ": PCD data truncated: " + std::to_string(layout.points) +
+                  " points need " + std::to_string(data) + " bytes, the file holds " +
                   std::to_string(file_size - std::min(file_size, data_offset)));
     }
   } else if (layout.encoding == "binary_compressed") {

@@ -98,7 +98,8 @@ Scenario ReadScenario(const std::string& path) {
   }
   if (const YAML::Node g = root["generator"]) {
     if (!g.IsMap()) throw Error(Where(path, g, "generator") + " must be a mapping");
-    for (const auto& kv : g) s.generator[kv.first.as<std::string>()] = kv.second.as<std::string>("");
+    for (const auto& kv : g)
+      s.generator[kv.first.as<std::string>()] = kv.second.as<std::string>("");
   }
   return s;
 }

@@ -12,8 +12,8 @@ namespace {
 bool Separates(const Eigen::Vector3d& axis, const Eigen::Vector3d& v0, const Eigen::Vector3d& v1,
                const Eigen::Vector3d& v2, const Eigen::Vector3d& half) {
   const double p0 = axis.dot(v0), p1 = axis.dot(v1), p2 = axis.dot(v2);
-  const double r = half.x() * std::abs(axis.x()) + half.y() * std::abs(axis.y()) +
-                   half.z() * std::abs(axis.z());
+  const double r =
+      half.x() * std::abs(axis.x()) + half.y() * std::abs(axis.y()) + half.z() * std::abs(axis.z());
   // A tiny relative tolerance keeps touching contacts overlapping despite
   // rounding (e.g. a face lying exactly on a voxel face).
   const double tol = 1e-12 * (r + std::abs(p0) + std::abs(p1) + std::abs(p2));

@@ -40,11 +40,16 @@ std::string Point(const Eigen::Vector3d& p) {
 
 bool AStarOptions::IsValid(std::string* error) const {
   std::string e;
-  if (!std::isfinite(clearance_m)) e = "clearance must be finite";
-  else if (max_expansions <= 0) e = "max expansions must be positive";
-  else if (!(heuristic_weight >= 1.0) || !std::isfinite(heuristic_weight)) e = "heuristic weight must be at least 1";
-  else if (!(max_time_s > 0.0)) e = "max time must be positive";
-  else if (min_z_m && max_z_m && !(*max_z_m > *min_z_m)) e = "height band is empty";
+  if (!std::isfinite(clearance_m))
+    e = "clearance must be finite";
+  else if (max_expansions <= 0)
+    e = "max expansions must be positive";
+  else if (!(heuristic_weight >= 1.0) || !std::isfinite(heuristic_weight))
+    e = "heuristic weight must be at least 1";
+  else if (!(max_time_s > 0.0))
+    e = "max time must be positive";
+  else if (min_z_m && max_z_m && !(*max_z_m > *min_z_m))
+    e = "height band is empty";
   if (e.empty()) return true;
   if (error != nullptr) *error = e;
   return false;
@@ -52,14 +57,22 @@ bool AStarOptions::IsValid(std::string* error) const {
 
 std::string AStarStatusName(AStarStatus status) {
   switch (status) {
-    case AStarStatus::kSuccess: return "success";
-    case AStarStatus::kStartOutsideMap: return "start_outside_map";
-    case AStarStatus::kGoalOutsideMap: return "goal_outside_map";
-    case AStarStatus::kStartBlocked: return "start_blocked";
-    case AStarStatus::kGoalBlocked: return "goal_blocked";
-    case AStarStatus::kNoPath: return "no_path";
-    case AStarStatus::kExpansionLimit: return "expansion_limit";
-    case AStarStatus::kTimeLimit: return "time_limit";
+    case AStarStatus::kSuccess:
+      return "success";
+    case AStarStatus::kStartOutsideMap:
+      return "start_outside_map";
+    case AStarStatus::kGoalOutsideMap:
+      return "goal_outside_map";
+    case AStarStatus::kStartBlocked:
+      return "start_blocked";
+    case AStarStatus::kGoalBlocked:
+      return "goal_blocked";
+    case AStarStatus::kNoPath:
+      return "no_path";
+    case AStarStatus::kExpansionLimit:
+      return "expansion_limit";
+    case AStarStatus::kTimeLimit:
+      return "time_limit";
   }
   return "unknown";
 }
@@ -214,7 +227,8 @@ AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vect
   for (int64_t i = goal_index; i >= 0; i = parent_[i]) path->push_back(unpadded(i));
   std::reverse(path->begin(), path->end());
   for (size_t i = 1; i < path->size(); ++i) {
-    summary.path_length_m += ((*path)[i] - (*path)[i - 1]).cast<double>().norm() * spec.resolution_m;
+    summary.path_length_m +=
+        ((*path)[i] - (*path)[i - 1]).cast<double>().norm() * spec.resolution_m;
   }
   summary.status = AStarStatus::kSuccess;
   summary.message = "found a path of " + std::to_string(path->size()) + " voxels";

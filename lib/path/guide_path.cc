@@ -77,14 +77,16 @@ GuidePath MakeGuidePath(const Esdf& esdf, const std::vector<Eigen::Vector3i>& ce
     cumulative.push_back(cumulative.back() + (guide.vertices[i] - guide.vertices[i - 1]).norm());
   }
   guide.length_m = cumulative.back();
-  const int intervals = std::max(1, static_cast<int>(std::ceil(guide.length_m / options.spacing_m - 1e-9)));
+  const int intervals =
+      std::max(1, static_cast<int>(std::ceil(guide.length_m / options.spacing_m - 1e-9)));
   guide.points.push_back(start_m);
   if (guide.length_m == 0.0) return guide;  // Start and goal coincide: one point.
   size_t segment = 1;
   for (int k = 1; k < intervals; ++k) {
     const double s = guide.length_m * k / intervals;
     while (segment + 1 < cumulative.size() && cumulative[segment] < s) ++segment;
-    const double t = (s - cumulative[segment - 1]) / (cumulative[segment] - cumulative[segment - 1]);
+    const double t =
+        (s - cumulative[segment - 1]) / (cumulative[segment] - cumulative[segment - 1]);
     guide.points.push_back(guide.vertices[segment - 1] +
                            t * (guide.vertices[segment] - guide.vertices[segment - 1]));
   }

@@ -6,7 +6,8 @@
 
 namespace eva::internal {
 
-CollisionResidual::CollisionResidual(const EsdfInterpolator* esdf, double threshold_m, double weight)
+CollisionResidual::CollisionResidual(const EsdfInterpolator* esdf, double threshold_m,
+                                     double weight)
     : esdf_(esdf), threshold_m_(threshold_m), sqrt_weight_(std::sqrt(weight)) {}
 
 bool CollisionResidual::Evaluate(double const* const* parameters, double* residuals,

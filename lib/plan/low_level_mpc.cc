@@ -29,12 +29,17 @@ double TermCost(ceres::Problem* problem, const std::vector<ceres::ResidualBlockI
 bool LowLevelMpcOptions::IsValid(std::string* error) const {
   std::string e;
   const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) e = "dt must be positive";
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s))
+    e = "dt must be positive";
   else if (!non_negative(similarity_weight) || !non_negative(collision_weight) ||
-           !non_negative(smoothness_weight)) e = "weights must be zero or positive";
-  else if (!std::isfinite(collision_threshold_m)) e = "collision threshold must be finite";
-  else if (max_iterations <= 0) e = "max iterations must be positive";
-  else if (!(max_time_s > 0.0)) e = "max time must be positive";
+           !non_negative(smoothness_weight))
+    e = "weights must be zero or positive";
+  else if (!std::isfinite(collision_threshold_m))
+    e = "collision threshold must be finite";
+  else if (max_iterations <= 0)
+    e = "max iterations must be positive";
+  else if (!(max_time_s > 0.0))
+    e = "max time must be positive";
   if (e.empty()) return true;
   if (error != nullptr) *error = "Low-level MPC: " + e;
   return false;
@@ -44,16 +49,15 @@ std::string LowLevelMpcSummary::BriefReport() const {
   std::ostringstream s;
   s.precision(4);
   s << "Low-level MPC: M = " << horizon << ", " << iterations << " iterations, cost "
-    << initial_cost << " -> " << final_cost << " (similarity " << similarity_cost
-    << ", collision " << collision_cost << ", smoothness " << smoothness_cost << "), "
-    << solve_ms << " ms, " << termination;
+    << initial_cost << " -> " << final_cost << " (similarity " << similarity_cost << ", collision "
+    << collision_cost << ", smoothness " << smoothness_cost << "), " << solve_ms << " ms, "
+    << termination;
   return s.str();
 }
 
 ReferenceTrajectory SolveLowLevelMpc(const EsdfInterpolator& esdf,
                                      const std::vector<Eigen::Vector3d>& guide_points,
-                                     const LowLevelMpcOptions& options,
-                                     LowLevelMpcSummary* summary,
+                                     const LowLevelMpcOptions& options, LowLevelMpcSummary* summary,
                                      const std::vector<Eigen::Vector3d>* initial_guess) {
   std::string error;
   if (!options.IsValid(&error)) throw Error(error);

@@ -40,7 +40,8 @@ const ReferencePlannerOptions& Validated(const ReferencePlannerOptions& options)
 ReferencePlanner::ReferencePlanner(const Esdf& esdf, const ReferencePlannerOptions& options)
     : esdf_(&esdf), options_(Validated(options)), search_(esdf, options.astar) {}
 
-ReferencePlan ReferencePlanner::Plan(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m) {
+ReferencePlan ReferencePlanner::Plan(const Eigen::Vector3d& start_m,
+                                     const Eigen::Vector3d& goal_m) {
   const auto t0 = std::chrono::steady_clock::now();
   ReferencePlan plan;
   plan.astar = search_.Find(start_m, goal_m, &plan.cells);

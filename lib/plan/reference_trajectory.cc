@@ -10,7 +10,8 @@ namespace eva {
 ReferenceTrajectory::ReferenceTrajectory(std::vector<Eigen::Vector3d> knots_m, double dt_s)
     : knots_(std::move(knots_m)), dt_s_(dt_s) {
   if (knots_.empty()) throw Error("reference trajectory: no knots");
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) throw Error("reference trajectory: dt must be positive");
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s))
+    throw Error("reference trajectory: dt must be positive");
 }
 
 Eigen::Vector3d ReferenceTrajectory::Position(double theta_s) const {

@@ -34,8 +34,8 @@ const eva::OccupancyGrid& Grid(const std::string& name) {
   if (name == "forest") {
     eva::MapGeneratorOptions o;
     const eva::GeneratedMap map = eva::GenerateMap(eva::MapKind::kForest, o, "forest.pcd");
-    grid = eva::OccupancyGrid(eva::GridSpec::FromBounds(map.scenario.bounds->min(),
-                                                        map.scenario.bounds->max(), 0.1));
+    grid = eva::OccupancyGrid(
+        eva::GridSpec::FromBounds(map.scenario.bounds->min(), map.scenario.bounds->max(), 0.1));
     eva::ObstacleGeometry g;
     g.points = map.points;
     eva::Rasterize(g, &grid);
@@ -47,8 +47,9 @@ const eva::OccupancyGrid& Grid(const std::string& name) {
 }
 
 void SetVoxelCounters(benchmark::State& state, const eva::OccupancyGrid& grid) {
-  state.counters["Mvoxels/s"] = benchmark::Counter(
-      static_cast<double>(grid.spec().NumVoxels()) / 1e6, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["Mvoxels/s"] =
+      benchmark::Counter(static_cast<double>(grid.spec().NumVoxels()) / 1e6,
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_EvaSignedEsdf(benchmark::State& state, const std::string& name) {
@@ -100,7 +101,8 @@ void BM_Query(benchmark::State& state, eva::Interpolation interpolation, bool al
   std::uniform_real_distribution<double> ux(-19.5, 19.5), uy(-2.3, 2.3), uz(0.2, 2.8);
   std::vector<Eigen::Vector3d> points(4096);
   for (size_t k = 0; k < points.size(); ++k) {
-    points[k] = along_path ? Eigen::Vector3d(-19.5 + 0.05 * (k % 780), std::sin(0.01 * k), 1.0 + 0.3 * std::cos(0.013 * k))
+    points[k] = along_path ? Eigen::Vector3d(-19.5 + 0.05 * (k % 780), std::sin(0.01 * k),
+                                             1.0 + 0.3 * std::cos(0.013 * k))
                            : Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
   }
   size_t i = 0;
@@ -115,8 +117,8 @@ class RecordingReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
-      seconds_[r.benchmark_name()] = r.GetAdjustedRealTime() /
-                                     benchmark::GetTimeUnitMultiplier(r.time_unit);
+      seconds_[r.benchmark_name()] =
+          r.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -151,8 +153,10 @@ int main(int argc, char** argv) {
     const double edt_s = reporter.Seconds("BM_DynamicEdt3d/" + name);
     if (eva_s <= 0.0 || edt_s <= 0.0) continue;
     const double voxels = static_cast<double>(Grid(name).spec().NumVoxels());
-    std::printf("%-13s eva signed %6.1f Mvoxels/s, DynamicEDT3D unsigned %6.1f Mvoxels/s: eva is %.1fx faster\n",
-                name.c_str(), voxels / eva_s / 1e6, voxels / edt_s / 1e6, edt_s / eva_s);
+    std::printf(
+        "%-13s eva signed %6.1f Mvoxels/s, DynamicEDT3D unsigned %6.1f Mvoxels/s: eva is %.1fx "
+        "faster\n",
+        name.c_str(), voxels / eva_s / 1e6, voxels / edt_s / 1e6, edt_s / eva_s);
   }
   benchmark::Shutdown();
   return 0;

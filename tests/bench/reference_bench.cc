@@ -31,8 +31,8 @@ const Forest& GetForest(double density) {
   eva::MapGeneratorOptions o;
   o.density_per_m2 = density;
   const eva::GeneratedMap map = eva::GenerateMap(eva::MapKind::kForest, o, "forest.pcd");
-  eva::OccupancyGrid grid(eva::GridSpec::FromBounds(map.scenario.bounds->min(),
-                                                    map.scenario.bounds->max(), 0.1));
+  eva::OccupancyGrid grid(
+      eva::GridSpec::FromBounds(map.scenario.bounds->min(), map.scenario.bounds->max(), 0.1));
   eva::ObstacleGeometry g;
   g.points = map.points;
   eva::Rasterize(g, &grid);
@@ -65,13 +65,19 @@ void BM_Reference(benchmark::State& state, double density, double heuristic_weig
 
 }  // namespace
 
-#define EVA_REFERENCE_BENCH(density, name)                                                 \
-  BENCHMARK_CAPTURE(BM_Reference, name##_optimal_astar_38m, density, 1.0, 0.0)              \
-      ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);         \
-  BENCHMARK_CAPTURE(BM_Reference, name##_weighted_astar_38m, density, 2.0, 0.0)             \
-      ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);         \
-  BENCHMARK_CAPTURE(BM_Reference, name##_weighted_astar_local_10m, density, 2.0, 10.0)      \
-      ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)
+#define EVA_REFERENCE_BENCH(density, name)                                             \
+  BENCHMARK_CAPTURE(BM_Reference, name##_optimal_astar_38m, density, 1.0, 0.0)         \
+      ->Unit(benchmark::kMillisecond)                                                  \
+      ->Repetitions(5)                                                                 \
+      ->ReportAggregatesOnly(true);                                                    \
+  BENCHMARK_CAPTURE(BM_Reference, name##_weighted_astar_38m, density, 2.0, 0.0)        \
+      ->Unit(benchmark::kMillisecond)                                                  \
+      ->Repetitions(5)                                                                 \
+      ->ReportAggregatesOnly(true);                                                    \
+  BENCHMARK_CAPTURE(BM_Reference, name##_weighted_astar_local_10m, density, 2.0, 10.0) \
+      ->Unit(benchmark::kMillisecond)                                                  \
+      ->Repetitions(5)                                                                 \
+      ->ReportAggregatesOnly(true)
 
 EVA_REFERENCE_BENCH(0.04, d004);
 EVA_REFERENCE_BENCH(0.16, d016);

@@ -44,7 +44,8 @@ struct DistanceSample {
 
 class EsdfInterpolator {
  public:
-  explicit EsdfInterpolator(const Esdf& esdf, Interpolation interpolation = Interpolation::kTricubic)
+  explicit EsdfInterpolator(const Esdf& esdf,
+                            Interpolation interpolation = Interpolation::kTricubic)
       : esdf_(&esdf), interpolation_(interpolation) {}
 
   DistanceSample Evaluate(const Eigen::Vector3d& p_m) const;

@@ -52,19 +52,19 @@ struct MapGeneratorOptions {
   // Free space between any two pillars: 0.8 m leaves room for the default
   // planner (0.1 m inflation on each side plus 0.3 m A* clearance on each).
   double min_gap_m = 0.8;
-  double clear_radius_m = 1.5;   // No pillar within this horizontal distance of start/goal.
+  double clear_radius_m = 1.5;  // No pillar within this horizontal distance of start/goal.
   // gate
   double gate_width_m = 1.0;
   double gate_height_m = 2.0;
-  double gate_offset_m = 0.0;    // y of the opening's centre.
+  double gate_offset_m = 0.0;  // y of the opening's centre.
   double wall_thickness_m = 0.2;
   // ring
-  double ring_radius_m = 0.8;       // From the ring's centre to the tube's centre.
+  double ring_radius_m = 0.8;  // From the ring's centre to the tube's centre.
   double ring_tube_radius_m = 0.15;
   // gap
-  double gap_width_m = 1.0;        // Passable with the default inflation and A* clearance.
-  double gap_offset_m = 1.0;        // y of the gap's centre.
-  double block_distance_m = 1.5;    // From the wall to the block's near face.
+  double gap_width_m = 1.0;                // Passable with the default inflation and A* clearance.
+  double gap_offset_m = 1.0;               // y of the gap's centre.
+  double block_distance_m = 1.5;           // From the wall to the block's near face.
   Eigen::Vector2d block_size_m{1.0, 2.0};  // Along x and y.
 
   bool IsValid(MapKind kind, std::string* error) const;

@@ -41,13 +41,13 @@ struct MapLoadOptions {
 };
 
 struct MapLoadSummary {
-  std::string path;    // The map file read (for a scenario, its map).
-  std::string format;  // "pcd", "octomap", "mesh".
+  std::string path;            // The map file read (for a scenario, its map).
+  std::string format;          // "pcd", "octomap", "mesh".
   int64_t points = 0;          // Obstacle primitives read: points, leaves or triangles.
   int64_t skipped_points = 0;  // Non-finite points skipped (PCD).
   int64_t outside_bounds = 0;  // Primitives dropped because they lie outside the bounds.
   int64_t occupied_before_inflation = 0;
-  int64_t filled_voxels = 0;  // Marked by fill_closed_meshes.
+  int64_t filled_voxels = 0;         // Marked by fill_closed_meshes.
   double source_resolution_m = 0.0;  // OctoMap: the tree's resolution.
   double load_ms = 0.0;              // Reading, rasterizing and inflating.
 };

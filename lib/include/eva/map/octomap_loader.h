@@ -16,14 +16,14 @@
 namespace eva {
 
 struct OctomapReadSummary {
-  std::string tree_type;       // "OcTree" (also for .bt files) or the .ot tree's type.
-  double resolution_m = 0.0;   // Finest voxel size of the tree.
-  int64_t nodes = 0;           // All nodes of the tree.
+  std::string tree_type;      // "OcTree" (also for .bt files) or the .ot tree's type.
+  double resolution_m = 0.0;  // Finest voxel size of the tree.
+  int64_t nodes = 0;          // All nodes of the tree.
   int64_t occupied_leaves = 0;
   int64_t free_leaves = 0;
 };
 
 std::vector<Eigen::AlignedBox3d> ReadOctomapOccupiedBoxes(const std::string& path,
-                                                         OctomapReadSummary* summary);
+                                                          OctomapReadSummary* summary);
 
 }  // namespace eva

@@ -28,7 +28,7 @@ struct Scenario {
   Eigen::Vector3d start_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal_m = Eigen::Vector3d::Zero();
   std::map<std::string, std::string> generator;  // Key -> value, as written.
-  std::string source_path;  // The YAML file it was read from (empty if none).
+  std::string source_path;                       // The YAML file it was read from (empty if none).
 
   // The map's path, resolved against the folder of source_path.
   std::string MapPath() const;

@@ -22,9 +22,9 @@
 namespace eva {
 
 struct AStarOptions {
-  double clearance_m = 0.3;          // Voxels closer than this to obstacles are blocked.
-  std::optional<double> min_z_m;     // Height band: voxel centres below are blocked.
-  std::optional<double> max_z_m;     // Voxel centres above are blocked.
+  double clearance_m = 0.3;       // Voxels closer than this to obstacles are blocked.
+  std::optional<double> min_z_m;  // Height band: voxel centres below are blocked.
+  std::optional<double> max_z_m;  // Voxel centres above are blocked.
   // f = g + weight h. 1 (default): optimal paths. Above 1 (weighted A*):
   // paths at most `weight` times longer than the shortest, found with far
   // fewer expansions.
@@ -41,7 +41,7 @@ enum class AStarStatus {
   kGoalOutsideMap,
   kStartBlocked,
   kGoalBlocked,
-  kNoPath,            // The reachable free space was exhausted.
+  kNoPath,  // The reachable free space was exhausted.
   kExpansionLimit,
   kTimeLimit,
 };
@@ -50,7 +50,7 @@ std::string AStarStatusName(AStarStatus status);
 
 struct AStarSummary {
   AStarStatus status = AStarStatus::kNoPath;
-  std::string message;       // One sentence; names the start or goal when it is at fault.
+  std::string message;  // One sentence; names the start or goal when it is at fault.
   int64_t expansions = 0;
   double time_ms = 0.0;
   double path_length_m = 0.0;  // Along the voxel centres.

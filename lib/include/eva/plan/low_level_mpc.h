@@ -38,7 +38,7 @@ struct LowLevelMpcOptions {
 };
 
 struct LowLevelMpcSummary {
-  int horizon = 0;          // M.
+  int horizon = 0;  // M.
   int iterations = 0;
   // Costs in the paper's units (the weighted sums kappa J, not Ceres' 1/2 r^2).
   double initial_cost = 0.0;
@@ -59,8 +59,7 @@ struct LowLevelMpcSummary {
 // points or a guess of the wrong size.
 ReferenceTrajectory SolveLowLevelMpc(const EsdfInterpolator& esdf,
                                      const std::vector<Eigen::Vector3d>& guide_points,
-                                     const LowLevelMpcOptions& options,
-                                     LowLevelMpcSummary* summary,
+                                     const LowLevelMpcOptions& options, LowLevelMpcSummary* summary,
                                      const std::vector<Eigen::Vector3d>* initial_guess = nullptr);
 
 }  // namespace eva

@@ -49,11 +49,11 @@ struct ReferencePlan {
   std::vector<Eigen::Vector3i> cells;  // The A* voxel path.
   GuidePath guide;
   LowLevelMpcSummary mpc;
-  ReferenceTrajectory reference;       // Empty unless astar.ok().
+  ReferenceTrajectory reference;  // Empty unless astar.ok().
   double guide_min_clearance_m = 0.0;
   double reference_min_clearance_m = 0.0;
-  int clearance_retries = 0;        // Re-solves with a heavier collision weight.
-  bool clearance_reached = false;   // reference_min_clearance_m >= reference_clearance_m.
+  int clearance_retries = 0;       // Re-solves with a heavier collision weight.
+  bool clearance_reached = false;  // reference_min_clearance_m >= reference_clearance_m.
   double total_ms = 0.0;
 
   bool ok() const { return astar.ok(); }
