@@ -1,6 +1,7 @@
 #include "eva/map/octomap_loader.h"
 
 #include <gtest/gtest.h>
+#include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
 
 #include <filesystem>
@@ -76,6 +77,21 @@ TEST(OctomapLoaderTest, ReadsBinaryAndFullTreesWrittenByOctoMap) {
     EXPECT_LT((g.origin_m - Eigen::Vector3d(0, -0.5, 0)).norm(), 1e-9);
     EXPECT_LT((g.MaxCorner() - Eigen::Vector3d(1.05, 0.2, 0.35)).norm(), 1e-9);
   }
+}
+
+TEST(OctomapLoaderTest, ReadsAColorOcTree) {
+  const std::string path = test::ScratchDir("octomap_color") + "/c.ot";
+  octomap::ColorOcTree tree(0.1);
+  tree.updateNode(0.05, 0.05, 0.05, true);
+  tree.updateNode(0.55, 0.05, 0.05, true);
+  tree.setNodeColor(0.05, 0.05, 0.05, 255, 0, 0);
+  ASSERT_TRUE(tree.write(path));
+  OctomapReadSummary s;
+  EXPECT_EQ(ReadOctomapOccupiedBoxes(path, &s).size(), 2u);
+  EXPECT_EQ(s.tree_type, "ColorOcTree");
+  MapLoadOptions o;
+  o.inflation_radius_m = 0.0;
+  EXPECT_EQ(LoadMap(path, o).grid.CountOccupied(), 2);
 }
 
 TEST(OctomapLoaderTest, BadTreesGiveAClearError) {
