@@ -23,6 +23,8 @@ add_library(eva
   plan/reference_trajectory.cc
   plan/low_level_mpc.cc
   plan/reference_planner.cc
+  plan/jerk_bspline.cc
+  plan/easa.cc
   map/polyline_clearance.cc
 )
 target_include_directories(eva PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

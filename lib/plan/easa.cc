@@ -1,0 +1,45 @@
+#include "plan/easa.h"
+
+#include <cmath>
+
+namespace eva::internal {
+
+double EasaRiskWeight(double beta, double alpha) {
+  // 2 / (1 + e^x) written to stay finite for large |x|.
+  const double x = alpha * beta;
+  return x > 0.0 ? 2.0 * std::exp(-x) / (1.0 + std::exp(-x)) : 2.0 / (1.0 + std::exp(x));
+}
+
+double EasaRiskWeightDerivative(double beta, double alpha) {
+  const double eta = EasaRiskWeight(beta, alpha);
+  return -alpha * eta * (1.0 - 0.5 * eta);
+}
+
+EasaValue EvaluateEasa(const DistanceSample& field, const Eigen::Vector3d& v,
+                       const EasaParameters& q) {
+  EasaValue out;
+  const double h = q.distance_threshold_m - field.distance_m;
+  const double speed = std::sqrt(v.squaredNorm() + q.velocity_epsilon_mps * q.velocity_epsilon_mps);
+  const Eigen::Vector3d& g = field.gradient;
+  const double gnorm = std::sqrt(g.squaredNorm() + q.gradient_epsilon * q.gradient_epsilon);
+  out.beta = v.dot(g) / (speed * gnorm);
+  out.eta = EasaRiskWeight(out.beta, q.alpha);
+  if (!(h > 0.0)) return out;  // Beyond the threshold: no cost, no gradient.
+
+  const double sqrt_eta = std::sqrt(out.eta);
+  const double excess = speed - q.speed_threshold_mps;
+  out.residual = sqrt_eta * h * excess;
+
+  // d sqrt(eta) / d beta = (d eta / d beta) / (2 sqrt(eta)).
+  const double dsqrt_eta = EasaRiskWeightDerivative(out.beta, q.alpha) / (2.0 * sqrt_eta);
+  const Eigen::Matrix3d& hess = field.hessian;
+  const Eigen::Vector3d dbeta_dv = g / (speed * gnorm) - out.beta * v / (speed * speed);
+  const Eigen::Vector3d dbeta_dp =
+      hess * v / (speed * gnorm) - out.beta * (hess * g) / (gnorm * gnorm);
+  // d h / d p = -g; d |v| / d v = v / |v|.
+  out.d_position = dsqrt_eta * dbeta_dp * h * excess - sqrt_eta * g * excess;
+  out.d_velocity = dsqrt_eta * dbeta_dv * h * excess + sqrt_eta * h * v / speed;
+  return out;
+}
+
+}  // namespace eva::internal
