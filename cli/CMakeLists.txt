@@ -7,6 +7,7 @@ add_executable(eva_cli
   map_query.cc
   map_slice.cc
   plan_reference.cc
+  plan_local.cc
 )
 set_target_properties(eva_cli PROPERTIES OUTPUT_NAME eva)
 target_compile_options(eva_cli PRIVATE ${EVA_WARNINGS})

@@ -14,5 +14,6 @@ void AddMapQuery(CLI::App* parent);
 void AddMapSlice(CLI::App* parent);
 // Commands whose run can complete with a negative verdict set *exit_code (1).
 void AddPlanReference(CLI::App* parent, int* exit_code);
+void AddPlanLocal(CLI::App* parent);
 
 }  // namespace eva::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   CLI::App* plan = app.add_subcommand("plan", "Plan with the EVA planner's layers");
   plan->require_subcommand(1);
   eva::cli::AddPlanReference(plan, &exit_code);
+  eva::cli::AddPlanLocal(plan);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

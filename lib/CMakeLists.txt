@@ -25,6 +25,8 @@ add_library(eva
   plan/reference_planner.cc
   plan/jerk_bspline.cc
   plan/easa.cc
+  plan/mpcc_residuals.cc
+  plan/high_level_mpcc.cc
   map/polyline_clearance.cc
 )
 target_include_directories(eva PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -95,3 +95,45 @@ TEST(CliPlanTest, BadStartGoalNoPathAndExistingResults) {
 
 }  // namespace
 }  // namespace eva
+
+namespace eva {
+namespace {
+
+TEST(CliPlanLocalTest, OneSolveWritesTheHorizonAndItsSummary) {
+  const std::string dir = test::ScratchDir("cli_plan_local");
+  ASSERT_EQ(test::RunEva(dir, "map gen forest --density 0.16 --seed 2 --out f.pcd").exit_code, 0);
+  ASSERT_EQ(test::RunEva(dir, "plan reference --scenario f.yaml --out ref").exit_code, 0);
+  auto r = test::RunEva(dir,
+                        "plan local --map f.yaml --reference ref/reference.csv "
+                        "--state \"-19 0 1 0 0 0 0 0 0\" --out local");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = test::Slurp(dir + "/local/horizon.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t,x,y,z,vx,vy,vz,ax,ay,az,jx,jy,jz,theta,theta_rate,eta,distance");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 42);  // Header and knots 0..40.
+  const auto j = nlohmann::json::parse(test::Slurp(dir + "/local/summary.json"));
+  EXPECT_TRUE(j["easa"].get<bool>());
+  EXPECT_LT(j["final_cost"].get<double>(), j["initial_cost"].get<double>());
+  EXPECT_LT(j["max_speed_mps"].get<double>(), 3.0 * 1.05);
+  EXPECT_GT(j["max_speed_mps"].get<double>(), 1.0);  // It accelerates from rest.
+  r = test::RunEva(dir,
+                   "plan local --map f.yaml --reference ref/reference.csv "
+                   "--state -19 0 1 0 0 0 0 0 0 --no-easa --out plain");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(test::Slurp(dir + "/plain/summary.json"))["costs"]["easa"]
+                .get<double>(),
+            0.0);
+  r = test::RunEva(
+      dir, "plan local --map f.yaml --reference ref/reference.csv --state \"1 2 3\" --out bad");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--state takes 9 numbers"), std::string::npos) << r.err;
+  r = test::RunEva(dir,
+                   "plan local --map f.yaml --reference ref/guide.csv --state \"-90 0 1 0 0 0 0 0 "
+                   "0\" --out bad");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("outside the map"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/bad"));
+}
+
+}  // namespace
+}  // namespace eva

@@ -11,3 +11,7 @@ target_link_libraries(esdf_bench PRIVATE eva benchmark::benchmark PkgConfig::DYN
 add_executable(reference_bench reference_bench.cc)
 target_compile_options(reference_bench PRIVATE ${EVA_WARNINGS})
 target_link_libraries(reference_bench PRIVATE eva benchmark::benchmark)
+
+add_executable(mpcc_bench mpcc_bench.cc)
+target_compile_options(mpcc_bench PRIVATE ${EVA_WARNINGS})
+target_link_libraries(mpcc_bench PRIVATE eva)

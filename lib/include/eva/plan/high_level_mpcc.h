@@ -1,0 +1,126 @@
+// The High-level MPCC (paper Sec. III and IV-D): the local trajectory that
+// tracks the reference rho(theta), advances along it as fast as it safely
+// can, and slows down when flying towards obstacles (EASA).
+//
+// Model: per axis x, y, z and for the progress theta a triple integrator with
+// piecewise-constant jerk (Table I), horizon N steps of dt (default 40 x 0.05
+// s = 2 s), every state determined by the initial state and the inputs. eva
+// parameterizes the jerks by the equivalent uniform cubic B-spline control
+// points (jerk_bspline.h): the same solution space, a banded Jacobian.
+// Objective (eq. highf), one Ceres residual block class per term per knot:
+//   lambda_1 f_s  tracking   |p_i - rho(theta_i)|^2
+//   lambda_2 f_p  progress   (v_theta,i - max rate)^2, a least-squares form of
+//                            the paper's reward -dt sum v_theta (mpcc_residuals.h)
+//   lambda_3 f_e  EASA       eta(beta) F_c(c(p_i)) (|v_i| - v_thr)^2 (easa.h)
+//   lambda_4 f_c  collision  F_c(c(p_i)) at c_thr
+//   lambda_5 f_d  limits     cubic penalties on v, a, j and v_theta
+// Defaults: the paper and the authors' released simulation configuration
+// (tracking 5, EASA 0.1, collision 10, feasibility 100; alpha 3; v_thr 0.1
+// m/s; c_thr 0.5 m; EASA distance 2 m; 3 m/s, 6 m/s^2, 8 m/s^3). The progress
+// weight is eva's, since its least-squares form has no counterpart in the
+// paper. `use_easa = false` drops the EASA blocks and nothing else (the
+// ablation).
+//
+// Solve() warm-starts from the previous solution shifted by one step (the
+// receding horizon: call it every dt with the state reached) or, on the first
+// call and after ResetWarmStart(), starts from the reference. The minimizer
+// is a limited-memory BFGS line search in jerk coordinates (as the paper's
+// NLopt LD_LBFGS): the residual blocks give the cost and its gradient with
+// respect to the control points, mapped to the jerks by the adjoint of the
+// B-spline recursion. (Levenberg-Marquardt on the control points was tried:
+// the cubic limit penalties are flat at their bounds, so its Gauss-Newton
+// steps overshoot into them and it stalls at rest.) A solve that fails keeps
+// the best plan it found and says so; the plan never holds NaN.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "eva/map/esdf_interpolator.h"
+#include "eva/plan/reference_trajectory.h"
+
+namespace eva {
+
+struct MpccState {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration_mps2 = Eigen::Vector3d::Zero();
+  double theta_s = 0.0;     // Progress along the reference (reference seconds).
+  double theta_rate = 0.0;  // d theta / dt.
+  double theta_acceleration = 0.0;
+};
+
+struct HighLevelMpccOptions {
+  int horizon = 40;  // N.
+  double dt_s = 0.05;
+  double tracking_weight = 5.0;       // lambda_1.
+  double progress_weight = 1.0;       // lambda_2 (eva's least-squares form).
+  double easa_weight = 0.1;           // lambda_3.
+  double collision_weight = 10.0;     // lambda_4.
+  double feasibility_weight = 100.0;  // lambda_5.
+  bool use_easa = true;
+  double easa_alpha = 3.0;
+  double speed_threshold_mps = 0.1;    // v_thr.
+  double easa_distance_m = 2.0;        // EASA's F_c threshold.
+  double collision_threshold_m = 0.5;  // c_thr.
+  double max_speed_mps = 3.0;
+  double max_acceleration_mps2 = 6.0;
+  double max_jerk_mps3 = 8.0;
+  double max_progress_rate = 2.0;  // v_theta limit, and the progress target.
+  bool per_axis_limits = false;    // The paper's per-axis limits instead of magnitudes.
+  int max_iterations = 200;
+  double max_time_s = 0.1;
+  double function_tolerance = 1e-4;  // Relative; the original planner's ftol_rel.
+
+  bool IsValid(std::string* error) const;
+};
+
+struct HighLevelMpccSummary {
+  int iterations = 0;
+  // Costs in the paper's units (weighted sums), per term at the solution.
+  double initial_cost = 0.0, final_cost = 0.0;
+  double tracking_cost = 0.0, progress_cost = 0.0, easa_cost = 0.0, collision_cost = 0.0,
+         feasibility_cost = 0.0;
+  std::string termination;
+  bool converged = false;
+  bool warm_started = false;
+  double solve_ms = 0.0;
+
+  std::string BriefReport() const;
+};
+
+struct MpccKnotSample {
+  double t_s = 0.0;
+  Eigen::Vector3d position_m, velocity_mps, acceleration_mps2;
+  Eigen::Vector3d jerk_mps3;  // On [t, t + dt) (the last knot repeats the last interval's).
+  double theta_s = 0.0, theta_rate = 0.0, theta_acceleration = 0.0;
+  double eta = 1.0;         // EASA risk weight at the knot.
+  double distance_m = 0.0;  // ESDF at the knot.
+};
+
+class HighLevelMpcc {
+ public:
+  // Holds references: the field and the reference must outlive the solver.
+  // Throws eva::Error for invalid options.
+  HighLevelMpcc(const EsdfInterpolator& esdf, const ReferenceTrajectory& reference,
+                const HighLevelMpccOptions& options);
+
+  HighLevelMpccSummary Solve(const MpccState& initial);
+  // The plan's knots 0 .. N (empty before the first solve).
+  std::vector<MpccKnotSample> Horizon() const;
+  // The full state at knot i of the plan (knot 1: where the vehicle is after dt).
+  MpccState StateAtKnot(int i) const;
+  // Forget the previous solution (the next solve starts from the reference).
+  void ResetWarmStart() { control_points_.clear(); }
+
+ private:
+  void ColdStart(const MpccState& initial);
+
+  const EsdfInterpolator* esdf_;
+  const ReferenceTrajectory* reference_;
+  HighLevelMpccOptions options_;
+  std::vector<Eigen::Vector4d> control_points_;  // c_{-1} .. c_{N+1}, (x, y, z, theta).
+};
+
+}  // namespace eva

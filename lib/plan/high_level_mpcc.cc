@@ -1,0 +1,313 @@
+#include "eva/plan/high_level_mpcc.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "eva/common/error.h"
+#include "eva/plan/jerk_bspline.h"
+#include "plan/easa.h"
+#include "plan/mpcc_residuals.h"
+
+namespace eva {
+namespace {
+
+double TermCost(ceres::Problem* problem, const std::vector<ceres::ResidualBlockId>& blocks) {
+  if (blocks.empty()) return 0.0;
+  ceres::Problem::EvaluateOptions o;
+  o.residual_blocks = blocks;
+  double half_sum = 0.0;
+  problem->Evaluate(o, &half_sum, nullptr, nullptr, nullptr);
+  return 2.0 * half_sum;
+}
+
+KnotState Channel(const MpccState& s, int c) {
+  if (c < 3) return {s.position_m[c], s.velocity_mps[c], s.acceleration_mps2[c]};
+  return {s.theta_s, s.theta_rate, s.theta_acceleration};
+}
+
+internal::EasaParameters Easa(const HighLevelMpccOptions& o) {
+  internal::EasaParameters p;
+  p.alpha = o.easa_alpha;
+  p.speed_threshold_mps = o.speed_threshold_mps;
+  p.distance_threshold_m = o.easa_distance_m;
+  return p;
+}
+
+}  // namespace
+
+bool HighLevelMpccOptions::IsValid(std::string* error) const {
+  std::string e;
+  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (horizon < 2)
+    e = "horizon must be at least 2 steps";
+  else if (!positive(dt_s))
+    e = "dt must be positive";
+  else if (!non_negative(tracking_weight) || !non_negative(progress_weight) ||
+           !non_negative(easa_weight) || !non_negative(collision_weight) ||
+           !non_negative(feasibility_weight))
+    e = "weights must be zero or positive";
+  else if (!positive(max_speed_mps) || !positive(max_acceleration_mps2) ||
+           !positive(max_jerk_mps3) || !positive(max_progress_rate))
+    e = "limits must be positive";
+  else if (!std::isfinite(easa_alpha) || !std::isfinite(speed_threshold_mps) ||
+           !std::isfinite(easa_distance_m) || !std::isfinite(collision_threshold_m))
+    e = "EASA and collision parameters must be finite";
+  else if (max_iterations <= 0 || !positive(max_time_s))
+    e = "iterations and time limit must be positive";
+  if (e.empty()) return true;
+  if (error != nullptr) *error = "High-level MPCC: " + e;
+  return false;
+}
+
+std::string HighLevelMpccSummary::BriefReport() const {
+  std::ostringstream s;
+  s.precision(4);
+  s << "High-level MPCC: " << iterations << " iterations" << (warm_started ? " (warm)" : " (cold)")
+    << ", cost " << initial_cost << " -> " << final_cost << " (tracking " << tracking_cost
+    << ", progress " << progress_cost << ", EASA " << easa_cost << ", collision " << collision_cost
+    << ", limits " << feasibility_cost << "), " << solve_ms << " ms, " << termination;
+  return s.str();
+}
+
+HighLevelMpcc::HighLevelMpcc(const EsdfInterpolator& esdf, const ReferenceTrajectory& reference,
+                             const HighLevelMpccOptions& options)
+    : esdf_(&esdf), reference_(&reference), options_(options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw Error(error);
+}
+
+void HighLevelMpcc::ColdStart(const MpccState& initial) {
+  // theta: the initial progress state continued with zero jerk; x, y, z: the
+  // reference at those progress values (control points near the path).
+  const int n = options_.horizon;
+  const double dt = options_.dt_s;
+  control_points_.assign(n + 3, Eigen::Vector4d::Zero());
+  for (int c = 0; c < 4; ++c) {
+    const auto init = InitialControlPoints(Channel(initial, c), dt);
+    for (int k = 0; k < 3; ++k) control_points_[k][c] = init[k];
+  }
+  for (int k = 3; k < n + 3; ++k) {
+    auto& cp = control_points_[k];
+    cp[3] = NextControlPoint(control_points_[k - 3][3], control_points_[k - 2][3],
+                             control_points_[k - 1][3], 0.0, dt);
+    cp.head<3>() = reference_->Position(cp[3]);
+  }
+}
+
+HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
+  const auto t0 = std::chrono::steady_clock::now();
+  HighLevelMpccSummary summary;
+  const int n = options_.horizon;
+  const double dt = options_.dt_s;
+  const std::vector<Eigen::Vector4d> previous = control_points_;
+
+  // Warm start: shift the previous control points by one step.
+  if (static_cast<int>(previous.size()) == n + 3) {
+    summary.warm_started = true;
+    for (int k = 0; k + 1 < n + 3; ++k) control_points_[k] = previous[k + 1];
+    control_points_[n + 2] = 2.0 * previous[n + 2] - previous[n + 1];
+  } else {
+    ColdStart(initial);
+  }
+  for (int c = 0; c < 4; ++c) {
+    const auto init = InitialControlPoints(Channel(initial, c), dt);
+    for (int k = 0; k < 3; ++k) control_points_[k][c] = init[k];
+  }
+  const std::vector<Eigen::Vector4d> start_guess = control_points_;
+
+  ceres::Problem problem;
+  for (auto& cp : control_points_) problem.AddParameterBlock(cp.data(), 4);
+  for (int k = 0; k < 3; ++k) problem.SetParameterBlockConstant(control_points_[k].data());
+  internal::MpccLimits limits;
+  limits.max_speed_mps = options_.max_speed_mps;
+  limits.max_acceleration_mps2 = options_.max_acceleration_mps2;
+  limits.max_jerk_mps3 = options_.max_jerk_mps3;
+  limits.max_progress_rate = options_.max_progress_rate;
+  limits.per_axis = options_.per_axis_limits;
+  const internal::EasaParameters easa = Easa(options_);
+  std::vector<ceres::ResidualBlockId> tracking, progress, easa_blocks, collision, feasibility;
+  // Knot i (1..N) is control points i-1, i, i+1, stored at indices i, i+1, i+2.
+  for (int i = 1; i <= n; ++i) {
+    double* a = control_points_[i].data();
+    double* b = control_points_[i + 1].data();
+    double* c = control_points_[i + 2].data();
+    tracking.push_back(problem.AddResidualBlock(
+        new internal::MpccTrackingResidual(reference_, options_.tracking_weight, dt), nullptr, a, b,
+        c));
+    progress.push_back(
+        problem.AddResidualBlock(new internal::MpccProgressResidual(options_.max_progress_rate,
+                                                                    options_.progress_weight, dt),
+                                 nullptr, a, b, c));
+    collision.push_back(problem.AddResidualBlock(
+        new internal::MpccCollisionResidual(esdf_, options_.collision_threshold_m,
+                                            options_.collision_weight, dt),
+        nullptr, a, b, c));
+    if (options_.use_easa) {
+      easa_blocks.push_back(problem.AddResidualBlock(
+          new internal::MpccEasaResidual(esdf_, easa, options_.easa_weight, dt), nullptr, a, b, c));
+    }
+    feasibility.push_back(problem.AddResidualBlock(
+        new internal::MpccKnotLimitResidual(limits, options_.feasibility_weight, dt), nullptr, a, b,
+        c));
+  }
+  // Interval i (0..N-1) is control points i-1 .. i+2, at indices i .. i+3.
+  for (int i = 0; i < n; ++i) {
+    feasibility.push_back(problem.AddResidualBlock(
+        new internal::MpccJerkLimitResidual(limits, options_.feasibility_weight, dt), nullptr,
+        control_points_[i].data(), control_points_[i + 1].data(), control_points_[i + 2].data(),
+        control_points_[i + 3].data()));
+  }
+
+  // The limits are cubic penalties, flat at their bounds: a Gauss-Newton
+  // model cannot see them coming, and in control-point coordinates the
+  // problem is badly scaled (a jerk is a third difference / dt^3). As the
+  // paper (NLopt LD_LBFGS on the jerk inputs), eva minimizes the sum of the
+  // squared residual blocks by limited-memory BFGS in jerk coordinates; Ceres
+  // evaluates the blocks and their gradient with respect to the control
+  // points, which the adjoint of the B-spline recursion maps to the jerks.
+  const double dt3 = dt * dt * dt;
+  std::vector<double*> free_blocks;
+  for (int k = 3; k < n + 3; ++k) free_blocks.push_back(control_points_[k].data());
+  struct Objective : public ceres::FirstOrderFunction {
+    ceres::Problem* problem;
+    std::vector<Eigen::Vector4d>* points;
+    std::vector<double*> blocks;
+    double dt3;
+    int n;
+    bool Evaluate(const double* jerks, double* cost, double* gradient) const override {
+      auto& cp = *points;
+      for (int s = 3; s < n + 3; ++s) {
+        const Eigen::Map<const Eigen::Vector4d> u(jerks + 4 * (s - 3));
+        cp[s] = cp[s - 3] - 3.0 * cp[s - 2] + 3.0 * cp[s - 1] + dt3 * u;
+      }
+      ceres::Problem::EvaluateOptions o;
+      o.parameter_blocks = blocks;
+      std::vector<double> g;
+      if (!problem->Evaluate(o, cost, nullptr, gradient != nullptr ? &g : nullptr, nullptr)) {
+        return false;
+      }
+      if (gradient != nullptr) {
+        // Adjoint: gbar[s] = g[s] + 3 gbar[s+1] - 3 gbar[s+2] + gbar[s+3].
+        std::vector<Eigen::Vector4d> gbar(n + 6, Eigen::Vector4d::Zero());
+        for (int s = n + 2; s >= 3; --s) {
+          gbar[s] = Eigen::Map<const Eigen::Vector4d>(&g[4 * (s - 3)]) + 3.0 * gbar[s + 1] -
+                    3.0 * gbar[s + 2] + gbar[s + 3];
+          Eigen::Map<Eigen::Vector4d> out(gradient + 4 * (s - 3));
+          out = dt3 * gbar[s];
+        }
+      }
+      return std::isfinite(*cost);
+    }
+    int NumParameters() const override { return 4 * n; }
+  };
+  auto* objective = new Objective;
+  objective->problem = &problem;
+  objective->points = &control_points_;
+  objective->blocks = free_blocks;
+  objective->dt3 = dt3;
+  objective->n = n;
+  ceres::GradientProblem gradient_problem(objective);
+  std::vector<double> x(4 * n);
+  for (int s = 3; s < n + 3; ++s) {
+    const Eigen::Vector4d u = (control_points_[s] - control_points_[s - 3] +
+                               3.0 * control_points_[s - 2] - 3.0 * control_points_[s - 1]) /
+                              dt3;
+    Eigen::Map<Eigen::Vector4d> jerk(&x[4 * (s - 3)]);
+    jerk = u;
+  }
+  ceres::GradientProblemSolver::Options solver;
+  solver.line_search_direction_type = ceres::LBFGS;
+  solver.max_lbfgs_rank = 16;
+  solver.max_num_iterations = options_.max_iterations;
+  solver.max_solver_time_in_seconds = options_.max_time_s;
+  solver.function_tolerance = options_.function_tolerance;
+  solver.logging_type = ceres::SILENT;
+  ceres::GradientProblemSolver::Summary result;
+  ceres::Solve(solver, gradient_problem, x.data(), &result);
+  double unused_cost = 0.0;
+  objective->Evaluate(x.data(), &unused_cost, nullptr);  // Puts the control points at x.
+
+  bool finite = true;
+  for (const auto& cp : control_points_) finite = finite && cp.allFinite();
+  if (!finite || result.termination_type == ceres::FAILURE) {
+    control_points_ = start_guess;  // The best plan there is: the guess.
+    summary.termination = "FAILURE: kept the initial guess (" + result.message + ")";
+  } else {
+    summary.termination = ceres::TerminationTypeToString(result.termination_type);
+  }
+  summary.converged = finite && result.termination_type == ceres::CONVERGENCE;
+  summary.iterations = static_cast<int>(result.iterations.size()) - 1;
+  summary.initial_cost = 2.0 * result.initial_cost;
+  summary.tracking_cost = TermCost(&problem, tracking);
+  summary.progress_cost = TermCost(&problem, progress);
+  summary.easa_cost = TermCost(&problem, easa_blocks);
+  summary.collision_cost = TermCost(&problem, collision);
+  summary.feasibility_cost = TermCost(&problem, feasibility);
+  summary.final_cost = summary.tracking_cost + summary.progress_cost + summary.easa_cost +
+                       summary.collision_cost + summary.feasibility_cost;
+  summary.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+MpccState HighLevelMpcc::StateAtKnot(int i) const {
+  MpccState s;
+  if (control_points_.empty() || i < 0 || i > options_.horizon) return s;
+  for (int c = 0; c < 4; ++c) {
+    const KnotState k = KnotFromControlPoints(control_points_[i][c], control_points_[i + 1][c],
+                                              control_points_[i + 2][c], options_.dt_s);
+    if (c < 3) {
+      s.position_m[c] = k.p;
+      s.velocity_mps[c] = k.v;
+      s.acceleration_mps2[c] = k.a;
+    } else {
+      s.theta_s = k.p;
+      s.theta_rate = k.v;
+      s.theta_acceleration = k.a;
+    }
+  }
+  return s;
+}
+
+std::vector<MpccKnotSample> HighLevelMpcc::Horizon() const {
+  std::vector<MpccKnotSample> knots;
+  if (control_points_.empty()) return knots;
+  const int n = options_.horizon;
+  const double dt = options_.dt_s;
+  const internal::EasaParameters easa = Easa(options_);
+  for (int i = 0; i <= n; ++i) {
+    MpccKnotSample k;
+    k.t_s = i * dt;
+    const int interval = std::min(i, n - 1);  // The jerk of [t_i, t_i+1).
+    Eigen::Vector4d p, v, a, j;
+    for (int c = 0; c < 4; ++c) {
+      const KnotState s = KnotFromControlPoints(control_points_[i][c], control_points_[i + 1][c],
+                                                control_points_[i + 2][c], dt);
+      p[c] = s.p;
+      v[c] = s.v;
+      a[c] = s.a;
+      j[c] = JerkFromControlPoints(control_points_[interval][c], control_points_[interval + 1][c],
+                                   control_points_[interval + 2][c],
+                                   control_points_[interval + 3][c], dt);
+    }
+    k.position_m = p.head<3>();
+    k.velocity_mps = v.head<3>();
+    k.acceleration_mps2 = a.head<3>();
+    k.jerk_mps3 = j.head<3>();
+    k.theta_s = p[3];
+    k.theta_rate = v[3];
+    k.theta_acceleration = a[3];
+    const DistanceSample field = esdf_->Evaluate(k.position_m);
+    k.distance_m = field.distance_m;
+    k.eta = internal::EvaluateEasa(field, k.velocity_mps, easa).eta;
+    knots.push_back(k);
+  }
+  return knots;
+}
+
+}  // namespace eva

@@ -1,0 +1,69 @@
+// Base of the High-level MPCC's per-knot residual blocks, internal to the
+// planning layer.
+//
+// The horizon is parameterized by uniform cubic B-spline control points
+// (jerk_bspline.h), one 4-vector (x, y, z, theta) per control point; the state
+// at knot i depends on c_{i-1}, c_i, c_{i+1} only. A term implements
+// EvaluateKnot: its residuals and their derivatives with respect to the knot's
+// position, velocity and acceleration (4 channels each); this class applies
+// the chain rule through the constant B-spline weights, so every term has an
+// analytic Jacobian with respect to its three parameter blocks.
+#pragma once
+
+#include <ceres/sized_cost_function.h>
+
+#include <Eigen/Core>
+
+#include "eva/plan/jerk_bspline.h"
+
+namespace eva::internal {
+
+// The state of all four channels at one knot.
+struct MpccKnot {
+  Eigen::Vector4d p, v, a;  // (x, y, z, theta) and their derivatives.
+};
+
+template <int kResiduals>
+class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
+ public:
+  // d residuals / d (p, v, a): columns 0-3 p, 4-7 v, 8-11 a.
+  using StateJacobian = Eigen::Matrix<double, kResiduals, 12, Eigen::RowMajor>;
+
+  explicit KnotResidual(double dt_s) : weights_(dt_s), dt_s_(dt_s) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const final {
+    MpccKnot knot;
+    for (int c = 0; c < 4; ++c) {
+      const KnotState s =
+          KnotFromControlPoints(parameters[0][c], parameters[1][c], parameters[2][c], dt_s_);
+      knot.p[c] = s.p;
+      knot.v[c] = s.v;
+      knot.a[c] = s.a;
+    }
+    StateJacobian d_state = StateJacobian::Zero();
+    const bool want_jacobians = jacobians != nullptr;
+    if (!EvaluateKnot(knot, residuals, want_jacobians ? &d_state : nullptr)) return false;
+    if (!want_jacobians) return true;
+    for (int b = 0; b < 3; ++b) {
+      if (jacobians[b] == nullptr) continue;
+      Eigen::Map<Eigen::Matrix<double, kResiduals, 4, Eigen::RowMajor>> j(jacobians[b]);
+      j = d_state.template leftCols<4>() * weights_.p[b] +
+          d_state.template middleCols<4>(4) * weights_.v[b] +
+          d_state.template rightCols<4>() * weights_.a[b];
+    }
+    return true;
+  }
+
+ protected:
+  // Fills the residuals and, when `d_state` is not null, their derivatives
+  // (zero-initialized). Returns false only on a programming error.
+  virtual bool EvaluateKnot(const MpccKnot& knot, double* residuals,
+                            StateJacobian* d_state) const = 0;
+
+ private:
+  KnotWeights weights_;
+  double dt_s_;
+};
+
+}  // namespace eva::internal

@@ -1,0 +1,143 @@
+#include "plan/mpcc_residuals.h"
+
+#include <cmath>
+
+#include "plan/collision_hinge.h"
+
+namespace eva::internal {
+
+MpccTrackingResidual::MpccTrackingResidual(const ReferenceTrajectory* reference, double weight,
+                                           double dt_s)
+    : KnotResidual<3>(dt_s), reference_(reference), sqrt_weight_(std::sqrt(weight)) {}
+
+bool MpccTrackingResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
+  const double theta = knot.p[3];
+  const Eigen::Vector3d e = knot.p.head<3>() - reference_->Position(theta);
+  Eigen::Map<Eigen::Vector3d>(r, 3) = sqrt_weight_ * e;
+  if (d != nullptr) {
+    d->block<3, 3>(0, 0) = sqrt_weight_ * Eigen::Matrix3d::Identity();
+    d->block<3, 1>(0, 3) = -sqrt_weight_ * reference_->Derivative(theta);
+  }
+  return true;
+}
+
+MpccProgressResidual::MpccProgressResidual(double target_rate, double weight, double dt_s)
+    : KnotResidual<1>(dt_s), target_rate_(target_rate), sqrt_weight_(std::sqrt(weight)) {}
+
+bool MpccProgressResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
+  r[0] = sqrt_weight_ * (knot.v[3] - target_rate_);
+  if (d != nullptr) (*d)(0, 7) = sqrt_weight_;
+  return true;
+}
+
+MpccCollisionResidual::MpccCollisionResidual(const EsdfInterpolator* esdf, double threshold_m,
+                                             double weight, double dt_s)
+    : KnotResidual<1>(dt_s),
+      esdf_(esdf),
+      threshold_m_(threshold_m),
+      sqrt_weight_(std::sqrt(weight)) {}
+
+bool MpccCollisionResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
+  const DistanceSample s = esdf_->Evaluate(knot.p.head<3>());
+  const HingeValue h = CollisionHinge(s.distance_m, threshold_m_);
+  r[0] = sqrt_weight_ * h.residual;
+  if (d != nullptr) d->block<1, 3>(0, 0) = sqrt_weight_ * h.derivative * s.gradient.transpose();
+  return true;
+}
+
+MpccEasaResidual::MpccEasaResidual(const EsdfInterpolator* esdf, const EasaParameters& parameters,
+                                   double weight, double dt_s)
+    : KnotResidual<1>(dt_s),
+      esdf_(esdf),
+      parameters_(parameters),
+      sqrt_weight_(std::sqrt(weight)) {}
+
+bool MpccEasaResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
+  const EasaValue e =
+      EvaluateEasa(esdf_->Evaluate(knot.p.head<3>()), knot.v.head<3>(), parameters_);
+  r[0] = sqrt_weight_ * e.residual;
+  if (d != nullptr) {
+    d->block<1, 3>(0, 0) = sqrt_weight_ * e.d_position.transpose();
+    d->block<1, 3>(0, 4) = sqrt_weight_ * e.d_velocity.transpose();
+  }
+  return true;
+}
+
+LimitValue CubicLimit(double d, double lo, double hi, double sqrt_weight) {
+  if (d > hi) {
+    const double e = d - hi;
+    return {sqrt_weight * e * std::sqrt(e), 1.5 * sqrt_weight * std::sqrt(e)};
+  }
+  if (d < lo) {
+    const double e = lo - d;
+    return {sqrt_weight * e * std::sqrt(e), -1.5 * sqrt_weight * std::sqrt(e)};
+  }
+  return {0.0, 0.0};
+}
+
+namespace {
+
+// The limit on a 3-vector x, into residual rows [row, row + 3) and the
+// Jacobian columns [column, column + 3): per axis against [-max, max], or on
+// |x| <= max in the first row (the other two stay zero).
+template <typename Jacobian>
+void LimitVector(const Eigen::Vector3d& x, double max, bool per_axis, double sqrt_weight, int row,
+                 int column, double* r, Jacobian* d) {
+  if (per_axis) {
+    for (int k = 0; k < 3; ++k) {
+      const LimitValue l = CubicLimit(x[k], -max, max, sqrt_weight);
+      r[row + k] = l.residual;
+      if (d != nullptr) (*d)(row + k, column + k) = l.derivative;
+    }
+    return;
+  }
+  const double norm = x.norm();
+  const LimitValue l = CubicLimit(norm, -1.0, max, sqrt_weight);
+  r[row] = l.residual;
+  r[row + 1] = r[row + 2] = 0.0;
+  if (d != nullptr && norm > 0.0)
+    d->template block<1, 3>(row, column) = l.derivative * x.transpose() / norm;
+}
+
+}  // namespace
+
+MpccKnotLimitResidual::MpccKnotLimitResidual(const MpccLimits& limits, double weight, double dt_s)
+    : KnotResidual<7>(dt_s), limits_(limits), sqrt_weight_(std::sqrt(weight)) {}
+
+bool MpccKnotLimitResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
+  LimitVector(knot.v.head<3>(), limits_.max_speed_mps, limits_.per_axis, sqrt_weight_, 0, 4, r, d);
+  LimitVector(knot.a.head<3>(), limits_.max_acceleration_mps2, limits_.per_axis, sqrt_weight_, 3, 8,
+              r, d);
+  const LimitValue l =
+      CubicLimit(knot.v[3], limits_.min_progress_rate, limits_.max_progress_rate, sqrt_weight_);
+  r[6] = l.residual;
+  if (d != nullptr) (*d)(6, 7) = l.derivative;
+  return true;
+}
+
+MpccJerkLimitResidual::MpccJerkLimitResidual(const MpccLimits& limits, double weight, double dt_s)
+    : limits_(limits), sqrt_weight_(std::sqrt(weight)), dt_s_(dt_s) {}
+
+bool MpccJerkLimitResidual::Evaluate(double const* const* parameters, double* residuals,
+                                     double** jacobians) const {
+  Eigen::Vector3d jerk;
+  for (int k = 0; k < 3; ++k) {
+    jerk[k] = JerkFromControlPoints(parameters[0][k], parameters[1][k], parameters[2][k],
+                                    parameters[3][k], dt_s_);
+  }
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> d_jerk = Eigen::Matrix3d::Zero();
+  LimitVector(jerk, limits_.max_jerk_mps3, limits_.per_axis, sqrt_weight_, 0, 0, residuals,
+              jacobians != nullptr ? &d_jerk : nullptr);
+  if (jacobians == nullptr) return true;
+  const double dt3 = dt_s_ * dt_s_ * dt_s_;
+  const double coefficient[4] = {-1.0 / dt3, 3.0 / dt3, -3.0 / dt3, 1.0 / dt3};
+  for (int b = 0; b < 4; ++b) {
+    if (jacobians[b] == nullptr) continue;
+    Eigen::Map<Eigen::Matrix<double, 3, 4, Eigen::RowMajor>> j(jacobians[b]);
+    j.setZero();
+    j.leftCols<3>() = coefficient[b] * d_jerk;
+  }
+  return true;
+}
+
+}  // namespace eva::internal

@@ -1,0 +1,128 @@
+// The High-level MPCC's terms (paper eq. highf) as Ceres residual blocks, one
+// class per term, each on the three control points of one knot (see
+// knot_residual.h), internal to the planning layer. The weights enter as
+// sqrt(weight) so that the sum of squared residuals is the paper's weighted
+// objective.
+//
+//   MpccTrackingResidual     f_s: sqrt(w) (p_i - rho(theta_i))              (3)
+//   MpccProgressResidual     f_p: sqrt(w) (v_theta,i - target)              (1)
+//   MpccCollisionResidual    f_c: sqrt(w) max(0, c_thr - c(p_i))            (1)
+//   MpccEasaResidual         f_e: sqrt(w) sqrt(eta) h(c) (|v_i| - v_thr)    (1)
+//   MpccKnotLimitResidual    f_d on v_i, a_i and v_theta,i                  (7)
+//   MpccJerkLimitResidual    f_d on the jerk of one interval (4 blocks)     (3)
+//
+// Progress: the paper rewards progress linearly, f_p = -dt sum v_theta, which
+// a least-squares solver cannot express. eva uses (v_theta - target)^2 with
+// the target at the progress-rate limit: its derivative, -2 w (target -
+// v_theta), is a reward on progress that is linear near v_theta = 0 (slope
+// 2 w target) and fades to zero at the limit, where the paper's linear reward
+// is stopped by the feasibility penalty instead.
+//
+// Limits: f_d(d) = (d - d_max)^3 above d_max, (d_min - d)^3 below d_min
+// (paper eq. f_d), as r = sqrt(w) e^(3/2) so that r^2 = w e^3 (C1, zero
+// derivative at the bound). On the magnitudes |v|, |a|, |j| by default (what
+// "3 m/s" means to a user); per axis, as the paper writes it, as an option.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "eva/map/esdf_interpolator.h"
+#include "eva/plan/reference_trajectory.h"
+#include "plan/easa.h"
+#include "plan/knot_residual.h"
+
+namespace eva::internal {
+
+class MpccTrackingResidual : public KnotResidual<3> {
+ public:
+  MpccTrackingResidual(const ReferenceTrajectory* reference, double weight, double dt_s);
+
+ protected:
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
+
+ private:
+  const ReferenceTrajectory* reference_;
+  double sqrt_weight_;
+};
+
+class MpccProgressResidual : public KnotResidual<1> {
+ public:
+  MpccProgressResidual(double target_rate, double weight, double dt_s);
+
+ protected:
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
+
+ private:
+  double target_rate_;
+  double sqrt_weight_;
+};
+
+class MpccCollisionResidual : public KnotResidual<1> {
+ public:
+  MpccCollisionResidual(const EsdfInterpolator* esdf, double threshold_m, double weight,
+                        double dt_s);
+
+ protected:
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
+
+ private:
+  const EsdfInterpolator* esdf_;
+  double threshold_m_;
+  double sqrt_weight_;
+};
+
+class MpccEasaResidual : public KnotResidual<1> {
+ public:
+  MpccEasaResidual(const EsdfInterpolator* esdf, const EasaParameters& parameters, double weight,
+                   double dt_s);
+
+ protected:
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
+
+ private:
+  const EsdfInterpolator* esdf_;
+  EasaParameters parameters_;
+  double sqrt_weight_;
+};
+
+struct MpccLimits {
+  double max_speed_mps = 3.0;
+  double max_acceleration_mps2 = 6.0;
+  double max_jerk_mps3 = 8.0;
+  double min_progress_rate = 0.0;  // v_theta (reference seconds per second).
+  double max_progress_rate = 2.0;
+  bool per_axis = false;  // Limits per axis (the paper) instead of on magnitudes.
+};
+
+// sqrt(weight) e^(3/2) for the excess e of d over [lo, hi], and its derivative.
+struct LimitValue {
+  double residual;
+  double derivative;
+};
+LimitValue CubicLimit(double d, double lo, double hi, double sqrt_weight);
+
+class MpccKnotLimitResidual : public KnotResidual<7> {
+ public:
+  MpccKnotLimitResidual(const MpccLimits& limits, double weight, double dt_s);
+
+ protected:
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
+
+ private:
+  MpccLimits limits_;
+  double sqrt_weight_;
+};
+
+class MpccJerkLimitResidual : public ceres::SizedCostFunction<3, 4, 4, 4, 4> {
+ public:
+  MpccJerkLimitResidual(const MpccLimits& limits, double weight, double dt_s);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  MpccLimits limits_;
+  double sqrt_weight_;
+  double dt_s_;
+};
+
+}  // namespace eva::internal

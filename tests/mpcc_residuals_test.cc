@@ -1,0 +1,164 @@
+// Jacobians of the High-level MPCC's residual blocks against numeric
+// differentiation (ceres::GradientChecker), at generic points and at the
+// singular ones (hover, zero ESDF gradient, inside an obstacle, far away).
+#include "plan/mpcc_residuals.h"
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "test_util.h"
+
+namespace eva::internal {
+namespace {
+
+bool JacobiansMatch(const ceres::CostFunction& cost, std::vector<std::vector<double>> blocks,
+                    std::string* log) {
+  ceres::NumericDiffOptions numeric;
+  // Small first steps: an acceleration moves 2 / dt^2 = 800 times faster than
+  // the control points, so a wide step would straddle a limit's kink.
+  numeric.ridders_relative_initial_step_size = 1e-7;
+  const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
+  ceres::GradientChecker checker(&cost, no_manifolds, numeric);
+  std::vector<double*> pointers;
+  for (auto& b : blocks) pointers.push_back(b.data());
+  ceres::GradientChecker::ProbeResults results;
+  const bool ok = checker.Probe(pointers.data(), 1e-4, &results);
+  *log = results.error_log;
+  return ok;
+}
+
+// Control points whose knot has the given position, velocity and acceleration
+// (per channel x, y, z, theta).
+std::vector<std::vector<double>> ControlPointsFor(const Eigen::Vector4d& p,
+                                                  const Eigen::Vector4d& v,
+                                                  const Eigen::Vector4d& a, double dt) {
+  std::vector<std::vector<double>> c(3, std::vector<double>(4));
+  for (int k = 0; k < 4; ++k) {
+    const auto cp = InitialControlPoints({p[k], v[k], a[k]}, dt);
+    for (int b = 0; b < 3; ++b) c[b][k] = cp[b];
+  }
+  return c;
+}
+
+class MpccResidualsTest : public ::testing::Test {
+ protected:
+  MpccResidualsTest()
+      : grid_(test::RandomGrid({30, 30, 14}, 0.1, 0.003, 21)),
+        esdf_(Esdf::Compute(grid_)),
+        field_(esdf_),
+        reference_(MakeReference()) {}
+
+  static ReferenceTrajectory MakeReference() {
+    std::vector<Eigen::Vector3d> knots;
+    for (int i = 0; i < 60; ++i) knots.emplace_back(-0.8 + 0.04 * i, 2.5 + 0.02 * i * (i % 3), 1.2);
+    return ReferenceTrajectory(knots, 0.05);
+  }
+
+  OccupancyGrid grid_;
+  Esdf esdf_;
+  EsdfInterpolator field_;
+  ReferenceTrajectory reference_;
+  const double dt_ = 0.05;
+};
+
+TEST_F(MpccResidualsTest, EveryTermMatchesNumericDerivativesAtGenericPoints) {
+  MpccLimits limits;
+  limits.max_speed_mps = 1.0;  // Low limits so that the penalties are active.
+  limits.max_acceleration_mps2 = 2.0;
+  limits.max_jerk_mps3 = 3.0;
+  EasaParameters easa;
+  easa.distance_threshold_m = 0.8;
+  const MpccTrackingResidual tracking(&reference_, 5.0, dt_);
+  const MpccProgressResidual progress(2.0, 1.0, dt_);
+  const MpccCollisionResidual collision(&field_, 0.5, 10.0, dt_);
+  const MpccEasaResidual easa_term(&field_, easa, 0.1, dt_);
+  const MpccKnotLimitResidual knot_limits(limits, 100.0, dt_);
+  MpccLimits per_axis = limits;
+  per_axis.per_axis = true;
+  const MpccKnotLimitResidual axis_limits(per_axis, 100.0, dt_);
+  const MpccJerkLimitResidual jerk(limits, 100.0, dt_);
+  const MpccJerkLimitResidual axis_jerk(per_axis, 100.0, dt_);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ux(-0.6, 1.6), uy(2.4, 4.6), uz(0.8, 1.6), uv(-2, 2),
+      ut(0.1, 2.8);
+  std::string log;
+  for (int t = 0; t < 60; ++t) {
+    const Eigen::Vector4d p(ux(rng), uy(rng), uz(rng), ut(rng)),
+        v(uv(rng), uv(rng), uv(rng), uv(rng)), a(uv(rng), uv(rng), uv(rng), uv(rng));
+    // Away from the kinks of the hinges and of the piecewise-linear reference.
+    const double c = field_.Distance(p.head<3>());
+    if (std::abs(c - 0.5) < 1e-3 || std::abs(c - 0.8) < 1e-3) continue;
+    if (std::abs(p[3] / 0.05 - std::round(p[3] / 0.05)) < 1e-3) continue;
+    // And away from the limits' bounds (within finite-difference reach).
+    bool near_bound = std::abs(v.head<3>().norm() - limits.max_speed_mps) < 1e-2 ||
+                      std::abs(a.head<3>().norm() - limits.max_acceleration_mps2) < 1e-2 ||
+                      std::abs(v[3] - limits.max_progress_rate) < 1e-2 || std::abs(v[3]) < 1e-2;
+    for (int k = 0; k < 3; ++k) {
+      near_bound = near_bound || std::abs(std::abs(v[k]) - limits.max_speed_mps) < 1e-2 ||
+                   std::abs(std::abs(a[k]) - limits.max_acceleration_mps2) < 1e-2;
+    }
+    if (near_bound) continue;
+    const auto blocks = ControlPointsFor(p, v, a, dt_);
+    EXPECT_TRUE(JacobiansMatch(tracking, blocks, &log)) << log;
+    EXPECT_TRUE(JacobiansMatch(progress, blocks, &log)) << log;
+    EXPECT_TRUE(JacobiansMatch(collision, blocks, &log)) << log;
+    EXPECT_TRUE(JacobiansMatch(easa_term, blocks, &log)) << log;
+    EXPECT_TRUE(JacobiansMatch(knot_limits, blocks, &log)) << log;
+    EXPECT_TRUE(JacobiansMatch(axis_limits, blocks, &log)) << log;
+    auto four = blocks;
+    four.push_back(
+        {blocks[2][0] + uv(rng) * 0.01, blocks[2][1] - uv(rng) * 0.01, blocks[2][2], blocks[2][3]});
+    EXPECT_TRUE(JacobiansMatch(jerk, four, &log)) << log;
+    EXPECT_TRUE(JacobiansMatch(axis_jerk, four, &log)) << log;
+  }
+}
+
+TEST_F(MpccResidualsTest, SafeAndDifferentiableAtTheSingularPoints) {
+  EasaParameters easa;
+  const MpccEasaResidual easa_term(&field_, easa, 0.1, dt_);
+  const MpccCollisionResidual collision(&field_, 0.5, 10.0, dt_);
+  const MpccKnotLimitResidual limits(MpccLimits(), 100.0, dt_);
+  // An obstacle voxel away from the grid's border (where the field is
+  // projected and its derivative jumps), and a point outside the grid.
+  Eigen::Vector3d inside = Eigen::Vector3d::Zero();
+  for (int64_t i = 0; i < grid_.spec().NumVoxels(); ++i) {
+    const Eigen::Vector3i v = grid_.spec().VoxelOfIndex(i);
+    const bool interior =
+        (v.array() >= 3).all() && (v.array() < grid_.spec().dims.array() - 3).all();
+    if (grid_.IsOccupied(i) && interior)
+      inside = grid_.spec().Centre(v) + Eigen::Vector3d(0.013, -0.021, 0.017);
+  }
+  ASSERT_NE(inside, Eigen::Vector3d::Zero());
+  struct Case {
+    const char* name;
+    Eigen::Vector3d p, v;
+  };
+  const Case cases[] = {
+      {"hover", {0.31, 3.07, 1.21}, {0, 0, 0}},
+      {"inside an obstacle", inside, {1.5, -0.5, 0.2}},
+      {"hover inside an obstacle", inside, {0, 0, 0}},
+      {"outside the grid", {5.0, 9.0, 7.0}, {-2.0, 0.3, 0.0}},
+  };
+  std::string log;
+  for (const Case& c : cases) {
+    const auto blocks =
+        ControlPointsFor({c.p.x(), c.p.y(), c.p.z(), 0.3}, {c.v.x(), c.v.y(), c.v.z(), 1.0},
+                         {0.1, -0.2, 0.05, 0.0}, dt_);
+    for (const ceres::CostFunction* term :
+         std::initializer_list<const ceres::CostFunction*>{&easa_term, &collision, &limits}) {
+      std::vector<double> r(7, 0.0);
+      std::vector<const double*> params = {blocks[0].data(), blocks[1].data(), blocks[2].data()};
+      std::vector<double> j0(7 * 4), j1(7 * 4), j2(7 * 4);
+      double* jacobians[] = {j0.data(), j1.data(), j2.data()};
+      ASSERT_TRUE(term->Evaluate(params.data(), r.data(), jacobians)) << c.name;
+      for (int k = 0; k < term->num_residuals(); ++k) EXPECT_TRUE(std::isfinite(r[k])) << c.name;
+      for (double x : j0) EXPECT_TRUE(std::isfinite(x)) << c.name;
+      EXPECT_TRUE(JacobiansMatch(*term, blocks, &log)) << c.name << "\n" << log;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace eva::internal
