@@ -7,7 +7,6 @@
 #include "eva/common/error.h"
 #include "eva/map/map_generators.h"
 #include "eva/map/map_loader.h"
-#include "eva/map/obstacle_geometry.h"
 #include "eva/plan/reference_planner.h"
 #include "test_util.h"
 
@@ -65,13 +64,7 @@ OccupancyGrid ForestGrid(double density, uint32_t seed, Scenario* scenario) {
   o.seed = seed;
   const GeneratedMap map = GenerateMap(MapKind::kForest, o, "f.pcd");
   *scenario = map.scenario;
-  OccupancyGrid grid(
-      GridSpec::FromBounds(map.scenario.bounds->min(), map.scenario.bounds->max(), 0.1));
-  ObstacleGeometry g;
-  g.points = map.points;
-  Rasterize(g, &grid);
-  grid.Inflate(0.1);
-  return grid;
+  return GeneratedMapGrid(map);
 }
 
 void ExpectGoodReference(const ReferencePlan& plan, const ReferencePlannerOptions& options,

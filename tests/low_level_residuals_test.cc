@@ -1,11 +1,11 @@
 // Jacobians of the Low-level MPC's residual blocks against Ceres' numeric
 // differentiation (ceres::GradientChecker), and their values against the
 // paper's terms.
-#include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
 #include <random>
 
+#include "gradient_check.h"
 #include "plan/collision_residual.h"
 #include "plan/similarity_residual.h"
 #include "plan/smoothness_residual.h"
@@ -16,17 +16,8 @@ namespace {
 
 void ExpectJacobiansMatch(const ceres::CostFunction& cost,
                           std::vector<std::vector<double>> blocks) {
-  ceres::NumericDiffOptions numeric;
-  // GradientChecker differentiates by Ridders extrapolation, whose first step
-  // (1e-2 of the parameter by default) spans several voxels of a piecewise
-  // cubic field; start well inside one voxel instead.
-  numeric.ridders_relative_initial_step_size = 1e-5;
-  const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
-  ceres::GradientChecker checker(&cost, no_manifolds, numeric);
-  std::vector<double*> pointers;
-  for (auto& b : blocks) pointers.push_back(b.data());
-  ceres::GradientChecker::ProbeResults results;
-  EXPECT_TRUE(checker.Probe(pointers.data(), 1e-4, &results)) << results.error_log;
+  std::string log;
+  EXPECT_TRUE(test::JacobiansMatch(cost, std::move(blocks), &log, 1e-4, 1e-5)) << log;
 }
 
 TEST(LowLevelResidualsTest, SimilarityIsTheWeightedOffset) {

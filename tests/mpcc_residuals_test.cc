@@ -3,31 +3,15 @@
 // singular ones (hover, zero ESDF gradient, inside an obstacle, far away).
 #include "plan/mpcc_residuals.h"
 
-#include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
 #include <random>
 
+#include "gradient_check.h"
 #include "test_util.h"
 
 namespace eva::internal {
 namespace {
-
-bool JacobiansMatch(const ceres::CostFunction& cost, std::vector<std::vector<double>> blocks,
-                    std::string* log) {
-  ceres::NumericDiffOptions numeric;
-  // Small first steps: an acceleration moves 2 / dt^2 = 800 times faster than
-  // the control points, so a wide step would straddle a limit's kink.
-  numeric.ridders_relative_initial_step_size = 1e-7;
-  const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
-  ceres::GradientChecker checker(&cost, no_manifolds, numeric);
-  std::vector<double*> pointers;
-  for (auto& b : blocks) pointers.push_back(b.data());
-  ceres::GradientChecker::ProbeResults results;
-  const bool ok = checker.Probe(pointers.data(), 1e-4, &results);
-  *log = results.error_log;
-  return ok;
-}
 
 // Control points whose knot has the given position, velocity and acceleration
 // (per channel x, y, z, theta).
@@ -101,17 +85,17 @@ TEST_F(MpccResidualsTest, EveryTermMatchesNumericDerivativesAtGenericPoints) {
     }
     if (near_bound) continue;
     const auto blocks = ControlPointsFor(p, v, a, dt_);
-    EXPECT_TRUE(JacobiansMatch(tracking, blocks, &log)) << log;
-    EXPECT_TRUE(JacobiansMatch(progress, blocks, &log)) << log;
-    EXPECT_TRUE(JacobiansMatch(collision, blocks, &log)) << log;
-    EXPECT_TRUE(JacobiansMatch(easa_term, blocks, &log)) << log;
-    EXPECT_TRUE(JacobiansMatch(knot_limits, blocks, &log)) << log;
-    EXPECT_TRUE(JacobiansMatch(axis_limits, blocks, &log)) << log;
+    EXPECT_TRUE(test::JacobiansMatch(tracking, blocks, &log)) << log;
+    EXPECT_TRUE(test::JacobiansMatch(progress, blocks, &log)) << log;
+    EXPECT_TRUE(test::JacobiansMatch(collision, blocks, &log)) << log;
+    EXPECT_TRUE(test::JacobiansMatch(easa_term, blocks, &log)) << log;
+    EXPECT_TRUE(test::JacobiansMatch(knot_limits, blocks, &log)) << log;
+    EXPECT_TRUE(test::JacobiansMatch(axis_limits, blocks, &log)) << log;
     auto four = blocks;
     four.push_back(
         {blocks[2][0] + uv(rng) * 0.01, blocks[2][1] - uv(rng) * 0.01, blocks[2][2], blocks[2][3]});
-    EXPECT_TRUE(JacobiansMatch(jerk, four, &log)) << log;
-    EXPECT_TRUE(JacobiansMatch(axis_jerk, four, &log)) << log;
+    EXPECT_TRUE(test::JacobiansMatch(jerk, four, &log)) << log;
+    EXPECT_TRUE(test::JacobiansMatch(axis_jerk, four, &log)) << log;
   }
 }
 
@@ -155,7 +139,7 @@ TEST_F(MpccResidualsTest, SafeAndDifferentiableAtTheSingularPoints) {
       ASSERT_TRUE(term->Evaluate(params.data(), r.data(), jacobians)) << c.name;
       for (int k = 0; k < term->num_residuals(); ++k) EXPECT_TRUE(std::isfinite(r[k])) << c.name;
       for (double x : j0) EXPECT_TRUE(std::isfinite(x)) << c.name;
-      EXPECT_TRUE(JacobiansMatch(*term, blocks, &log)) << c.name << "\n" << log;
+      EXPECT_TRUE(test::JacobiansMatch(*term, blocks, &log)) << c.name << "\n" << log;
     }
   }
 }

@@ -7,6 +7,7 @@
 
 #include "eva/common/error.h"
 #include "eva/map/grid_spec.h"
+#include "eva/map/obstacle_geometry.h"
 
 namespace eva {
 namespace {
@@ -255,6 +256,20 @@ GeneratedMap GenerateMap(MapKind kind, const MapGeneratorOptions& o,
   s.start_m = start;
   s.goal_m = goal;
   return out;
+}
+
+}  // namespace eva
+
+namespace eva {
+
+OccupancyGrid GeneratedMapGrid(const GeneratedMap& map, double inflation_radius_m) {
+  const Scenario& s = map.scenario;
+  OccupancyGrid grid(GridSpec::FromBounds(s.bounds->min(), s.bounds->max(), *s.resolution_m));
+  ObstacleGeometry obstacles;
+  obstacles.points = map.points;
+  Rasterize(obstacles, &grid);
+  grid.Inflate(inflation_radius_m);
+  return grid;
 }
 
 }  // namespace eva

@@ -11,18 +11,10 @@
 #include "eva/plan/jerk_bspline.h"
 #include "plan/easa.h"
 #include "plan/mpcc_residuals.h"
+#include "plan/term_cost.h"
 
 namespace eva {
 namespace {
-
-double TermCost(ceres::Problem* problem, const std::vector<ceres::ResidualBlockId>& blocks) {
-  if (blocks.empty()) return 0.0;
-  ceres::Problem::EvaluateOptions o;
-  o.residual_blocks = blocks;
-  double half_sum = 0.0;
-  problem->Evaluate(o, &half_sum, nullptr, nullptr, nullptr);
-  return 2.0 * half_sum;
-}
 
 KnotState Channel(const MpccState& s, int c) {
   if (c < 3) return {s.position_m[c], s.velocity_mps[c], s.acceleration_mps2[c]};
@@ -243,11 +235,11 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
   summary.converged = finite && result.termination_type == ceres::CONVERGENCE;
   summary.iterations = static_cast<int>(result.iterations.size()) - 1;
   summary.initial_cost = 2.0 * result.initial_cost;
-  summary.tracking_cost = TermCost(&problem, tracking);
-  summary.progress_cost = TermCost(&problem, progress);
-  summary.easa_cost = TermCost(&problem, easa_blocks);
-  summary.collision_cost = TermCost(&problem, collision);
-  summary.feasibility_cost = TermCost(&problem, feasibility);
+  summary.tracking_cost = internal::TermCost(&problem, tracking);
+  summary.progress_cost = internal::TermCost(&problem, progress);
+  summary.easa_cost = internal::TermCost(&problem, easa_blocks);
+  summary.collision_cost = internal::TermCost(&problem, collision);
+  summary.feasibility_cost = internal::TermCost(&problem, feasibility);
   summary.final_cost = summary.tracking_cost + summary.progress_cost + summary.easa_cost +
                        summary.collision_cost + summary.feasibility_cost;
   summary.solve_ms =

@@ -10,22 +10,9 @@
 #include "plan/collision_residual.h"
 #include "plan/similarity_residual.h"
 #include "plan/smoothness_residual.h"
+#include "plan/term_cost.h"
 
 namespace eva {
-namespace {
-
-// Sum of r^2 over a subset of residual blocks (the paper's weighted term).
-double TermCost(ceres::Problem* problem, const std::vector<ceres::ResidualBlockId>& blocks) {
-  if (blocks.empty()) return 0.0;
-  ceres::Problem::EvaluateOptions o;
-  o.residual_blocks = blocks;
-  double half_sum = 0.0;
-  problem->Evaluate(o, &half_sum, nullptr, nullptr, nullptr);
-  return 2.0 * half_sum;
-}
-
-}  // namespace
-
 bool LowLevelMpcOptions::IsValid(std::string* error) const {
   std::string e;
   const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
@@ -111,9 +98,9 @@ ReferenceTrajectory SolveLowLevelMpc(const EsdfInterpolator& esdf,
     s.iterations = static_cast<int>(result.iterations.size()) - 1;
     s.initial_cost = 2.0 * result.initial_cost;
     s.final_cost = 2.0 * result.final_cost;
-    s.similarity_cost = TermCost(&problem, similarity);
-    s.collision_cost = TermCost(&problem, collision);
-    s.smoothness_cost = TermCost(&problem, smoothness);
+    s.similarity_cost = internal::TermCost(&problem, similarity);
+    s.collision_cost = internal::TermCost(&problem, collision);
+    s.smoothness_cost = internal::TermCost(&problem, smoothness);
     s.converged = result.termination_type == ceres::CONVERGENCE;
     s.termination = ceres::TerminationTypeToString(result.termination_type);
   } else {

@@ -22,7 +22,6 @@
 #include "eva/map/esdf_interpolator.h"
 #include "eva/map/map_generators.h"
 #include "eva/map/map_loader.h"
-#include "eva/map/obstacle_geometry.h"
 
 namespace {
 
@@ -32,14 +31,7 @@ const eva::OccupancyGrid& Grid(const std::string& name) {
   if (it != grids.end()) return it->second;
   eva::OccupancyGrid grid;
   if (name == "forest") {
-    eva::MapGeneratorOptions o;
-    const eva::GeneratedMap map = eva::GenerateMap(eva::MapKind::kForest, o, "forest.pcd");
-    grid = eva::OccupancyGrid(
-        eva::GridSpec::FromBounds(map.scenario.bounds->min(), map.scenario.bounds->max(), 0.1));
-    eva::ObstacleGeometry g;
-    g.points = map.points;
-    eva::Rasterize(g, &grid);
-    grid.Inflate(0.1);
+    grid = eva::GeneratedMapGrid(eva::GenerateMap(eva::MapKind::kForest, {}, "forest.pcd"));
   } else {
     grid = eva::LoadMap(std::string(EVA_SOURCE_DIR) + "/maps/kr_forest_70.pcd").grid;
   }

@@ -14,7 +14,6 @@
 
 #include "eva/map/esdf.h"
 #include "eva/map/map_generators.h"
-#include "eva/map/obstacle_geometry.h"
 #include "eva/plan/high_level_mpcc.h"
 #include "eva/plan/reference_planner.h"
 
@@ -25,13 +24,7 @@ int main() {
     eva::MapGeneratorOptions g;
     g.density_per_m2 = density;
     const eva::GeneratedMap map = eva::GenerateMap(eva::MapKind::kForest, g, "forest.pcd");
-    eva::OccupancyGrid grid(
-        eva::GridSpec::FromBounds(map.scenario.bounds->min(), map.scenario.bounds->max(), 0.1));
-    eva::ObstacleGeometry obstacles;
-    obstacles.points = map.points;
-    eva::Rasterize(obstacles, &grid);
-    grid.Inflate(0.1);
-    const eva::Esdf esdf = eva::Esdf::Compute(grid);
+    const eva::Esdf esdf = eva::Esdf::Compute(eva::GeneratedMapGrid(map));
     const eva::ReferencePlan plan =
         eva::PlanReference(esdf, map.scenario.start_m, map.scenario.goal_m, {});
     if (!plan.ok()) {

@@ -14,7 +14,6 @@
 
 #include "eva/map/esdf.h"
 #include "eva/map/map_generators.h"
-#include "eva/map/obstacle_geometry.h"
 #include "eva/plan/reference_planner.h"
 
 namespace {
@@ -31,13 +30,7 @@ const Forest& GetForest(double density) {
   eva::MapGeneratorOptions o;
   o.density_per_m2 = density;
   const eva::GeneratedMap map = eva::GenerateMap(eva::MapKind::kForest, o, "forest.pcd");
-  eva::OccupancyGrid grid(
-      eva::GridSpec::FromBounds(map.scenario.bounds->min(), map.scenario.bounds->max(), 0.1));
-  eva::ObstacleGeometry g;
-  g.points = map.points;
-  eva::Rasterize(g, &grid);
-  grid.Inflate(0.1);
-  slot = std::make_unique<Forest>(Forest{map.scenario, eva::Esdf::Compute(grid)});
+  slot = std::make_unique<Forest>(Forest{map.scenario, eva::Esdf::Compute(eva::GeneratedMapGrid(map))});
   return *slot;
 }
 

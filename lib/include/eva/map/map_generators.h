@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "eva/map/occupancy_grid.h"
 #include "eva/map/scenario.h"
 
 namespace eva {
@@ -79,5 +80,10 @@ struct GeneratedMap {
 // `map_file_name` is written into the scenario's `map` field.
 GeneratedMap GenerateMap(MapKind kind, const MapGeneratorOptions& options,
                          const std::string& map_file_name);
+
+// The occupancy grid of a generated map at its scenario's bounds and
+// resolution, inflated by `inflation_radius_m`: what loading the written files
+// gives (LoadMap), without writing them.
+OccupancyGrid GeneratedMapGrid(const GeneratedMap& map, double inflation_radius_m = 0.1);
 
 }  // namespace eva
