@@ -27,6 +27,7 @@ add_library(eva
   plan/easa.cc
   plan/mpcc_residuals.cc
   plan/high_level_mpcc.cc
+  plan/mpcc_objective.cc
   map/polyline_clearance.cc
 )
 target_include_directories(eva PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

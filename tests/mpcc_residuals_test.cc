@@ -43,6 +43,7 @@ class MpccResidualsTest : public ::testing::Test {
   OccupancyGrid grid_;
   Esdf esdf_;
   EsdfInterpolator field_;
+  MemoizedField memo_{&field_};
   ReferenceTrajectory reference_;
   const double dt_ = 0.05;
 };
@@ -56,8 +57,8 @@ TEST_F(MpccResidualsTest, EveryTermMatchesNumericDerivativesAtGenericPoints) {
   easa.distance_threshold_m = 0.8;
   const MpccTrackingResidual tracking(&reference_, 5.0, dt_);
   const MpccProgressResidual progress(2.0, 1.0, dt_);
-  const MpccCollisionResidual collision(&field_, 0.5, 10.0, dt_);
-  const MpccEasaResidual easa_term(&field_, easa, 0.1, dt_);
+  const MpccCollisionResidual collision(&memo_, 0.5, 10.0, dt_);
+  const MpccEasaResidual easa_term(&memo_, easa, 0.1, dt_);
   const MpccKnotLimitResidual knot_limits(limits, 100.0, dt_);
   MpccLimits per_axis = limits;
   per_axis.per_axis = true;
@@ -101,8 +102,8 @@ TEST_F(MpccResidualsTest, EveryTermMatchesNumericDerivativesAtGenericPoints) {
 
 TEST_F(MpccResidualsTest, SafeAndDifferentiableAtTheSingularPoints) {
   EasaParameters easa;
-  const MpccEasaResidual easa_term(&field_, easa, 0.1, dt_);
-  const MpccCollisionResidual collision(&field_, 0.5, 10.0, dt_);
+  const MpccEasaResidual easa_term(&memo_, easa, 0.1, dt_);
+  const MpccCollisionResidual collision(&memo_, 0.5, 10.0, dt_);
   const MpccKnotLimitResidual limits(MpccLimits(), 100.0, dt_);
   // An obstacle voxel away from the grid's border (where the field is
   // projected and its derivative jumps), and a point outside the grid.

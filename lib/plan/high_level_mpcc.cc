@@ -10,8 +10,7 @@
 #include "eva/common/error.h"
 #include "eva/plan/jerk_bspline.h"
 #include "plan/easa.h"
-#include "plan/mpcc_residuals.h"
-#include "plan/term_cost.h"
+#include "plan/mpcc_objective.h"
 
 namespace eva {
 namespace {
@@ -19,14 +18,6 @@ namespace {
 KnotState Channel(const MpccState& s, int c) {
   if (c < 3) return {s.position_m[c], s.velocity_mps[c], s.acceleration_mps2[c]};
   return {s.theta_s, s.theta_rate, s.theta_acceleration};
-}
-
-internal::EasaParameters Easa(const HighLevelMpccOptions& o) {
-  internal::EasaParameters p;
-  p.alpha = o.easa_alpha;
-  p.speed_threshold_mps = o.speed_threshold_mps;
-  p.distance_threshold_m = o.easa_distance_m;
-  return p;
 }
 
 }  // namespace
@@ -66,12 +57,24 @@ std::string HighLevelMpccSummary::BriefReport() const {
   return s.str();
 }
 
-HighLevelMpcc::HighLevelMpcc(const EsdfInterpolator& esdf, const ReferenceTrajectory& reference,
-                             const HighLevelMpccOptions& options)
-    : esdf_(&esdf), reference_(&reference), options_(options) {
+namespace {
+
+const HighLevelMpccOptions& Validated(const HighLevelMpccOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw Error(error);
+  return options;
 }
+
+}  // namespace
+
+HighLevelMpcc::HighLevelMpcc(const EsdfInterpolator& esdf, const ReferenceTrajectory& reference,
+                             const HighLevelMpccOptions& options)
+    : esdf_(&esdf),
+      reference_(&reference),
+      options_(Validated(options)),
+      objective_(std::make_unique<internal::MpccObjective>(&esdf, &reference, options)) {}
+
+HighLevelMpcc::~HighLevelMpcc() = default;
 
 void HighLevelMpcc::ColdStart(const MpccState& initial) {
   // theta: the initial progress state continued with zero jerk; x, y, z: the
@@ -112,63 +115,18 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
   }
   const std::vector<Eigen::Vector4d> start_guess = control_points_;
 
-  ceres::Problem problem;
-  for (auto& cp : control_points_) problem.AddParameterBlock(cp.data(), 4);
-  for (int k = 0; k < 3; ++k) problem.SetParameterBlockConstant(control_points_[k].data());
-  internal::MpccLimits limits;
-  limits.max_speed_mps = options_.max_speed_mps;
-  limits.max_acceleration_mps2 = options_.max_acceleration_mps2;
-  limits.max_jerk_mps3 = options_.max_jerk_mps3;
-  limits.max_progress_rate = options_.max_progress_rate;
-  limits.per_axis = options_.per_axis_limits;
-  const internal::EasaParameters easa = Easa(options_);
-  std::vector<ceres::ResidualBlockId> tracking, progress, easa_blocks, collision, feasibility;
-  // Knot i (1..N) is control points i-1, i, i+1, stored at indices i, i+1, i+2.
-  for (int i = 1; i <= n; ++i) {
-    double* a = control_points_[i].data();
-    double* b = control_points_[i + 1].data();
-    double* c = control_points_[i + 2].data();
-    tracking.push_back(problem.AddResidualBlock(
-        new internal::MpccTrackingResidual(reference_, options_.tracking_weight, dt), nullptr, a, b,
-        c));
-    progress.push_back(
-        problem.AddResidualBlock(new internal::MpccProgressResidual(options_.max_progress_rate,
-                                                                    options_.progress_weight, dt),
-                                 nullptr, a, b, c));
-    collision.push_back(problem.AddResidualBlock(
-        new internal::MpccCollisionResidual(esdf_, options_.collision_threshold_m,
-                                            options_.collision_weight, dt),
-        nullptr, a, b, c));
-    if (options_.use_easa) {
-      easa_blocks.push_back(problem.AddResidualBlock(
-          new internal::MpccEasaResidual(esdf_, easa, options_.easa_weight, dt), nullptr, a, b, c));
-    }
-    feasibility.push_back(problem.AddResidualBlock(
-        new internal::MpccKnotLimitResidual(limits, options_.feasibility_weight, dt), nullptr, a, b,
-        c));
-  }
-  // Interval i (0..N-1) is control points i-1 .. i+2, at indices i .. i+3.
-  for (int i = 0; i < n; ++i) {
-    feasibility.push_back(problem.AddResidualBlock(
-        new internal::MpccJerkLimitResidual(limits, options_.feasibility_weight, dt), nullptr,
-        control_points_[i].data(), control_points_[i + 1].data(), control_points_[i + 2].data(),
-        control_points_[i + 3].data()));
-  }
-
   // The limits are cubic penalties, flat at their bounds: a Gauss-Newton
   // model cannot see them coming, and in control-point coordinates the
   // problem is badly scaled (a jerk is a third difference / dt^3). As the
   // paper (NLopt LD_LBFGS on the jerk inputs), eva minimizes the sum of the
-  // squared residual blocks by limited-memory BFGS in jerk coordinates; Ceres
-  // evaluates the blocks and their gradient with respect to the control
-  // points, which the adjoint of the B-spline recursion maps to the jerks.
+  // squared residual blocks by limited-memory BFGS in jerk coordinates: the
+  // blocks give the gradient with respect to the control points, which the
+  // adjoint of the B-spline recursion c_s = c_{s-3} - 3 c_{s-2} + 3 c_{s-1} +
+  // dt^3 u_{s-3} maps to the jerks u.
   const double dt3 = dt * dt * dt;
-  std::vector<double*> free_blocks;
-  for (int k = 3; k < n + 3; ++k) free_blocks.push_back(control_points_[k].data());
-  struct Objective : public ceres::FirstOrderFunction {
-    ceres::Problem* problem;
+  struct JerkObjective : public ceres::FirstOrderFunction {
+    const internal::MpccObjective* objective;
     std::vector<Eigen::Vector4d>* points;
-    std::vector<double*> blocks;
     double dt3;
     int n;
     bool Evaluate(const double* jerks, double* cost, double* gradient) const override {
@@ -177,40 +135,36 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
         const Eigen::Map<const Eigen::Vector4d> u(jerks + 4 * (s - 3));
         cp[s] = cp[s - 3] - 3.0 * cp[s - 2] + 3.0 * cp[s - 1] + dt3 * u;
       }
-      ceres::Problem::EvaluateOptions o;
-      o.parameter_blocks = blocks;
-      std::vector<double> g;
-      if (!problem->Evaluate(o, cost, nullptr, gradient != nullptr ? &g : nullptr, nullptr)) {
-        return false;
-      }
+      std::vector<Eigen::Vector4d> g;
+      double terms[internal::kNumTerms];
+      if (!objective->Evaluate(cp, gradient != nullptr ? &g : nullptr, terms)) return false;
+      // Ceres' convention, 1/2 sum r^2 (the line search's constants are tuned to it).
+      *cost = 0.0;
+      for (double t : terms) *cost += 0.5 * t;
       if (gradient != nullptr) {
-        // Adjoint: gbar[s] = g[s] + 3 gbar[s+1] - 3 gbar[s+2] + gbar[s+3].
         std::vector<Eigen::Vector4d> gbar(n + 6, Eigen::Vector4d::Zero());
         for (int s = n + 2; s >= 3; --s) {
-          gbar[s] = Eigen::Map<const Eigen::Vector4d>(&g[4 * (s - 3)]) + 3.0 * gbar[s + 1] -
-                    3.0 * gbar[s + 2] + gbar[s + 3];
+          gbar[s] = g[s] + 3.0 * gbar[s + 1] - 3.0 * gbar[s + 2] + gbar[s + 3];
           Eigen::Map<Eigen::Vector4d> out(gradient + 4 * (s - 3));
-          out = dt3 * gbar[s];
+          out = 0.5 * dt3 * gbar[s];
         }
       }
-      return std::isfinite(*cost);
+      return true;
     }
     int NumParameters() const override { return 4 * n; }
   };
-  auto* objective = new Objective;
-  objective->problem = &problem;
-  objective->points = &control_points_;
-  objective->blocks = free_blocks;
-  objective->dt3 = dt3;
-  objective->n = n;
-  ceres::GradientProblem gradient_problem(objective);
+  auto* jerk_objective = new JerkObjective;
+  jerk_objective->objective = objective_.get();
+  jerk_objective->points = &control_points_;
+  jerk_objective->dt3 = dt3;
+  jerk_objective->n = n;
+  ceres::GradientProblem problem(jerk_objective);
   std::vector<double> x(4 * n);
   for (int s = 3; s < n + 3; ++s) {
-    const Eigen::Vector4d u = (control_points_[s] - control_points_[s - 3] +
-                               3.0 * control_points_[s - 2] - 3.0 * control_points_[s - 1]) /
-                              dt3;
     Eigen::Map<Eigen::Vector4d> jerk(&x[4 * (s - 3)]);
-    jerk = u;
+    jerk = (control_points_[s] - control_points_[s - 3] + 3.0 * control_points_[s - 2] -
+            3.0 * control_points_[s - 1]) /
+           dt3;
   }
   ceres::GradientProblemSolver::Options solver;
   solver.line_search_direction_type = ceres::LBFGS;
@@ -220,9 +174,9 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
   solver.function_tolerance = options_.function_tolerance;
   solver.logging_type = ceres::SILENT;
   ceres::GradientProblemSolver::Summary result;
-  ceres::Solve(solver, gradient_problem, x.data(), &result);
+  ceres::Solve(solver, problem, x.data(), &result);
   double unused_cost = 0.0;
-  objective->Evaluate(x.data(), &unused_cost, nullptr);  // Puts the control points at x.
+  jerk_objective->Evaluate(x.data(), &unused_cost, nullptr);  // Puts the control points at x.
 
   bool finite = true;
   for (const auto& cp : control_points_) finite = finite && cp.allFinite();
@@ -235,11 +189,13 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
   summary.converged = finite && result.termination_type == ceres::CONVERGENCE;
   summary.iterations = static_cast<int>(result.iterations.size()) - 1;
   summary.initial_cost = 2.0 * result.initial_cost;
-  summary.tracking_cost = internal::TermCost(&problem, tracking);
-  summary.progress_cost = internal::TermCost(&problem, progress);
-  summary.easa_cost = internal::TermCost(&problem, easa_blocks);
-  summary.collision_cost = internal::TermCost(&problem, collision);
-  summary.feasibility_cost = internal::TermCost(&problem, feasibility);
+  double terms[internal::kNumTerms];
+  objective_->Evaluate(control_points_, nullptr, terms);
+  summary.tracking_cost = terms[internal::kTracking];
+  summary.progress_cost = terms[internal::kProgress];
+  summary.easa_cost = terms[internal::kEasa];
+  summary.collision_cost = terms[internal::kCollision];
+  summary.feasibility_cost = terms[internal::kFeasibility];
   summary.final_cost = summary.tracking_cost + summary.progress_cost + summary.easa_cost +
                        summary.collision_cost + summary.feasibility_cost;
   summary.solve_ms =
@@ -271,7 +227,7 @@ std::vector<MpccKnotSample> HighLevelMpcc::Horizon() const {
   if (control_points_.empty()) return knots;
   const int n = options_.horizon;
   const double dt = options_.dt_s;
-  const internal::EasaParameters easa = Easa(options_);
+  const internal::EasaParameters easa = internal::EasaParametersOf(options_);
   for (int i = 0; i <= n; ++i) {
     MpccKnotSample k;
     k.t_s = i * dt;

@@ -30,7 +30,7 @@ bool MpccProgressResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJa
   return true;
 }
 
-MpccCollisionResidual::MpccCollisionResidual(const EsdfInterpolator* esdf, double threshold_m,
+MpccCollisionResidual::MpccCollisionResidual(const MemoizedField* esdf, double threshold_m,
                                              double weight, double dt_s)
     : KnotResidual<1>(dt_s),
       esdf_(esdf),
@@ -38,14 +38,14 @@ MpccCollisionResidual::MpccCollisionResidual(const EsdfInterpolator* esdf, doubl
       sqrt_weight_(std::sqrt(weight)) {}
 
 bool MpccCollisionResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
-  const DistanceSample s = esdf_->Evaluate(knot.p.head<3>());
+  const DistanceSample& s = esdf_->At(knot.p.head<3>());
   const HingeValue h = CollisionHinge(s.distance_m, threshold_m_);
   r[0] = sqrt_weight_ * h.residual;
   if (d != nullptr) d->block<1, 3>(0, 0) = sqrt_weight_ * h.derivative * s.gradient.transpose();
   return true;
 }
 
-MpccEasaResidual::MpccEasaResidual(const EsdfInterpolator* esdf, const EasaParameters& parameters,
+MpccEasaResidual::MpccEasaResidual(const MemoizedField* esdf, const EasaParameters& parameters,
                                    double weight, double dt_s)
     : KnotResidual<1>(dt_s),
       esdf_(esdf),
@@ -53,8 +53,7 @@ MpccEasaResidual::MpccEasaResidual(const EsdfInterpolator* esdf, const EasaParam
       sqrt_weight_(std::sqrt(weight)) {}
 
 bool MpccEasaResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
-  const EasaValue e =
-      EvaluateEasa(esdf_->Evaluate(knot.p.head<3>()), knot.v.head<3>(), parameters_);
+  const EasaValue e = EvaluateEasa(esdf_->At(knot.p.head<3>()), knot.v.head<3>(), parameters_);
   r[0] = sqrt_weight_ * e.residual;
   if (d != nullptr) {
     d->block<1, 3>(0, 0) = sqrt_weight_ * e.d_position.transpose();

@@ -25,6 +25,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "eva/map/esdf_interpolator.h"
 #include "eva/plan/reference_trajectory.h"
@@ -32,6 +33,27 @@
 #include "plan/knot_residual.h"
 
 namespace eva::internal {
+
+// The ESDF sample at the last position asked for: the collision and EASA
+// blocks of one knot query the same point one after the other, so each knot
+// owns one of these and the field is interpolated once per knot and
+// evaluation. Not thread-safe (the MPCC evaluates its blocks in one thread).
+class MemoizedField {
+ public:
+  explicit MemoizedField(const EsdfInterpolator* field) : field_(field) {}
+  const DistanceSample& At(const Eigen::Vector3d& p) const {
+    if (!(p == position_)) {
+      position_ = p;
+      sample_ = field_->Evaluate(p);
+    }
+    return sample_;
+  }
+
+ private:
+  const EsdfInterpolator* field_;
+  mutable Eigen::Vector3d position_ = Eigen::Vector3d::Constant(std::nan(""));
+  mutable DistanceSample sample_;
+};
 
 class MpccTrackingResidual : public KnotResidual<3> {
  public:
@@ -59,28 +81,27 @@ class MpccProgressResidual : public KnotResidual<1> {
 
 class MpccCollisionResidual : public KnotResidual<1> {
  public:
-  MpccCollisionResidual(const EsdfInterpolator* esdf, double threshold_m, double weight,
-                        double dt_s);
+  MpccCollisionResidual(const MemoizedField* esdf, double threshold_m, double weight, double dt_s);
 
  protected:
   bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
 
  private:
-  const EsdfInterpolator* esdf_;
+  const MemoizedField* esdf_;
   double threshold_m_;
   double sqrt_weight_;
 };
 
 class MpccEasaResidual : public KnotResidual<1> {
  public:
-  MpccEasaResidual(const EsdfInterpolator* esdf, const EasaParameters& parameters, double weight,
+  MpccEasaResidual(const MemoizedField* esdf, const EasaParameters& parameters, double weight,
                    double dt_s);
 
  protected:
   bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
 
  private:
-  const EsdfInterpolator* esdf_;
+  const MemoizedField* esdf_;
   EasaParameters parameters_;
   double sqrt_weight_;
 };

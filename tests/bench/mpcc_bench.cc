@@ -18,8 +18,8 @@
 #include "eva/plan/reference_planner.h"
 
 int main() {
-  std::printf("%-8s %-8s %7s %9s %9s %9s %11s %9s\n", "density", "EASA", "solves", "median ms",
-              "p99 ms", "max ms", "mean cost", "flight s");
+  std::printf("%-8s %-8s %7s %9s %9s %9s %8s %11s %9s\n", "density", "EASA", "solves",
+              "median ms", "p99 ms", "max ms", "mean it", "mean cost", "flight s");
   for (double density : {0.04, 0.16, 0.28, 0.40}) {
     eva::MapGeneratorOptions g;
     g.density_per_m2 = density;
@@ -39,18 +39,19 @@ int main() {
       eva::MpccState s;
       s.position_m = map.scenario.start_m;
       std::vector<double> ms;
-      double cost = 0.0;
+      double cost = 0.0, iterations = 0.0;
       int steps = 0;
       for (; steps < 1200 && (s.position_m - map.scenario.goal_m).norm() > 0.3; ++steps) {
         const eva::HighLevelMpccSummary summary = mpcc.Solve(s);
         ms.push_back(summary.solve_ms);
         cost += summary.final_cost;
+        iterations += summary.iterations;
         s = mpcc.StateAtKnot(1);
       }
       std::sort(ms.begin(), ms.end());
-      std::printf("%-8.2f %-8s %7zu %9.3f %9.3f %9.3f %11.3f %9.2f\n", density,
+      std::printf("%-8.2f %-8s %7zu %9.3f %9.3f %9.3f %8.1f %11.3f %9.2f\n", density,
                   use_easa ? "on" : "off", ms.size(), ms[ms.size() / 2], ms[ms.size() * 99 / 100],
-                  ms.back(), cost / ms.size(), steps * o.dt_s);
+                  ms.back(), iterations / ms.size(), cost / ms.size(), steps * o.dt_s);
     }
   }
   return 0;

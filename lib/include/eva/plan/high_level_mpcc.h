@@ -34,6 +34,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -71,7 +72,7 @@ struct HighLevelMpccOptions {
   bool per_axis_limits = false;    // The paper's per-axis limits instead of magnitudes.
   int max_iterations = 200;
   double max_time_s = 0.1;
-  double function_tolerance = 1e-4;  // Relative; the original planner's ftol_rel.
+  double function_tolerance = 1e-5;  // Relative (the original planner's ftol_rel is 1e-4).
 
   bool IsValid(std::string* error) const;
 };
@@ -99,12 +100,19 @@ struct MpccKnotSample {
   double distance_m = 0.0;  // ESDF at the knot.
 };
 
+namespace internal {
+class MpccObjective;
+}
+
 class HighLevelMpcc {
  public:
   // Holds references: the field and the reference must outlive the solver.
   // Throws eva::Error for invalid options.
   HighLevelMpcc(const EsdfInterpolator& esdf, const ReferenceTrajectory& reference,
                 const HighLevelMpccOptions& options);
+  ~HighLevelMpcc();
+  HighLevelMpcc(const HighLevelMpcc&) = delete;
+  HighLevelMpcc& operator=(const HighLevelMpcc&) = delete;
 
   HighLevelMpccSummary Solve(const MpccState& initial);
   // The plan's knots 0 .. N (empty before the first solve).
@@ -120,7 +128,8 @@ class HighLevelMpcc {
   const EsdfInterpolator* esdf_;
   const ReferenceTrajectory* reference_;
   HighLevelMpccOptions options_;
-  std::vector<Eigen::Vector4d> control_points_;  // c_{-1} .. c_{N+1}, (x, y, z, theta).
+  std::unique_ptr<internal::MpccObjective> objective_;  // The residual blocks.
+  std::vector<Eigen::Vector4d> control_points_;         // c_{-1} .. c_{N+1}, (x, y, z, theta).
 };
 
 }  // namespace eva

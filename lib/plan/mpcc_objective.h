@@ -1,0 +1,50 @@
+// The High-level MPCC's objective over its control points, internal to the
+// planning layer: the residual blocks of mpcc_residuals.h for every knot and
+// interval of the horizon, built once per solver and evaluated directly
+// (sum of squared residuals and its gradient, J^T r), without assembling a
+// ceres::Problem on every evaluation of the line search.
+#pragma once
+
+#include <ceres/cost_function.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "eva/map/esdf_interpolator.h"
+#include "eva/plan/high_level_mpcc.h"
+#include "eva/plan/reference_trajectory.h"
+#include "plan/mpcc_residuals.h"
+
+namespace eva::internal {
+
+// The EASA parameters of the options.
+EasaParameters EasaParametersOf(const HighLevelMpccOptions& options);
+
+enum MpccTerm { kTracking = 0, kProgress, kEasa, kCollision, kFeasibility, kNumTerms };
+
+class MpccObjective {
+ public:
+  // Holds pointers to the field and the reference, which must outlive it.
+  MpccObjective(const EsdfInterpolator* field, const ReferenceTrajectory* reference,
+                const HighLevelMpccOptions& options);
+
+  // The objective (paper units: the weighted sum of squared residuals) at the
+  // control points c_{-1} .. c_{N+1}. When `gradient` is not null it receives
+  // d objective / d control point for every control point; when `terms` is
+  // not null, each term's share. Returns false if a block fails.
+  bool Evaluate(const std::vector<Eigen::Vector4d>& control_points,
+                std::vector<Eigen::Vector4d>* gradient, double terms[kNumTerms]) const;
+
+ private:
+  struct Block {
+    std::unique_ptr<ceres::CostFunction> cost;
+    int first_control_point;  // Index of the first of its 3 or 4 consecutive blocks.
+    MpccTerm term;
+  };
+  std::vector<std::unique_ptr<MemoizedField>> fields_;  // One per knot.
+  std::vector<Block> blocks_;
+  int max_residuals_ = 0;
+};
+
+}  // namespace eva::internal
