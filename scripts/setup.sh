@@ -9,7 +9,7 @@ packages=(
   libpcl-dev liboctomap-dev libdynamicedt3d-dev libassimp-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
   libpng-dev zlib1g-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev
 )
 
 missing=()

@@ -169,6 +169,7 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
   ceres::GradientProblemSolver::Options solver;
   solver.line_search_direction_type = ceres::LBFGS;
   solver.max_lbfgs_rank = 16;
+  solver.use_approximate_eigenvalue_bfgs_scaling = true;
   solver.max_num_iterations = options_.max_iterations;
   solver.max_solver_time_in_seconds = options_.max_time_s;
   solver.function_tolerance = options_.function_tolerance;
@@ -201,6 +202,21 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
   summary.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return summary;
+}
+
+std::vector<Eigen::Vector4d> HighLevelMpcc::Jerks() const {
+  std::vector<Eigen::Vector4d> u;
+  if (control_points_.empty()) return u;
+  for (int i = 0; i < options_.horizon; ++i) {
+    Eigen::Vector4d j;
+    for (int c = 0; c < 4; ++c) {
+      j[c] = JerkFromControlPoints(control_points_[i][c], control_points_[i + 1][c],
+                                   control_points_[i + 2][c], control_points_[i + 3][c],
+                                   options_.dt_s);
+    }
+    u.push_back(j);
+  }
+  return u;
 }
 
 MpccState HighLevelMpcc::StateAtKnot(int i) const {

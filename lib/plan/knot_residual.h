@@ -31,6 +31,13 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
 
   explicit KnotResidual(double dt_s) : weights_(dt_s), dt_s_(dt_s) {}
 
+  // The term at a knot given directly by its state (for other
+  // parameterizations of the same objective, e.g. condensed jerk inputs).
+  bool EvaluateAt(const MpccKnot& knot, double* residuals, StateJacobian* d_state) const {
+    if (d_state != nullptr) d_state->setZero();
+    return EvaluateKnot(knot, residuals, d_state);
+  }
+
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const final {
     MpccKnot knot;

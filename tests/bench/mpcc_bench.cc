@@ -2,24 +2,44 @@
 // 40 x 5 m forests (seed 1; reference from eva's A* + Low-level MPC; ideal
 // vehicle: every 0.05 s the vehicle reaches the plan's first knot and the
 // MPCC is solved again, warm-started), with and without EASA, one thread.
-// Prints the median, p99 and max solve time and the mean final cost per run.
+// On every problem of the flight the paper's own formulation (condensed jerk
+// inputs, dense eq. (A), NLopt LD_LBFGS; tests/condensed_mpcc_reference.h)
+// solves the same problem too, warm-started from its own previous solution.
+// Prints, for both, the median, p99 and max solve time and the mean final
+// cost, and the ratio of the medians.
 //
 //   build/tests/bench/mpcc_bench
-//
-// Not yet here (see the issue): the reference solver of the paper's own
-// formulation (condensed jerk inputs with NLopt's LD_LBFGS) for the ratio.
 #include <algorithm>
 #include <cstdio>
 #include <vector>
 
+#include "condensed_mpcc_reference.h"
 #include "eva/map/esdf.h"
 #include "eva/map/map_generators.h"
 #include "eva/plan/high_level_mpcc.h"
 #include "eva/plan/reference_planner.h"
 
+namespace {
+
+struct Times {
+  std::vector<double> ms;
+  double cost = 0.0;
+  double Median() {
+    std::sort(ms.begin(), ms.end());
+    return ms[ms.size() / 2];
+  }
+  double P99() {
+    std::sort(ms.begin(), ms.end());
+    return ms[ms.size() * 99 / 100];
+  }
+};
+
+}  // namespace
+
 int main() {
-  std::printf("%-8s %-8s %7s %9s %9s %9s %8s %11s %9s\n", "density", "EASA", "solves",
-              "median ms", "p99 ms", "max ms", "mean it", "mean cost", "flight s");
+  std::printf("%-8s %-5s %6s | %-32s | %-32s | %s | %s\n", "density", "EASA", "solves",
+              "eva: median / p99 / max ms, cost", "NLopt: median / p99 / max ms, cost",
+              "NLopt/eva", "flight s");
   for (double density : {0.04, 0.16, 0.28, 0.40}) {
     eva::MapGeneratorOptions g;
     g.density_per_m2 = density;
@@ -36,22 +56,32 @@ int main() {
       eva::HighLevelMpccOptions o;
       o.use_easa = use_easa;
       eva::HighLevelMpcc mpcc(field, plan.reference, o);
+      eva::test::CondensedMpccReference paper(field, plan.reference, o);
+      std::vector<Eigen::Vector4d> paper_jerks(o.horizon, Eigen::Vector4d::Zero());
       eva::MpccState s;
       s.position_m = map.scenario.start_m;
-      std::vector<double> ms;
-      double cost = 0.0, iterations = 0.0;
+      Times ours, theirs;
       int steps = 0;
       for (; steps < 1200 && (s.position_m - map.scenario.goal_m).norm() > 0.3; ++steps) {
         const eva::HighLevelMpccSummary summary = mpcc.Solve(s);
-        ms.push_back(summary.solve_ms);
-        cost += summary.final_cost;
-        iterations += summary.iterations;
+        ours.ms.push_back(summary.solve_ms);
+        ours.cost += summary.final_cost;
+        const auto r = paper.Solve(s, &paper_jerks);
+        theirs.ms.push_back(r.solve_ms);
+        theirs.cost += r.final_cost;
+        // Warm start for the next problem: shift by one step.
+        paper_jerks.erase(paper_jerks.begin());
+        paper_jerks.push_back(paper_jerks.back());
         s = mpcc.StateAtKnot(1);
       }
-      std::sort(ms.begin(), ms.end());
-      std::printf("%-8.2f %-8s %7zu %9.3f %9.3f %9.3f %8.1f %11.3f %9.2f\n", density,
-                  use_easa ? "on" : "off", ms.size(), ms[ms.size() / 2], ms[ms.size() * 99 / 100],
-                  ms.back(), iterations / ms.size(), cost / ms.size(), steps * o.dt_s);
+      const size_t n = ours.ms.size();
+      const double ours_median = ours.Median(), theirs_median = theirs.Median();
+      std::printf(
+          "%-8.2f %-5s %6zu | %6.3f / %6.3f / %6.3f, %8.3f | %6.3f / %6.3f / %6.3f, %8.3f | "
+          "%9.2f | %6.2f\n",
+          density, use_easa ? "on" : "off", n, ours_median, ours.P99(), ours.ms.back(),
+          ours.cost / n, theirs_median, theirs.P99(), theirs.ms.back(), theirs.cost / n,
+          theirs_median / ours_median, steps * o.dt_s);
     }
   }
   return 0;

@@ -30,7 +30,8 @@ const Forest& GetForest(double density) {
   eva::MapGeneratorOptions o;
   o.density_per_m2 = density;
   const eva::GeneratedMap map = eva::GenerateMap(eva::MapKind::kForest, o, "forest.pcd");
-  slot = std::make_unique<Forest>(Forest{map.scenario, eva::Esdf::Compute(eva::GeneratedMapGrid(map))});
+  slot = std::make_unique<Forest>(
+      Forest{map.scenario, eva::Esdf::Compute(eva::GeneratedMapGrid(map))});
   return *slot;
 }
 

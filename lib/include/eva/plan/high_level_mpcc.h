@@ -72,7 +72,7 @@ struct HighLevelMpccOptions {
   bool per_axis_limits = false;    // The paper's per-axis limits instead of magnitudes.
   int max_iterations = 200;
   double max_time_s = 0.1;
-  double function_tolerance = 1e-5;  // Relative (the original planner's ftol_rel is 1e-4).
+  double function_tolerance = 1e-4;  // Relative, as the original planner's ftol_rel.
 
   bool IsValid(std::string* error) const;
 };
@@ -119,6 +119,9 @@ class HighLevelMpcc {
   std::vector<MpccKnotSample> Horizon() const;
   // The full state at knot i of the plan (knot 1: where the vehicle is after dt).
   MpccState StateAtKnot(int i) const;
+  // The plan's jerk inputs u_0 .. u_{N-1} (x, y, z, theta), the paper's
+  // decision variables.
+  std::vector<Eigen::Vector4d> Jerks() const;
   // Forget the previous solution (the next solve starts from the reference).
   void ResetWarmStart() { control_points_.clear(); }
 
