@@ -129,20 +129,20 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
     std::vector<Eigen::Vector4d>* points;
     double dt3;
     int n;
+    mutable std::vector<Eigen::Vector4d> g, gbar;  // Scratch.
     bool Evaluate(const double* jerks, double* cost, double* gradient) const override {
       auto& cp = *points;
       for (int s = 3; s < n + 3; ++s) {
         const Eigen::Map<const Eigen::Vector4d> u(jerks + 4 * (s - 3));
         cp[s] = cp[s - 3] - 3.0 * cp[s - 2] + 3.0 * cp[s - 1] + dt3 * u;
       }
-      std::vector<Eigen::Vector4d> g;
       double terms[internal::kNumTerms];
       if (!objective->Evaluate(cp, gradient != nullptr ? &g : nullptr, terms)) return false;
       // Ceres' convention, 1/2 sum r^2 (the line search's constants are tuned to it).
       *cost = 0.0;
       for (double t : terms) *cost += 0.5 * t;
       if (gradient != nullptr) {
-        std::vector<Eigen::Vector4d> gbar(n + 6, Eigen::Vector4d::Zero());
+        gbar.assign(n + 6, Eigen::Vector4d::Zero());
         for (int s = n + 2; s >= 3; --s) {
           gbar[s] = g[s] + 3.0 * gbar[s + 1] - 3.0 * gbar[s + 2] + gbar[s + 3];
           Eigen::Map<Eigen::Vector4d> out(gradient + 4 * (s - 3));

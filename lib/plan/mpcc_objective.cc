@@ -48,8 +48,10 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
                              double terms[kNumTerms]) const {
   if (gradient != nullptr) gradient->assign(cp.size(), Eigen::Vector4d::Zero());
   if (terms != nullptr) std::fill(terms, terms + kNumTerms, 0.0);
-  std::vector<double> residuals(max_residuals_);
-  std::vector<double> jacobian_storage(4 * static_cast<size_t>(max_residuals_) * 4);
+  residuals_.resize(max_residuals_);
+  jacobians_.resize(4 * static_cast<size_t>(max_residuals_) * 4);
+  std::vector<double>& residuals = residuals_;
+  std::vector<double>& jacobian_storage = jacobians_;
   for (const Block& block : blocks_) {
     const int parameters = static_cast<int>(block.cost->parameter_block_sizes().size());
     const double* values[4];

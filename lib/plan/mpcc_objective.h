@@ -45,6 +45,7 @@ class MpccObjective {
   std::vector<std::unique_ptr<MemoizedField>> fields_;  // One per knot.
   std::vector<Block> blocks_;
   int max_residuals_ = 0;
+  X mutable std::vector<double> residuals_, jacobians_;
 };
 
 }  // namespace eva::internal

@@ -38,8 +38,8 @@ struct Times {
 
 int main() {
   std::printf("%-8s %-5s %6s | %-32s | %-32s | %s | %s\n", "density", "EASA", "solves",
-              "eva: median / p99 / max ms, cost", "NLopt: median / p99 / max ms, cost",
-              "NLopt/eva", "flight s");
+              "eva: median / p99 / max ms, cost", "NLopt: median / p99 / max ms, cost", "NLopt/eva",
+              "flight s");
   for (double density : {0.04, 0.16, 0.28, 0.40}) {
     eva::MapGeneratorOptions g;
     g.density_per_m2 = density;
