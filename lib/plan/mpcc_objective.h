@@ -45,7 +45,9 @@ class MpccObjective {
   std::vector<std::unique_ptr<MemoizedField>> fields_;  // One per knot.
   std::vector<Block> blocks_;
   int max_residuals_ = 0;
-  X mutable std::vector<double> residuals_, jacobians_;
+  // Scratch of Evaluate, kept to avoid allocating in the line search's loop
+  // (so, like MemoizedField, one objective serves one thread).
+  mutable std::vector<double> residuals_, jacobians_;
 };
 
 }  // namespace eva::internal
