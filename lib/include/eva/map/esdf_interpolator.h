@@ -20,7 +20,8 @@
 // and Hessian components along those axes are zero. `in_bounds` reports
 // whether the point lies inside the grid's box. Never returns NaN.
 //
-// Cost: about 60-90 ns per tricubic query with Hessian on one core
+// Cost: about 105 ns per tricubic query with Hessian along a path, 130 ns at
+// scattered points, 30 ns trilinear, on one core of the 2-core VM
 // (tests/bench/esdf_bench). Holds a reference: the Esdf must outlive it.
 #pragma once
 
