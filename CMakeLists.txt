@@ -26,6 +26,21 @@ find_package(PNG REQUIRED)
 pkg_check_modules(PCL_IO REQUIRED IMPORTED_TARGET pcl_io)
 pkg_check_modules(OCTOMAP REQUIRED IMPORTED_TARGET octomap)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+# ROS1 bags through Debian's rosbag_storage. Its pkg-config file requires
+# pluginlib, which has none, so the library is assembled by hand: the headers
+# of rosbag_storage include those of pluginlib, class_loader, rcpputils,
+# rcutils and ament_index_cpp from their own folders.
+find_library(ROSBAG_STORAGE_LIB rosbag_storage REQUIRED)
+find_library(ROSCPP_SERIALIZATION_LIB roscpp_serialization REQUIRED)
+find_library(ROSTIME_LIB rostime REQUIRED)
+find_library(CPP_COMMON_LIB cpp_common REQUIRED)
+find_library(CONSOLE_BRIDGE_LIB console_bridge REQUIRED)
+add_library(eva_rosbag INTERFACE)
+target_include_directories(eva_rosbag SYSTEM INTERFACE
+  /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils
+  /usr/include/rcutils /usr/include/ament_index_cpp)
+target_link_libraries(eva_rosbag INTERFACE ${ROSBAG_STORAGE_LIB} ${ROSCPP_SERIALIZATION_LIB}
+  ${ROSTIME_LIB} ${CPP_COMMON_LIB} ${CONSOLE_BRIDGE_LIB})
 
 set(EVA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 

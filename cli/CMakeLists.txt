@@ -8,6 +8,9 @@ add_executable(eva_cli
   map_slice.cc
   plan_reference.cc
   plan_local.cc
+  flight_arguments.cc
+  flight_output.cc
+  fly.cc
 )
 set_target_properties(eva_cli PROPERTIES OUTPUT_NAME eva)
 target_compile_options(eva_cli PRIVATE ${EVA_WARNINGS})

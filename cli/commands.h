@@ -15,5 +15,6 @@ void AddMapSlice(CLI::App* parent);
 // Commands whose run can complete with a negative verdict set *exit_code (1).
 void AddPlanReference(CLI::App* parent, int* exit_code);
 void AddPlanLocal(CLI::App* parent);
+void AddFly(CLI::App* parent, int* exit_code);
 
 }  // namespace eva::cli

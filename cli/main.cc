@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   plan->require_subcommand(1);
   eva::cli::AddPlanReference(plan, &exit_code);
   eva::cli::AddPlanLocal(plan);
+  eva::cli::AddFly(&app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

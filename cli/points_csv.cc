@@ -1,39 +1,12 @@
 #include "points_csv.h"
 
 #include <algorithm>
-#include <cmath>
 #include <fstream>
-#include <sstream>
 
 #include "eva/common/error.h"
+#include "eva/common/text_fields.h"
 
 namespace eva::cli {
-namespace {
-
-std::vector<std::string> Fields(std::string line) {
-  const auto hash = line.find('#');
-  if (hash != std::string::npos) line.erase(hash);
-  for (char& c : line) {
-    if (c == ',' || c == ';' || c == '\t' || c == '\r') c = ' ';
-  }
-  std::istringstream words(line);
-  std::vector<std::string> fields;
-  std::string w;
-  while (words >> w) fields.push_back(w);
-  return fields;
-}
-
-bool ParseNumber(const std::string& s, double* v) {
-  size_t used = 0;
-  try {
-    *v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return used == s.size() && std::isfinite(*v);
-}
-
-}  // namespace
 
 std::vector<Eigen::Vector3d> ReadPointsCsv(const std::string& path) {
   std::ifstream in(path);
@@ -44,11 +17,11 @@ std::vector<Eigen::Vector3d> ReadPointsCsv(const std::string& path) {
   bool first = true;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
-    const std::vector<std::string> f = Fields(line);
+    const std::vector<std::string> f = SplitFields(line);
     if (f.empty()) continue;
     const std::string where = path + ":" + std::to_string(number) + ": ";
     double probe;
-    if (first && !ParseNumber(f[0], &probe)) {  // A header.
+    if (first && !ParseFiniteNumber(f[0], &probe)) {  // A header.
       first = false;
       width = f.size();
       for (int a = 0; a < 3; ++a) {
@@ -66,7 +39,7 @@ std::vector<Eigen::Vector3d> ReadPointsCsv(const std::string& path) {
     }
     Eigen::Vector3d p;
     for (int a = 0; a < 3; ++a) {
-      if (!ParseNumber(f[columns[a]], &p[a])) {
+      if (!ParseFiniteNumber(f[columns[a]], &p[a])) {
         throw Error(where + "'" + f[columns[a]] + "' is not a finite number");
       }
     }

@@ -29,10 +29,28 @@ add_library(eva
   plan/high_level_mpcc.cc
   plan/mpcc_objective.cc
   map/polyline_clearance.cc
+  common/text_fields.cc
+  log/trajectory.cc
+  log/trajectory_differentiator.cc
+  log/row_validator.cc
+  log/text_rows.cc
+  log/tum_format.cc
+  log/euroc_format.cc
+  log/eva_csv_format.cc
+  log/rosbag_format.cc
+  log/trajectory_io.cc
+  eval/statistics.cc
+  eval/trajectory_metrics.cc
+  sim/ideal_vehicle.cc
+  sim/quadrotor_vehicle.cc
+  sim/sensing.cc
+  sim/flight.cc
+  sim/flight_config.cc
+  common/yaml_fields.cc
 )
 target_include_directories(eva PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(eva PRIVATE ${EVA_WARNINGS})
 target_link_libraries(eva
   PUBLIC Eigen3::Eigen
-  PRIVATE Ceres::ceres yaml-cpp PNG::PNG PkgConfig::PCL_IO PkgConfig::OCTOMAP PkgConfig::ASSIMP)
+  PRIVATE Ceres::ceres yaml-cpp PNG::PNG PkgConfig::PCL_IO PkgConfig::OCTOMAP PkgConfig::ASSIMP eva_rosbag)

@@ -10,6 +10,14 @@ packages=(
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
   libpng-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev
+  # ROS1 bags (C++ rosbag_storage and the headers its own headers include;
+  # python3-rosbag writes the bags the tests read)
+  librosbag-storage-dev libroscpp-core-dev libconsole-bridge-dev
+  pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
+  libnav-msgs-dev libgeometry-msgs-dev libstd-msgs-dev
+  python3-rosbag python3-nav-msgs python3-geometry-msgs python3-std-msgs
+  # plots
+  python3-matplotlib python3-numpy python3-yaml
 )
 
 missing=()

@@ -54,6 +54,9 @@ add_dependencies(cli_map_test eva_cli)
 eva_add_test(cli_plan_test)
 add_dependencies(cli_plan_test eva_cli)
 
+eva_add_test(trajectory_io_test)
+eva_add_test(trajectory_differentiator_test)
+
 if(EVA_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

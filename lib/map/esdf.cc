@@ -21,8 +21,7 @@ inline float SignedDistance(float squared, bool occupied, float resolution, floa
 
 }  // namespace
 
-Esdf::Esdf(const GridSpec& spec)
-    : spec_(spec), far_distance_m_((spec.dims.cast<double>().norm() + 1.0) * spec.resolution_m) {}
+Esdf::Esdf(const GridSpec& spec) : spec_(spec), far_distance_m_(FarDistance(spec)) {}
 
 Esdf Esdf::Compute(const OccupancyGrid& grid, EsdfSummary* summary) {
   Esdf esdf(grid.spec());
@@ -41,6 +40,71 @@ Esdf Esdf::FromValues(const GridSpec& spec, std::vector<float> values) {
   Esdf esdf(spec);
   esdf.values_ = std::move(values);
   return esdf;
+}
+
+void Esdf::UpdateAfterAddingObstacles(const OccupancyGrid& grid, const Eigen::Vector3i& changed_lo,
+                                      const Eigen::Vector3i& changed_hi, double radius_m,
+                                      EsdfSummary* summary, std::vector<float>* scratch) {
+  if (!(radius_m >= 0.0) || !std::isfinite(radius_m)) {
+    throw Error("ESDF update: the radius must be zero or positive");
+  }
+  if (grid.spec().dims != spec_.dims || grid.spec().origin_m != spec_.origin_m ||
+      grid.spec().resolution_m != spec_.resolution_m) {
+    throw Error("ESDF update: the occupancy grid does not match the field's grid");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const int pad = static_cast<int>(std::ceil(radius_m / spec_.resolution_m)) + 1;
+  const Eigen::Vector3i lo = (changed_lo.array() - pad).matrix().cwiseMax(0).cwiseMin(spec_.dims);
+  const Eigen::Vector3i hi = (changed_hi.array() + pad).matrix().cwiseMax(lo).cwiseMin(spec_.dims);
+  const Eigen::Vector3i box = hi - lo;
+  std::vector<float> local;
+  std::vector<float>& squared = scratch != nullptr ? *scratch : local;
+  internal::SquaredDistanceToOtherKind(spec_, grid.cells().data(), lo, hi, &squared);
+  const float res = static_cast<float>(spec_.resolution_m);
+  const float far = static_cast<float>(far_distance_m_);
+  // Distance (m) from a voxel's centre to the nearest face of the box that is
+  // not the grid's own border: the box's transform is exact for distances up
+  // to it.
+  const auto face = [&](int axis, int i) {
+    float d = far;
+    if (lo[axis] > 0) d = std::min(d, (i - lo[axis] + 0.5f) * res);
+    if (hi[axis] < spec_.dims[axis]) d = std::min(d, (hi[axis] - i - 0.5f) * res);
+    return d;
+  };
+  int64_t b = 0, occupied = 0;
+  float min_d = far, max_d = -far;
+  for (int k = lo.z(); k < hi.z(); ++k) {
+    const float face_k = face(2, k);
+    for (int j = lo.y(); j < hi.y(); ++j) {
+      const float face_jk = std::min(face_k, face(1, j));
+      const int64_t row = spec_.Index(lo.x(), j, k);
+      const uint8_t* cells = grid.cells().data() + row;
+      float* out = values_.data() + row;
+      for (int i = 0; i < box.x(); ++i, ++b) {
+        const bool occ = cells[i] != 0;
+        occupied += occ;
+        const float d = SignedDistance(squared[b], occ, res, far);
+        float& value = out[i];
+        if (!occ) {
+          // Both the old value and the box's are at least the true distance,
+          // and one of them is it (module doc): their minimum.
+          value = std::min(value, d);
+        } else if (value > 0.0f || -d + 0.5f * res <= std::min(face_jk, face(0, lo.x() + i))) {
+          value = d;  // Newly occupied, or exact within the box.
+        }
+        min_d = std::min(min_d, value);
+        max_d = std::max(max_d, value);
+      }
+    }
+  }
+  if (summary != nullptr) {
+    summary->voxels = b;
+    summary->occupied_voxels = occupied;
+    summary->min_distance_m = b > 0 ? min_d : 0.0f;
+    summary->max_distance_m = b > 0 ? max_d : 0.0f;
+    summary->build_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
 }
 
 void Esdf::RecomputeBox(const OccupancyGrid& grid, const Eigen::Vector3i& lo_in,

@@ -6,44 +6,16 @@
 #include <filesystem>
 #include <sstream>
 
+#include "common/yaml_fields.h"
 #include "eva/common/error.h"
 
 namespace eva {
 namespace {
 
-std::string Where(const std::string& path, const YAML::Node& node, const std::string& field) {
-  std::ostringstream s;
-  s << path << ": field '" << field << "'";
-  if (node.Mark().line >= 0) s << " (line " << node.Mark().line + 1 << ")";
-  return s.str();
-}
-
-double ReadNumber(const std::string& path, const YAML::Node& node, const std::string& field) {
-  double v;
-  try {
-    v = node.as<double>();
-  } catch (const YAML::Exception&) {
-    throw Error(Where(path, node, field) + " must be a number");
-  }
-  if (!std::isfinite(v)) throw Error(Where(path, node, field) + " must be finite");
-  return v;
-}
-
-Eigen::Vector3d ReadVector(const std::string& path, const YAML::Node& node,
-                           const std::string& field) {
-  if (!node.IsSequence() || node.size() != 3) {
-    throw Error(Where(path, node, field) + " must be a list of 3 numbers [x, y, z]");
-  }
-  Eigen::Vector3d v;
-  for (int a = 0; a < 3; ++a) v[a] = ReadNumber(path, node[a], field);
-  return v;
-}
-
-YAML::Node Require(const std::string& path, const YAML::Node& parent, const std::string& field) {
-  const YAML::Node node = parent[field];
-  if (!node) throw Error(path + ": missing field '" + field + "'");
-  return node;
-}
+using internal::ReadYamlNumber;
+using internal::ReadYamlVector;
+using internal::RequireYamlField;
+using internal::YamlWhere;
 
 std::string FormatVector(const Eigen::Vector3d& v) {
   std::ostringstream s;
@@ -62,42 +34,36 @@ std::string Scenario::MapPath() const {
 }
 
 Scenario ReadScenario(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw Error(path + ": not valid YAML: " + e.what());
-  }
+  const YAML::Node root = internal::LoadYamlFile(path);
   if (!root.IsMap()) throw Error(path + ": a scenario must be a YAML mapping");
   Scenario s;
   s.source_path = path;
   s.name = root["name"] ? root["name"].as<std::string>("") : "";
-  const YAML::Node map = Require(path, root, "map");
+  const YAML::Node map = RequireYamlField(path, root, "map");
   if (!map.IsScalar() || map.as<std::string>().empty()) {
-    throw Error(Where(path, map, "map") + " must be a file path");
+    throw Error(YamlWhere(path, map, "map") + " must be a file path");
   }
   s.map = map.as<std::string>();
-  s.start_m = ReadVector(path, Require(path, root, "start"), "start");
-  s.goal_m = ReadVector(path, Require(path, root, "goal"), "goal");
+  s.start_m = ReadYamlVector(path, RequireYamlField(path, root, "start"), "start");
+  s.goal_m = ReadYamlVector(path, RequireYamlField(path, root, "goal"), "goal");
   if (const YAML::Node b = root["bounds"]) {
-    const Eigen::Vector3d lo = ReadVector(path, Require(path, b, "min"), "bounds.min");
-    const Eigen::Vector3d hi = ReadVector(path, Require(path, b, "max"), "bounds.max");
+    const Eigen::Vector3d lo = ReadYamlVector(path, RequireYamlField(path, b, "min"), "bounds.min");
+    const Eigen::Vector3d hi = ReadYamlVector(path, RequireYamlField(path, b, "max"), "bounds.max");
     for (int a = 0; a < 3; ++a) {
       if (!(hi[a] > lo[a])) {
-        throw Error(Where(path, b, "bounds") + " has no volume along " + std::string(1, "xyz"[a]));
+        throw Error(YamlWhere(path, b, "bounds") + " has no volume along " +
+                    std::string(1, "xyz"[a]));
       }
     }
     s.bounds = Eigen::AlignedBox3d(lo, hi);
   }
   if (const YAML::Node r = root["resolution"]) {
-    const double res = ReadNumber(path, r, "resolution");
-    if (res <= 0.0) throw Error(Where(path, r, "resolution") + " must be positive");
+    const double res = ReadYamlNumber(path, r, "resolution");
+    if (res <= 0.0) throw Error(YamlWhere(path, r, "resolution") + " must be positive");
     s.resolution_m = res;
   }
   if (const YAML::Node g = root["generator"]) {
-    if (!g.IsMap()) throw Error(Where(path, g, "generator") + " must be a mapping");
+    if (!g.IsMap()) throw Error(YamlWhere(path, g, "generator") + " must be a mapping");
     for (const auto& kv : g)
       s.generator[kv.first.as<std::string>()] = kv.second.as<std::string>("");
   }

@@ -87,6 +87,31 @@ bool IsTraversable(const Esdf& esdf, const Eigen::Vector3i& v, const AStarOption
   return true;
 }
 
+std::optional<Eigen::Vector3d> NearestTraversable(const Esdf& esdf, const Eigen::Vector3d& p_m,
+                                                  const AStarOptions& options,
+                                                  double max_distance_m) {
+  const GridSpec& spec = esdf.spec();
+  const int r = static_cast<int>(std::ceil(max_distance_m / spec.resolution_m));
+  const Eigen::Vector3i centre = spec.VoxelOf(p_m);
+  std::optional<Eigen::Vector3d> best;
+  double best_d2 = max_distance_m * max_distance_m;
+  for (int k = -r; k <= r; ++k) {
+    for (int j = -r; j <= r; ++j) {
+      for (int i = -r; i <= r; ++i) {
+        const Eigen::Vector3i v = centre + Eigen::Vector3i(i, j, k);
+        if (!IsTraversable(esdf, v, options)) continue;
+        const Eigen::Vector3d c = spec.Centre(v);
+        const double d2 = (c - p_m).squaredNorm();
+        if (d2 < best_d2 || (!best && d2 <= best_d2)) {
+          best_d2 = d2;
+          best = c;
+        }
+      }
+    }
+  }
+  return best;
+}
+
 AStarSearch::AStarSearch(const Esdf& esdf, const AStarOptions& options)
     : esdf_(&esdf), options_(options) {
   std::string error;

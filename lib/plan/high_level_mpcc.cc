@@ -76,6 +76,12 @@ HighLevelMpcc::HighLevelMpcc(const EsdfInterpolator& esdf, const ReferenceTrajec
 
 HighLevelMpcc::~HighLevelMpcc() = default;
 
+void HighLevelMpcc::SetReference(const ReferenceTrajectory& reference, double theta_shift_s) {
+  reference_ = &reference;
+  objective_ = std::make_unique<internal::MpccObjective>(esdf_, &reference, options_);
+  for (auto& cp : control_points_) cp[3] -= theta_shift_s;
+}
+
 void HighLevelMpcc::ColdStart(const MpccState& initial) {
   // theta: the initial progress state continued with zero jerk; x, y, z: the
   // reference at those progress values (control points near the path).

@@ -52,11 +52,31 @@ class Esdf {
   void RecomputeBox(const OccupancyGrid& grid, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
                     EsdfSummary* summary = nullptr);
 
+  // After obstacles were added to `grid` inside the box [changed_lo,
+  // changed_hi) (and nowhere else; nothing removed), as a local map update
+  // does: makes the field exact at every free voxel whose distance is below
+  // radius_m (farther ones stay at least radius_m), from one transform of
+  // the box grown by radius_m. A free voxel's new distance is the minimum of
+  // its old one and the grown box's (both are upper bounds, and the nearer
+  // obstacle, new or old, is seen by one of them). Occupied voxels: newly
+  // occupied ones and those whose depth the box resolves exactly get it; the
+  // depth of older obstacle voxels far from the change is left as it was.
+  // `scratch`, when given, is the transform's buffer, kept between updates
+  // so that repeated updates do not fault in fresh memory each time.
+  void UpdateAfterAddingObstacles(const OccupancyGrid& grid, const Eigen::Vector3i& changed_lo,
+                                  const Eigen::Vector3i& changed_hi, double radius_m,
+                                  EsdfSummary* summary = nullptr,
+                                  std::vector<float>* scratch = nullptr);
   const GridSpec& spec() const { return spec_; }
   const std::vector<float>& values() const { return values_; }
   float At(const Eigen::Vector3i& v) const { return values_[spec_.Index(v)]; }
   float At(int64_t index) const { return values_[index]; }
   double far_distance_m() const { return far_distance_m_; }
+  // The far distance of a grid: its diagonal plus a voxel (the value of every
+  // voxel of a grid without obstacles).
+  static float FarDistance(const GridSpec& spec) {
+    return static_cast<float>((spec.dims.cast<double>().norm() + 1.0) * spec.resolution_m);
+  }
 
  private:
   explicit Esdf(const GridSpec& spec);

@@ -94,4 +94,12 @@ AStarSummary FindPath(const Esdf& esdf, const Eigen::Vector3d& start_m,
 // of obstacles, inside the height band).
 bool IsTraversable(const Esdf& esdf, const Eigen::Vector3i& v, const AStarOptions& options);
 
+// The centre of the traversable voxel nearest to p_m within max_distance_m,
+// if there is one (ties: the first in x-fastest order). The replanning loop
+// starts A* there when the vehicle itself is closer to an obstacle than the
+// clearance.
+std::optional<Eigen::Vector3d> NearestTraversable(const Esdf& esdf, const Eigen::Vector3d& p_m,
+                                                  const AStarOptions& options,
+                                                  double max_distance_m);
+
 }  // namespace eva

@@ -124,6 +124,12 @@ class HighLevelMpcc {
   std::vector<Eigen::Vector4d> Jerks() const;
   // Forget the previous solution (the next solve starts from the reference).
   void ResetWarmStart() { control_points_.clear(); }
+  // Tracks `reference` from now on (held by reference, as in the
+  // constructor). The previous solution stays the warm start, its progress
+  // shifted by -theta_shift_s: theta_shift_s on the old reference is where
+  // the new one starts (the replanning loop starts each reference at the
+  // vehicle, so the shift is the progress reached on the old one).
+  void SetReference(const ReferenceTrajectory& reference, double theta_shift_s);
 
  private:
   void ColdStart(const MpccState& initial);

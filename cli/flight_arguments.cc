@@ -1,0 +1,37 @@
+#include "flight_arguments.h"
+
+#include "eva/common/error.h"
+#include "eva/sim/flight_config.h"
+
+namespace eva::cli {
+
+void FlightArguments::Register(CLI::App* app) {
+  app->add_option("--config", config, "Planner configuration YAML (see eva/sim/flight_config.h)");
+  app->add_flag("--no-easa", no_easa, "Drop the EASA term (the ablation)");
+  app->add_option("--sensing", sensing, "full (default) or range");
+  app->add_option("--vehicle", vehicle, "ideal (default) or quadrotor");
+  app->add_option("--seed", seed, "Seed of the vehicle's state-estimation noise");
+  app->add_option("--position-noise", position_noise_m,
+                  "Quadrotor: position noise seen by the controller (m, std)");
+  app->add_option("--velocity-noise", velocity_noise_mps,
+                  "Quadrotor: velocity noise seen by the controller (m/s, std)");
+  app->add_option("--max-time", max_flight_time_s, "Give up after this flight time (s)");
+}
+
+FlightOptions FlightArguments::ToOptions(double inflation_radius_m) const {
+  FlightOptions o;
+  o.sensing.inflation_radius_m = inflation_radius_m;
+  if (!config.empty()) ApplyFlightConfigFile(config, &o);
+  if (no_easa) o.mpcc.use_easa = false;
+  if (!sensing.empty()) o.sensing.mode = ParseSensingMode(sensing);
+  if (!vehicle.empty()) o.vehicle = ParseVehicleKind(vehicle);
+  if (seed) o.quadrotor.seed = *seed;
+  if (position_noise_m) o.quadrotor.position_noise_m = *position_noise_m;
+  if (velocity_noise_mps) o.quadrotor.velocity_noise_mps = *velocity_noise_mps;
+  if (max_flight_time_s) o.max_flight_time_s = *max_flight_time_s;
+  std::string error;
+  if (!o.IsValid(&error)) throw Error(error);
+  return o;
+}
+
+}  // namespace eva::cli

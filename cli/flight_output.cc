@@ -1,0 +1,120 @@
+#include "flight_output.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include "eva/common/atomic_file.h"
+#include "eva/log/trajectory_io.h"
+
+namespace eva::cli {
+
+std::vector<std::string> FlightFileNames(bool bag) {
+  std::vector<std::string> names = {"flight.csv", "plans.csv", "reference.csv", "summary.json"};
+  if (bag) names.push_back("flight.bag");
+  return names;
+}
+
+nlohmann::json FlightSummaryJson(const FlightSummary& s) {
+  nlohmann::json j;
+  j["outcome"] = FlightOutcomeName(s.outcome);
+  j["message"] = s.message;
+  j["flight_time_s"] = s.flight_time_s;
+  j["path_length_m"] = s.path_length_m;
+  j["mean_speed_mps"] = s.mean_speed_mps;
+  j["max_speed_mps"] = s.max_speed_mps;
+  j["min_clearance_m"] = s.min_clearance_m;
+  j["max_acc_mps2"] = s.max_acc_mps2;
+  j["jerk_integral"] = s.jerk_integral;
+  j["tracking_rms_m"] = s.tracking_rms_m;
+  j["tracking_max_m"] = s.tracking_max_m;
+  j["mpcc_solve_ms"] = {{"median", s.mpcc_solve_ms_median},
+                        {"p99", s.mpcc_solve_ms_p99},
+                        {"max", s.mpcc_solve_ms_max}};
+  j["mpcc_solves"] = s.mpcc_solves;
+  j["mpcc_failures"] = s.mpcc_failures;
+  j["replans"] = s.replans;
+  j["collision_replans"] = s.collision_replans;
+  j["reference_failures"] = s.reference_failures;
+  j["plan_resets"] = s.plan_resets;
+  j["revealed_voxels"] = s.revealed_voxels;
+  j["sensing_ms"] = s.sensing_ms;
+  j["reference_ms"] = s.reference_ms;
+  j["sim_wall_s"] = s.sim_wall_s;
+  j["realtime_factor"] = s.sim_wall_s > 0.0 ? s.flight_time_s / s.sim_wall_s : 0.0;
+  return j;
+}
+
+namespace {
+
+std::string PlansCsv(const FlightLog& log) {
+  std::string out =
+      "plan,t_plan,reference,solve_ms,iterations,cost,knot,t,x,y,z,vx,vy,vz,ax,ay,az,theta,"
+      "theta_rate,eta,distance\n";
+  char row[512];
+  for (size_t p = 0; p < log.plans.size(); ++p) {
+    const FlightPlan& plan = log.plans[p];
+    for (size_t k = 0; k < plan.knots.size(); ++k) {
+      const MpccKnotSample& s = plan.knots[k];
+      std::snprintf(row, sizeof(row),
+                    "%zu,%.3f,%d,%.4f,%d,%.6g,%zu,%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,"
+                    "%.5f,%.5f,%.5f,%.4f,%.4f\n",
+                    p, plan.t_s, plan.reference_index, plan.summary.solve_ms,
+                    plan.summary.iterations, plan.summary.final_cost, k, plan.t_s + s.t_s,
+                    s.position_m.x(), s.position_m.y(), s.position_m.z(), s.velocity_mps.x(),
+                    s.velocity_mps.y(), s.velocity_mps.z(), s.acceleration_mps2.x(),
+                    s.acceleration_mps2.y(), s.acceleration_mps2.z(), s.theta_s, s.theta_rate,
+                    s.eta, s.distance_m);
+      out += row;
+    }
+  }
+  return out;
+}
+
+std::string ReferenceCsv(const FlightLog& log) {
+  std::string out = "reference,t_planned,reason,ok,theta,x,y,z\n";
+  char row[256];
+  for (size_t r = 0; r < log.references.size(); ++r) {
+    const FlightReference& ref = log.references[r];
+    const auto& knots = ref.reference.knots();
+    if (knots.empty()) {
+      std::snprintf(row, sizeof(row), "%zu,%.3f,%s,0,,,,\n", r, ref.t_s, ref.reason.c_str());
+      out += row;
+    }
+    for (size_t k = 0; k < knots.size(); ++k) {
+      std::snprintf(row, sizeof(row), "%zu,%.3f,%s,1,%.3f,%.6f,%.6f,%.6f\n", r, ref.t_s,
+                    ref.reason.c_str(), k * ref.reference.dt_s(), knots[k].x(), knots[k].y(),
+                    knots[k].z());
+      out += row;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+void WriteFlightDirectory(const std::string& dir, const FlightLog& log, bool bag, bool overwrite,
+                          const nlohmann::json& extra_summary) {
+  const std::string d = dir + "/";
+  WriteTrajectory(d + "flight.csv", log.flown, TrajectoryFormat::kEvaCsv, overwrite);
+  WriteFileAtomically(d + "plans.csv", overwrite, PlansCsv(log));
+  WriteFileAtomically(d + "reference.csv", overwrite, ReferenceCsv(log));
+  if (bag) WriteTrajectory(d + "flight.bag", log.flown, TrajectoryFormat::kBag, overwrite);
+  nlohmann::json j = extra_summary;
+  j.update(FlightSummaryJson(log.summary));
+  WriteFileAtomically(d + "summary.json", overwrite, j.dump(2) + "\n");
+}
+
+std::string FlightOneLine(const FlightSummary& s) {
+  char line[512];
+  std::snprintf(line, sizeof(line),
+                "%s: %.2f s, %.1f m, mean %.2f m/s, max %.2f m/s, min clearance %.2f m, "
+                "tracking RMS %.3f m, MPCC median %.2f ms (p99 %.2f), %d replans, %.0fx real "
+                "time",
+                FlightOutcomeName(s.outcome).c_str(), s.flight_time_s, s.path_length_m,
+                s.mean_speed_mps, s.max_speed_mps, s.min_clearance_m, s.tracking_rms_m,
+                s.mpcc_solve_ms_median, s.mpcc_solve_ms_p99, s.replans,
+                s.sim_wall_s > 0 ? s.flight_time_s / s.sim_wall_s : 0.0);
+  return line;
+}
+
+}  // namespace eva::cli

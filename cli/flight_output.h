@@ -1,0 +1,26 @@
+// The files of a flight directory, as `eva fly` writes them:
+//   flight.csv    what was flown (eva's CSV log: t, x, y, z, v, a, q)
+//   plans.csv     every MPCC solve's horizon, one row per knot, with its
+//                 solve time
+//   reference.csv every reference, one row per knot
+//   summary.json  FlightSummaryJson
+//   flight.bag    optional: the flight as nav_msgs/Odometry
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "eva/sim/flight.h"
+
+namespace eva::cli {
+
+std::vector<std::string> FlightFileNames(bool bag);
+nlohmann::json FlightSummaryJson(const FlightSummary& summary);
+// Writes the files into `dir` (which must exist).
+void WriteFlightDirectory(const std::string& dir, const FlightLog& log, bool bag, bool overwrite,
+                          const nlohmann::json& extra_summary);
+// One line for stderr: outcome, time, length, speeds, clearance, solve time.
+std::string FlightOneLine(const FlightSummary& summary);
+
+}  // namespace eva::cli

@@ -1,0 +1,140 @@
+// Fly: the paper's receding-horizon planner flown offline in closed loop
+// (Sec. V-A), deterministically, in discrete time, with no threads.
+//
+// One tick per control period (10 ms):
+//   1. sensing, every sensing.period_s (sensing.h);
+//   2. the reference (A* + Low-level MPC, reference_planner.h) is planned
+//      from the vehicle's position to the goal at the start, every
+//      reference_period_s (2 s), and at once when the remaining reference
+//      passes through an occupied voxel of the map as known now (checked
+//      each tick in which the known map has changed, i.e. at 100 Hz);
+//   3. the High-level MPCC (high_level_mpcc.h) is solved every mpcc.dt_s
+//      (50 ms) and after every new reference, warm-started. As the authors'
+//      planner, each solve starts from the previous plan's state at that time
+//      (the plan feeds the plan; the vehicle's own state enters at the start,
+//      at reference replans, and when it is more than plan_reset_error_m
+//      from the plan);
+//   4. the command is the latest plan at this time (position, velocity,
+//      acceleration and jerk; yaw along the horizontal velocity), and the
+//      vehicle (vehicle.h) advances by the control period.
+// The flight ends with one of: goal (within goal_tolerance_m, slower than
+// goal_max_speed_mps), collision (the true map's ESDF at the vehicle's
+// centre below body_radius_m), stuck (no approach to the goal by
+// stuck_progress_m within stuck_time_s), timeout (max_flight_time_s) or
+// failure (no reference could be planned max_reference_failures times in a
+// row). Every plan is kept in the log.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "eva/log/trajectory.h"
+#include "eva/map/occupancy_grid.h"
+#include "eva/plan/high_level_mpcc.h"
+#include "eva/plan/reference_planner.h"
+#include "eva/sim/quadrotor_vehicle.h"
+#include "eva/sim/sensing.h"
+#include "eva/sim/vehicle.h"
+
+namespace eva {
+
+enum class VehicleKind { kIdeal, kQuadrotor };
+VehicleKind ParseVehicleKind(const std::string& name);  // "ideal" or "quadrotor".
+std::string VehicleKindName(VehicleKind kind);
+
+enum class FlightOutcome { kGoal, kCollision, kStuck, kTimeout, kFailure };
+std::string FlightOutcomeName(FlightOutcome outcome);  // goal|collision|stuck|timeout|failure
+
+struct FlightProgress {
+  double t_s = 0.0;
+  double distance_to_goal_m = 0.0;
+  double speed_mps = 0.0;
+  int references = 0;
+};
+
+struct FlightOptions {
+  ReferencePlannerOptions reference = DefaultReferenceOptions();
+  HighLevelMpccOptions mpcc;
+  SensingOptions sensing;
+  VehicleKind vehicle = VehicleKind::kIdeal;
+  QuadrotorOptions quadrotor;
+  double control_period_s = 0.01;  // Commands and the reference check (100 Hz).
+  double reference_period_s = 2.0;
+  double body_radius_m = 0.15;
+  double goal_tolerance_m = 0.5;
+  double goal_max_speed_mps = 0.5;
+  double stuck_time_s = 5.0;
+  double stuck_progress_m = 0.5;
+  double max_flight_time_s = 120.0;
+  double plan_reset_error_m = 1.0;
+  int max_reference_failures = 5;
+  // How far from the vehicle A* may start when the vehicle itself is closer
+  // to an obstacle than the A* clearance.
+  double start_search_radius_m = 1.0;
+  // Called every progress_period_s of simulated time (the CLI prints it).
+  std::function<void(const FlightProgress&)> progress;
+  double progress_period_s = 5.0;
+
+  // The loop's reference: the original planner's 10 m local guide, with
+  // weighted A* (weight 2: paths within 2x the shortest, typically 0-4 %
+  // longer, found 5-30x faster on the forests).
+  static ReferencePlannerOptions DefaultReferenceOptions();
+  bool IsValid(std::string* error) const;
+};
+
+struct FlightReference {
+  double t_s = 0.0;
+  std::string reason;  // "start", "periodic" or "collision".
+  bool ok = false;
+  std::string message;  // A* message when it failed.
+  ReferenceTrajectory reference;
+  double plan_ms = 0.0;
+};
+
+struct FlightPlan {
+  double t_s = 0.0;         // When it was solved (its knot 0).
+  int reference_index = 0;  // Into FlightLog::references.
+  HighLevelMpccSummary summary;
+  std::vector<MpccKnotSample> knots;  // t_s relative to the plan's start.
+};
+
+struct FlightSummary {
+  FlightOutcome outcome = FlightOutcome::kFailure;
+  std::string message;  // One sentence on how it ended.
+  double flight_time_s = 0.0;
+  double path_length_m = 0.0;
+  double mean_speed_mps = 0.0;
+  double max_speed_mps = 0.0;
+  double min_clearance_m = 0.0;  // True map, vehicle centre.
+  double max_acc_mps2 = 0.0;
+  double jerk_integral = 0.0;   // m^2/s^5.
+  double tracking_rms_m = 0.0;  // Vehicle vs plan position.
+  double tracking_max_m = 0.0;
+  double mpcc_solve_ms_median = 0.0, mpcc_solve_ms_p99 = 0.0, mpcc_solve_ms_max = 0.0;
+  int mpcc_solves = 0;
+  int mpcc_failures = 0;
+  int replans = 0;            // References after the first.
+  int collision_replans = 0;  // Of which triggered by the reference check.
+  int reference_failures = 0;
+  int plan_resets = 0;  // MPCC restarted from the vehicle's state.
+  int64_t revealed_voxels = 0;
+  double sensing_ms = 0.0;  // Total, sensing and ESDF updates.
+  double reference_ms = 0.0;
+  double sim_wall_s = 0.0;
+};
+
+struct FlightLog {
+  Trajectory flown;  // At the control rate; velocity and acceleration "flown".
+  std::vector<Eigen::Vector3d> planned_positions;  // The plan's position at each flown sample.
+  std::vector<FlightReference> references;
+  std::vector<FlightPlan> plans;
+  FlightSummary summary;
+};
+
+// `true_map`: obstacles, not inflated (the planner inflates what it senses).
+// Throws eva::Error for invalid options, or a start or goal outside the map.
+FlightLog Fly(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,
+              const Eigen::Vector3d& goal_m, const FlightOptions& options);
+
+}  // namespace eva

@@ -1,0 +1,32 @@
+// Planner and flight configuration files: YAML that overrides the defaults of
+// FlightOptions, section by section, e.g.
+//
+//   mpcc:      {use_easa: false, max_speed_mps: 2.0, easa_weight: 0.2}
+//   reference: {local_range_m: 10, heuristic_weight: 2}
+//   sensing:   {mode: range, range_m: 5}
+//   vehicle:   {kind: quadrotor, position_noise_m: 0.02, seed: 3}
+//   flight:    {body_radius_m: 0.15, max_flight_time_s: 60}
+//
+// Keys are the option names of HighLevelMpccOptions, ReferencePlannerOptions
+// (plus astar_clearance_m, heuristic_weight, min_z_m, max_z_m and
+// interpolation), SensingOptions (mode: full|range), QuadrotorOptions (kind:
+// ideal|quadrotor) and FlightOptions. An unknown section or key, or a value
+// of the wrong type, is an eva::Error naming the file, the key and its line.
+#pragma once
+
+#include <string>
+
+#include "eva/sim/flight.h"
+
+namespace eva {
+
+// Applies the file at `path` on top of *options.
+void ApplyFlightConfigFile(const std::string& path, FlightOptions* options);
+// The same for YAML text; `source` names it in messages.
+void ApplyFlightConfigText(const std::string& yaml, const std::string& source,
+                           FlightOptions* options);
+// Every key a configuration can set, "section.key", for documentation and
+// for the tests.
+std::vector<std::string> FlightConfigKeys();
+
+}  // namespace eva

@@ -1,0 +1,430 @@
+#include "eva/sim/flight.h"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "eva/common/error.h"
+#include "eva/eval/statistics.h"
+#include "eva/eval/trajectory_metrics.h"
+#include "eva/map/esdf_interpolator.h"
+#include "eva/path/astar.h"
+#include "eva/sim/ideal_vehicle.h"
+
+namespace eva {
+
+VehicleKind ParseVehicleKind(const std::string& name) {
+  if (name == "ideal") return VehicleKind::kIdeal;
+  if (name == "quadrotor") return VehicleKind::kQuadrotor;
+  throw Error("unknown vehicle '" + name + "' (ideal, quadrotor)");
+}
+
+std::string VehicleKindName(VehicleKind kind) {
+  return kind == VehicleKind::kIdeal ? "ideal" : "quadrotor";
+}
+
+std::string FlightOutcomeName(FlightOutcome outcome) {
+  switch (outcome) {
+    case FlightOutcome::kGoal:
+      return "goal";
+    case FlightOutcome::kCollision:
+      return "collision";
+    case FlightOutcome::kStuck:
+      return "stuck";
+    case FlightOutcome::kTimeout:
+      return "timeout";
+    case FlightOutcome::kFailure:
+      return "failure";
+  }
+  return "failure";
+}
+
+ReferencePlannerOptions FlightOptions::DefaultReferenceOptions() {
+  ReferencePlannerOptions o;
+  o.local_range_m = 10.0;
+  o.astar.heuristic_weight = 2.0;
+  return o;
+}
+
+bool FlightOptions::IsValid(std::string* error) const {
+  std::string e;
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  const double ratio = mpcc.dt_s / control_period_s;
+  if (!reference.IsValid(&e) || !mpcc.IsValid(&e) || !sensing.IsValid(&e) ||
+      (vehicle == VehicleKind::kQuadrotor && !quadrotor.IsValid(&e))) {
+    // e is set.
+  } else if (!positive(control_period_s) || std::abs(ratio - std::round(ratio)) > 1e-9 ||
+             std::round(ratio) < 1) {
+    e = "flight: the MPCC step must be a whole number of control periods";
+  } else if (!positive(reference_period_s) || !positive(max_flight_time_s) ||
+             !positive(stuck_time_s) || !positive(progress_period_s)) {
+    e = "flight: periods and time limits must be positive";
+  } else if (!non_negative(body_radius_m) || !positive(goal_tolerance_m) ||
+             !positive(goal_max_speed_mps) || !non_negative(stuck_progress_m) ||
+             !positive(plan_reset_error_m) || !non_negative(start_search_radius_m)) {
+    e = "flight: radii, tolerances and thresholds must be positive";
+  } else if (max_reference_failures < 1) {
+    e = "flight: max_reference_failures must be at least 1";
+  }
+  if (e.empty()) return true;
+  if (error != nullptr) *error = e;
+  return false;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// The plan's state at tau seconds after its start: constant jerk between knots.
+VehicleCommand SamplePlan(const std::vector<MpccKnotSample>& knots, double dt, double tau) {
+  const int last = static_cast<int>(knots.size()) - 1;
+  int i = static_cast<int>(std::floor(tau / dt + 1e-9));
+  i = std::max(0, std::min(i, last - 1));
+  const MpccKnotSample& k = knots[i];
+  const double h = std::min(tau - i * dt, (last - i) * dt);
+  VehicleCommand c;
+  c.jerk_mps3 = k.jerk_mps3;
+  c.position_m = k.position_m + k.velocity_mps * h + k.acceleration_mps2 * (h * h / 2.0) +
+                 k.jerk_mps3 * (h * h * h / 6.0);
+  c.velocity_mps = k.velocity_mps + k.acceleration_mps2 * h + k.jerk_mps3 * (h * h / 2.0);
+  c.acceleration_mps2 = k.acceleration_mps2 + k.jerk_mps3 * h;
+  if (tau >= last * dt) {  // Past the horizon: hold the last knot.
+    c.position_m = knots[last].position_m;
+    c.velocity_mps.setZero();
+    c.acceleration_mps2.setZero();
+    c.jerk_mps3.setZero();
+  }
+  return c;
+}
+
+// True when a knot of the reference from theta on lies in an occupied voxel.
+bool ReferenceCollides(const ReferenceTrajectory& reference, double theta_s,
+                       const OccupancyGrid& known) {
+  const GridSpec& spec = known.spec();
+  const auto& knots = reference.knots();
+  const int first = std::max(0, static_cast<int>(std::floor(theta_s / reference.dt_s())));
+  for (size_t i = static_cast<size_t>(first); i < knots.size(); ++i) {
+    const Eigen::Vector3i v = spec.VoxelOf(knots[i]);
+    if (spec.Contains(v) && known.IsOccupied(v)) return true;
+  }
+  return false;
+}
+
+// The state of one flight; Run() is the loop described in flight.h.
+class FlightSimulation {
+ public:
+  FlightSimulation(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,
+                   const Eigen::Vector3d& goal_m, const FlightOptions& options)
+      : options_(options),
+        spec_(true_map.spec()),
+        goal_(goal_m),
+        true_esdf_(Esdf::Compute(true_map)),
+        truth_(true_esdf_),
+        sensor_(true_map, options.sensing),
+        known_field_(sensor_.known_esdf(), options.reference.interpolation),
+        planner_(sensor_.known_esdf(), options.reference),
+        period_(options.control_period_s),
+        dt_(options.mpcc.dt_s) {
+    if (options.vehicle == VehicleKind::kIdeal) {
+      vehicle_ = std::make_unique<IdealVehicle>();
+    } else {
+      vehicle_ = std::make_unique<QuadrotorVehicle>(options.quadrotor);
+    }
+    VehicleState initial;
+    initial.position_m = start_m;
+    const Eigen::Vector3d to_goal = goal_m - start_m;
+    yaw_ = std::atan2(to_goal.y(), to_goal.x());
+    initial.orientation = OrientationFromYaw(yaw_);
+    vehicle_->Reset(initial);
+    best_distance_ = to_goal.norm();
+  }
+
+  FlightLog Run();
+
+ private:
+  void PlanReference(const std::string& reason);
+  void SolvePlan(const MpccState& initial);
+  MpccState PlanFeedState() const;
+  void Record();
+  void CheckEnd();
+  void End(FlightOutcome outcome, const std::string& message) {
+    log_.summary.outcome = outcome;
+    log_.summary.message = message;
+    ended_ = true;
+  }
+  double Now() const { return static_cast<double>(tick_) * period_; }
+
+  const FlightOptions& options_;
+  const GridSpec spec_;
+  const Eigen::Vector3d goal_;
+  const Esdf true_esdf_;
+  const EsdfInterpolator truth_;
+  Sensor sensor_;
+  const EsdfInterpolator known_field_;
+  ReferencePlanner planner_;
+  const double period_, dt_;
+  std::unique_ptr<Vehicle> vehicle_;
+  double yaw_ = 0.0;
+
+  std::unique_ptr<ReferenceTrajectory> reference_;  // The one the MPCC tracks.
+  std::unique_ptr<HighLevelMpcc> mpcc_;
+  std::vector<MpccKnotSample> plan_;  // The latest plan.
+  double plan_t_ = 0.0;
+  int64_t tick_ = 0;
+  int64_t next_reference_tick_ = 0, next_mpcc_tick_ = 0;
+  int consecutive_failures_ = 0;
+  bool map_changed_ = false;
+  double best_distance_ = 0.0, best_distance_t_ = 0.0;
+  std::vector<double> solve_ms_;
+  double tracking_squares_ = 0.0;
+  bool ended_ = false;
+  FlightLog log_;
+};
+
+void FlightSimulation::PlanReference(const std::string& reason) {
+  FlightSummary& summary = log_.summary;
+  const auto started = Clock::now();
+  FlightReference record;
+  record.t_s = Now();
+  record.reason = reason;
+  const VehicleState& now = vehicle_->state();
+  Eigen::Vector3d from = now.position_m;
+  if (!IsTraversable(sensor_.known_esdf(), spec_.VoxelOf(from), options_.reference.astar)) {
+    const auto nearest = NearestTraversable(sensor_.known_esdf(), from, options_.reference.astar,
+                                            options_.start_search_radius_m);
+    if (nearest) from = *nearest;
+  }
+  ReferencePlan result = planner_.Plan(from, goal_);
+  record.ok = result.ok();
+  record.message = result.astar.message;
+  record.plan_ms = MsSince(started);
+  summary.reference_ms += record.plan_ms;
+  next_reference_tick_ =
+      tick_ + std::max<int64_t>(1, std::llround(options_.reference_period_s / period_));
+  if (!record.ok) {
+    ++summary.reference_failures;
+    ++consecutive_failures_;
+    log_.references.push_back(std::move(record));
+    if (consecutive_failures_ >= options_.max_reference_failures || !reference_) {
+      End(FlightOutcome::kFailure, "no reference could be planned: " + result.astar.message);
+    }
+    return;
+  }
+  consecutive_failures_ = 0;
+  if (!log_.references.empty()) {
+    ++summary.replans;
+    if (reason == "collision") ++summary.collision_replans;
+  }
+  record.reference = result.reference;
+  log_.references.push_back(std::move(record));
+  // The MPCC starts from where the plan has the vehicle now, on the new
+  // reference at its start (the vehicle's position), at the progress rate
+  // that the current velocity gives along it.
+  MpccState state;
+  if (!plan_.empty()) {
+    state = PlanFeedState();
+  } else {
+    state.position_m = now.position_m;
+    state.velocity_mps = now.velocity_mps;
+  }
+  const double theta_reached = plan_.empty() ? 0.0 : state.theta_s;
+  reference_ = std::make_unique<ReferenceTrajectory>(std::move(result.reference));
+  const Eigen::Vector3d tangent = reference_->Derivative(0.0);
+  const double t2 = tangent.squaredNorm();
+  state.theta_s = 0.0;
+  state.theta_rate = t2 > 1e-12 ? std::max(0.0, state.velocity_mps.dot(tangent) / t2) : 0.0;
+  state.theta_rate = std::min(state.theta_rate, options_.mpcc.max_progress_rate);
+  state.theta_acceleration = 0.0;
+  if (mpcc_) {
+    mpcc_->SetReference(*reference_, theta_reached);  // Keeps the warm start.
+  } else {
+    mpcc_ = std::make_unique<HighLevelMpcc>(known_field_, *reference_, options_.mpcc);
+  }
+  SolvePlan(state);
+}
+
+MpccState FlightSimulation::PlanFeedState() const {
+  // At a knot (the regular case): the plan's own state there, theta included.
+  const double tau = Now() - plan_t_;
+  const int k = static_cast<int>(std::lround(tau / dt_));
+  MpccState s;
+  if (std::abs(tau - k * dt_) < 1e-9 && k < static_cast<int>(plan_.size())) {
+    const MpccKnotSample& knot = plan_[k];
+    s.position_m = knot.position_m;
+    s.velocity_mps = knot.velocity_mps;
+    s.acceleration_mps2 = knot.acceleration_mps2;
+    s.theta_s = knot.theta_s;
+    s.theta_rate = knot.theta_rate;
+    s.theta_acceleration = knot.theta_acceleration;
+    return s;
+  }
+  const VehicleCommand c = SamplePlan(plan_, dt_, tau);
+  s.position_m = c.position_m;
+  s.velocity_mps = c.velocity_mps;
+  s.acceleration_mps2 = c.acceleration_mps2;
+  const MpccKnotSample& knot =
+      plan_[std::min<size_t>(static_cast<size_t>(std::max(k, 0)), plan_.size() - 1)];
+  s.theta_s = knot.theta_s;
+  s.theta_rate = knot.theta_rate;
+  s.theta_acceleration = knot.theta_acceleration;
+  return s;
+}
+
+void FlightSimulation::SolvePlan(const MpccState& initial) {
+  FlightSummary& summary = log_.summary;
+  FlightPlan record;
+  record.t_s = Now();
+  record.reference_index = static_cast<int>(log_.references.size()) - 1;
+  record.summary = mpcc_->Solve(initial);
+  record.knots = mpcc_->Horizon();
+  ++summary.mpcc_solves;
+  if (record.summary.termination.rfind("FAILURE", 0) == 0) ++summary.mpcc_failures;
+  solve_ms_.push_back(record.summary.solve_ms);
+  plan_ = record.knots;
+  plan_t_ = Now();
+  next_mpcc_tick_ = tick_ + std::lround(dt_ / period_);
+  log_.plans.push_back(std::move(record));
+}
+
+void FlightSimulation::Record() {
+  const VehicleState& s = vehicle_->state();
+  TrajectorySample sample;
+  sample.t_s = s.t_s;
+  sample.position_m = s.position_m;
+  sample.velocity_mps = s.velocity_mps;
+  sample.acceleration_mps2 = s.acceleration_mps2;
+  sample.orientation = s.orientation;
+  log_.flown.samples.push_back(sample);
+  const Eigen::Vector3d planned = SamplePlan(plan_, dt_, Now() - plan_t_).position_m;
+  log_.planned_positions.push_back(planned);
+  const double error = (planned - s.position_m).norm();
+  tracking_squares_ += error * error;
+  log_.summary.tracking_max_m = std::max(log_.summary.tracking_max_m, error);
+}
+
+void FlightSimulation::CheckEnd() {
+  const VehicleState& s = vehicle_->state();
+  const double clearance = truth_.Distance(s.position_m);
+  const double distance = (s.position_m - goal_).norm();
+  if (clearance < options_.body_radius_m) {
+    End(FlightOutcome::kCollision, "collision at t = " + std::to_string(Now()) +
+                                       " s: " + std::to_string(clearance) + " m from an obstacle");
+  } else if (distance <= options_.goal_tolerance_m &&
+             s.velocity_mps.norm() <= options_.goal_max_speed_mps) {
+    End(FlightOutcome::kGoal, "goal reached");
+  } else if (Now() >= options_.max_flight_time_s) {
+    End(FlightOutcome::kTimeout, "timeout after " + std::to_string(options_.max_flight_time_s) +
+                                     " s, " + std::to_string(distance) + " m from the goal");
+  } else if (Now() - best_distance_t_ >= options_.stuck_time_s) {
+    End(FlightOutcome::kStuck, "stuck " + std::to_string(distance) + " m from the goal: no " +
+                                   std::to_string(options_.stuck_progress_m) + " m closer in " +
+                                   std::to_string(options_.stuck_time_s) + " s");
+  }
+  if (distance < best_distance_ - options_.stuck_progress_m) {
+    best_distance_ = distance;
+    best_distance_t_ = Now();
+  }
+}
+
+FlightLog FlightSimulation::Run() {
+  const auto wall_start = Clock::now();
+  FlightSummary& summary = log_.summary;
+  const int64_t sensing_ticks =
+      std::max<int64_t>(1, std::llround(options_.sensing.period_s / period_));
+  const int64_t progress_ticks =
+      std::max<int64_t>(1, std::llround(options_.progress_period_s / period_));
+  log_.flown.has_velocity = log_.flown.has_acceleration = log_.flown.has_orientation = true;
+  log_.flown.velocity_source = log_.flown.acceleration_source = "flown";
+  while (!ended_) {
+    const VehicleState& now = vehicle_->state();
+    if (tick_ % sensing_ticks == 0) {
+      const SensingUpdate update = sensor_.Sense(now.position_m, YawOf(now.orientation));
+      summary.revealed_voxels += update.revealed_voxels;
+      summary.sensing_ms += update.update_ms;
+      map_changed_ = map_changed_ || update.map_changed;
+    }
+    if (!reference_ || tick_ >= next_reference_tick_) {
+      PlanReference(reference_ ? "periodic" : "start");
+      if (ended_) break;
+      map_changed_ = false;
+    } else if (map_changed_) {
+      map_changed_ = false;
+      if (ReferenceCollides(*reference_, PlanFeedState().theta_s, sensor_.known_map())) {
+        PlanReference("collision");
+        if (ended_) break;
+      }
+    }
+    if (tick_ >= next_mpcc_tick_) {
+      MpccState initial = PlanFeedState();
+      if ((initial.position_m - now.position_m).norm() > options_.plan_reset_error_m) {
+        ++summary.plan_resets;
+        initial.position_m = now.position_m;
+        initial.velocity_mps = now.velocity_mps;
+        initial.acceleration_mps2 = now.acceleration_mps2;
+        mpcc_->ResetWarmStart();
+      }
+      SolvePlan(initial);
+    }
+    VehicleCommand command = SamplePlan(plan_, dt_, Now() - plan_t_);
+    if (command.velocity_mps.head<2>().norm() > 0.2) {
+      yaw_ = std::atan2(command.velocity_mps.y(), command.velocity_mps.x());
+    }
+    command.yaw_rad = yaw_;
+    vehicle_->Step(command, period_);
+    ++tick_;
+    Record();
+    CheckEnd();
+    if (options_.progress && tick_ % progress_ticks == 0) {
+      FlightProgress p;
+      p.t_s = Now();
+      p.distance_to_goal_m = (vehicle_->state().position_m - goal_).norm();
+      p.speed_mps = vehicle_->state().velocity_mps.norm();
+      p.references = static_cast<int>(log_.references.size());
+      options_.progress(p);
+    }
+  }
+  summary.flight_time_s = Now();
+  const TrajectoryMetrics metrics = ComputeTrajectoryMetrics(log_.flown, &truth_);
+  summary.path_length_m = metrics.path_length_m;
+  summary.mean_speed_mps = metrics.mean_speed_mps;
+  summary.max_speed_mps = metrics.max_speed_mps;
+  summary.max_acc_mps2 = metrics.max_acceleration_mps2;
+  summary.jerk_integral = metrics.jerk_integral;
+  summary.min_clearance_m =
+      log_.flown.empty() ? truth_.Distance(vehicle_->state().position_m) : metrics.min_clearance_m;
+  const size_t n = log_.flown.size();
+  summary.tracking_rms_m = n > 0 ? std::sqrt(tracking_squares_ / static_cast<double>(n)) : 0.0;
+  const SampleStatistics solves = ComputeStatistics(solve_ms_);
+  summary.mpcc_solve_ms_median = solves.median;
+  summary.mpcc_solve_ms_p99 = solves.p99;
+  summary.mpcc_solve_ms_max = solves.max;
+  summary.sim_wall_s = MsSince(wall_start) / 1000.0;
+  return std::move(log_);
+}
+
+}  // namespace
+
+FlightLog Fly(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,
+              const Eigen::Vector3d& goal_m, const FlightOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw Error(error);
+  const GridSpec& spec = true_map.spec();
+  if (!start_m.allFinite() || !spec.Contains(start_m)) {
+    throw Error("flight: the start lies outside the map");
+  }
+  if (!goal_m.allFinite() || !spec.Contains(goal_m)) {
+    throw Error("flight: the goal lies outside the map");
+  }
+  const auto wall_start = Clock::now();
+  FlightSimulation simulation(true_map, start_m, goal_m, options);
+  FlightLog log = simulation.Run();
+  log.summary.sim_wall_s = MsSince(wall_start) / 1000.0;  // With the set-up (true ESDF).
+  return log;
+}
+
+}  // namespace eva

@@ -1,0 +1,189 @@
+#include "eva/sim/flight_config.h"
+
+#include <functional>
+#include <map>
+
+#include "common/yaml_fields.h"
+#include "eva/common/error.h"
+#include "sim/flight_config_yaml.h"
+
+namespace eva {
+namespace {
+
+using Setter = std::function<void(const std::string& path, const YAML::Node& value,
+                                  const std::string& field, FlightOptions* o)>;
+
+// Section -> key -> setter.
+const std::map<std::string, std::map<std::string, Setter>>& Setters() {
+  using internal::ReadYamlBool;
+  using internal::ReadYamlInteger;
+  using internal::ReadYamlNumber;
+  using internal::ReadYamlString;
+#define EVA_NUMBER(expr)                                                                         \
+  [](const std::string& path, const YAML::Node& v, const std::string& field, FlightOptions* o) { \
+    o->expr = ReadYamlNumber(path, v, field);                                                    \
+  }
+#define EVA_INTEGER(expr)                                                                        \
+  [](const std::string& path, const YAML::Node& v, const std::string& field, FlightOptions* o) { \
+    o->expr = ReadYamlInteger(path, v, field);                                                   \
+  }
+#define EVA_BOOL(expr)                                                                           \
+  [](const std::string& path, const YAML::Node& v, const std::string& field, FlightOptions* o) { \
+    o->expr = ReadYamlBool(path, v, field);                                                      \
+  }
+  static const std::map<std::string, std::map<std::string, Setter>> setters = {
+      {"mpcc",
+       {{"horizon", EVA_INTEGER(mpcc.horizon)},
+        {"dt_s", EVA_NUMBER(mpcc.dt_s)},
+        {"tracking_weight", EVA_NUMBER(mpcc.tracking_weight)},
+        {"progress_weight", EVA_NUMBER(mpcc.progress_weight)},
+        {"easa_weight", EVA_NUMBER(mpcc.easa_weight)},
+        {"collision_weight", EVA_NUMBER(mpcc.collision_weight)},
+        {"feasibility_weight", EVA_NUMBER(mpcc.feasibility_weight)},
+        {"use_easa", EVA_BOOL(mpcc.use_easa)},
+        {"easa_alpha", EVA_NUMBER(mpcc.easa_alpha)},
+        {"speed_threshold_mps", EVA_NUMBER(mpcc.speed_threshold_mps)},
+        {"easa_distance_m", EVA_NUMBER(mpcc.easa_distance_m)},
+        {"collision_threshold_m", EVA_NUMBER(mpcc.collision_threshold_m)},
+        {"max_speed_mps", EVA_NUMBER(mpcc.max_speed_mps)},
+        {"max_acceleration_mps2", EVA_NUMBER(mpcc.max_acceleration_mps2)},
+        {"max_jerk_mps3", EVA_NUMBER(mpcc.max_jerk_mps3)},
+        {"max_progress_rate", EVA_NUMBER(mpcc.max_progress_rate)},
+        {"per_axis_limits", EVA_BOOL(mpcc.per_axis_limits)},
+        {"max_iterations", EVA_INTEGER(mpcc.max_iterations)},
+        {"max_time_s", EVA_NUMBER(mpcc.max_time_s)},
+        {"function_tolerance", EVA_NUMBER(mpcc.function_tolerance)}}},
+      {"reference",
+       {{"reference_speed_mps", EVA_NUMBER(reference.reference_speed_mps)},
+        {"local_range_m", EVA_NUMBER(reference.local_range_m)},
+        {"reference_clearance_m", EVA_NUMBER(reference.reference_clearance_m)},
+        {"collision_weight_growth", EVA_NUMBER(reference.collision_weight_growth)},
+        {"max_clearance_retries", EVA_INTEGER(reference.max_clearance_retries)},
+        {"astar_clearance_m", EVA_NUMBER(reference.astar.clearance_m)},
+        {"heuristic_weight", EVA_NUMBER(reference.astar.heuristic_weight)},
+        {"min_z_m", EVA_NUMBER(reference.astar.min_z_m)},
+        {"max_z_m", EVA_NUMBER(reference.astar.max_z_m)},
+        {"similarity_weight", EVA_NUMBER(reference.mpc.similarity_weight)},
+        {"collision_weight", EVA_NUMBER(reference.mpc.collision_weight)},
+        {"smoothness_weight", EVA_NUMBER(reference.mpc.smoothness_weight)},
+        {"collision_threshold_m", EVA_NUMBER(reference.mpc.collision_threshold_m)},
+        {"interpolation",
+         [](const std::string& path, const YAML::Node& v, const std::string& field,
+            FlightOptions* o) {
+           try {
+             o->reference.interpolation = ParseInterpolation(ReadYamlString(path, v, field));
+           } catch (const Error& e) {
+             throw Error(internal::YamlWhere(path, v, field) + ": " + e.what());
+           }
+         }}}},
+      {"sensing",
+       {{"mode",
+         [](const std::string& path, const YAML::Node& v, const std::string& field,
+            FlightOptions* o) {
+           try {
+             o->sensing.mode = ParseSensingMode(ReadYamlString(path, v, field));
+           } catch (const Error& e) {
+             throw Error(internal::YamlWhere(path, v, field) + ": " + e.what());
+           }
+         }},
+        {"range_m", EVA_NUMBER(sensing.range_m)},
+        {"max_height_difference_m", EVA_NUMBER(sensing.max_height_difference_m)},
+        {"front_half_space", EVA_BOOL(sensing.front_half_space)},
+        {"period_s", EVA_NUMBER(sensing.period_s)},
+        {"inflation_radius_m", EVA_NUMBER(sensing.inflation_radius_m)},
+        {"esdf_update_radius_m", EVA_NUMBER(sensing.esdf_update_radius_m)}}},
+      {"vehicle",
+       {{"kind",
+         [](const std::string& path, const YAML::Node& v, const std::string& field,
+            FlightOptions* o) {
+           try {
+             o->vehicle = ParseVehicleKind(ReadYamlString(path, v, field));
+           } catch (const Error& e) {
+             throw Error(internal::YamlWhere(path, v, field) + ": " + e.what());
+           }
+         }},
+        {"mass_kg", EVA_NUMBER(quadrotor.mass_kg)},
+        {"drag_coefficient_kgpm", EVA_NUMBER(quadrotor.drag_coefficient_kgpm)},
+        {"thrust_time_constant_s", EVA_NUMBER(quadrotor.thrust_time_constant_s)},
+        {"attitude_time_constant_s", EVA_NUMBER(quadrotor.attitude_time_constant_s)},
+        {"max_thrust_to_weight", EVA_NUMBER(quadrotor.max_thrust_to_weight)},
+        {"max_tilt_rad", EVA_NUMBER(quadrotor.max_tilt_rad)},
+        {"position_noise_m", EVA_NUMBER(quadrotor.position_noise_m)},
+        {"velocity_noise_mps", EVA_NUMBER(quadrotor.velocity_noise_mps)},
+        {"seed", EVA_INTEGER(quadrotor.seed)}}},
+      {"flight",
+       {{"control_period_s", EVA_NUMBER(control_period_s)},
+        {"reference_period_s", EVA_NUMBER(reference_period_s)},
+        {"body_radius_m", EVA_NUMBER(body_radius_m)},
+        {"goal_tolerance_m", EVA_NUMBER(goal_tolerance_m)},
+        {"goal_max_speed_mps", EVA_NUMBER(goal_max_speed_mps)},
+        {"stuck_time_s", EVA_NUMBER(stuck_time_s)},
+        {"stuck_progress_m", EVA_NUMBER(stuck_progress_m)},
+        {"max_flight_time_s", EVA_NUMBER(max_flight_time_s)},
+        {"plan_reset_error_m", EVA_NUMBER(plan_reset_error_m)},
+        {"max_reference_failures", EVA_INTEGER(max_reference_failures)}}},
+  };
+#undef EVA_NUMBER
+#undef EVA_INTEGER
+#undef EVA_BOOL
+  return setters;
+}
+
+}  // namespace
+
+namespace internal {
+
+void ApplyFlightConfigNode(const YAML::Node& root, const std::string& path,
+                           FlightOptions* options) {
+  if (!root || root.IsNull()) return;
+  if (!root.IsMap()) throw Error(path + ": a planner configuration must be a YAML mapping");
+  const auto& setters = Setters();
+  for (const auto& section : root) {
+    const std::string name = section.first.as<std::string>();
+    const auto it = setters.find(name);
+    if (it == setters.end()) {
+      throw Error(YamlWhere(path, section.first, name) +
+                  ": unknown section (mpcc, reference, sensing, vehicle, flight)");
+    }
+    if (!section.second.IsMap()) {
+      throw Error(YamlWhere(path, section.second, name) + " must be a mapping of options");
+    }
+    for (const auto& entry : section.second) {
+      const std::string key = entry.first.as<std::string>();
+      const std::string field = name + "." + key;
+      const auto setter = it->second.find(key);
+      if (setter == it->second.end())
+        throw Error(YamlWhere(path, entry.first, field) + ": unknown option");
+      setter->second(path, entry.second, field, options);
+    }
+  }
+  std::string error;
+  if (!options->IsValid(&error)) throw Error(path + ": " + error);
+}
+
+}  // namespace internal
+
+void ApplyFlightConfigFile(const std::string& path, FlightOptions* options) {
+  internal::ApplyFlightConfigNode(internal::LoadYamlFile(path), path, options);
+}
+
+void ApplyFlightConfigText(const std::string& yaml, const std::string& source,
+                           FlightOptions* options) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw Error(source + ": not valid YAML: " + e.what());
+  }
+  internal::ApplyFlightConfigNode(root, source, options);
+}
+
+std::vector<std::string> FlightConfigKeys() {
+  std::vector<std::string> keys;
+  for (const auto& [section, entries] : Setters()) {
+    for (const auto& entry : entries) keys.push_back(section + "." + entry.first);
+  }
+  return keys;
+}
+
+}  // namespace eva

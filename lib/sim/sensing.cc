@@ -1,0 +1,104 @@
+#include "eva/sim/sensing.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "eva/common/error.h"
+
+namespace eva {
+
+SensingMode ParseSensingMode(const std::string& name) {
+  if (name == "full") return SensingMode::kFull;
+  if (name == "range") return SensingMode::kRange;
+  throw Error("unknown sensing mode '" + name + "' (full, range)");
+}
+
+std::string SensingModeName(SensingMode mode) {
+  return mode == SensingMode::kFull ? "full" : "range";
+}
+
+bool SensingOptions::IsValid(std::string* error) const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  std::string e;
+  if (!positive(range_m) || !positive(max_height_difference_m)) {
+    e = "range and height difference must be positive";
+  } else if (!positive(period_s)) {
+    e = "period must be positive";
+  } else if (!std::isfinite(inflation_radius_m) || inflation_radius_m < 0.0) {
+    e = "inflation radius must be zero or positive";
+  } else if (!std::isfinite(esdf_update_radius_m) || esdf_update_radius_m < 0.0) {
+    e = "ESDF update radius must be zero or positive";
+  }
+  if (e.empty()) return true;
+  if (error != nullptr) *error = "sensing: " + e;
+  return false;
+}
+
+Sensor::Sensor(const OccupancyGrid& true_map, const SensingOptions& options) : options_(options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw Error(error);
+  const GridSpec& spec = true_map.spec();
+  if (options.mode == SensingMode::kFull) {
+    known_ = true_map;
+    known_.Inflate(options.inflation_radius_m);
+    esdf_ = Esdf::Compute(known_);
+    return;
+  }
+  known_ = OccupancyGrid(spec);
+  esdf_ = Esdf::FromValues(spec, std::vector<float>(spec.NumVoxels(), Esdf::FarDistance(spec)));
+  for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
+    if (true_map.IsOccupied(i)) hidden_.push_back(i);
+  }
+  // The same dilation as OccupancyGrid::Inflate: centres within the radius.
+  const int r = static_cast<int>(std::floor(options.inflation_radius_m / spec.resolution_m));
+  const double r2 = std::pow(options.inflation_radius_m / spec.resolution_m, 2) + 1e-9;
+  for (int k = -r; k <= r; ++k) {
+    for (int j = -r; j <= r; ++j) {
+      for (int i = -r; i <= r; ++i) {
+        if (i * i + j * j + k * k <= r2) inflation_ball_.emplace_back(i, j, k);
+      }
+    }
+  }
+}
+
+SensingUpdate Sensor::Sense(const Eigen::Vector3d& position_m, double heading_rad) {
+  SensingUpdate update;
+  if (options_.mode == SensingMode::kFull) return update;
+  const auto start = std::chrono::steady_clock::now();
+  const GridSpec& spec = known_.spec();
+  const Eigen::Vector2d heading(std::cos(heading_rad), std::sin(heading_rad));
+  const double range2 = options_.range_m * options_.range_m;
+  Eigen::Vector3i lo = spec.dims, hi = Eigen::Vector3i::Zero();
+  size_t kept = 0;
+  for (size_t n = 0; n < hidden_.size(); ++n) {
+    const int64_t index = hidden_[n];
+    const Eigen::Vector3i v = spec.VoxelOfIndex(index);
+    const Eigen::Vector3d d = spec.Centre(v) - position_m;
+    const bool seen = d.squaredNorm() <= range2 &&
+                      std::abs(d.z()) <= options_.max_height_difference_m &&
+                      (!options_.front_half_space || d.head<2>().dot(heading) >= 0.0);
+    if (!seen) {
+      hidden_[kept++] = index;
+      continue;
+    }
+    ++update.revealed_voxels;
+    for (const Eigen::Vector3i& offset : inflation_ball_) {
+      const Eigen::Vector3i w = v + offset;
+      if (!spec.Contains(w) || known_.IsOccupied(w)) continue;
+      known_.SetOccupied(w);
+      lo = lo.cwiseMin(w);
+      hi = hi.cwiseMax(w + Eigen::Vector3i::Ones());
+    }
+  }
+  hidden_.resize(kept);
+  update.map_changed = (hi.array() > lo.array()).all();
+  if (update.map_changed) {
+    esdf_.UpdateAfterAddingObstacles(known_, lo, hi, options_.esdf_update_radius_m, nullptr,
+                                     &scratch_);
+  }
+  update.update_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return update;
+}
+
+}  // namespace eva

@@ -1,0 +1,250 @@
+// Flight logs: round trips through every format, the real files shipped in
+// datasets/logs (EuRoC ground truth, a RotorS bag), a bag written by Debian's
+// python3 rosbag module, and the bad-row policy.
+#include "eva/log/trajectory_io.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "cli_test_util.h"
+#include "eva/common/error.h"
+#include "test_util.h"
+
+namespace eva {
+namespace {
+
+using test::ScratchDir;
+using test::SourcePath;
+
+void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+// A helix with velocity, acceleration and yaw along it.
+Trajectory Helix(int n) {
+  Trajectory t;
+  t.has_velocity = t.has_acceleration = t.has_orientation = true;
+  for (int i = 0; i < n; ++i) {
+    TrajectorySample s;
+    s.t_s = 1.5 + 0.01 * i;
+    const double w = 1.3;
+    s.position_m = {std::cos(w * s.t_s), std::sin(w * s.t_s), 0.2 * s.t_s};
+    s.velocity_mps = {-w * std::sin(w * s.t_s), w * std::cos(w * s.t_s), 0.2};
+    s.acceleration_mps2 = {-w * w * std::cos(w * s.t_s), -w * w * std::sin(w * s.t_s), 0.0};
+    s.orientation = OrientationFromYaw(w * s.t_s + M_PI / 2);
+    t.samples.push_back(s);
+  }
+  return t;
+}
+
+void ExpectSame(const Trajectory& a, const Trajectory& b, bool velocity, bool acceleration,
+                double tol) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_NEAR(a.samples[i].t_s, b.samples[i].t_s, 1e-8);
+    EXPECT_LT((a.samples[i].position_m - b.samples[i].position_m).norm(), tol);
+    EXPECT_LT(a.samples[i].orientation.angularDistance(b.samples[i].orientation), 1e-6);
+    if (velocity) {
+      EXPECT_LT((a.samples[i].velocity_mps - b.samples[i].velocity_mps).norm(), tol);
+    }
+    if (acceleration) {
+      EXPECT_LT((a.samples[i].acceleration_mps2 - b.samples[i].acceleration_mps2).norm(), tol);
+    }
+  }
+}
+
+TEST(TrajectoryIo, RoundTripsEveryFormat) {
+  const std::string dir = ScratchDir("trajectory_round_trip");
+  const Trajectory helix = Helix(200);
+  struct Case {
+    std::string file;
+    TrajectoryFormat format;
+    bool velocity, acceleration;
+  };
+  for (const Case& c : {Case{"a.csv", TrajectoryFormat::kEvaCsv, true, true},
+                        Case{"a.tum", TrajectoryFormat::kTum, false, false},
+                        Case{"a_euroc.csv", TrajectoryFormat::kEuroc, true, false},
+                        Case{"a.bag", TrajectoryFormat::kBag, true, false}}) {
+    SCOPED_TRACE(c.file);
+    const std::string path = dir + "/" + c.file;
+    WriteTrajectory(path, helix, c.format, false);
+    TrajectoryReadSummary summary;
+    TrajectoryReadOptions options;  // Format detected from the file.
+    const Trajectory back = ReadTrajectory(path, options, &summary);
+    EXPECT_EQ(summary.format, TrajectoryFormatName(c.format));
+    EXPECT_EQ(summary.rows, 200);
+    ExpectSame(helix, back, c.velocity, c.acceleration, 1e-6);
+    EXPECT_EQ(back.velocity_source, c.velocity ? "logged" : "derived");
+    // Writing again without overwrite refuses and keeps the file.
+    EXPECT_THROW(WriteTrajectory(path, helix, c.format, false), Error);
+  }
+}
+
+TEST(TrajectoryIo, ReadsTheEurocGroundTruth) {
+  TrajectoryReadSummary summary;
+  const Trajectory t =
+      ReadTrajectory(SourcePath("datasets/logs/euroc_V102_groundtruth.csv"), {}, &summary);
+  EXPECT_EQ(summary.format, "euroc");
+  EXPECT_EQ(t.size(), 16702u);
+  EXPECT_NEAR(t.duration_s(), 83.505, 1e-3);
+  EXPECT_TRUE(t.has_velocity);
+  EXPECT_EQ(t.velocity_source, "logged");
+  // First row of the file.
+  EXPECT_NEAR(t.samples[0].t_s, 1403715524.907143168, 1e-6);
+  EXPECT_NEAR(t.samples[0].position_m.x(), 0.515356, 1e-9);
+  EXPECT_NEAR(t.samples[0].orientation.w(), 0.161996, 1e-5);
+  EXPECT_NEAR(t.samples[0].velocity_mps.y(), -0.009616, 1e-9);
+  // The logged velocity agrees with the derivative of the logged positions.
+  Trajectory positions_only = t;
+  positions_only.has_velocity = false;
+  DifferentiateTrajectory(&positions_only);
+  double worst = 0.0;
+  for (size_t i = 100; i + 100 < t.size(); i += 50) {
+    worst = std::max(worst,
+                     (positions_only.samples[i].velocity_mps - t.samples[i].velocity_mps).norm());
+  }
+  EXPECT_LT(worst, 0.1);  // m/s, on a flight up to about 1.5 m/s.
+}
+
+TEST(TrajectoryIo, ReadsTheRotorsBag) {
+  TrajectoryReadSummary summary;
+  const Trajectory t =
+      ReadTrajectory(SourcePath("datasets/logs/rotors_waypoint_example.bag"), {}, &summary);
+  EXPECT_EQ(summary.topic, "/ground_truth/pose");  // The only PoseStamped topic.
+  EXPECT_EQ(summary.message_type, "geometry_msgs/PoseStamped");
+  EXPECT_EQ(summary.velocity_topic, "/ground_truth/twist");
+  EXPECT_EQ(t.size(), 6577u);
+  EXPECT_NEAR(t.samples.front().t_s, 0.38, 1e-9);
+  EXPECT_NEAR(t.samples.back().t_s, 66.14, 1e-9);
+  // The climb at t = 5.88 s (values read with python3 rosbag).
+  const auto it = std::find_if(t.samples.begin(), t.samples.end(),
+                               [](const TrajectorySample& s) { return s.t_s >= 5.88 - 1e-9; });
+  ASSERT_NE(it, t.samples.end());
+  EXPECT_NEAR(it->velocity_mps.z(), 0.904, 2e-3);
+}
+
+TEST(TrajectoryIo, ReadsABagWrittenByPythonRosbag) {
+  const std::string dir = ScratchDir("trajectory_python_bag");
+  const std::string bag = dir + "/test.bag";
+  ASSERT_EQ(std::system(("/usr/bin/python3 '" + SourcePath("tests/data/write_test_bag.py") + "' '" +
+                         bag + "'")
+                            .c_str()),
+            0);
+  // Two odometry topics: the reader must be told which.
+  try {
+    ReadTrajectory(bag);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("several nav_msgs/Odometry topics"), std::string::npos);
+  }
+  TrajectoryReadOptions options;
+  options.topic = "/vicon/odom";
+  TrajectoryReadSummary summary;
+  const Trajectory odom = ReadTrajectory(bag, options, &summary);
+  ASSERT_EQ(odom.size(), 50u);
+  EXPECT_NEAR(odom.samples[10].t_s, 100.5, 1e-9);
+  EXPECT_LT((odom.samples[10].position_m - Eigen::Vector3d(0.5, 1.0, 0.5)).norm(), 1e-12);
+  // Body-frame twist (2, -1, 0) at yaw pi/2 is (1, 2, 0) in the world.
+  EXPECT_LT((odom.samples[10].velocity_mps - Eigen::Vector3d(1.0, 2.0, 0.0)).norm(), 1e-12);
+  EXPECT_NEAR(YawOf(odom.samples[10].orientation), M_PI / 2, 1e-12);
+  // Derived acceleration of uniform motion: zero.
+  EXPECT_EQ(odom.acceleration_source, "derived");
+  EXPECT_LT(odom.samples[25].acceleration_mps2.norm(), 1e-6);
+
+  options.topic = "/uav/pose";
+  const Trajectory pose = ReadTrajectory(bag, options, &summary);
+  EXPECT_EQ(summary.velocity_topic, "/uav/twist");
+  ASSERT_EQ(pose.size(), 30u);
+  EXPECT_NEAR(pose.samples[12].velocity_mps.x(), 2.4, 1e-12);
+  EXPECT_NEAR(pose.samples[12].acceleration_mps2.x(), 2.0, 1e-6);  // Derived: exact on t^2.
+
+  options.topic = "/nope";
+  try {
+    ReadTrajectory(bag, options);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no topic '/nope'"), std::string::npos) << m;
+    EXPECT_NE(m.find("/vicon/odom (nav_msgs/Odometry)"), std::string::npos) << m;
+  }
+  options.topic = "/chatter";
+  EXPECT_THROW(ReadTrajectory(bag, options), Error);
+  // A truncated bag is an error, not a crash.
+  const std::string bytes = test::Slurp(bag);
+  WriteText(dir + "/truncated.bag", bytes.substr(0, bytes.size() / 2));
+  options.topic = "/vicon/odom";
+  EXPECT_THROW(ReadTrajectory(dir + "/truncated.bag", options), Error);
+  WriteText(dir + "/garbage.bag", "not a bag at all\n");
+  EXPECT_THROW(ReadTrajectory(dir + "/garbage.bag"), Error);
+}
+
+TEST(TrajectoryIo, BagsWrittenByEvaReadWithPythonRosbag) {
+  const std::string dir = ScratchDir("trajectory_eva_bag");
+  WriteTrajectory(dir + "/eva.bag", Helix(30), TrajectoryFormat::kBag, false, "/eva/odometry");
+  const std::string script =
+      "import rosbag; b = rosbag.Bag('" + dir +
+      "/eva.bag'); m = [x for x in b.read_messages(topics=['/eva/odometry'])]; "
+      "assert len(m) == 30, len(m); p = m[5].message.pose.pose.position; "
+      "import math; t = m[5].message.header.stamp.to_sec(); "
+      "assert abs(p.x - math.cos(1.3 * t)) < 1e-9 and abs(p.z - 0.2 * t) < 1e-9, (p, t)";
+  EXPECT_EQ(std::system(("/usr/bin/python3 -c \"" + script + "\"").c_str()), 0);
+}
+
+TEST(TrajectoryIo, BadRowsNameTheLineOrAreSkippedAndCounted) {
+  const std::string dir = ScratchDir("trajectory_bad_rows");
+  struct Case {
+    std::string name, text, expected;
+  };
+  const std::string header = "# timestamp tx ty tz qx qy qz qw\n";
+  const std::string good = "1.0 0 0 0 0 0 0 1\n";
+  for (const Case& c : std::vector<Case>{
+           {"columns.tum", header + good + "2.0 1 2 3 0 0 0\n3.0 0 0 0 0 0 0 1\n",
+            "columns.tum:3: expected 8 fields"},
+           {"nan.tum", header + good + "2.0 nan 0 0 0 0 0 1\n3.0 0 0 0 0 0 0 1\n",
+            "nan.tum:3: field 2 'nan' is not a finite number"},
+           {"duplicate.tum", header + good + good + "3.0 0 0 0 0 0 0 1\n",
+            "duplicate.tum:3: duplicate time stamp"},
+           {"decreasing.tum", header + "2.0 0 0 0 0 0 0 1\n" + good + "3.0 0 0 0 0 0 0 1\n",
+            "decreasing.tum:3: decreasing time stamp"},
+           {"word.csv", "t,x,y,z\n0,0,0,0\n1,0,zero,0\n2,0,0,0\n",
+            "word.csv:3: field 3 'zero' is not a finite number"},
+           {"ns.csv",
+            "#timestamp, p_RS_R_x [m]\n1403715524907143168,0,0,0,1,0,0,0\n"
+            "14037155249071432x8,0,0,0,1,0,0,0\n1403715524917143168,0,0,0,1,0,0,0\n",
+            "ns.csv:3: the time stamp"},
+       }) {
+    SCOPED_TRACE(c.name);
+    const std::string path = dir + "/" + c.name;
+    WriteText(path, c.text);
+    TrajectoryReadOptions options;
+    options.derive_missing = false;
+    try {
+      ReadTrajectory(path, options);
+      FAIL() << "expected an error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+    }
+    options.skip_bad_rows = true;
+    TrajectoryReadSummary summary;
+    const Trajectory t = ReadTrajectory(path, options, &summary);
+    EXPECT_EQ(summary.bad_rows, 1);
+    EXPECT_EQ(summary.rows, 2);
+    EXPECT_EQ(t.size(), 2u);
+    ASSERT_EQ(summary.bad_row_messages.size(), 1u);
+    EXPECT_NE(summary.bad_row_messages[0].find(c.expected), std::string::npos);
+  }
+  WriteText(dir + "/empty.csv", "");
+  EXPECT_THROW(ReadTrajectory(dir + "/empty.csv"), Error);
+  WriteText(dir + "/one.tum", good);
+  EXPECT_THROW(ReadTrajectory(dir + "/one.tum"), Error);
+  WriteText(dir + "/noheader.csv", "0,0,0,0\n1,1,1,1\n");
+  EXPECT_THROW(ReadTrajectory(dir + "/noheader.csv"), Error);
+  EXPECT_THROW(ReadTrajectory(dir + "/missing.csv"), Error);
+  WriteText(dir + "/log.xyz", good);
+  EXPECT_THROW(ReadTrajectory(dir + "/log.xyz"), Error);
+}
+
+}  // namespace
+}  // namespace eva
