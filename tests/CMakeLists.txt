@@ -56,6 +56,9 @@ add_dependencies(cli_plan_test eva_cli)
 
 eva_add_test(trajectory_io_test)
 eva_add_test(trajectory_differentiator_test)
+eva_add_test(sensing_test)
+eva_add_test(quadrotor_vehicle_test)
+eva_add_test(flight_test)
 
 if(EVA_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "eva/common/error.h"
 #include "test_util.h"
@@ -83,6 +84,47 @@ TEST(EsdfTest, SubBoxUsesOnlyObstaclesInsideAndKeepsTheRest) {
     if (!in_box && esdf.At(i) != before.At(i)) ++changed_outside;
   }
   EXPECT_EQ(changed_outside, 0);
+}
+
+// The local update after obstacles are added equals the full transform of the
+// new grid (brute force) wherever the planner looks: free voxels nearer than
+// the radius exactly, farther ones at least the radius; newly occupied voxels
+// negative. Repeated updates accumulate (as sensing does).
+TEST(EsdfTest, UpdateAfterAddingObstaclesIsExactWithinTheRadius) {
+  const double radius = 0.35;
+  std::mt19937 rng(11);
+  for (uint32_t seed = 1; seed <= 4; ++seed) {
+    OccupancyGrid grid = test::RandomGrid({22, 17, 9}, 0.1, 0.02, seed);
+    Esdf esdf = Esdf::Compute(grid);
+    std::vector<float> scratch;
+    for (int update = 0; update < 3; ++update) {
+      // Add a random block of obstacles.
+      std::uniform_int_distribution<int> x(0, 18), y(0, 13), z(0, 6);
+      const Eigen::Vector3i lo(x(rng), y(rng), z(rng));
+      const Eigen::Vector3i hi = lo + Eigen::Vector3i(3, 2, 2);
+      for (int k = lo.z(); k < hi.z(); ++k)
+        for (int j = lo.y(); j < hi.y(); ++j)
+          for (int i = lo.x(); i < hi.x(); ++i) grid.SetOccupied(Eigen::Vector3i(i, j, k));
+      esdf.UpdateAfterAddingObstacles(grid, lo, hi, radius, nullptr, &scratch);
+      const Eigen::Vector3i dims = grid.spec().dims;
+      for (int k = 0; k < dims.z(); ++k)
+        for (int j = 0; j < dims.y(); ++j)
+          for (int i = 0; i < dims.x(); ++i) {
+            const Eigen::Vector3i v(i, j, k);
+            const double truth =
+                BruteForceSigned(grid, v, Eigen::Vector3i::Zero(), dims, esdf.far_distance_m());
+            if (!grid.IsOccupied(v)) {
+              if (truth < radius) {
+                ASSERT_NEAR(esdf.At(v), truth, 1e-5) << "free voxel " << v.transpose();
+              } else {
+                ASSERT_GE(esdf.At(v), radius - 1e-5) << "free voxel " << v.transpose();
+              }
+            } else {
+              ASSERT_LT(esdf.At(v), 0.0) << "occupied voxel " << v.transpose();
+            }
+          }
+    }
+  }
 }
 
 TEST(EsdfTest, EmptyAndFullGridsGiveTheFarDistance) {

@@ -1,0 +1,209 @@
+// The closed loop: flights reach the goal on the paper's forests with both
+// vehicles and both sensing modes, are bit-identical for the same seed, and
+// replan at once when a sensed obstacle blocks the reference.
+#include "eva/sim/flight.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "eva/common/error.h"
+#include "eva/map/map_generators.h"
+#include "eva/sim/flight_config.h"
+
+namespace eva {
+namespace {
+
+struct World {
+  OccupancyGrid grid;  // True obstacles, not inflated.
+  Eigen::Vector3d start, goal;
+};
+
+World Generated(MapKind kind, const MapGeneratorOptions& o) {
+  const GeneratedMap map = GenerateMap(kind, o, "map.pcd");
+  return {GeneratedMapGrid(map, 0.0), map.scenario.start_m, map.scenario.goal_m};
+}
+
+World Forest(double density, uint32_t seed) {
+  MapGeneratorOptions o;
+  o.density_per_m2 = density;
+  o.seed = seed;
+  return Generated(MapKind::kForest, o);
+}
+
+struct FlightCase {
+  double density;
+  uint32_t seed;
+  VehicleKind vehicle;
+  SensingMode sensing;
+};
+
+std::string Name(const ::testing::TestParamInfo<FlightCase>& info) {
+  const FlightCase& c = info.param;
+  return "density" + std::to_string(static_cast<int>(std::lround(c.density * 100))) + "_seed" +
+         std::to_string(c.seed) + "_" + VehicleKindName(c.vehicle) + "_" +
+         SensingModeName(c.sensing);
+}
+
+class ForestFlightTest : public ::testing::TestWithParam<FlightCase> {};
+
+TEST_P(ForestFlightTest, ReachesTheGoalWithoutCollision) {
+  const FlightCase& c = GetParam();
+  const World w = Forest(c.density, c.seed);
+  FlightOptions o;
+  o.vehicle = c.vehicle;
+  o.sensing.mode = c.sensing;
+  const FlightLog log = Fly(w.grid, w.start, w.goal, o);
+  const FlightSummary& s = log.summary;
+  ASSERT_EQ(s.outcome, FlightOutcome::kGoal) << s.message;
+  EXPECT_GE(s.min_clearance_m, o.body_radius_m);
+  EXPECT_LE((log.flown.samples.back().position_m - w.goal).norm(), o.goal_tolerance_m);
+  // 38 m at up to 3 m/s: at least 12.7 s, and no dawdling.
+  EXPECT_GT(s.flight_time_s, 38.0 / 3.2);
+  EXPECT_LT(s.flight_time_s, 30.0);
+  EXPECT_LT(s.max_speed_mps, 3.0 * 1.1);
+  EXPECT_GE(s.path_length_m, 38.0 - o.goal_tolerance_m);
+  EXPECT_EQ(s.mpcc_failures, 0);
+  EXPECT_GE(s.replans, 5);  // Every 2 s at least.
+  if (c.vehicle == VehicleKind::kIdeal) {
+    EXPECT_LT(s.tracking_max_m, 1e-9);
+  } else {
+    EXPECT_GT(s.tracking_rms_m, 0.005);  // A real vehicle lags...
+    EXPECT_LT(s.tracking_rms_m, 0.1);    // ...by centimetres (original: RMS 0.04 m).
+  }
+  if (c.sensing == SensingMode::kRange) {
+    EXPECT_GT(s.revealed_voxels, 0);
+  }
+  // Every plan is kept: one per MPCC step, knots 0 .. N.
+  EXPECT_EQ(static_cast<int>(log.plans.size()), s.mpcc_solves);
+  EXPECT_GE(s.mpcc_solves, static_cast<int>(s.flight_time_s / o.mpcc.dt_s));
+  EXPECT_EQ(log.plans.front().knots.size(), static_cast<size_t>(o.mpcc.horizon + 1));
+  EXPECT_EQ(log.flown.size(), log.planned_positions.size());
+}
+
+std::vector<FlightCase> Cases() {
+  std::vector<FlightCase> cases;
+  for (double density : {0.04, 0.16, 0.28, 0.40}) {
+    for (uint32_t seed : {1u, 2u}) {
+      for (VehicleKind vehicle : {VehicleKind::kIdeal, VehicleKind::kQuadrotor}) {
+        for (SensingMode sensing : {SensingMode::kFull, SensingMode::kRange}) {
+          cases.push_back({density, seed, vehicle, sensing});
+        }
+      }
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperDensities, ForestFlightTest, ::testing::ValuesIn(Cases()), Name);
+
+TEST(FlightTest, SameSeedSameFlightBitForBit) {
+  const World w = Forest(0.28, 3);
+  FlightOptions o;
+  o.vehicle = VehicleKind::kQuadrotor;
+  o.sensing.mode = SensingMode::kRange;
+  o.quadrotor.position_noise_m = 0.02;
+  o.quadrotor.velocity_noise_mps = 0.05;
+  o.quadrotor.seed = 9;
+  const FlightLog a = Fly(w.grid, w.start, w.goal, o);
+  const FlightLog b = Fly(w.grid, w.start, w.goal, o);
+  ASSERT_EQ(a.flown.size(), b.flown.size());
+  for (size_t i = 0; i < a.flown.size(); ++i) {
+    ASSERT_EQ(a.flown.samples[i].position_m, b.flown.samples[i].position_m) << i;
+    ASSERT_EQ(a.flown.samples[i].velocity_mps, b.flown.samples[i].velocity_mps) << i;
+  }
+  o.quadrotor.seed = 10;
+  const FlightLog c = Fly(w.grid, w.start, w.goal, o);
+  EXPECT_NE(a.flown.samples[a.flown.size() / 2].position_m,
+            c.flown.samples[c.flown.size() / 2].position_m);
+}
+
+// A wall with a door off the centre line, unknown until sensed: the first
+// reference runs straight into it, and the tick that senses the wall replans.
+TEST(FlightTest, ASensedObstacleOnTheReferenceTriggersAReplanAtOnce) {
+  MapGeneratorOptions g;
+  g.gate_offset_m = 1.5;
+  g.gate_width_m = 1.0;
+  const World w = Generated(MapKind::kGate, g);
+  FlightOptions o;
+  o.sensing.mode = SensingMode::kRange;
+  const FlightLog log = Fly(w.grid, w.start, w.goal, o);
+  ASSERT_EQ(log.summary.outcome, FlightOutcome::kGoal) << log.summary.message;
+  const auto it = std::find_if(log.references.begin(), log.references.end(),
+                               [](const FlightReference& r) { return r.reason == "collision"; });
+  ASSERT_NE(it, log.references.end());
+  // In a sensing tick (every 0.08 s): the same tick that revealed the wall.
+  const double ticks = it->t_s / o.sensing.period_s;
+  EXPECT_NEAR(ticks, std::round(ticks), 1e-6);
+  // Where the wall (its near face at x = -0.1 m) first comes into the 5 m range.
+  const size_t sample = static_cast<size_t>(std::lround(it->t_s / o.control_period_s)) - 1;
+  const double x = log.flown.samples[sample].position_m.x();
+  EXPECT_GT(x, -5.1 - 0.3);
+  EXPECT_LT(x, -5.1 + 0.3);
+  // And the references before it all went straight through the wall.
+  EXPECT_EQ(log.references.front().reason, "start");
+  EXPECT_GE(log.summary.collision_replans, 1);
+}
+
+TEST(FlightTest, EndsWithTheRightOutcome) {
+  const World w = Forest(0.40, 1);
+  FlightOptions o;
+  o.body_radius_m = 0.6;  // Wider than the forest's gaps allow.
+  EXPECT_EQ(Fly(w.grid, w.start, w.goal, o).summary.outcome, FlightOutcome::kCollision);
+  o = FlightOptions();
+  o.max_flight_time_s = 3.0;
+  const FlightLog timeout = Fly(w.grid, w.start, w.goal, o);
+  EXPECT_EQ(timeout.summary.outcome, FlightOutcome::kTimeout);
+  EXPECT_NEAR(timeout.summary.flight_time_s, 3.0, 1e-9);
+  // A goal inside a pillar: no reference can be planned.
+  o = FlightOptions();
+  const GridSpec& spec = w.grid.spec();
+  Eigen::Vector3d blocked = w.goal;
+  for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
+    if (w.grid.IsOccupied(i)) {
+      blocked = spec.Centre(spec.VoxelOfIndex(i));
+      break;
+    }
+  }
+  const FlightLog failure = Fly(w.grid, w.start, blocked, o);
+  EXPECT_EQ(failure.summary.outcome, FlightOutcome::kFailure);
+  EXPECT_NE(failure.summary.message.find("goal"), std::string::npos) << failure.summary.message;
+  EXPECT_THROW(Fly(w.grid, {-100, 0, 1}, w.goal, o), Error);
+}
+
+TEST(FlightTest, ConfigurationFilesSetOptionsAndNameBadKeys) {
+  FlightOptions o;
+  ApplyFlightConfigText(
+      "mpcc: {use_easa: false, max_speed_mps: 2.0}\nsensing: {mode: range}\n"
+      "vehicle: {kind: quadrotor, seed: 7}\nflight: {body_radius_m: 0.2}\n",
+      "test.yaml", &o);
+  EXPECT_FALSE(o.mpcc.use_easa);
+  EXPECT_EQ(o.mpcc.max_speed_mps, 2.0);
+  EXPECT_EQ(o.sensing.mode, SensingMode::kRange);
+  EXPECT_EQ(o.vehicle, VehicleKind::kQuadrotor);
+  EXPECT_EQ(o.quadrotor.seed, 7u);
+  EXPECT_EQ(o.body_radius_m, 0.2);
+  const auto message = [](const std::string& yaml) {
+    FlightOptions options;
+    try {
+      ApplyFlightConfigText(yaml, "bad.yaml", &options);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("mpcc:\n  max_sped_mps: 2\n"),
+            "bad.yaml: field 'mpcc.max_sped_mps' (line 2): unknown option");
+  EXPECT_NE(
+      message("mpcc: {max_speed_mps: fast}").find("'mpcc.max_speed_mps' (line 1) must be a number"),
+      std::string::npos);
+  EXPECT_NE(message("planner: {}").find("unknown section"), std::string::npos);
+  EXPECT_NE(message("sensing: {mode: lidar}").find("unknown sensing mode"), std::string::npos);
+  EXPECT_NE(message("mpcc: {max_speed_mps: -1}").find("limits must be positive"),
+            std::string::npos);
+  EXPECT_NE(message("mpcc: [1, 2").find("not valid YAML"), std::string::npos);
+  EXPECT_GT(FlightConfigKeys().size(), 50u);
+}
+
+}  // namespace
+}  // namespace eva

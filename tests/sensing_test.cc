@@ -1,0 +1,90 @@
+#include "eva/sim/sensing.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "eva/common/error.h"
+#include "eva/map/map_generators.h"
+#include "test_util.h"
+
+namespace eva {
+namespace {
+
+OccupancyGrid Forest() {
+  MapGeneratorOptions o;
+  o.size_m = {12.0, 5.0, 3.0};
+  o.density_per_m2 = 0.3;
+  o.seed = 4;
+  return GeneratedMapGrid(GenerateMap(MapKind::kForest, o, "forest.pcd"), 0.0);
+}
+
+TEST(Sensing, FullModeKnowsTheInflatedMap) {
+  const OccupancyGrid truth = Forest();
+  SensingOptions o;
+  o.mode = SensingMode::kFull;
+  Sensor sensor(truth, o);
+  OccupancyGrid inflated = truth;
+  inflated.Inflate(o.inflation_radius_m);
+  EXPECT_EQ(sensor.known_map().cells(), inflated.cells());
+  EXPECT_EQ(sensor.known_esdf().values(), Esdf::Compute(inflated).values());
+  EXPECT_FALSE(sensor.Sense({0, 0, 1}, 0.0).map_changed);
+}
+
+// Range mode reveals exactly the obstacle voxels within range, in the front
+// half-space and within the height difference (brute force over the true
+// map), inflates them like OccupancyGrid::Inflate, and keeps them.
+TEST(Sensing, RangeModeRevealsWhatIsInViewAndAccumulates) {
+  const OccupancyGrid truth = Forest();
+  const GridSpec& spec = truth.spec();
+  SensingOptions o;
+  o.mode = SensingMode::kRange;
+  o.range_m = 3.0;
+  o.max_height_difference_m = 0.8;
+  Sensor sensor(truth, o);
+  EXPECT_EQ(sensor.known_map().CountOccupied(), 0);
+  OccupancyGrid expected(spec);
+  const std::vector<std::pair<Eigen::Vector3d, double>> poses = {
+      {{-5.0, 0.0, 1.0}, 0.0}, {{-2.0, 0.5, 1.2}, 0.4}, {{1.0, -0.5, 1.0}, M_PI}};
+  for (const auto& [position, heading] : poses) {
+    const SensingUpdate update = sensor.Sense(position, heading);
+    int64_t revealed = 0;
+    for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
+      if (!truth.IsOccupied(i) || expected.IsOccupied(i)) continue;
+      const Eigen::Vector3d d = spec.Centre(spec.VoxelOfIndex(i)) - position;
+      if (d.norm() <= o.range_m && std::abs(d.z()) <= o.max_height_difference_m &&
+          d.x() * std::cos(heading) + d.y() * std::sin(heading) >= 0.0) {
+        expected.SetOccupied(i);
+        ++revealed;
+      }
+    }
+    EXPECT_EQ(update.revealed_voxels, revealed);
+    OccupancyGrid inflated = expected;
+    inflated.Inflate(o.inflation_radius_m);
+    EXPECT_EQ(sensor.known_map().cells(), inflated.cells());
+    // The field: exact for free voxels nearer than the update radius.
+    const Esdf reference = Esdf::Compute(inflated);
+    for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
+      if (inflated.IsOccupied(i)) {
+        ASSERT_LT(sensor.known_esdf().At(i), 0.0f);
+      } else if (reference.At(i) < o.esdf_update_radius_m) {
+        ASSERT_NEAR(sensor.known_esdf().At(i), reference.At(i), 1e-5);
+      } else {
+        ASSERT_GE(sensor.known_esdf().At(i), o.esdf_update_radius_m - 1e-5);
+      }
+    }
+  }
+  EXPECT_GT(expected.CountOccupied(), 100);
+  EXPECT_LT(expected.CountOccupied(), truth.CountOccupied());
+}
+
+TEST(Sensing, RejectsInvalidOptions) {
+  SensingOptions o;
+  o.range_m = -1.0;
+  EXPECT_THROW(Sensor(Forest(), o), Error);
+  EXPECT_EQ(ParseSensingMode("range"), SensingMode::kRange);
+  EXPECT_THROW(ParseSensingMode("lidar"), Error);
+}
+
+}  // namespace
+}  // namespace eva
