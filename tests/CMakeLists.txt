@@ -59,6 +59,8 @@ eva_add_test(trajectory_differentiator_test)
 eva_add_test(sensing_test)
 eva_add_test(quadrotor_vehicle_test)
 eva_add_test(flight_test)
+eva_add_test(cli_fly_test)
+add_dependencies(cli_fly_test eva_cli)
 
 if(EVA_BUILD_BENCHMARKS)
   add_subdirectory(bench)
