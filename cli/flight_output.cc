@@ -48,7 +48,8 @@ namespace {
 
 std::string PlansCsv(const FlightLog& log) {
   std::string out =
-      "plan,t_plan,reference,solve_ms,iterations,cost,knot,t,x,y,z,vx,vy,vz,ax,ay,az,theta,"
+      "plan,t_plan,reference,solve_ms,iterations,evaluations,cost,knot,t,x,y,z,vx,vy,vz,ax,ay,az,"
+      "theta,"
       "theta_rate,eta,distance\n";
   char row[512];
   for (size_t p = 0; p < log.plans.size(); ++p) {
@@ -56,14 +57,14 @@ std::string PlansCsv(const FlightLog& log) {
     for (size_t k = 0; k < plan.knots.size(); ++k) {
       const MpccKnotSample& s = plan.knots[k];
       std::snprintf(row, sizeof(row),
-                    "%zu,%.3f,%d,%.4f,%d,%.6g,%zu,%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,"
+                    "%zu,%.3f,%d,%.4f,%d,%d,%.6g,%zu,%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,"
                     "%.5f,%.5f,%.5f,%.4f,%.4f\n",
                     p, plan.t_s, plan.reference_index, plan.summary.solve_ms,
-                    plan.summary.iterations, plan.summary.final_cost, k, plan.t_s + s.t_s,
-                    s.position_m.x(), s.position_m.y(), s.position_m.z(), s.velocity_mps.x(),
-                    s.velocity_mps.y(), s.velocity_mps.z(), s.acceleration_mps2.x(),
-                    s.acceleration_mps2.y(), s.acceleration_mps2.z(), s.theta_s, s.theta_rate,
-                    s.eta, s.distance_m);
+                    plan.summary.iterations, plan.summary.evaluations, plan.summary.final_cost, k,
+                    plan.t_s + s.t_s, s.position_m.x(), s.position_m.y(), s.position_m.z(),
+                    s.velocity_mps.x(), s.velocity_mps.y(), s.velocity_mps.z(),
+                    s.acceleration_mps2.x(), s.acceleration_mps2.y(), s.acceleration_mps2.z(),
+                    s.theta_s, s.theta_rate, s.eta, s.distance_m);
       out += row;
     }
   }
@@ -71,18 +72,22 @@ std::string PlansCsv(const FlightLog& log) {
 }
 
 std::string ReferenceCsv(const FlightLog& log) {
-  std::string out = "reference,t_planned,reason,ok,theta,x,y,z\n";
+  std::string out =
+      "reference,t_planned,reason,ok,plan_ms,astar_ms,mpc_iterations,clearance_retries,theta,x,y,"
+      "z\n";
   char row[256];
   for (size_t r = 0; r < log.references.size(); ++r) {
     const FlightReference& ref = log.references[r];
     const auto& knots = ref.reference.knots();
     if (knots.empty()) {
-      std::snprintf(row, sizeof(row), "%zu,%.3f,%s,0,,,,\n", r, ref.t_s, ref.reason.c_str());
+      std::snprintf(row, sizeof(row), "%zu,%.3f,%s,0,%.3f,%.3f,0,0,,,,\n", r, ref.t_s,
+                    ref.reason.c_str(), ref.plan_ms, ref.astar_ms);
       out += row;
     }
     for (size_t k = 0; k < knots.size(); ++k) {
-      std::snprintf(row, sizeof(row), "%zu,%.3f,%s,1,%.3f,%.6f,%.6f,%.6f\n", r, ref.t_s,
-                    ref.reason.c_str(), k * ref.reference.dt_s(), knots[k].x(), knots[k].y(),
+      std::snprintf(row, sizeof(row), "%zu,%.3f,%s,1,%.3f,%.3f,%d,%d,%.3f,%.6f,%.6f,%.6f\n", r,
+                    ref.t_s, ref.reason.c_str(), ref.plan_ms, ref.astar_ms, ref.mpc_iterations,
+                    ref.clearance_retries, k * ref.reference.dt_s(), knots[k].x(), knots[k].y(),
                     knots[k].z());
       out += row;
     }

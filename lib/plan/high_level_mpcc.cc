@@ -136,12 +136,19 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
     double dt3;
     int n;
     mutable std::vector<Eigen::Vector4d> g, gbar;  // Scratch.
-    bool Evaluate(const double* jerks, double* cost, double* gradient) const override {
+    mutable int evaluations = 0;
+    // The control points of the jerks (the first three are the initial state's).
+    void SetControlPoints(const double* jerks) const {
       auto& cp = *points;
       for (int s = 3; s < n + 3; ++s) {
         const Eigen::Map<const Eigen::Vector4d> u(jerks + 4 * (s - 3));
         cp[s] = cp[s - 3] - 3.0 * cp[s - 2] + 3.0 * cp[s - 1] + dt3 * u;
       }
+    }
+    bool Evaluate(const double* jerks, double* cost, double* gradient) const override {
+      ++evaluations;
+      SetControlPoints(jerks);
+      const auto& cp = *points;
       double terms[internal::kNumTerms];
       if (!objective->Evaluate(cp, gradient != nullptr ? &g : nullptr, terms)) return false;
       // Ceres' convention, 1/2 sum r^2 (the line search's constants are tuned to it).
@@ -182,8 +189,7 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
   solver.logging_type = ceres::SILENT;
   ceres::GradientProblemSolver::Summary result;
   ceres::Solve(solver, problem, x.data(), &result);
-  double unused_cost = 0.0;
-  jerk_objective->Evaluate(x.data(), &unused_cost, nullptr);  // Puts the control points at x.
+  jerk_objective->SetControlPoints(x.data());
 
   bool finite = true;
   for (const auto& cp : control_points_) finite = finite && cp.allFinite();
@@ -195,6 +201,7 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
   }
   summary.converged = finite && result.termination_type == ceres::CONVERGENCE;
   summary.iterations = static_cast<int>(result.iterations.size()) - 1;
+  summary.evaluations = jerk_objective->evaluations;
   summary.initial_cost = 2.0 * result.initial_cost;
   double terms[internal::kNumTerms];
   objective_->Evaluate(control_points_, nullptr, terms);

@@ -61,6 +61,9 @@ ReferencePlan ReferencePlanner::Plan(const Eigen::Vector3d& start_m,
     const EsdfInterpolator interp(*esdf_, options_.interpolation);
     const double step = 0.25 * esdf_->spec().resolution_m;
     plan.guide_min_clearance_m = MinimumClearance(interp, plan.guide.points, step).min_distance_m;
+    // No reference can be required to keep more clearance than its own guide
+    // (a start close to an obstacle, for instance the vehicle in flight).
+    const double required = std::min(options_.reference_clearance_m, plan.guide_min_clearance_m);
     LowLevelMpcOptions mpc = options_.mpc;
     std::vector<Eigen::Vector3d> initial = plan.guide.points;
     while (true) {
@@ -73,7 +76,7 @@ ReferencePlan ReferencePlanner::Plan(const Eigen::Vector3d& start_m,
       plan.mpc.iterations = iterations;
       plan.reference_min_clearance_m =
           MinimumClearance(interp, plan.reference.knots(), step).min_distance_m;
-      plan.clearance_reached = plan.reference_min_clearance_m >= options_.reference_clearance_m;
+      plan.clearance_reached = plan.reference_min_clearance_m >= required;
       if (plan.clearance_reached || plan.clearance_retries >= options_.max_clearance_retries) break;
       ++plan.clearance_retries;
       mpc.collision_weight *= options_.collision_weight_growth;

@@ -43,6 +43,7 @@ ReferencePlannerOptions FlightOptions::DefaultReferenceOptions() {
   ReferencePlannerOptions o;
   o.local_range_m = 10.0;
   o.astar.heuristic_weight = 2.0;
+  o.max_clearance_retries = 1;
   return o;
 }
 
@@ -203,6 +204,9 @@ void FlightSimulation::PlanReference(const std::string& reason) {
   record.ok = result.ok();
   record.message = result.astar.message;
   record.plan_ms = MsSince(started);
+  record.astar_ms = result.astar.time_ms;
+  record.mpc_iterations = result.mpc.iterations;
+  record.clearance_retries = result.clearance_retries;
   summary.reference_ms += record.plan_ms;
   next_reference_tick_ =
       tick_ + std::max<int64_t>(1, std::llround(options_.reference_period_s / period_));

@@ -79,6 +79,7 @@ struct HighLevelMpccOptions {
 
 struct HighLevelMpccSummary {
   int iterations = 0;
+  int evaluations = 0;  // Of the objective (each with its gradient), line searches included.
   // Costs in the paper's units (weighted sums), per term at the solution.
   double initial_cost = 0.0, final_cost = 0.0;
   double tracking_cost = 0.0, progress_cost = 0.0, easa_cost = 0.0, collision_cost = 0.0,

@@ -11,7 +11,9 @@
 // reference against `reference_clearance_m` and, while it is closer, solves
 // again from the last solution with the collision weight multiplied by
 // `collision_weight_growth`, at most `max_clearance_retries` times; the summary
-// says how many re-solves it took and whether the clearance was reached.
+// says how many re-solves it took and whether the clearance was reached. When
+// the guide itself comes closer than that (a start near an obstacle), the
+// guide's clearance is the requirement.
 #pragma once
 
 #include <vector>
@@ -53,7 +55,7 @@ struct ReferencePlan {
   double guide_min_clearance_m = 0.0;
   double reference_min_clearance_m = 0.0;
   int clearance_retries = 0;       // Re-solves with a heavier collision weight.
-  bool clearance_reached = false;  // reference_min_clearance_m >= reference_clearance_m.
+  bool clearance_reached = false;  // reference_min_clearance_m >= the requirement.
   double total_ms = 0.0;
 
   bool ok() const { return astar.ok(); }

@@ -78,7 +78,12 @@ struct FlightOptions {
 
   // The loop's reference: the original planner's 10 m local guide, with
   // weighted A* (weight 2: paths within 2x the shortest, typically 0-4 %
-  // longer, found 5-30x faster on the forests).
+  // longer, found 5-30x faster on the forests), and one clearance re-solve
+  // instead of three (the reference is replanned every 2 s and the MPCC's
+  // collision term keeps the vehicle clear; with range sensing, where
+  // obstacles are half known, three re-solves often did not reach the 0.2 m
+  // either and cost 2.7x the reference time, measured on the 0.16 and 0.40
+  // forests).
   static ReferencePlannerOptions DefaultReferenceOptions();
   bool IsValid(std::string* error) const;
 };
@@ -90,6 +95,9 @@ struct FlightReference {
   std::string message;  // A* message when it failed.
   ReferenceTrajectory reference;
   double plan_ms = 0.0;
+  double astar_ms = 0.0;
+  int mpc_iterations = 0;     // Low-level MPC, all solves.
+  int clearance_retries = 0;  // Re-solves with a heavier collision weight.
 };
 
 struct FlightPlan {
