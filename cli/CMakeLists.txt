@@ -11,7 +11,10 @@ add_executable(eva_cli
   flight_arguments.cc
   flight_output.cc
   fly.cc
+  plots.cc
+  compare.cc
 )
 set_target_properties(eva_cli PROPERTIES OUTPUT_NAME eva)
 target_compile_options(eva_cli PRIVATE ${EVA_WARNINGS})
 target_link_libraries(eva_cli PRIVATE eva CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(eva_cli PRIVATE EVA_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")

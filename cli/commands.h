@@ -16,5 +16,6 @@ void AddMapSlice(CLI::App* parent);
 void AddPlanReference(CLI::App* parent, int* exit_code);
 void AddPlanLocal(CLI::App* parent);
 void AddFly(CLI::App* parent, int* exit_code);
+void AddCompare(CLI::App* parent);
 
 }  // namespace eva::cli

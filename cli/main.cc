@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   eva::cli::AddPlanReference(plan, &exit_code);
   eva::cli::AddPlanLocal(plan);
   eva::cli::AddFly(&app, &exit_code);
+  eva::cli::AddCompare(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -41,6 +41,9 @@ add_library(eva
   log/trajectory_io.cc
   eval/statistics.cc
   eval/trajectory_metrics.cc
+  eval/trajectory_association.cc
+  eval/trajectory_alignment.cc
+  eval/trajectory_comparison.cc
   sim/ideal_vehicle.cc
   sim/quadrotor_vehicle.cc
   sim/sensing.cc

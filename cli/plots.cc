@@ -1,0 +1,33 @@
+#include "plots.h"
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <iostream>
+
+namespace eva::cli {
+namespace {
+
+std::string Quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+bool RunPlotScript(const std::string& script, const std::vector<std::string>& args) {
+  const char* dir = std::getenv("EVA_SCRIPTS_DIR");
+  std::string command =
+      "python3 " + Quoted(std::string(dir != nullptr ? dir : EVA_SCRIPTS_DIR) + "/" + script);
+  for (const auto& a : args) command += " " + Quoted(a);
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    std::cerr << "eva: warning: plotting failed (" << script
+              << "); the results are written, the plots are not\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace eva::cli
