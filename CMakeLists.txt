@@ -22,6 +22,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PNG REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
 # PCL's CMake config fails on VTK's MPI target on Debian; its pkg-config file works.
 pkg_check_modules(PCL_IO REQUIRED IMPORTED_TARGET pcl_io)
 pkg_check_modules(OCTOMAP REQUIRED IMPORTED_TARGET octomap)

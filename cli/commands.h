@@ -17,5 +17,6 @@ void AddPlanReference(CLI::App* parent, int* exit_code);
 void AddPlanLocal(CLI::App* parent);
 void AddFly(CLI::App* parent, int* exit_code);
 void AddCompare(CLI::App* parent);
+void AddAblate(CLI::App* parent);  // ablate and merge
 
 }  // namespace eva::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   eva::cli::AddPlanLocal(plan);
   eva::cli::AddFly(&app, &exit_code);
   eva::cli::AddCompare(&app);
+  eva::cli::AddAblate(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -44,6 +44,11 @@ add_library(eva
   eval/trajectory_association.cc
   eval/trajectory_alignment.cc
   eval/trajectory_comparison.cc
+  eval/suite.cc
+  eval/run_record.cc
+  eval/suite_runner.cc
+  eval/suite_table.cc
+  eval/ompl_benchmark_db.cc
   sim/ideal_vehicle.cc
   sim/quadrotor_vehicle.cc
   sim/sensing.cc
@@ -56,4 +61,4 @@ target_include_directories(eva PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_compile_options(eva PRIVATE ${EVA_WARNINGS})
 target_link_libraries(eva
   PUBLIC Eigen3::Eigen
-  PRIVATE Ceres::ceres yaml-cpp PNG::PNG PkgConfig::PCL_IO PkgConfig::OCTOMAP PkgConfig::ASSIMP eva_rosbag)
+  PRIVATE Ceres::ceres yaml-cpp PNG::PNG PkgConfig::PCL_IO PkgConfig::OCTOMAP PkgConfig::ASSIMP eva_rosbag SQLite::SQLite3 Threads::Threads)

@@ -8,7 +8,7 @@ packages=(
   libceres-dev libeigen3-dev
   libpcl-dev liboctomap-dev libdynamicedt3d-dev libassimp-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
-  libpng-dev zlib1g-dev
+  libpng-dev zlib1g-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev
   # ROS1 bags (C++ rosbag_storage and the headers its own headers include;
   # python3-rosbag writes the bags the tests read)

@@ -1,0 +1,253 @@
+// eva ablate SUITE.yaml: every scenario x variant x seed of a suite, flown.
+//   eva ablate SUITE.yaml [--variants eva,no-easa] [--seeds N] [--jobs J]
+//       [--shard K/N] [--plot] --out DIR [--force]
+//   eva merge DIR... --out DIR [--force]
+// DIR holds suite.yaml and job.json (what was asked), runs/ (one row per
+// finished flight, written as it finishes), and, at the end, runs.csv,
+// table.md, table.csv and results.db (OMPL's benchmark schema, for Planner
+// Arena). Running the same job on the same DIR again resumes it: finished
+// flights are not flown again. A DIR holding another job's results is
+// refused unless --force (which removes eva's files there, nothing else).
+// The table goes to stdout, progress to stderr.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "commands.h"
+#include "eva/common/atomic_file.h"
+#include "eva/common/error.h"
+#include "eva/eval/ompl_benchmark_db.h"
+#include "eva/eval/suite_runner.h"
+#include "eva/eval/suite_table.h"
+#include "plots.h"
+
+namespace eva::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kOutputs = {"runs.csv", "table.md", "table.csv", "results.db"};
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Removes what eva writes into a results folder, and nothing else.
+void RemoveEvaResults(const std::string& dir) {
+  for (const std::string& f : kOutputs) fs::remove(dir + "/" + f);
+  for (const char* f : {"suite.yaml", "job.json"}) fs::remove(dir + "/" + std::string(f));
+  fs::remove_all(dir + "/runs");
+  fs::remove_all(dir + "/plots");
+}
+
+// Writes runs.csv, the tables and the database; prints the table.
+void WriteResults(const std::string& dir, const Suite& suite, std::vector<RunRecord> records,
+                  bool plot) {
+  std::sort(records.begin(), records.end(),
+            [](const RunRecord& a, const RunRecord& b) { return a.run_index < b.run_index; });
+  for (const std::string& f : kOutputs) fs::remove(dir + "/" + f);  // This job's own outputs.
+  WriteFileAtomically(dir + "/runs.csv", false, RunsCsv(records));
+  const std::vector<SuiteTableRow> table = SummarizeRuns(records);
+  WriteFileAtomically(dir + "/table.csv", false, SuiteTableCsv(table));
+  const std::string markdown = SuiteTableMarkdown(table);
+  WriteFileAtomically(dir + "/table.md", false, markdown);
+  WriteFileAtomically(dir + "/results.db", false, [&](const std::string& tmp) {
+    fs::remove(tmp);
+    WriteOmplBenchmarkDatabase(tmp, suite, records);
+  });
+  std::cout << markdown;
+  if (plot) RunPlotScript("plot_ablation.py", {dir});
+}
+
+struct AblateArguments {
+  std::string suite;
+  std::vector<std::string> variants;
+  int seeds = 0;  // 0: the suite's.
+  int jobs = 1;
+  std::string shard = "1/1";
+  bool plot = false;
+  std::string out;
+  bool force = false;
+};
+
+void RunAblate(const AblateArguments& args) {
+  const Suite suite = ReadSuite(args.suite);
+  int k = 1, n = 1;
+  {
+    char slash = 0;
+    std::istringstream in(args.shard);
+    if (!(in >> k >> slash >> n) || slash != '/' || !in.eof()) {
+      throw Error("--shard must be K/N, e.g. 2/8 (got '" + args.shard + "')");
+    }
+  }
+  const int seeds = args.seeds > 0 ? args.seeds : suite.seeds;
+  const std::vector<SuiteRun> runs = SuiteRuns(suite, seeds, args.variants, k, n);
+  nlohmann::json job = {{"seeds", seeds}, {"variants", args.variants}, {"shard", args.shard}};
+  const std::string dir = args.out;
+  const std::string runs_dir = dir + "/runs";
+  bool resume = false;
+  if (fs::exists(dir)) {
+    if (!fs::is_directory(dir)) throw Error(dir + ": exists and is not a folder");
+    const bool same_job = fs::exists(dir + "/suite.yaml") && fs::exists(dir + "/job.json") &&
+                          Slurp(dir + "/suite.yaml") == suite.text &&
+                          nlohmann::json::parse(Slurp(dir + "/job.json"), nullptr, false) == job;
+    if (args.force) {
+      RemoveEvaResults(dir);
+    } else if (same_job) {
+      resume = true;
+    } else if (!fs::is_empty(dir)) {
+      throw Error(dir +
+                  ": already holds other results (pass --force to replace eva's files there)");
+    }
+  } else {
+    CheckOutputDirectory(dir, {}, false);
+  }
+  CreateOutputDirectory(dir);
+  fs::create_directories(runs_dir);
+  if (!resume) {
+    WriteFileAtomically(dir + "/suite.yaml", false, suite.text);
+    WriteFileAtomically(dir + "/job.json", false, job.dump(2) + "\n");
+  }
+  // Finished runs (resume): one file per run index.
+  std::vector<RunRecord> done;
+  std::set<int> finished;
+  const auto run_file = [&](int index) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "/%06d.csv", index);
+    return runs_dir + name;
+  };
+  for (const SuiteRun& run : runs) {
+    const std::string f = run_file(run.index);
+    if (!fs::exists(f)) continue;
+    std::ifstream in(f);
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    done.push_back(ParseRunCsvRow(row, f + ":2"));
+    finished.insert(run.index);
+  }
+  std::vector<SuiteRun> todo;
+  for (const SuiteRun& run : runs) {
+    if (finished.count(run.index) == 0) todo.push_back(run);
+  }
+  std::cerr << "eva ablate: " << suite.name << ": " << runs.size() << " flights ("
+            << suite.scenarios.size() << " scenarios, " << suite.variants.size() << " variants, "
+            << seeds << " seeds, shard " << args.shard << ")";
+  if (resume) std::cerr << ", resuming: " << done.size() << " already done";
+  std::cerr << ", " << args.jobs << " job(s)\n";
+  const auto start = std::chrono::steady_clock::now();
+  size_t count = 0;
+  SuiteRunnerOptions options;
+  options.jobs = args.jobs;
+  options.on_done = [&](const RunRecord& r) {
+    WriteFileAtomically(run_file(r.run_index), false, RunCsvHeader() + "\n" + RunCsvRow(r) + "\n");
+    ++count;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double left = elapsed / count * (todo.size() - count);
+    std::fprintf(
+        stderr,
+        "eva ablate: [%zu/%zu] %s %s seed %u: %s %.1f s (elapsed %.0f s, about %.0f s left)\n",
+        done.size() + count, runs.size(), r.scenario.c_str(), r.variant.c_str(), r.seed,
+        FlightOutcomeName(r.summary.outcome).c_str(), r.summary.flight_time_s, elapsed, left);
+  };
+  const std::vector<RunRecord> flown = RunSuite(suite, todo, options);
+  done.insert(done.end(), flown.begin(), flown.end());
+  WriteResults(dir, suite, done, args.plot);
+}
+
+struct MergeArguments {
+  std::vector<std::string> dirs;
+  bool plot = false;
+  std::string out;
+  bool force = false;
+};
+
+void RunMerge(const MergeArguments& args) {
+  std::string suite_text;
+  nlohmann::json job;
+  std::vector<RunRecord> records;
+  std::set<int> seen;
+  for (const std::string& d : args.dirs) {
+    for (const char* f : {"suite.yaml", "job.json", "runs.csv"}) {
+      if (!fs::exists(d + "/" + f))
+        throw Error(d + ": no " + f + " (not a finished eva ablate folder)");
+    }
+    const std::string text = Slurp(d + "/suite.yaml");
+    nlohmann::json j = nlohmann::json::parse(Slurp(d + "/job.json"), nullptr, false);
+    if (j.is_discarded()) throw Error(d + "/job.json: not valid JSON");
+    j.erase("shard");
+    if (suite_text.empty()) {
+      suite_text = text;
+      job = j;
+    } else if (text != suite_text || j != job) {
+      throw Error(d + ": results of another suite or job than " + args.dirs.front());
+    }
+    for (const RunRecord& r : ReadRunsCsv(d + "/runs.csv")) {
+      if (!seen.insert(r.run_index).second) {
+        throw Error(d + "/runs.csv: run " + std::to_string(r.run_index) +
+                    " is also in another folder");
+      }
+      records.push_back(r);
+    }
+  }
+  const std::string dir = args.out;
+  if (fs::exists(dir) && !fs::is_empty(dir)) {
+    if (!args.force) throw Error(dir + ": already holds results (pass --force to replace them)");
+    RemoveEvaResults(dir);
+  }
+  CheckOutputDirectory(dir, {}, false);
+  CreateOutputDirectory(dir);
+  // The suite as the shards read it (for names and the database's settings).
+  const std::string suite_path = dir + "/suite.yaml";
+  WriteFileAtomically(suite_path, false, suite_text);
+  job["shard"] = "1/1";
+  WriteFileAtomically(dir + "/job.json", false, job.dump(2) + "\n");
+  const Suite suite = ReadSuite(suite_path);
+  const int expected = static_cast<int>(
+      SuiteRuns(suite, job["seeds"].get<int>(), job["variants"].get<std::vector<std::string>>())
+          .size());
+  std::cerr << "eva merge: " << records.size() << " of " << expected << " flights from "
+            << args.dirs.size() << " folders\n";
+  if (static_cast<int>(records.size()) != expected) {
+    std::cerr << "eva merge: warning: " << expected - static_cast<int>(records.size())
+              << " flights are missing (a shard not run or not finished)\n";
+  }
+  WriteResults(dir, suite, records, args.plot);
+}
+
+}  // namespace
+
+void AddAblate(CLI::App* parent) {
+  auto args = std::make_shared<AblateArguments>();
+  auto* cmd = parent->add_subcommand("ablate", "Fly every scenario x variant x seed of a suite");
+  cmd->add_option("suite", args->suite, "Suite YAML")->required();
+  cmd->add_option("--variants", args->variants, "Only these variants (comma separated)")
+      ->delimiter(',');
+  cmd->add_option("--seeds", args->seeds, "Seeds per scenario and variant (default: the suite's)");
+  cmd->add_option("--jobs", args->jobs, "Flights in parallel (threads)")->capture_default_str();
+  cmd->add_option("--shard", args->shard, "Run slice K of N of the grid (cluster arrays)")
+      ->capture_default_str();
+  cmd->add_flag("--plot", args->plot, "Write DIR/plots/ (matplotlib)");
+  cmd->add_option("--out", args->out, "Output directory")->required();
+  cmd->add_flag("--force", args->force, "Replace eva's results in DIR");
+  cmd->callback([args]() { RunAblate(*args); });
+
+  auto margs = std::make_shared<MergeArguments>();
+  auto* merge = parent->add_subcommand("merge", "Combine the folders of sharded eva ablate runs");
+  merge->add_option("dirs", margs->dirs, "Folders written by eva ablate --shard")->required();
+  merge->add_flag("--plot", margs->plot, "Write DIR/plots/ (matplotlib)");
+  merge->add_option("--out", margs->out, "Output directory")->required();
+  merge->add_flag("--force", margs->force, "Replace results in DIR");
+  merge->callback([margs]() { RunMerge(*margs); });
+}
+
+}  // namespace eva::cli

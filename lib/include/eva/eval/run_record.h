@@ -1,0 +1,36 @@
+// RunRecord: one flight of a suite as one row of runs.csv:
+//   run_index, scenario, variant, seed, then the summary fields of eva fly
+//   (outcome, flight_time_s, path_length_m, ..., sim_wall_s).
+// The same row format is written per run (for resuming) and read back by
+// eva merge and eva bench.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "eva/sim/flight.h"
+
+namespace eva {
+
+struct RunRecord {
+  int run_index = 0;
+  std::string scenario, variant;
+  uint32_t seed = 1;
+  FlightSummary summary;
+};
+
+std::string RunCsvHeader();
+std::string RunCsvRow(const RunRecord& record);
+// Throws eva::Error naming `where` for a malformed row.
+RunRecord ParseRunCsvRow(const std::string& line, const std::string& where);
+// A whole runs.csv (header checked); rows in file order.
+std::vector<RunRecord> ReadRunsCsv(const std::string& path);
+std::string RunsCsv(const std::vector<RunRecord>& records);
+
+// The numeric metrics of a row by name (for tables and regression checks):
+// flight_time_s, path_length_m, ... as in the header; "goal" and
+// "collision" are 1 or 0. Throws eva::Error for an unknown name.
+double RunMetric(const RunRecord& record, const std::string& name);
+const std::vector<std::string>& RunMetricNames();
+
+}  // namespace eva
