@@ -61,7 +61,9 @@ int64_t Query(const std::string& db_path, const std::string& sql) {
 class CliAblateTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = test::ScratchDir("cli_ablate");
+    // One folder per test: ctest runs them in parallel.
+    dir_ = test::ScratchDir(std::string("cli_ablate_") +
+                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::ofstream(dir_ + "/tiny.yaml") << kSuite;
   }
   std::string dir_;
