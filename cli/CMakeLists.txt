@@ -14,6 +14,7 @@ add_executable(eva_cli
   plots.cc
   compare.cc
   ablate.cc
+  bench.cc
 )
 set_target_properties(eva_cli PROPERTIES OUTPUT_NAME eva)
 target_compile_options(eva_cli PRIVATE ${EVA_WARNINGS})

@@ -18,5 +18,6 @@ void AddPlanLocal(CLI::App* parent);
 void AddFly(CLI::App* parent, int* exit_code);
 void AddCompare(CLI::App* parent);
 void AddAblate(CLI::App* parent);  // ablate and merge
+void AddBench(CLI::App* parent, int* exit_code);
 
 }  // namespace eva::cli

@@ -49,6 +49,7 @@ add_library(eva
   eval/suite_runner.cc
   eval/suite_table.cc
   eval/ompl_benchmark_db.cc
+  eval/bench_baseline.cc
   sim/ideal_vehicle.cc
   sim/quadrotor_vehicle.cc
   sim/sensing.cc

@@ -140,7 +140,7 @@ SuiteScenario ReadScenarioEntry(const std::string& path, const YAML::Node& s, in
 Suite ReadSuite(const std::string& path) {
   const YAML::Node root = internal::LoadYamlFile(path);
   if (!root.IsMap()) throw Error(path + ": a suite must be a YAML mapping");
-  CheckKeys(path, root, "suite", {"name", "seeds", "scenarios", "variants"});
+  CheckKeys(path, root, "suite", {"name", "seeds", "scenarios", "variants", "logs"});
   Suite suite;
   suite.source_path = path;
   {
@@ -195,6 +195,24 @@ Suite ReadSuite(const std::string& path) {
         throw Error(YamlWhere(path, v, field) + ": the name '" + variant.name + "' appears twice");
       }
       suite.variants.push_back(variant);
+    }
+  }
+  if (const YAML::Node logs = root["logs"]) {
+    if (!logs.IsSequence()) throw Error(YamlWhere(path, logs, "logs") + " must be a list");
+    for (size_t i = 0; i < logs.size(); ++i) {
+      const std::string field = "logs[" + std::to_string(i) + "]";
+      const YAML::Node l = logs[i];
+      if (!l.IsMap()) throw Error(YamlWhere(path, l, field) + " must be a mapping");
+      CheckKeys(path, l, field, {"name", "path", "format", "topic"});
+      SuiteLog log;
+      log.name = ReadYamlString(path, internal::RequireYamlField(path, l, "name"), field + ".name");
+      const std::string file =
+          ReadYamlString(path, internal::RequireYamlField(path, l, "path"), field + ".path");
+      const std::filesystem::path p(file);
+      log.path = p.is_absolute() ? file : (std::filesystem::path(path).parent_path() / p).string();
+      if (const YAML::Node f = l["format"]) log.format = ReadYamlString(path, f, field + ".format");
+      if (const YAML::Node t = l["topic"]) log.topic = ReadYamlString(path, t, field + ".topic");
+      suite.logs.push_back(log);
     }
   }
   return suite;

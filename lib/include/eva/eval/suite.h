@@ -16,6 +16,9 @@
 //   variants:
 //     - {name: eva}
 //     - {name: no-easa, config: {mpcc: {use_easa: false}}}
+//   logs:                          # optional: logs eva bench checks
+//     - {name: euroc, path: ../logs/euroc_V102_groundtruth.csv}
+//     - {name: rotors, path: ../logs/rotors_waypoint_example.bag, topic: /ground_truth/pose}
 //
 // A generated scenario draws its map with the run's seed (so each seed is
 // another forest, as the paper's "many seeds"); the seed also seeds the
@@ -54,6 +57,13 @@ struct SuiteVariant {
   std::string config_yaml;  // As written (Planner Arena shows it).
 };
 
+struct SuiteLog {
+  std::string name;
+  std::string path;  // Resolved against the suite's folder.
+  std::string format = "auto";
+  std::string topic;
+};
+
 struct Suite {
   std::string name;
   std::string source_path;
@@ -61,6 +71,7 @@ struct Suite {
   int seeds = 3;
   std::vector<SuiteScenario> scenarios;
   std::vector<SuiteVariant> variants;
+  std::vector<SuiteLog> logs;
 };
 
 Suite ReadSuite(const std::string& path);
