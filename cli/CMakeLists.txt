@@ -15,6 +15,7 @@ add_executable(eva_cli
   compare.cc
   ablate.cc
   bench.cc
+  replan.cc
 )
 set_target_properties(eva_cli PROPERTIES OUTPUT_NAME eva)
 target_compile_options(eva_cli PRIVATE ${EVA_WARNINGS})

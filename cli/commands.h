@@ -19,5 +19,6 @@ void AddFly(CLI::App* parent, int* exit_code);
 void AddCompare(CLI::App* parent);
 void AddAblate(CLI::App* parent);  // ablate and merge
 void AddBench(CLI::App* parent, int* exit_code);
+void AddReplan(CLI::App* parent, int* exit_code);
 
 }  // namespace eva::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   eva::cli::AddCompare(&app);
   eva::cli::AddAblate(&app);
   eva::cli::AddBench(&app, &exit_code);
+  eva::cli::AddReplan(&app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -50,6 +50,7 @@ add_library(eva
   eval/suite_table.cc
   eval/ompl_benchmark_db.cc
   eval/bench_baseline.cc
+  eval/open_loop_replan.cc
   sim/ideal_vehicle.cc
   sim/quadrotor_vehicle.cc
   sim/sensing.cc

@@ -68,6 +68,8 @@ add_dependencies(cli_ablate_test eva_cli)
 target_link_libraries(cli_ablate_test PRIVATE SQLite::SQLite3)
 eva_add_test(cli_bench_test)
 add_dependencies(cli_bench_test eva_cli)
+eva_add_test(cli_replan_test)
+add_dependencies(cli_replan_test eva_cli)
 add_dependencies(cli_fly_test eva_cli)
 
 if(EVA_BUILD_BENCHMARKS)

@@ -1,0 +1,53 @@
+// Open-loop replanning on a logged flight: what would the planner have
+// planned at these instants, and how does it compare with what was flown?
+//
+// At every `every`-th logged sample (from the first, while at least one MPCC
+// step of log is left), the logged state (position, velocity, acceleration)
+// is the initial state; the reference (A* + Low-level MPC) is planned from
+// there to the log's last position on the map, and the High-level MPCC is
+// solved once from a cold start. The planned horizon is compared with the
+// log over the same times (the log interpolated at the knots' times, within
+// its span): position error (RMS and max), speed error (mean |planned speed
+// - logged speed|), and the planned and flown mean speed and least clearance.
+// The map is known in full (the true map, inflated as the planner's).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "eva/log/trajectory.h"
+#include "eva/map/occupancy_grid.h"
+#include "eva/plan/high_level_mpcc.h"
+#include "eva/sim/flight.h"
+
+namespace eva {
+
+struct OpenLoopOptions {
+  int every = 20;         // Log samples between replans.
+  FlightOptions planner;  // Its reference, mpcc and sensing.inflation_radius_m are used.
+};
+
+struct OpenLoopSample {
+  double t_s = 0.0;  // Log time of the instant.
+  int log_index = 0;
+  bool ok = false;      // A reference was found.
+  std::string message;  // Why not.
+  int compared_knots = 0;
+  double position_rms_m = 0.0, position_max_m = 0.0;
+  double speed_error_mps = 0.0;
+  double planned_mean_speed_mps = 0.0, logged_mean_speed_mps = 0.0;
+  double planned_min_clearance_m = 0.0, logged_min_clearance_m = 0.0;
+  double solve_ms = 0.0;
+  std::vector<MpccKnotSample> horizon;  // t_s relative to the instant.
+};
+
+// `true_map`: obstacles, not inflated. Throws eva::Error when the log's first
+// or last position lies outside the map (with the count of samples outside),
+// or for invalid options.
+std::vector<OpenLoopSample> ReplanOpenLoop(const OccupancyGrid& true_map, const Trajectory& log,
+                                           const OpenLoopOptions& options);
+
+// The number of samples of `log` outside the map's box.
+int SamplesOutsideMap(const OccupancyGrid& map, const Trajectory& log);
+
+}  // namespace eva
