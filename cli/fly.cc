@@ -14,6 +14,7 @@
 #include "flight_arguments.h"
 #include "flight_output.h"
 #include "map_options.h"
+#include "plots.h"
 
 namespace eva::cli {
 namespace {
@@ -25,6 +26,7 @@ struct FlyArguments {
   FlightArguments flight;
   bool bag = false;
   bool quiet = false;
+  bool plot = false;
   std::string out;
   bool force = false;
 };
@@ -79,6 +81,7 @@ int Run(const FlyArguments& args) {
   CreateOutputDirectory(args.out);
   WriteFlightDirectory(args.out, log, args.bag, args.force, extra);
   std::cerr << "eva fly: " << FlightOneLine(log.summary) << "\n";
+  if (args.plot) RunPlotScript("plot_flight.py", {args.out, map.summary.path});
   if (log.summary.outcome != FlightOutcome::kGoal) {
     std::cerr << "eva fly: " << log.summary.message << "\n";
     return 1;
@@ -98,6 +101,7 @@ void AddFly(CLI::App* parent, int* exit_code) {
   args->flight.Register(cmd);
   cmd->add_flag("--bag", args->bag, "Also write DIR/flight.bag (nav_msgs/Odometry)");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
+  cmd->add_flag("--plot", args->plot, "Write DIR/plots/ (matplotlib)");
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_flag("--force", args->force, "Overwrite existing results");
   cmd->callback([args, exit_code]() { *exit_code = Run(*args); });

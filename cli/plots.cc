@@ -18,8 +18,11 @@ std::string Quoted(const std::string& s) {
 
 bool RunPlotScript(const std::string& script, const std::vector<std::string>& args) {
   const char* dir = std::getenv("EVA_SCRIPTS_DIR");
+  // Debian's interpreter (python3-matplotlib), else whatever python3 is first.
+  const std::string python =
+      std::system("test -x /usr/bin/python3") == 0 ? "/usr/bin/python3" : "python3";
   std::string command =
-      "python3 " + Quoted(std::string(dir != nullptr ? dir : EVA_SCRIPTS_DIR) + "/" + script);
+      python + " " + Quoted(std::string(dir != nullptr ? dir : EVA_SCRIPTS_DIR) + "/" + script);
   for (const auto& a : args) command += " " + Quoted(a);
   const int status = std::system(command.c_str());
   if (status != 0) {

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # The main job on the data that ships with eva: install packages, build, then
-# generate the paper's benchmark worlds, load them and the shipped real maps
-# (PCD, OctoMap), print a table of what was read and how fast the distance
-# field was built, draw ESDF slices, and plan the reference trajectory (A*
-# guide path + Low-level MPC) across each world, with a table of the results
-# and a picture of each. Results go to out/demo/.
+#  1. the maps: generate the paper's benchmark worlds, load them and the
+#     shipped real maps (PCD, OctoMap), print what was read and how fast the
+#     distance field was built, draw ESDF slices, plan a reference across each;
+#  2. replan on a logged flight (datasets/flights): what would the planner have
+#     planned from each logged state, and a re-flight compared with the log;
+#  3. the EASA ablation: the forest suite (4 densities x 2 variants x 3 seeds)
+#     and the gap suite, with their tables and plots.
+# Results go to out/demo/ (plots under */plots/).
 #   scripts/demo.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -43,5 +46,22 @@ for name in forest_0.04 forest_0.16 forest_0.28 forest_0.40 gate ring gap; do
 done
 
 python3 scripts/demo_tables.py "$OUT"
-echo "eva demo: results in $OUT (maps.jsonl, slice_*.png, reference_*/ with guide.csv," \
-     "reference.csv, summary.json and reference.png)" >&2
+
+JOBS=$(nproc)
+FLIGHT=datasets/flights/forest-0.16-seed1
+echo "eva demo: one flight, then replanning on the logged flight $FLIGHT/flight.bag" >&2
+"$EVA" fly "$FLIGHT/forest.yaml" --vehicle quadrotor --sensing range --bag --plot --quiet \
+  --out "$OUT/fly" --force
+echo
+echo "## Replanning on a logged flight ($FLIGHT/flight.bag)"
+"$EVA" replan --map "$FLIGHT/forest.yaml" --log "$FLIGHT/flight.bag" --every 50 \
+  --vehicle quadrotor --sensing range --plot --out "$OUT/replan" --force
+
+echo "eva demo: the EASA ablation (forest and gap suites, $JOBS jobs)" >&2
+for suite in forest gap; do
+  echo
+  echo "## Ablation: datasets/ablation/$suite.yaml"
+  "$EVA" ablate "datasets/ablation/$suite.yaml" --jobs "$JOBS" --plot --out "$OUT/ablation_$suite" --force
+done
+echo "eva demo: results in $OUT (maps.jsonl, slice_*.png, reference_*/, fly/, replan/," \
+     "ablation_forest/ and ablation_gap/ with runs.csv, table.md, results.db and plots/)" >&2

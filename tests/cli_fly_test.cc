@@ -98,5 +98,26 @@ TEST(CliFlyTest, BadInputExitsTwoAndNamesTheProblem) {
   }
 }
 
+// --plot runs the matplotlib scripts (Debian's python3-matplotlib) on the
+// files just written: PNG files named after what they show.
+TEST(CliFlyTest, PlotsAreWrittenAsPngFiles) {
+  const std::string dir = test::ScratchDir("cli_fly_plots");
+  ASSERT_EQ(test::RunEva(dir, "map gen forest --density 0.16 --seed 1 --size 12 5 3 --out f.pcd")
+                .exit_code,
+            0);
+  const auto fly = test::RunEva(dir, "fly f.yaml --quiet --plot --out run");
+  ASSERT_EQ(fly.exit_code, 0) << fly.err;
+  const auto cmp = test::RunEva(dir, "compare run/flight.csv run/flight.csv --plot --out cmp");
+  ASSERT_EQ(cmp.exit_code, 0) << cmp.err;
+  for (const char* png :
+       {"run/plots/top_view_speed.png", "run/plots/speed_and_obstacle_distance.png",
+        "cmp/plots/position_error_over_time.png", "cmp/plots/top_view_ref_and_estimate.png"}) {
+    const std::string bytes = test::Slurp(dir + "/" + png);
+    ASSERT_GT(bytes.size(), 1000u) << png;
+    EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+  }
+  EXPECT_EQ(fly.err.find("warning: plotting failed"), std::string::npos) << fly.err;
+}
+
 }  // namespace
 }  // namespace eva
