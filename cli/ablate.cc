@@ -3,7 +3,8 @@
 //       [--shard K/N] [--plot] --out DIR [--force]
 //   eva merge DIR... --out DIR [--force]
 // DIR holds suite.yaml and job.json (what was asked), runs/ (one row per
-// finished flight, written as it finishes), and, at the end, runs.csv,
+// finished flight, written as it finishes), flights/ with --keep-flights
+// (each flown trajectory with its speed and clearance), and, at the end, runs.csv,
 // table.md, table.csv and results.db (OMPL's benchmark schema, for Planner
 // Arena). Running the same job on the same DIR again resumes it: finished
 // flights are not flown again. A DIR holding another job's results is
@@ -45,6 +46,7 @@ void RemoveEvaResults(const std::string& dir) {
   for (const std::string& f : kOutputs) fs::remove(dir + "/" + f);
   for (const char* f : {"suite.yaml", "job.json"}) fs::remove(dir + "/" + std::string(f));
   fs::remove_all(dir + "/runs");
+  fs::remove_all(dir + "/flights");
   fs::remove_all(dir + "/plots");
 }
 
@@ -67,6 +69,20 @@ void WriteResults(const std::string& dir, const Suite& suite, std::vector<RunRec
   if (plot) RunPlotScript("plot_ablation.py", {dir});
 }
 
+// A kept flight: what the speed-over-time plots need.
+std::string FlownCsv(const FlightLog& log) {
+  std::string out = "t,x,y,z,speed_mps,clearance_m\n";
+  char row[160];
+  for (size_t i = 0; i < log.flown.size(); ++i) {
+    const TrajectorySample& s = log.flown.samples[i];
+    std::snprintf(row, sizeof(row), "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f\n", s.t_s, s.position_m.x(),
+                  s.position_m.y(), s.position_m.z(), s.velocity_mps.norm(),
+                  i < log.clearance_m.size() ? log.clearance_m[i] : 0.0);
+    out += row;
+  }
+  return out;
+}
+
 struct AblateArguments {
   std::string suite;
   std::vector<std::string> variants;
@@ -74,6 +90,7 @@ struct AblateArguments {
   int jobs = 1;
   std::string shard = "1/1";
   bool plot = false;
+  bool keep_flights = false;
   std::string out;
   bool force = false;
 };
@@ -147,7 +164,14 @@ void RunAblate(const AblateArguments& args) {
   size_t count = 0;
   SuiteRunnerOptions options;
   options.jobs = args.jobs;
-  options.on_done = [&](const RunRecord& r) {
+  options.on_done = [&](const RunRecord& r, const FlightLog& log) {
+    if (args.keep_flights) {
+      // Written before the run's row: a resumed job never lacks a kept flight.
+      fs::create_directories(dir + "/flights");
+      WriteFileAtomically(
+          run_file(r.run_index).replace(run_file(r.run_index).find("/runs/"), 6, "/flights/"), true,
+          FlownCsv(log));
+    }
     WriteFileAtomically(run_file(r.run_index), false, RunCsvHeader() + "\n" + RunCsvRow(r) + "\n");
     ++count;
     const double elapsed =
@@ -237,6 +261,8 @@ void AddAblate(CLI::App* parent) {
   cmd->add_option("--shard", args->shard, "Run slice K of N of the grid (cluster arrays)")
       ->capture_default_str();
   cmd->add_flag("--plot", args->plot, "Write DIR/plots/ (matplotlib)");
+  cmd->add_flag("--keep-flights", args->keep_flights,
+                "Keep each flown trajectory (DIR/flights/, t x y z speed clearance)");
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_flag("--force", args->force, "Replace eva's results in DIR");
   cmd->callback([args]() { RunAblate(*args); });

@@ -61,7 +61,8 @@ echo "eva demo: the EASA ablation (forest and gap suites, $JOBS jobs)" >&2
 for suite in forest gap; do
   echo
   echo "## Ablation: datasets/ablation/$suite.yaml"
-  "$EVA" ablate "datasets/ablation/$suite.yaml" --jobs "$JOBS" --plot --out "$OUT/ablation_$suite" --force
+  "$EVA" ablate "datasets/ablation/$suite.yaml" --jobs "$JOBS" --keep-flights --plot \
+    --out "$OUT/ablation_$suite" --force
 done
 echo "eva demo: results in $OUT (maps.jsonl, slice_*.png, reference_*/, fly/, replan/," \
      "ablation_forest/ and ablation_gap/ with runs.csv, table.md, results.db and plots/)" >&2

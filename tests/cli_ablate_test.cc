@@ -103,8 +103,14 @@ TEST_F(CliAblateTest, FliesTheGridAndWritesTablesAndTheOmplDatabase) {
   EXPECT_EQ(Query(db, "SELECT COUNT(*) FROM progress"), 0);  // The table exists.
 
   // The same grid with two threads: the same flights.
-  ASSERT_EQ(test::RunEva(dir_, "ablate tiny.yaml --jobs 2 --out threads").exit_code, 0);
+  ASSERT_EQ(test::RunEva(dir_, "ablate tiny.yaml --jobs 2 --keep-flights --out threads").exit_code,
+            0);
   EXPECT_EQ(Deterministic(dir_ + "/threads/runs.csv"), Deterministic(dir_ + "/all/runs.csv"));
+  // Kept flights: one row per control period (100 Hz) of each flight.
+  const std::string kept = test::Slurp(dir_ + "/threads/flights/000000.csv");
+  EXPECT_EQ(kept.substr(0, kept.find('\n')), "t,x,y,z,speed_mps,clearance_m");
+  EXPECT_NEAR(std::count(kept.begin(), kept.end(), '\n') - 1, runs[0].summary.flight_time_s / 0.01,
+              1.0);
 
   // Two shards merged: the same runs.csv and tables as one run.
   ASSERT_EQ(test::RunEva(dir_, "ablate tiny.yaml --shard 1/2 --out s1").exit_code, 0);

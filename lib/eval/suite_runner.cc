@@ -35,7 +35,7 @@ std::vector<RunRecord> RunSuite(const Suite& suite, const std::vector<SuiteRun>&
         r.seed = run.seed;
         r.summary = log.summary;
         std::lock_guard<std::mutex> lock(mutex);
-        if (options.on_done) options.on_done(r);
+        if (options.on_done) options.on_done(r, log);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!error) error = std::current_exception();

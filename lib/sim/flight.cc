@@ -314,6 +314,7 @@ void FlightSimulation::Record() {
 void FlightSimulation::CheckEnd() {
   const VehicleState& s = vehicle_->state();
   const double clearance = truth_.Distance(s.position_m);
+  log_.clearance_m.push_back(clearance);
   const double distance = (s.position_m - goal_).norm();
   if (clearance < options_.body_radius_m) {
     End(FlightOutcome::kCollision, "collision at t = " + std::to_string(Now()) +

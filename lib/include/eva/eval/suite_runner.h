@@ -17,7 +17,8 @@ namespace eva {
 
 struct SuiteRunnerOptions {
   int jobs = 1;
-  std::function<void(const RunRecord&)> on_done;
+  // With the flight's whole log (the CLI keeps the flown trajectories there).
+  std::function<void(const RunRecord&, const FlightLog&)> on_done;
 };
 
 std::vector<RunRecord> RunSuite(const Suite& suite, const std::vector<SuiteRun>& runs,

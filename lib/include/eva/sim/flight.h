@@ -135,6 +135,7 @@ struct FlightSummary {
 struct FlightLog {
   Trajectory flown;  // At the control rate; velocity and acceleration "flown".
   std::vector<Eigen::Vector3d> planned_positions;  // The plan's position at each flown sample.
+  std::vector<double> clearance_m;  // True map's ESDF at each flown sample (vehicle centre).
   std::vector<FlightReference> references;
   std::vector<FlightPlan> plans;
   FlightSummary summary;
