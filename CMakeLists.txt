@@ -14,6 +14,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(EVA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(EVA_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+# Sanitizers for eva's own code and tests, e.g. -DEVA_SANITIZE=address,undefined
+# (scripts/test.sh --sanitize). Undefined behaviour is fatal, not a warning.
+set(EVA_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (empty: none)")
+if(EVA_SANITIZE)
+  add_compile_options(-fsanitize=${EVA_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${EVA_SANITIZE})
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

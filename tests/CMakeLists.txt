@@ -70,6 +70,8 @@ eva_add_test(cli_bench_test)
 add_dependencies(cli_bench_test eva_cli)
 eva_add_test(cli_replan_test)
 add_dependencies(cli_replan_test eva_cli)
+eva_add_test(cli_bad_input_test)
+add_dependencies(cli_bad_input_test eva_cli)
 add_dependencies(cli_fly_test eva_cli)
 
 if(EVA_BUILD_BENCHMARKS)

@@ -111,7 +111,13 @@ Trajectory ReadTrajectory(const std::string& path, const TrajectoryReadOptions& 
                      ? " (" + std::to_string(summary.bad_rows) + " bad rows skipped)"
                      : std::string()));
   }
-  if (options.derive_missing) DifferentiateTrajectory(&trajectory, options.differentiator);
+  if (options.derive_missing) {
+    try {
+      DifferentiateTrajectory(&trajectory, options.differentiator);
+    } catch (const Error& e) {
+      throw Error(path + ": " + e.what());
+    }
+  }
   if (summary_out != nullptr) *summary_out = summary;
   return trajectory;
 }
