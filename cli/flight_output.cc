@@ -48,7 +48,8 @@ namespace {
 
 std::string PlansCsv(const FlightLog& log) {
   std::string out =
-      "plan,t_plan,reference,solve_ms,iterations,evaluations,cost,knot,t,x,y,z,vx,vy,vz,ax,ay,az,"
+      "plan,t_plan,reference,solve_ms,iterations,evaluations,cost,termination,knot,t,x,y,z,vx,vy,"
+      "vz,ax,ay,az,"
       "theta,"
       "theta_rate,eta,distance\n";
   char row[512];
@@ -56,15 +57,17 @@ std::string PlansCsv(const FlightLog& log) {
     const FlightPlan& plan = log.plans[p];
     for (size_t k = 0; k < plan.knots.size(); ++k) {
       const MpccKnotSample& s = plan.knots[k];
-      std::snprintf(row, sizeof(row),
-                    "%zu,%.3f,%d,%.4f,%d,%d,%.6g,%zu,%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,"
-                    "%.5f,%.5f,%.5f,%.4f,%.4f\n",
-                    p, plan.t_s, plan.reference_index, plan.summary.solve_ms,
-                    plan.summary.iterations, plan.summary.evaluations, plan.summary.final_cost, k,
-                    plan.t_s + s.t_s, s.position_m.x(), s.position_m.y(), s.position_m.z(),
-                    s.velocity_mps.x(), s.velocity_mps.y(), s.velocity_mps.z(),
-                    s.acceleration_mps2.x(), s.acceleration_mps2.y(), s.acceleration_mps2.z(),
-                    s.theta_s, s.theta_rate, s.eta, s.distance_m);
+      std::snprintf(
+          row, sizeof(row),
+          "%zu,%.3f,%d,%.4f,%d,%d,%.6g,%s,%zu,%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,"
+          "%.5f,%.5f,%.5f,%.4f,%.4f\n",
+          p, plan.t_s, plan.reference_index, plan.summary.solve_ms, plan.summary.iterations,
+          plan.summary.evaluations, plan.summary.final_cost,
+          plan.summary.termination.substr(0, plan.summary.termination.find_first_of(" ,:")).c_str(),
+          k, plan.t_s + s.t_s, s.position_m.x(), s.position_m.y(), s.position_m.z(),
+          s.velocity_mps.x(), s.velocity_mps.y(), s.velocity_mps.z(), s.acceleration_mps2.x(),
+          s.acceleration_mps2.y(), s.acceleration_mps2.z(), s.theta_s, s.theta_rate, s.eta,
+          s.distance_m);
       out += row;
     }
   }

@@ -4,7 +4,7 @@
 # authors' simulator.
 #   eva ablate datasets/ablation/forest.yaml --out out/forest
 name: forest
-seeds: 3
+seeds: 10
 scenarios:
   - {name: forest-0.04, generator: {kind: forest, density: 0.04}, sensing: range, vehicle: quadrotor}
   - {name: forest-0.16, generator: {kind: forest, density: 0.16}, sensing: range, vehicle: quadrotor}

@@ -83,10 +83,23 @@ void HighLevelMpcc::SetReference(const ReferenceTrajectory& reference, double th
 }
 
 void HighLevelMpcc::ColdStart(const MpccState& initial) {
-  // theta: the initial progress state continued with zero jerk; x, y, z: the
-  // reference at those progress values (control points near the path).
+  // theta: from the initial progress state, a constant jerk that brings the
+  // progress rate to half its limit by the end of the horizon (or zero jerk
+  // when it is already there); x, y, z: the reference at those progress
+  // values. A guess that moves matters from rest: started still (zero jerk),
+  // the first line searches can take steps so small that the relative
+  // function tolerance ends the solve with the vehicle still at rest, and the
+  // warm starts after it keep it there (the hover freeze the original planner
+  // also had; it reset theta's jerk to a positive value for that reason).
   const int n = options_.horizon;
   const double dt = options_.dt_s;
+  const double horizon_s = n * dt;
+  const double target_rate = 0.5 * options_.max_progress_rate;
+  const double theta_jerk =
+      initial.theta_rate < target_rate
+          ? 2.0 * (target_rate - initial.theta_rate - initial.theta_acceleration * horizon_s) /
+                (horizon_s * horizon_s)
+          : 0.0;
   control_points_.assign(n + 3, Eigen::Vector4d::Zero());
   for (int c = 0; c < 4; ++c) {
     const auto init = InitialControlPoints(Channel(initial, c), dt);
@@ -95,7 +108,7 @@ void HighLevelMpcc::ColdStart(const MpccState& initial) {
   for (int k = 3; k < n + 3; ++k) {
     auto& cp = control_points_[k];
     cp[3] = NextControlPoint(control_points_[k - 3][3], control_points_[k - 2][3],
-                             control_points_[k - 1][3], 0.0, dt);
+                             control_points_[k - 1][3], theta_jerk, dt);
     cp.head<3>() = reference_->Position(cp[3]);
   }
 }

@@ -23,8 +23,20 @@ struct MpccKnot {
   Eigen::Vector4d p, v, a;  // (x, y, z, theta) and their derivatives.
 };
 
+// The terms of one knot seen through one interface, so that an evaluator can
+// compute the knot's state once for all of them and apply the chain rule once
+// (mpcc_objective.h).
+class KnotTerm {
+ public:
+  virtual ~KnotTerm() = default;
+  virtual int knot_residuals() const = 0;
+  // Residuals at the knot and, when `d_state` is not null, their derivatives
+  // with respect to (p, v, a): knot_residuals() x 12, row-major.
+  virtual bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const = 0;
+};
+
 template <int kResiduals>
-class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
+class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, public KnotTerm {
  public:
   // d residuals / d (p, v, a): columns 0-3 p, 4-7 v, 8-11 a.
   using StateJacobian = Eigen::Matrix<double, kResiduals, 12, Eigen::RowMajor>;
@@ -36,6 +48,17 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
   bool EvaluateAt(const MpccKnot& knot, double* residuals, StateJacobian* d_state) const {
     if (d_state != nullptr) d_state->setZero();
     return EvaluateKnot(knot, residuals, d_state);
+  }
+
+  int knot_residuals() const final { return kResiduals; }
+  bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const final {
+    if (d_state == nullptr) return EvaluateKnot(knot, residuals, nullptr);
+    Eigen::Map<StateJacobian> j(d_state);
+    j.setZero();
+    StateJacobian local = StateJacobian::Zero();
+    const bool ok = EvaluateKnot(knot, residuals, &local);
+    j = local;
+    return ok;
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,

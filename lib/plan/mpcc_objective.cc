@@ -13,7 +13,8 @@ EasaParameters EasaParametersOf(const HighLevelMpccOptions& o) {
 }
 
 MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTrajectory* reference,
-                             const HighLevelMpccOptions& o) {
+                             const HighLevelMpccOptions& o)
+    : weights_(o.dt_s), weights_dt_(o.dt_s) {
   const double dt = o.dt_s;
   MpccLimits limits;
   limits.max_speed_mps = o.max_speed_mps;
@@ -41,6 +42,14 @@ MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTraje
   for (int i = 0; i < o.horizon; ++i) {
     add(new MpccJerkLimitResidual(limits, o.feasibility_weight, dt), i, kFeasibility);
   }
+  knots_.resize(o.horizon + 1);
+  for (const Block& block : blocks_) {
+    if (const auto* term = dynamic_cast<const KnotTerm*>(block.cost.get())) {
+      knots_[block.first_control_point].push_back({term, block.first_control_point, block.term});
+    } else {
+      interval_blocks_.push_back(&block);
+    }
+  }
 }
 
 bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
@@ -49,32 +58,62 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
   if (gradient != nullptr) gradient->assign(cp.size(), Eigen::Vector4d::Zero());
   if (terms != nullptr) std::fill(terms, terms + kNumTerms, 0.0);
   residuals_.resize(max_residuals_);
-  jacobians_.resize(4 * static_cast<size_t>(max_residuals_) * 4);
-  std::vector<double>& residuals = residuals_;
-  std::vector<double>& jacobian_storage = jacobians_;
-  for (const Block& block : blocks_) {
-    const int parameters = static_cast<int>(block.cost->parameter_block_sizes().size());
+  jacobians_.resize(4 * static_cast<size_t>(max_residuals_) * 12);
+  double* r = residuals_.data();
+  double* jac = jacobians_.data();
+  // Per knot: its state once, every term on it, the chain rule once.
+  for (const std::vector<KnotBlock>& blocks : knots_) {
+    if (blocks.empty()) continue;
+    const int first = blocks.front().first_control_point;
+    MpccKnot knot;
+    for (int c = 0; c < 4; ++c) {
+      const KnotState s =
+          KnotFromControlPoints(cp[first][c], cp[first + 1][c], cp[first + 2][c], weights_dt_);
+      knot.p[c] = s.p;
+      knot.v[c] = s.v;
+      knot.a[c] = s.a;
+    }
+    Eigen::Matrix<double, 12, 1> d_state = Eigen::Matrix<double, 12, 1>::Zero();
+    for (const KnotBlock& block : blocks) {
+      const int m = block.term->knot_residuals();
+      if (!block.term->EvaluateAtKnot(knot, r, gradient != nullptr ? jac : nullptr)) return false;
+      double sum = 0.0;
+      for (int k = 0; k < m; ++k) sum += r[k] * r[k];
+      if (!std::isfinite(sum)) return false;
+      if (terms != nullptr) terms[block.kind] += sum;
+      if (gradient == nullptr || sum == 0.0) continue;
+      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 12, Eigen::RowMajor>> j(jac, m,
+                                                                                           12);
+      d_state += 2.0 * j.transpose() * Eigen::Map<const Eigen::VectorXd>(r, m);
+    }
+    if (gradient == nullptr) continue;
+    for (int b = 0; b < 3; ++b) {
+      (*gradient)[first + b] += d_state.segment<4>(0) * weights_.p[b] +
+                                d_state.segment<4>(4) * weights_.v[b] +
+                                d_state.segment<4>(8) * weights_.a[b];
+    }
+  }
+  // The blocks on intervals (jerk limits), through Ceres' interface.
+  for (const Block* block : interval_blocks_) {
+    const int parameters = static_cast<int>(block->cost->parameter_block_sizes().size());
     const double* values[4];
     double* jacobians[4];
     for (int b = 0; b < parameters; ++b) {
-      values[b] = cp[block.first_control_point + b].data();
-      jacobians[b] = jacobian_storage.data() + b * 4 * max_residuals_;
+      values[b] = cp[block->first_control_point + b].data();
+      jacobians[b] = jac + b * 4 * max_residuals_;
     }
-    if (!block.cost->Evaluate(values, residuals.data(),
-                              gradient != nullptr ? jacobians : nullptr)) {
-      return false;
-    }
-    const int m = block.cost->num_residuals();
+    if (!block->cost->Evaluate(values, r, gradient != nullptr ? jacobians : nullptr)) return false;
+    const int m = block->cost->num_residuals();
     double sum = 0.0;
-    for (int k = 0; k < m; ++k) sum += residuals[k] * residuals[k];
+    for (int k = 0; k < m; ++k) sum += r[k] * r[k];
     if (!std::isfinite(sum)) return false;
-    if (terms != nullptr) terms[block.term] += sum;
-    if (gradient == nullptr) continue;
-    const Eigen::Map<const Eigen::VectorXd> r(residuals.data(), m);
+    if (terms != nullptr) terms[block->term] += sum;
+    if (gradient == nullptr || sum == 0.0) continue;
+    const Eigen::Map<const Eigen::VectorXd> rv(r, m);
     for (int b = 0; b < parameters; ++b) {
       const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>> j(
           jacobians[b], m, 4);
-      (*gradient)[block.first_control_point + b] += 2.0 * j.transpose() * r;
+      (*gradient)[block->first_control_point + b] += 2.0 * j.transpose() * rv;
     }
   }
   return true;

@@ -14,6 +14,7 @@
 #include "eva/map/esdf_interpolator.h"
 #include "eva/plan/high_level_mpcc.h"
 #include "eva/plan/reference_trajectory.h"
+#include "plan/knot_residual.h"
 #include "plan/mpcc_residuals.h"
 
 namespace eva::internal {
@@ -42,8 +43,19 @@ class MpccObjective {
     int first_control_point;  // Index of the first of its 3 or 4 consecutive blocks.
     MpccTerm term;
   };
+  struct KnotBlock {
+    const KnotTerm* term;
+    int first_control_point;
+    MpccTerm kind;
+  };
   std::vector<std::unique_ptr<MemoizedField>> fields_;  // One per knot.
-  std::vector<Block> blocks_;
+  std::vector<Block> blocks_;                           // Owns every block.
+  // The per-knot blocks grouped by knot (evaluated through KnotTerm: the
+  // knot's state and the chain rule once per knot), and the others.
+  std::vector<std::vector<KnotBlock>> knots_;
+  std::vector<const Block*> interval_blocks_;
+  KnotWeights weights_;
+  double weights_dt_;
   int max_residuals_ = 0;
   // Scratch of Evaluate, kept to avoid allocating in the line search's loop
   // (so, like MemoizedField, one objective serves one thread).

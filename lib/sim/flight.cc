@@ -44,6 +44,14 @@ ReferencePlannerOptions FlightOptions::DefaultReferenceOptions() {
   o.local_range_m = 10.0;
   o.astar.heuristic_weight = 2.0;
   o.max_clearance_retries = 1;
+  o.mpc.max_time_s = 10.0;
+  o.astar.max_time_s = 60.0;
+  return o;
+}
+
+HighLevelMpccOptions FlightOptions::DefaultMpccOptions() {
+  HighLevelMpccOptions o;
+  o.max_time_s = 5.0;
   return o;
 }
 

@@ -55,13 +55,17 @@ struct FlightProgress {
 
 struct FlightOptions {
   ReferencePlannerOptions reference = DefaultReferenceOptions();
-  HighLevelMpccOptions mpcc;
+  HighLevelMpccOptions mpcc = DefaultMpccOptions();
   SensingOptions sensing;
   VehicleKind vehicle = VehicleKind::kIdeal;
   QuadrotorOptions quadrotor;
   double control_period_s = 0.01;  // Commands and the reference check (100 Hz).
   double reference_period_s = 2.0;
-  double body_radius_m = 0.15;
+  // The planner sees the map inflated by sensing.inflation_radius_m (0.1 m):
+  // its configuration space for a vehicle of that radius. A collision is the
+  // body touching a true obstacle, the centre nearer than this radius; keep
+  // it equal to the inflation (a larger body needs a larger inflation).
+  double body_radius_m = 0.1;
   double goal_tolerance_m = 0.5;
   double goal_max_speed_mps = 0.5;
   double stuck_time_s = 5.0;
@@ -85,6 +89,12 @@ struct FlightOptions {
   // either and cost 2.7x the reference time, measured on the 0.16 and 0.40
   // forests).
   static ReferencePlannerOptions DefaultReferenceOptions();
+  // Offline, the solves are bounded by their iteration limits; their wall-clock
+  // limits are raised (MPCC 5 s, Low-level MPC 10 s, A* 60 s) so that they do
+  // not cut a solve short on a loaded machine: a flight must not depend on
+  // how busy the machine was (measured: two runs of one suite differed while
+  // the other core built the project).
+  static HighLevelMpccOptions DefaultMpccOptions();
   bool IsValid(std::string* error) const;
 };
 
