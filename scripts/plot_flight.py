@@ -3,7 +3,7 @@
 
 usage: plot_flight.py FLIGHT_DIR [MAP.pcd]
 writes FLIGHT_DIR/plots/top_view_speed.png (the map's obstacles near the
-flight's height, the flown path coloured by speed) and
+flight's height, the planned references, the flown path coloured by speed) and
 FLIGHT_DIR/plots/speed_and_obstacle_distance.png (speed over time, with the
 planner's obstacle distance under it: the paper's Fig. 6 style).
 """
@@ -30,9 +30,16 @@ def main():
     obstacles = map_points(map_path, (z - 0.3, z + 0.3))
     if obstacles is not None:
         ax.scatter(obstacles[0], obstacles[1], s=1, c="0.35", label="obstacles (map)")
-    sc = ax.scatter(flight["x"], flight["y"], c=speed, s=4, cmap="viridis")
+    refs = read_csv(os.path.join(directory, "reference.csv"))
+    planned = refs["ok"] == 1
+    for k, r in enumerate(np.unique(refs["reference"][planned])):
+        sel = planned & (refs["reference"] == r)
+        ax.plot(refs["x"][sel], refs["y"][sel], color="tab:red", lw=0.6, alpha=0.6,
+                label="references (planned)" if k == 0 else None)
+    sc = ax.scatter(flight["x"], flight["y"], c=speed, s=4, cmap="viridis", label="flown")
     fig.colorbar(sc, ax=ax, label="speed (m/s)", shrink=0.8)
     ax.set_aspect("equal")
+    ax.legend(loc="upper left", fontsize=7)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title("%s: %s in %.2f s, mean %.2f m/s" % (
