@@ -17,7 +17,7 @@ TEST(CliBenchTest, TheShippedSuiteMatchesItsBaseline) {
       test::RunEva(dir, "bench '" + test::SourcePath("datasets/regression") + "' --jobs 2");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find(" 0 regression(s)"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("12 flights, 3 logs"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("16 flights, 3 logs"), std::string::npos) << r.err;
 }
 
 TEST(CliBenchTest, APerturbedMetricIsARegression) {

@@ -1,8 +1,9 @@
 # eva's regression benchmark (ctest runs it: tests/cli_bench_test.cc):
 #   eva bench datasets/regression            # compare with baseline.csv
 #   eva bench datasets/regression --update-baseline
-# Small flights on generated worlds (full and range sensing, both vehicles,
-# with and without EASA) and the real logs shipped in datasets/logs.
+# Small flights on generated worlds and on a real map (maps/kr_indoor_lab.pcd;
+# full and range sensing, both vehicles, with and without EASA) and the real
+# logs shipped in datasets/logs and datasets/flights.
 name: regression
 seeds: 2
 scenarios:
@@ -20,6 +21,12 @@ scenarios:
     sensing: range
     vehicle: quadrotor
     noise: {position_m: 0.05, velocity_mps: 0.1}
+  - name: indoor-lab
+    map: ../../maps/kr_indoor_lab.pcd
+    start: [1, -5, 1]
+    goal: [2, 6, 1]
+    sensing: range
+    vehicle: quadrotor
 variants:
   - {name: eva}
   - {name: no-easa, config: {mpcc: {use_easa: false}}}
