@@ -19,6 +19,13 @@ option(EVA_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench"
 set(EVA_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (empty: none)")
 if(EVA_SANITIZE)
   add_compile_options(-fsanitize=${EVA_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # Eigen stops trusting malloc's alignment under AddressSanitizer and switches
+  # to its own aligned allocation, while Debian's libceres (built without it)
+  # uses malloc: matrices allocated in Ceres and freed in eva (GradientChecker's
+  # results) then look like overflows. Keep eva's Eigen ABI the same as
+  # Ceres'; malloc under ASan aligns to 16 bytes on x86-64, which is what
+  # Eigen needs without AVX.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=${EVA_SANITIZE})
 endif()
 
