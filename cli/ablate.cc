@@ -136,11 +136,12 @@ void RunAblate(const AblateArguments& args) {
   // Finished runs (resume): one file per run index.
   std::vector<RunRecord> done;
   std::set<int> finished;
-  const auto run_file = [&](int index) {
+  const auto file_of = [](int index) {
     char name[32];
     std::snprintf(name, sizeof(name), "/%06d.csv", index);
-    return runs_dir + name;
+    return std::string(name);
   };
+  const auto run_file = [&](int index) { return runs_dir + file_of(index); };
   for (const SuiteRun& run : runs) {
     const std::string f = run_file(run.index);
     if (!fs::exists(f)) continue;
@@ -168,9 +169,7 @@ void RunAblate(const AblateArguments& args) {
     if (args.keep_flights) {
       // Written before the run's row: a resumed job never lacks a kept flight.
       fs::create_directories(dir + "/flights");
-      WriteFileAtomically(
-          run_file(r.run_index).replace(run_file(r.run_index).find("/runs/"), 6, "/flights/"), true,
-          FlownCsv(log));
+      WriteFileAtomically(dir + "/flights" + file_of(r.run_index), true, FlownCsv(log));
     }
     WriteFileAtomically(run_file(r.run_index), false, RunCsvHeader() + "\n" + RunCsvRow(r) + "\n");
     ++count;

@@ -19,6 +19,16 @@ inline float SignedDistance(float squared, bool occupied, float resolution, floa
   return occupied ? -d : d;
 }
 
+void FillSummary(int64_t voxels, int64_t occupied, float min_d, float max_d,
+                 std::chrono::steady_clock::time_point start, EsdfSummary* summary) {
+  summary->voxels = voxels;
+  summary->occupied_voxels = occupied;
+  summary->min_distance_m = voxels > 0 ? min_d : 0.0f;
+  summary->max_distance_m = voxels > 0 ? max_d : 0.0f;
+  summary->build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace
 
 Esdf::Esdf(const GridSpec& spec) : spec_(spec), far_distance_m_(FarDistance(spec)) {}
@@ -97,14 +107,7 @@ void Esdf::UpdateAfterAddingObstacles(const OccupancyGrid& grid, const Eigen::Ve
       }
     }
   }
-  if (summary != nullptr) {
-    summary->voxels = b;
-    summary->occupied_voxels = occupied;
-    summary->min_distance_m = b > 0 ? min_d : 0.0f;
-    summary->max_distance_m = b > 0 ? max_d : 0.0f;
-    summary->build_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  }
+  if (summary != nullptr) FillSummary(b, occupied, min_d, max_d, start, summary);
 }
 
 void Esdf::RecomputeBox(const OccupancyGrid& grid, const Eigen::Vector3i& lo_in,
@@ -149,14 +152,7 @@ void Esdf::RecomputeBox(const OccupancyGrid& grid, const Eigen::Vector3i& lo_in,
     }
   }
   if (whole_grid) values_ = std::move(squared);
-  if (summary != nullptr) {
-    summary->voxels = b;
-    summary->occupied_voxels = occupied;
-    summary->min_distance_m = b > 0 ? min_d : 0.0f;
-    summary->max_distance_m = b > 0 ? max_d : 0.0f;
-    summary->build_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  }
+  if (summary != nullptr) FillSummary(b, occupied, min_d, max_d, start, summary);
 }
 
 }  // namespace eva

@@ -14,7 +14,7 @@ EasaParameters EasaParametersOf(const HighLevelMpccOptions& o) {
 
 MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTrajectory* reference,
                              const HighLevelMpccOptions& o)
-    : weights_(o.dt_s), weights_dt_(o.dt_s) {
+    : weights_(o.dt_s), dt_s_(o.dt_s) {
   const double dt = o.dt_s;
   MpccLimits limits;
   limits.max_speed_mps = o.max_speed_mps;
@@ -68,7 +68,7 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
     MpccKnot knot;
     for (int c = 0; c < 4; ++c) {
       const KnotState s =
-          KnotFromControlPoints(cp[first][c], cp[first + 1][c], cp[first + 2][c], weights_dt_);
+          KnotFromControlPoints(cp[first][c], cp[first + 1][c], cp[first + 2][c], dt_s_);
       knot.p[c] = s.p;
       knot.v[c] = s.v;
       knot.a[c] = s.a;

@@ -55,7 +55,7 @@ class MpccObjective {
   std::vector<std::vector<KnotBlock>> knots_;
   std::vector<const Block*> interval_blocks_;
   KnotWeights weights_;
-  double weights_dt_;
+  double dt_s_;
   int max_residuals_ = 0;
   // Scratch of Evaluate, kept to avoid allocating in the line search's loop
   // (so, like MemoizedField, one objective serves one thread).

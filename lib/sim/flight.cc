@@ -345,7 +345,6 @@ void FlightSimulation::CheckEnd() {
 }
 
 FlightLog FlightSimulation::Run() {
-  const auto wall_start = Clock::now();
   FlightSummary& summary = log_.summary;
   const int64_t sensing_ticks =
       std::max<int64_t>(1, std::llround(options_.sensing.period_s / period_));
@@ -416,7 +415,6 @@ FlightLog FlightSimulation::Run() {
   summary.mpcc_solve_ms_median = solves.median;
   summary.mpcc_solve_ms_p99 = solves.p99;
   summary.mpcc_solve_ms_max = solves.max;
-  summary.sim_wall_s = MsSince(wall_start) / 1000.0;
   return std::move(log_);
 }
 
