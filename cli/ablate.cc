@@ -57,7 +57,7 @@ void WriteResults(const std::string& dir, const Suite& suite, std::vector<RunRec
             [](const RunRecord& a, const RunRecord& b) { return a.run_index < b.run_index; });
   for (const std::string& f : kOutputs) fs::remove(dir + "/" + f);  // This job's own outputs.
   WriteFileAtomically(dir + "/runs.csv", false, RunsCsv(records));
-  const std::vector<SuiteTableRow> table = SummarizeRuns(records);
+  const std::vector<SuiteTableRow> table = SummarizeRuns(records, &suite);
   WriteFileAtomically(dir + "/table.csv", false, SuiteTableCsv(table));
   const std::string markdown = SuiteTableMarkdown(table);
   WriteFileAtomically(dir + "/table.md", false, markdown);

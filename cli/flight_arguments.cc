@@ -8,6 +8,7 @@ namespace eva::cli {
 void FlightArguments::Register(CLI::App* app) {
   app->add_option("--config", config, "Planner configuration YAML (see eva/sim/flight_config.h)");
   app->add_flag("--no-easa", no_easa, "Drop the EASA term (the ablation)");
+  app->add_option("--planner", planner, "mpcc (default: the paper's High-level MPCC) or sddm");
   app->add_option("--sensing", sensing, "full (default) or range");
   app->add_option("--vehicle", vehicle, "ideal (default) or quadrotor");
   app->add_option("--seed", seed, "Seed of the vehicle's state-estimation noise");
@@ -23,6 +24,7 @@ FlightOptions FlightArguments::ToOptions(double inflation_radius_m) const {
   o.sensing.inflation_radius_m = inflation_radius_m;
   if (!config.empty()) ApplyFlightConfigFile(config, &o);
   if (no_easa) o.mpcc.use_easa = false;
+  if (!planner.empty()) o.planner = ParsePlannerKind(planner);
   if (!sensing.empty()) o.sensing.mode = ParseSensingMode(sensing);
   if (!vehicle.empty()) o.vehicle = ParseVehicleKind(vehicle);
   if (seed) o.quadrotor.seed = *seed;

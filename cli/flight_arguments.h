@@ -13,6 +13,7 @@ namespace eva::cli {
 struct FlightArguments {
   std::string config;  // --config P.yaml
   bool no_easa = false;
+  std::string planner;  // mpcc|sddm; empty: the configuration's.
   std::string sensing;  // Empty: the configuration's.
   std::string vehicle;
   std::optional<uint64_t> seed;

@@ -66,14 +66,18 @@ int Run(const FlyArguments& args) {
   }
   std::cerr << "eva fly: " << map.summary.path << " (" << spec.DimsString() << " voxels), "
             << SensingModeName(options.sensing.mode) << " sensing, "
-            << VehicleKindName(options.vehicle) << " vehicle, EASA "
-            << (options.mpcc.use_easa ? "on" : "off") << "\n";
+            << VehicleKindName(options.vehicle) << " vehicle, "
+            << (options.planner == PlannerKind::kSddm
+                    ? std::string("SDDM governor")
+                    : std::string("MPCC, EASA ") + (options.mpcc.use_easa ? "on" : "off"))
+            << "\n";
   const FlightLog log = Fly(map.grid, start, goal, options);
 
   nlohmann::json extra;
   extra["map"] = map.summary.path;
   extra["start"] = Vec(start);
   extra["goal"] = Vec(goal);
+  extra["planner"] = PlannerKindName(options.planner);
   extra["use_easa"] = options.mpcc.use_easa;
   extra["sensing"] = SensingModeName(options.sensing.mode);
   extra["vehicle"] = VehicleKindName(options.vehicle);

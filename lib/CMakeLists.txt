@@ -27,6 +27,10 @@ add_library(eva
   plan/easa.cc
   plan/mpcc_residuals.cc
   plan/high_level_mpcc.cc
+  plan/directional_metric.cc
+  plan/damped_error_bound.cc
+  plan/obstacle_distance_index.cc
+  plan/sddm_governor.cc
   plan/mpcc_objective.cc
   map/polyline_clearance.cc
   common/text_fields.cc
@@ -40,6 +44,7 @@ add_library(eva
   log/rosbag_format.cc
   log/trajectory_io.cc
   eval/statistics.cc
+  eval/flight_time_bound.cc
   eval/trajectory_metrics.cc
   eval/trajectory_association.cc
   eval/trajectory_alignment.cc

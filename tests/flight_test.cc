@@ -97,6 +97,27 @@ std::vector<FlightCase> Cases() {
 
 INSTANTIATE_TEST_SUITE_P(PaperDensities, ForestFlightTest, ::testing::ValuesIn(Cases()), Name);
 
+// The baseline in the same loop, sensing and vehicle: it reaches the goal
+// without collision, and slower than EVA on the same forest (the paper's
+// benchmark: the governor brakes for every obstacle near its ellipsoid).
+TEST(FlightTest, SddmFliesTheSameLoopSlowerThanEva) {
+  for (const double density : {0.16, 0.40}) {
+    const World w = Forest(density, 2);
+    FlightOptions o;
+    o.vehicle = VehicleKind::kQuadrotor;
+    o.sensing.mode = SensingMode::kRange;
+    const FlightLog eva = Fly(w.grid, w.start, w.goal, o);
+    o.planner = PlannerKind::kSddm;
+    const FlightLog sddm = Fly(w.grid, w.start, w.goal, o);
+    ASSERT_EQ(sddm.summary.outcome, FlightOutcome::kGoal) << sddm.summary.message;
+    ASSERT_EQ(eva.summary.outcome, FlightOutcome::kGoal) << eva.summary.message;
+    EXPECT_GE(sddm.summary.min_clearance_m, o.body_radius_m);
+    EXPECT_GT(sddm.summary.flight_time_s, eva.summary.flight_time_s + 1.0) << density;
+    EXPECT_LE(sddm.summary.max_speed_mps, o.sddm.max_speed_mps * 1.1);
+    EXPECT_EQ(sddm.plans.front().summary.termination.rfind("GOVERNOR_", 0), 0u);
+  }
+}
+
 TEST(FlightTest, SameSeedSameFlightBitForBit) {
   const World w = Forest(0.28, 3);
   FlightOptions o;
@@ -197,7 +218,9 @@ TEST(FlightTest, ConfigurationFilesSetOptionsAndNameBadKeys) {
   EXPECT_NE(
       message("mpcc: {max_speed_mps: fast}").find("'mpcc.max_speed_mps' (line 1) must be a number"),
       std::string::npos);
-  EXPECT_NE(message("planner: {}").find("unknown section"), std::string::npos);
+  EXPECT_NE(message("controller: {}").find("unknown section"), std::string::npos);
+  EXPECT_NE(message("planner: {kind: rrt}").find("unknown planner 'rrt'"), std::string::npos);
+  EXPECT_NE(message("sddm: {c2: 0}").find("eigenvalues must be positive"), std::string::npos);
   EXPECT_NE(message("sensing: {mode: lidar}").find("unknown sensing mode"), std::string::npos);
   EXPECT_NE(message("mpcc: {max_speed_mps: -1}").find("limits must be positive"),
             std::string::npos);

@@ -13,7 +13,7 @@ constexpr const char* kHeader =
     "run_index,scenario,variant,seed,outcome,flight_time_s,path_length_m,mean_speed_mps,"
     "max_speed_mps,min_clearance_m,max_acc_mps2,jerk_integral,tracking_rms_m,tracking_max_m,"
     "mpcc_solve_ms_median,mpcc_solve_ms_p99,mpcc_solve_ms_max,mpcc_solves,replans,"
-    "collision_replans,sim_wall_s";
+    "collision_replans,sim_wall_s,lower_bound_s";
 
 FlightOutcome ParseOutcome(const std::string& s, const std::string& where) {
   for (FlightOutcome o : {FlightOutcome::kGoal, FlightOutcome::kCollision, FlightOutcome::kStuck,
@@ -33,12 +33,12 @@ std::string RunCsvRow(const RunRecord& r) {
   std::snprintf(
       row, sizeof(row),
       "%d,%s,%s,%u,%s,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%d,"
-      "%.6g",
+      "%.6g,%.4f",
       r.run_index, r.scenario.c_str(), r.variant.c_str(), r.seed,
       FlightOutcomeName(s.outcome).c_str(), s.flight_time_s, s.path_length_m, s.mean_speed_mps,
       s.max_speed_mps, s.min_clearance_m, s.max_acc_mps2, s.jerk_integral, s.tracking_rms_m,
       s.tracking_max_m, s.mpcc_solve_ms_median, s.mpcc_solve_ms_p99, s.mpcc_solve_ms_max,
-      s.mpcc_solves, s.replans, s.collision_replans, s.sim_wall_s);
+      s.mpcc_solves, s.replans, s.collision_replans, s.sim_wall_s, r.lower_bound_s);
   return row;
 }
 
@@ -56,11 +56,11 @@ RunRecord ParseRunCsvRow(const std::string& line, const std::string& where) {
     }
     f.push_back(field);
   }
-  if (f.size() != 21) {
-    throw Error(where + ": expected 21 fields, found " + std::to_string(f.size()));
+  if (f.size() != 22) {
+    throw Error(where + ": expected 22 fields, found " + std::to_string(f.size()));
   }
-  double v[21];
-  for (int k : {0, 3, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20}) {
+  double v[22];
+  for (int k : {0, 3, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21}) {
     if (!ParseFiniteNumber(f[k], &v[k])) {
       throw Error(where + ": field " + std::to_string(k + 1) + " '" + f[k] + "' is not a number");
     }
@@ -88,6 +88,7 @@ RunRecord ParseRunCsvRow(const std::string& line, const std::string& where) {
   s.replans = static_cast<int>(v[18]);
   s.collision_replans = static_cast<int>(v[19]);
   s.sim_wall_s = v[20];
+  r.lower_bound_s = v[21];
   return r;
 }
 

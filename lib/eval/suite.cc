@@ -78,7 +78,7 @@ SuiteScenario ReadScenarioEntry(const std::string& path, const YAML::Node& s, in
   if (!s.IsMap()) throw Error(YamlWhere(path, s, field) + " must be a mapping");
   CheckKeys(path, s, field,
             {"name", "generator", "map", "bounds", "resolution", "start", "goal", "sensing",
-             "vehicle", "noise", "config"});
+             "vehicle", "noise", "config", "paper_flight_time_s"});
   SuiteScenario sc;
   sc.name = ReadYamlString(path, internal::RequireYamlField(path, s, "name"), field + ".name");
   const YAML::Node g = s["generator"], m = s["map"];
@@ -130,6 +130,17 @@ SuiteScenario ReadScenarioEntry(const std::string& path, const YAML::Node& s, in
     }
   }
   if (const YAML::Node c = s["config"]) internal::ApplyFlightConfigNode(c, path, &sc.options);
+  if (const YAML::Node n = s["paper_flight_time_s"]) {
+    if (!n.IsMap()) {
+      throw Error(YamlWhere(path, n, field + ".paper_flight_time_s") +
+                  " must map variant names to seconds");
+    }
+    for (const auto& entry : n) {
+      const std::string variant = entry.first.as<std::string>();
+      sc.paper_flight_time_s[variant] =
+          ReadYamlNumber(path, entry.second, field + ".paper_flight_time_s." + variant);
+    }
+  }
   std::string error;
   if (!sc.options.IsValid(&error)) throw Error(YamlWhere(path, s, field) + ": " + error);
   return sc;

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "eva/common/error.h"
+#include "eva/eval/flight_time_bound.h"
 
 namespace eva {
 
@@ -26,14 +27,17 @@ std::vector<RunRecord> RunSuite(const Suite& suite, const std::vector<SuiteRun>&
       try {
         const SuiteRun& run = runs[k];
         const SuiteWorld world = worlds.Make(run);
-        const FlightLog log =
-            Fly(world.map, world.start_m, world.goal_m, SuiteRunOptions(suite, run));
+        const FlightOptions flight_options = SuiteRunOptions(suite, run);
+        const FlightLog log = Fly(world.map, world.start_m, world.goal_m, flight_options);
+        const MissionTimeBound bound =
+            ComputeMissionTimeBound(world.map, world.start_m, world.goal_m, flight_options);
         RunRecord& r = records[k];
         r.run_index = run.index;
         r.scenario = suite.scenarios[run.scenario].name;
         r.variant = suite.variants[run.variant].name;
         r.seed = run.seed;
         r.summary = log.summary;
+        r.lower_bound_s = bound.ok ? bound.time_s : 0.0;
         std::lock_guard<std::mutex> lock(mutex);
         if (options.on_done) options.on_done(r, log);
       } catch (...) {

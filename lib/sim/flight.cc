@@ -23,6 +23,16 @@ std::string VehicleKindName(VehicleKind kind) {
   return kind == VehicleKind::kIdeal ? "ideal" : "quadrotor";
 }
 
+PlannerKind ParsePlannerKind(const std::string& name) {
+  if (name == "mpcc") return PlannerKind::kMpcc;
+  if (name == "sddm") return PlannerKind::kSddm;
+  throw Error("unknown planner '" + name + "' (mpcc, sddm)");
+}
+
+std::string PlannerKindName(PlannerKind kind) {
+  return kind == PlannerKind::kMpcc ? "mpcc" : "sddm";
+}
+
 std::string FlightOutcomeName(FlightOutcome outcome) {
   switch (outcome) {
     case FlightOutcome::kGoal:
@@ -61,8 +71,10 @@ bool FlightOptions::IsValid(std::string* error) const {
   const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   const double ratio = mpcc.dt_s / control_period_s;
   if (!reference.IsValid(&e) || !mpcc.IsValid(&e) || !sensing.IsValid(&e) ||
-      (vehicle == VehicleKind::kQuadrotor && !quadrotor.IsValid(&e))) {
+      (vehicle == VehicleKind::kQuadrotor && !quadrotor.IsValid(&e)) || !sddm.IsValid(&e)) {
     // e is set.
+  } else if (planner == PlannerKind::kSddm && std::abs(sddm.dt_s - mpcc.dt_s) > 1e-12) {
+    e = "flight: sddm.dt_s must equal mpcc.dt_s (the loop's planning period)";
   } else if (!positive(control_period_s) || std::abs(ratio - std::round(ratio)) > 1e-9 ||
              std::round(ratio) < 1) {
     e = "flight: the MPCC step must be a whole number of control periods";
@@ -124,6 +136,26 @@ bool ReferenceCollides(const ReferenceTrajectory& reference, double theta_s,
   return false;
 }
 
+// The High-level MPCC as the loop's local planner: each new reference starts
+// at the vehicle, so progress restarts at 0 on it.
+class MpccPlanner : public LocalPlanner {
+ public:
+  MpccPlanner(const EsdfInterpolator& esdf, const ReferenceTrajectory& reference,
+              const HighLevelMpccOptions& options)
+      : mpcc_(esdf, reference, options) {}
+  HighLevelMpccSummary Solve(const MpccState& initial) override { return mpcc_.Solve(initial); }
+  std::vector<MpccKnotSample> Horizon() const override { return mpcc_.Horizon(); }
+  double SetReference(const ReferenceTrajectory& reference, double theta_reached_s,
+                      const Eigen::Vector3d& /*progress_point_m*/) override {
+    mpcc_.SetReference(reference, theta_reached_s);  // Keeps the warm start.
+    return 0.0;
+  }
+  void ResetWarmStart() override { mpcc_.ResetWarmStart(); }
+
+ private:
+  HighLevelMpcc mpcc_;
+};
+
 // The state of one flight; Run() is the loop described in flight.h.
 class FlightSimulation {
  public:
@@ -181,7 +213,7 @@ class FlightSimulation {
   double yaw_ = 0.0;
 
   std::unique_ptr<ReferenceTrajectory> reference_;  // The one the MPCC tracks.
-  std::unique_ptr<HighLevelMpcc> mpcc_;
+  std::unique_ptr<LocalPlanner> local_;
   std::vector<MpccKnotSample> plan_;  // The latest plan.
   double plan_t_ = 0.0;
   int64_t tick_ = 0;
@@ -245,17 +277,21 @@ void FlightSimulation::PlanReference(const std::string& reason) {
     state.velocity_mps = now.velocity_mps;
   }
   const double theta_reached = plan_.empty() ? 0.0 : state.theta_s;
+  const Eigen::Vector3d progress_point =
+      reference_ ? reference_->Position(theta_reached) : now.position_m;
   reference_ = std::make_unique<ReferenceTrajectory>(std::move(result.reference));
   const Eigen::Vector3d tangent = reference_->Derivative(0.0);
   const double t2 = tangent.squaredNorm();
-  state.theta_s = 0.0;
   state.theta_rate = t2 > 1e-12 ? std::max(0.0, state.velocity_mps.dot(tangent) / t2) : 0.0;
   state.theta_rate = std::min(state.theta_rate, options_.mpcc.max_progress_rate);
   state.theta_acceleration = 0.0;
-  if (mpcc_) {
-    mpcc_->SetReference(*reference_, theta_reached);  // Keeps the warm start.
+  state.theta_s = 0.0;
+  if (local_) {
+    state.theta_s = local_->SetReference(*reference_, theta_reached, progress_point);
+  } else if (options_.planner == PlannerKind::kMpcc) {
+    local_ = std::make_unique<MpccPlanner>(known_field_, *reference_, options_.mpcc);
   } else {
-    mpcc_ = std::make_unique<HighLevelMpcc>(known_field_, *reference_, options_.mpcc);
+    local_ = std::make_unique<SddmGovernor>(sensor_.known_map(), *reference_, options_.sddm);
   }
   SolvePlan(state);
 }
@@ -292,8 +328,8 @@ void FlightSimulation::SolvePlan(const MpccState& initial) {
   FlightPlan record;
   record.t_s = Now();
   record.reference_index = static_cast<int>(log_.references.size()) - 1;
-  record.summary = mpcc_->Solve(initial);
-  record.knots = mpcc_->Horizon();
+  record.summary = local_->Solve(initial);
+  record.knots = local_->Horizon();
   ++summary.mpcc_solves;
   if (record.summary.termination.rfind("FAILURE", 0) == 0) ++summary.mpcc_failures;
   solve_ms_.push_back(record.summary.solve_ms);
@@ -359,6 +395,7 @@ FlightLog FlightSimulation::Run() {
       summary.revealed_voxels += update.revealed_voxels;
       summary.sensing_ms += update.update_ms;
       map_changed_ = map_changed_ || update.map_changed;
+      if (update.map_changed && local_) local_->MapChanged();
     }
     if (!reference_ || tick_ >= next_reference_tick_) {
       PlanReference(reference_ ? "periodic" : "start");
@@ -378,7 +415,7 @@ FlightLog FlightSimulation::Run() {
         initial.position_m = now.position_m;
         initial.velocity_mps = now.velocity_mps;
         initial.acceleration_mps2 = now.acceleration_mps2;
-        mpcc_->ResetWarmStart();
+        local_->ResetWarmStart();
       }
       SolvePlan(initial);
     }

@@ -111,6 +111,28 @@ const std::map<std::string, std::map<std::string, Setter>>& Setters() {
         {"position_noise_m", EVA_NUMBER(quadrotor.position_noise_m)},
         {"velocity_noise_mps", EVA_NUMBER(quadrotor.velocity_noise_mps)},
         {"seed", EVA_INTEGER(quadrotor.seed)}}},
+      {"planner",
+       {{"kind",
+         [](const std::string& path, const YAML::Node& v, const std::string& field,
+            FlightOptions* o) {
+           try {
+             o->planner = ParsePlannerKind(ReadYamlString(path, v, field));
+           } catch (const Error& e) {
+             throw Error(internal::YamlWhere(path, v, field) + ": " + e.what());
+           }
+         }}}},
+      {"sddm",
+       {{"c1", EVA_NUMBER(sddm.metric.along)},
+        {"c2", EVA_NUMBER(sddm.metric.across)},
+        {"position_gain", EVA_NUMBER(sddm.position_gain)},
+        {"damping", EVA_NUMBER(sddm.damping)},
+        {"governor_gain", EVA_NUMBER(sddm.governor_gain)},
+        {"gain_scale", EVA_NUMBER(sddm.gain_scale)},
+        {"max_speed_mps", EVA_NUMBER(sddm.max_speed_mps)},
+        {"margin_m", EVA_NUMBER(sddm.margin_m)},
+        {"max_range_m", EVA_NUMBER(sddm.max_range_m)},
+        {"horizon", EVA_INTEGER(sddm.horizon)},
+        {"dt_s", EVA_NUMBER(sddm.dt_s)}}},
       {"flight",
        {{"control_period_s", EVA_NUMBER(control_period_s)},
         {"reference_period_s", EVA_NUMBER(reference_period_s)},
@@ -143,7 +165,7 @@ void ApplyFlightConfigNode(const YAML::Node& root, const std::string& path,
     const auto it = setters.find(name);
     if (it == setters.end()) {
       throw Error(YamlWhere(path, section.first, name) +
-                  ": unknown section (mpcc, reference, sensing, vehicle, flight)");
+                  ": unknown section (planner, mpcc, sddm, reference, sensing, vehicle, flight)");
     }
     if (!section.second.IsMap()) {
       throw Error(YamlWhere(path, section.second, name) + " must be a mapping of options");

@@ -1,6 +1,7 @@
 // RunRecord: one flight of a suite as one row of runs.csv:
 //   run_index, scenario, variant, seed, then the summary fields of eva fly
-//   (outcome, flight_time_s, path_length_m, ..., sim_wall_s).
+//   (outcome, flight_time_s, path_length_m, ..., sim_wall_s), then
+//   lower_bound_s (flight_time_bound.h; 0 when none could be computed).
 // The same row format is written per run (for resuming) and read back by
 // eva merge and eva bench.
 #pragma once
@@ -17,6 +18,7 @@ struct RunRecord {
   std::string scenario, variant;
   uint32_t seed = 1;
   FlightSummary summary;
+  double lower_bound_s = 0.0;  // The mission's time bound (flight_time_bound.h).
 };
 
 std::string RunCsvHeader();

@@ -9,6 +9,7 @@
 //       vehicle: quadrotor         # ideal | quadrotor
 //       noise: {position_m: 0.02, velocity_mps: 0.05}
 //       config: {flight: {max_flight_time_s: 60}}   # planner configuration
+//       paper_flight_time_s: {eva: 25.02, sddm: 29.50}  # per variant, for the table
 //     - name: lab
 //       map: ../../maps/kr_indoor_lab.pcd           # relative to this file
 //       start: [1, 1, 1]
@@ -50,6 +51,7 @@ struct SuiteScenario {
   std::optional<double> resolution_m;
   std::optional<Eigen::Vector3d> start_m, goal_m;  // Required with a map file.
   FlightOptions options;  // Defaults with the scenario's fields and config.
+  std::map<std::string, double> paper_flight_time_s;  // Variant -> published time (s).
 };
 
 struct SuiteVariant {

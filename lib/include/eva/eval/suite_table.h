@@ -1,13 +1,17 @@
 // The ablation table: per scenario and variant (in the suite's order), over
 // its runs: success and collision rates, flight time mean and std over the
 // successful runs, mean speed (mean over runs), max speed (max), min
-// clearance (min), and the MPCC solve time (mean of the runs' medians).
+// clearance (min), the planner's solve time (mean of the runs' medians), the
+// flight time as a ratio to the mission's lower bound (mean over the
+// successful runs with a bound) and, when the suite gives them, the paper's
+// published flight times.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "eva/eval/run_record.h"
+#include "eva/eval/suite.h"
 
 namespace eva {
 
@@ -18,10 +22,15 @@ struct SuiteTableRow {
   double flight_time_mean_s = 0.0, flight_time_std_s = 0.0;
   double mean_speed_mps = 0.0, max_speed_mps = 0.0, min_clearance_m = 0.0;
   double solve_ms_median = 0.0;
+  double lower_bound_mean_s = 0.0;   // Over the runs with a bound; 0: none.
+  double time_ratio_mean = 0.0;      // flight time / bound; 0: none.
+  double paper_flight_time_s = 0.0;  // 0: not given.
 };
 
 // Rows in order of first appearance in `records` sorted by run index.
-std::vector<SuiteTableRow> SummarizeRuns(std::vector<RunRecord> records);
+// With `suite`, the rows carry its scenarios' paper_flight_time_s.
+std::vector<SuiteTableRow> SummarizeRuns(std::vector<RunRecord> records,
+                                         const Suite* suite = nullptr);
 std::string SuiteTableCsv(const std::vector<SuiteTableRow>& rows);
 std::string SuiteTableMarkdown(const std::vector<SuiteTableRow>& rows);
 

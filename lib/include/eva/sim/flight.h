@@ -8,8 +8,9 @@
 //      reference_period_s (2 s), and at once when the remaining reference
 //      passes through an occupied voxel of the map as known now (checked
 //      each tick in which the known map has changed, i.e. at 100 Hz);
-//   3. the High-level MPCC (high_level_mpcc.h) is solved every mpcc.dt_s
-//      (50 ms) and after every new reference, warm-started. As the authors'
+//   3. the local planner, the High-level MPCC (high_level_mpcc.h) or, for
+//      the baseline, the SDDM governor (sddm_governor.h), is solved every
+//      mpcc.dt_s (50 ms) and after every new reference, warm-started. As the authors'
 //      planner, each solve starts from the previous plan's state at that time
 //      (the plan feeds the plan; the vehicle's own state enters at the start,
 //      at reference replans, and when it is more than plan_reset_error_m
@@ -33,6 +34,7 @@
 #include "eva/map/occupancy_grid.h"
 #include "eva/plan/high_level_mpcc.h"
 #include "eva/plan/reference_planner.h"
+#include "eva/plan/sddm_governor.h"
 #include "eva/sim/quadrotor_vehicle.h"
 #include "eva/sim/sensing.h"
 #include "eva/sim/vehicle.h"
@@ -42,6 +44,11 @@ namespace eva {
 enum class VehicleKind { kIdeal, kQuadrotor };
 VehicleKind ParseVehicleKind(const std::string& name);  // "ideal" or "quadrotor".
 std::string VehicleKindName(VehicleKind kind);
+
+// The local planner: the paper's High-level MPCC, or the SDDM baseline.
+enum class PlannerKind { kMpcc, kSddm };
+PlannerKind ParsePlannerKind(const std::string& name);  // "mpcc" or "sddm".
+std::string PlannerKindName(PlannerKind kind);
 
 enum class FlightOutcome { kGoal, kCollision, kStuck, kTimeout, kFailure };
 std::string FlightOutcomeName(FlightOutcome outcome);  // goal|collision|stuck|timeout|failure
@@ -55,7 +62,9 @@ struct FlightProgress {
 
 struct FlightOptions {
   ReferencePlannerOptions reference = DefaultReferenceOptions();
-  HighLevelMpccOptions mpcc = DefaultMpccOptions();
+  PlannerKind planner = PlannerKind::kMpcc;
+  HighLevelMpccOptions mpcc = DefaultMpccOptions();  // Its dt_s is the loop's planning period.
+  SddmOptions sddm;  // With planner kSddm; its dt_s must equal mpcc.dt_s.
   SensingOptions sensing;
   VehicleKind vehicle = VehicleKind::kIdeal;
   QuadrotorOptions quadrotor;

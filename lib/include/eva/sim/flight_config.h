@@ -1,13 +1,16 @@
 // Planner and flight configuration files: YAML that overrides the defaults of
 // FlightOptions, section by section, e.g.
 //
+//   planner:   {kind: mpcc}            # or sddm, the baseline
 //   mpcc:      {use_easa: false, max_speed_mps: 2.0, easa_weight: 0.2}
+//   sddm:      {c1: 1, c2: 4, gain_scale: 3, max_speed_mps: 3}
 //   reference: {local_range_m: 10, heuristic_weight: 2}
 //   sensing:   {mode: range, range_m: 5}
 //   vehicle:   {kind: quadrotor, position_noise_m: 0.02, seed: 3}
 //   flight:    {body_radius_m: 0.15, max_flight_time_s: 60}
 //
-// Keys are the option names of HighLevelMpccOptions, ReferencePlannerOptions
+// Keys are the option names of HighLevelMpccOptions, SddmOptions (c1 and c2
+// for the metric's eigenvalues), ReferencePlannerOptions
 // (plus astar_clearance_m, heuristic_weight, min_z_m, max_z_m and
 // interpolation), SensingOptions (mode: full|range), QuadrotorOptions (kind:
 // ideal|quadrotor) and FlightOptions. An unknown section or key, or a value

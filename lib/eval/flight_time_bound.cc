@@ -1,0 +1,97 @@
+#include "eva/eval/flight_time_bound.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "eva/common/error.h"
+#include "eva/map/esdf.h"
+#include "eva/plan/reference_planner.h"
+
+namespace eva {
+
+namespace {
+
+// Curvature at point i from the circle through points i - m, i, i + m.
+double CurvatureAt(const std::vector<Eigen::Vector3d>& p, size_t i, int span) {
+  const size_t m = static_cast<size_t>(span);
+  if (i < m || i + m >= p.size()) return 0.0;
+  const Eigen::Vector3d a = p[i] - p[i - m], b = p[i + m] - p[i], c = p[i + m] - p[i - m];
+  const double denominator = a.norm() * b.norm() * c.norm();
+  return denominator > 1e-12 ? 2.0 * a.cross(b).norm() / denominator : 0.0;
+}
+
+}  // namespace
+
+double MinimumTimeAlongPath(const std::vector<Eigen::Vector3d>& path_m,
+                            const PathTimeLimits& limits) {
+  if (path_m.size() < 2) throw Error("minimum time: a path needs two points");
+  const double v = limits.max_speed_mps, a = limits.max_acceleration_mps2;
+  if (!(v > 0.0) || !(a > 0.0) || !(limits.end_speed_mps >= 0.0) || limits.span_points < 1) {
+    throw Error("minimum time: limits must be positive");
+  }
+  const size_t n = path_m.size();
+  std::vector<double> kappa(n), ds(n - 1), x(n);  // x = speed^2.
+  for (size_t i = 0; i < n; ++i) {
+    kappa[i] = CurvatureAt(path_m, i, limits.span_points);
+    x[i] = kappa[i] > 0.0 ? std::min(v * v, a / kappa[i]) : v * v;
+  }
+  for (size_t i = 0; i + 1 < n; ++i) ds[i] = (path_m[i + 1] - path_m[i]).norm();
+  // The tangential acceleration left at point i with speed^2 xi.
+  const auto tangential = [&](size_t i, double xi) {
+    return std::sqrt(std::max(0.0, a * a - kappa[i] * kappa[i] * xi * xi));
+  };
+  x[0] = 0.0;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    x[i + 1] = std::min(x[i + 1], x[i] + 2.0 * ds[i] * tangential(i, x[i]));
+  }
+  x[n - 1] = std::min(x[n - 1], limits.end_speed_mps * limits.end_speed_mps);
+  for (size_t i = n - 1; i > 0; --i) {
+    x[i - 1] = std::min(x[i - 1], x[i] + 2.0 * ds[i - 1] * tangential(i, x[i]));
+  }
+  double time_s = 0.0;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    if (ds[i] == 0.0) continue;
+    const double speed_sum = std::sqrt(x[i]) + std::sqrt(x[i + 1]);
+    if (!(speed_sum > 0.0)) return std::numeric_limits<double>::infinity();
+    time_s += 2.0 * ds[i] / speed_sum;  // Constant acceleration over the step.
+  }
+  return time_s;
+}
+
+MissionTimeBound ComputeMissionTimeBound(const OccupancyGrid& true_map,
+                                         const Eigen::Vector3d& start_m,
+                                         const Eigen::Vector3d& goal_m,
+                                         const FlightOptions& options) {
+  MissionTimeBound bound;
+  OccupancyGrid inflated = true_map;
+  inflated.Inflate(options.sensing.inflation_radius_m);
+  const Esdf esdf = Esdf::Compute(inflated);
+  ReferencePlannerOptions reference = options.reference;
+  reference.local_range_m = 0.0;
+  reference.astar.heuristic_weight = 1.0;
+  const ReferencePlan plan = PlanReference(esdf, start_m, goal_m, reference);
+  if (!plan.ok()) {
+    bound.message = "no reference on the true map: " + plan.astar.message;
+    return bound;
+  }
+  // The flight ends within the goal tolerance: drop the reference's end there.
+  std::vector<Eigen::Vector3d> path = plan.reference.knots();
+  while (path.size() > 2 && (path[path.size() - 2] - goal_m).norm() <= options.goal_tolerance_m) {
+    path.pop_back();
+  }
+  for (size_t i = 1; i < path.size(); ++i) bound.path_length_m += (path[i] - path[i - 1]).norm();
+  PathTimeLimits limits;
+  // Per-axis limits allow sqrt(3) times the magnitude along a diagonal.
+  const double per_axis = options.mpcc.per_axis_limits ? std::sqrt(3.0) : 1.0;
+  limits.max_speed_mps = per_axis * options.mpcc.max_speed_mps;
+  limits.max_acceleration_mps2 = per_axis * options.mpcc.max_acceleration_mps2;
+  limits.end_speed_mps = options.goal_max_speed_mps;
+  bound.time_s = MinimumTimeAlongPath(path, limits);
+  bound.ok = std::isfinite(bound.time_s);
+  if (!bound.ok) bound.message = "the reference cannot be flown within the limits";
+  return bound;
+}
+
+}  // namespace eva

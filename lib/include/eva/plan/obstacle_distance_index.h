@@ -1,0 +1,51 @@
+// ObstacleDistanceIndex: exact distances from a point to the occupied voxel
+// centres of a grid, in a quadratic norm |x|_Q = sqrt(x^T Q x) and in the
+// Euclidean norm, as SDDM needs them (d_Q from the governor to the
+// obstacles).
+//
+// The occupied centres are bucketed in cubic cells of cell_size_m. A query
+// visits cells in rings of growing Chebyshev distance around the point's
+// cell and stops once a ring's nearest possible point is farther than the
+// best found: with q_min the smallest eigenvalue of Q, |x|_Q >=
+// sqrt(q_min) |x|, so every obstacle closer in Q than the best so far has
+// been seen. The result is the minimum over all occupied centres (the test
+// checks it against brute force). Obstacles farther than max_range_m
+// (Euclidean) are not looked for: when none is nearer, the result is
+// sqrt(q_min) max_range_m for Q and max_range_m for the Euclidean norm, lower
+// bounds of the true distances (on the safe side).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "eva/map/occupancy_grid.h"
+
+namespace eva {
+
+struct ObstacleDistance {
+  double q_distance_m = 0.0;          // min |p - o|_Q over occupied centres o.
+  double euclidean_distance_m = 0.0;  // min |p - o|.
+  bool found = false;                 // An obstacle within max_range_m.
+  int points_checked = 0;
+};
+
+class ObstacleDistanceIndex {
+ public:
+  explicit ObstacleDistanceIndex(double cell_size_m = 0.5);
+
+  // Re-reads the occupied voxels of `grid` (call after the grid changed).
+  void Rebuild(const OccupancyGrid& grid);
+  // Q symmetric positive definite with smallest eigenvalue q_min > 0.
+  ObstacleDistance Query(const Eigen::Vector3d& p_m, const Eigen::Matrix3d& q, double q_min,
+                         double max_range_m) const;
+  int64_t size() const { return points_; }
+
+ private:
+  double cell_size_m_;
+  Eigen::Vector3d origin_m_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();  // Cells along x, y, z.
+  std::vector<std::vector<Eigen::Vector3f>> cells_;
+  int64_t points_ = 0;
+};
+
+}  // namespace eva

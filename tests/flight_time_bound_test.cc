@@ -1,0 +1,84 @@
+// The flight-time lower bound against closed forms: straight lines (with and
+// without reaching the speed limit, ending at rest or at a speed) and a
+// circular arc, where |a| <= a_max gives u^2(s) = (a / kappa) sin(2 kappa s)
+// until the curvature limit a / kappa.
+#include "eva/eval/flight_time_bound.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "eva/map/map_generators.h"
+
+namespace eva {
+namespace {
+
+std::vector<Eigen::Vector3d> Line(double length_m, double step_m) {
+  std::vector<Eigen::Vector3d> p;
+  const int n = static_cast<int>(std::lround(length_m / step_m));
+  for (int i = 0; i <= n; ++i) p.emplace_back(i * length_m / n, 0.0, 1.0);
+  return p;
+}
+
+TEST(MinimumTimeAlongPath, StraightLineClosedForms) {
+  PathTimeLimits limits;  // 3 m/s, 6 m/s^2.
+  const double v = 3.0, a = 6.0;
+  // Long enough to cruise: D / v + v / a.
+  EXPECT_NEAR(MinimumTimeAlongPath(Line(20.0, 0.01), limits), 20.0 / v + v / a, 2e-3);
+  // Too short to reach the limit: 2 sqrt(D / a).
+  EXPECT_NEAR(MinimumTimeAlongPath(Line(1.0, 0.001), limits), 2.0 * std::sqrt(1.0 / a), 1e-3);
+  // Ending at 0.5 m/s: accelerate, cruise, brake to 0.5 m/s.
+  limits.end_speed_mps = 0.5;
+  const double vf = 0.5, d = 20.0;
+  const double expected =
+      v / a + (v - vf) / a + (d - v * v / (2 * a) - (v * v - vf * vf) / (2 * a)) / v;
+  EXPECT_NEAR(MinimumTimeAlongPath(Line(d, 0.01), limits), expected, 2e-3);
+}
+
+TEST(MinimumTimeAlongPath, CircularArcUnderTheAccelerationNorm) {
+  const double radius = 2.0, kappa = 1.0 / radius, a = 6.0;
+  const double arc_m = 3.0 * M_PI * radius / 2.0;  // Three quarters of a turn.
+  std::vector<Eigen::Vector3d> p;
+  const int n = 20000;
+  for (int i = 0; i <= n; ++i) {
+    const double phi = (arc_m / radius) * i / n;
+    p.emplace_back(radius * std::cos(phi), radius * std::sin(phi), 1.0);
+  }
+  PathTimeLimits limits;
+  limits.max_speed_mps = 100.0;  // Only the curvature limit sqrt(a R) = 3.46 m/s binds.
+  // Independent: accelerate along u^2 = (a / kappa) sin(2 kappa s) for s up to
+  // pi / (4 kappa), cruise at sqrt(a / kappa), brake symmetrically. The
+  // acceleration phase's time, with s = w^2 (no singularity at 0).
+  const double s_star = M_PI / (4.0 * kappa);
+  double t_accel = 0.0;
+  const int m = 200000;
+  const double w_end = std::sqrt(s_star);
+  for (int i = 0; i < m; ++i) {
+    const double w = (i + 0.5) * w_end / m;
+    t_accel += 2.0 * w / std::sqrt((a / kappa) * std::sin(2.0 * kappa * w * w)) * (w_end / m);
+  }
+  const double expected = 2.0 * t_accel + (arc_m - 2.0 * s_star) / std::sqrt(a / kappa);
+  EXPECT_NEAR(MinimumTimeAlongPath(p, limits), expected, 0.01 * expected);
+}
+
+TEST(MissionTimeBound, BelowTheFlightsOnAForest) {
+  MapGeneratorOptions o;
+  o.density_per_m2 = 0.16;
+  const GeneratedMap map = GenerateMap(MapKind::kForest, o, "map.pcd");
+  const OccupancyGrid grid = GeneratedMapGrid(map, 0.0);
+  FlightOptions options;
+  const MissionTimeBound bound =
+      ComputeMissionTimeBound(grid, map.scenario.start_m, map.scenario.goal_m, options);
+  ASSERT_TRUE(bound.ok) << bound.message;
+  // 38 m at 3 m/s with the goal tolerance: at least 37.5 / 3 s, and the
+  // forest's bends cost a little more.
+  EXPECT_GT(bound.path_length_m, 37.4);
+  EXPECT_GT(bound.time_s, bound.path_length_m / 3.0);
+  EXPECT_LT(bound.time_s, bound.path_length_m / 3.0 + 2.0);
+  const FlightLog log = Fly(grid, map.scenario.start_m, map.scenario.goal_m, options);
+  ASSERT_EQ(log.summary.outcome, FlightOutcome::kGoal);
+  EXPECT_GE(log.summary.flight_time_s, bound.time_s);
+}
+
+}  // namespace
+}  // namespace eva
