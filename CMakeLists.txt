@@ -29,6 +29,20 @@ if(EVA_SANITIZE)
   add_link_options(-fsanitize=${EVA_SANITIZE})
 endif()
 
+# libFuzzer targets for the parsers (tests/fuzz; clang only; scripts/fuzz.sh):
+# eva's code is instrumented for coverage and checked by AddressSanitizer and
+# UndefinedBehaviorSanitizer, and only the library and the targets are built.
+option(EVA_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
+if(EVA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "EVA_FUZZ needs clang: CXX=clang++ cmake -DEVA_FUZZ=ON ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)  # See EVA_SANITIZE above.
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
@@ -61,9 +75,14 @@ target_link_libraries(eva_rosbag INTERFACE ${ROSBAG_STORAGE_LIB} ${ROSCPP_SERIAL
 set(EVA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
 add_subdirectory(lib)
+if(EVA_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(cli)
 
 if(EVA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(tests/fuzz)
 endif()

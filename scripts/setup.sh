@@ -18,6 +18,8 @@ packages=(
   python3-rosbag python3-nav-msgs python3-geometry-msgs python3-std-msgs
   # plots
   python3-matplotlib python3-numpy python3-yaml
+  # libFuzzer and the sanitizers' runtime (scripts/fuzz.sh)
+  clang libclang-rt-14-dev
 )
 
 missing=()

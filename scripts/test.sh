@@ -1,12 +1,28 @@
 #!/usr/bin/env bash
 # The whole test suite from scratch: install packages, build, run ctest.
-#   scripts/test.sh              the Release build in ./build
+#   scripts/test.sh              the Release build in ./build, then, when time
+#                                allows, the sanitizer suite below (what
+#                                .ci/run runs)
+#   scripts/test.sh --quick      the Release build only
 #   scripts/test.sh --sanitize   the same suite built with AddressSanitizer and
 #                                UndefinedBehaviorSanitizer in ./build-sanitize
+# The time budget (EVA_TEST_BUDGET_MIN, default 40 minutes) bounds the whole
+# run: the sanitizer suite starts only when at least 20 minutes of it are
+# left, and is stopped (and reported as not run to the end, without failing)
+# when the budget runs out. A failure in either suite fails the script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+mode="${1:-all}"
+case "$mode" in
+  all | --quick | --sanitize) ;;
+  *)
+    echo "usage: scripts/test.sh [--quick | --sanitize]" >&2
+    exit 2
+    ;;
+esac
+start_s=$(date +%s)
 bash scripts/setup.sh
-if [ "${1:-}" = "--sanitize" ]; then
+if [ "$mode" = "--sanitize" ]; then
   export EVA_BUILD_DIR=${EVA_BUILD_DIR:-build-sanitize}
   # Leak checking is off: Debian's third-party libraries (OpenMPI under PCL,
   # yaml-cpp) keep allocations for the process lifetime.
@@ -19,3 +35,23 @@ else
 fi
 BUILD_DIR=${EVA_BUILD_DIR:-build}
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)"
+[ "$mode" = "all" ] || exit 0
+
+budget_s=$((${EVA_TEST_BUDGET_MIN:-40} * 60))
+left_s=$((budget_s - ($(date +%s) - start_s)))
+if [ "$left_s" -lt 1200 ]; then
+  echo "test.sh: the normal suite passed; $((left_s / 60)) min of the budget left," \
+    "too few for the sanitizer suite (scripts/test.sh --sanitize)" >&2
+  exit 0
+fi
+echo "test.sh: the normal suite passed; the sanitizer suite, within $((left_s / 60)) min" >&2
+set +e
+timeout "$left_s" bash scripts/test.sh --sanitize
+rc=$?
+set -e
+if [ "$rc" -eq 124 ]; then
+  echo "test.sh: the sanitizer suite did not finish within the budget (not a failure;" \
+    "run scripts/test.sh --sanitize for all of it)" >&2
+  exit 0
+fi
+exit "$rc"

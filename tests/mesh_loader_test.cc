@@ -16,6 +16,11 @@
 namespace eva {
 namespace {
 
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 // The cube [0.25, 1.75]^3 as an OBJ with 12 triangles.
 std::string WriteCubeObj(const std::string& dir) {
   const std::string path = dir + "/cube.obj";
@@ -93,6 +98,36 @@ TEST(MeshLoaderTest, ReadsFilesWrittenByAssimpsExporters) {
         << format << ": " << exporter.GetErrorString();
     ExpectCube(LoadMap(path, CubeOptions(false)).grid, false);
   }
+}
+
+// The memory reader (what the fuzz target feeds) reads the same triangles as
+// the file reader, in every exported format, and rejects the same bad input.
+TEST(MeshLoaderTest, MemoryReaderMatchesTheFileReader) {
+  const std::string dir = test::ScratchDir("mesh_memory");
+  const std::string obj = WriteCubeObj(dir);
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(obj, aiProcess_Triangulate);
+  ASSERT_NE(scene, nullptr);
+  Assimp::Exporter exporter;
+  const std::pair<const char*, const char*> formats[] = {
+      {"stlb", "stl"}, {"ply", "ply"}, {"collada", "dae"}, {"obj", "obj"}};
+  for (const auto& [format, extension] : formats) {
+    const std::string path = dir + "/cube." + extension;
+    ASSERT_EQ(exporter.Export(scene, format, path), AI_SUCCESS) << format;
+    MeshReadSummary from_file, from_memory;
+    const std::vector<Triangle> a = ReadMeshTriangles(path, &from_file);
+    const std::vector<Triangle> b =
+        ReadMeshTrianglesFromMemory(Slurp(path), extension, "cube", &from_memory);
+    ASSERT_EQ(a.size(), 12u) << format;
+    ASSERT_EQ(b.size(), a.size()) << format;
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].a, b[i].a) << format;
+      EXPECT_EQ(a[i].c, b[i].c) << format;
+    }
+  }
+  EXPECT_THROW(ReadMeshTrianglesFromMemory("ply\nformat ascii 1.0\n", ".PLY", "bad", nullptr),
+               Error);
+  EXPECT_THROW(ReadMeshTrianglesFromMemory("", "obj", "empty", nullptr), Error);
 }
 
 TEST(MeshLoaderTest, BoundsFromTheDataEncloseTheMesh) {

@@ -7,6 +7,7 @@
 #include <assimp/Importer.hpp>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "eva/common/error.h"
 
@@ -14,45 +15,37 @@ namespace eva {
 
 namespace {
 
-// assimp 5.2's PLY reader loops forever on a header without end_header, so
-// PLY headers are checked before assimp sees them.
-void CheckPlyHeader(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
+// ".ply" for "ply", ".PLY" or ".ply".
+std::string LowerExtension(std::string ext) {
+  if (ext.empty() || ext[0] != '.') ext = "." + ext;
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  if (ext != ".ply") return;
-  std::ifstream in(path, std::ios::binary);
+  return ext;
+}
+
+// assimp 5.2's PLY reader loops forever on a header without end_header, so
+// PLY headers are checked before assimp sees them.
+void CheckPlyHeader(std::istream& in, const std::string& name) {
   std::string line;
   for (int i = 0; i < 1000 && std::getline(in, line); ++i) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (i == 0 && line != "ply") throw Error(path + ": not a PLY file (no 'ply' magic line)");
+    if (i == 0 && line != "ply") throw Error(name + ": not a PLY file (no 'ply' magic line)");
     if (line == "end_header") return;
   }
-  throw Error(path + ": PLY header has no end_header line");
+  throw Error(name + ": PLY header has no end_header line");
 }
 
-}  // namespace
+constexpr unsigned kImportSteps =
+    aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_JoinIdenticalVertices;
 
-bool IsMeshExtensionSupported(const std::string& extension) {
-  if (extension.empty()) return false;
-  Assimp::Importer importer;
-  return importer.IsExtensionSupported(extension[0] == '.' ? extension : "." + extension);
-}
-
-std::vector<Triangle> ReadMeshTriangles(const std::string& path, MeshReadSummary* summary) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
-  if (std::filesystem::file_size(path, ec) == 0) throw Error(path + ": empty file");
-  CheckPlyHeader(path);
-  Assimp::Importer importer;
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                                  aiProcess_JoinIdenticalVertices);
+// The triangles of an imported scene (`scene` may be null: assimp failed).
+std::vector<Triangle> TrianglesOfScene(const aiScene* scene, const Assimp::Importer& importer,
+                                       const std::string& name, MeshReadSummary* summary) {
   if (scene == nullptr) {
-    throw Error(path + ": not a readable mesh (" + importer.GetErrorString() + ")");
+    throw Error(name + ": not a readable mesh (" + importer.GetErrorString() + ")");
   }
   if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
-    throw Error(path + ": the mesh file is incomplete or corrupt");
+    throw Error(name + ": the mesh file is incomplete or corrupt");
   }
   std::vector<Triangle> triangles;
   MeshReadSummary s;
@@ -86,9 +79,45 @@ std::vector<Triangle> ReadMeshTriangles(const std::string& path, MeshReadSummary
     }
   }
   s.triangles = static_cast<int64_t>(triangles.size());
-  if (triangles.empty()) throw Error(path + ": the mesh holds no triangle");
+  if (triangles.empty()) throw Error(name + ": the mesh holds no triangle");
   if (summary != nullptr) *summary = s;
   return triangles;
+}
+
+}  // namespace
+
+bool IsMeshExtensionSupported(const std::string& extension) {
+  if (extension.empty()) return false;
+  Assimp::Importer importer;
+  return importer.IsExtensionSupported(extension[0] == '.' ? extension : "." + extension);
+}
+
+std::vector<Triangle> ReadMeshTriangles(const std::string& path, MeshReadSummary* summary) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
+  if (std::filesystem::file_size(path, ec) == 0) throw Error(path + ": empty file");
+  if (LowerExtension(std::filesystem::path(path).extension().string()) == ".ply") {
+    std::ifstream in(path, std::ios::binary);
+    CheckPlyHeader(in, path);
+  }
+  Assimp::Importer importer;
+  return TrianglesOfScene(importer.ReadFile(path, kImportSteps), importer, path, summary);
+}
+
+std::vector<Triangle> ReadMeshTrianglesFromMemory(const std::string& bytes,
+                                                  const std::string& extension,
+                                                  const std::string& name,
+                                                  MeshReadSummary* summary) {
+  if (bytes.empty()) throw Error(name + ": empty file");
+  const std::string ext = LowerExtension(extension);
+  if (ext == ".ply") {
+    std::istringstream in(bytes);
+    CheckPlyHeader(in, name);
+  }
+  Assimp::Importer importer;
+  const aiScene* scene =
+      importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportSteps, ext.substr(1).c_str());
+  return TrianglesOfScene(scene, importer, name, summary);
 }
 
 }  // namespace eva

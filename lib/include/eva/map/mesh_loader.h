@@ -23,6 +23,14 @@ struct MeshReadSummary {
 };
 
 std::vector<Triangle> ReadMeshTriangles(const std::string& path, MeshReadSummary* summary);
+// The same from bytes in memory (assimp's memory reader), the format given
+// by `extension` ("obj", ".stl", ...); `name` stands for the file in
+// messages. Formats that refer to other files (OBJ materials) read without
+// them.
+std::vector<Triangle> ReadMeshTrianglesFromMemory(const std::string& bytes,
+                                                  const std::string& extension,
+                                                  const std::string& name,
+                                                  MeshReadSummary* summary);
 
 // True when assimp can import files with this extension ("obj", ".stl", ...).
 bool IsMeshExtensionSupported(const std::string& extension);
