@@ -118,6 +118,26 @@ TEST(FlightTest, SddmFliesTheSameLoopSlowerThanEva) {
   }
 }
 
+// The forest where the reference was replanned around a pillar on the other
+// side than the MPCC's plan, which tracking then pulled into the pillar: the
+// plan check replans at once and the flight survives; the paper's triggers
+// alone (option off) end in a collision.
+TEST(FlightTest, ReplansWhenThePlanEntersAKnownObstacle) {
+  const World w = Forest(0.40, 6);
+  FlightOptions o;
+  o.vehicle = VehicleKind::kQuadrotor;
+  o.sensing.mode = SensingMode::kRange;
+  const FlightLog with_check = Fly(w.grid, w.start, w.goal, o);
+  EXPECT_EQ(with_check.summary.outcome, FlightOutcome::kGoal) << with_check.summary.message;
+  int plan_replans = 0;
+  for (const FlightReference& r : with_check.references) plan_replans += r.reason == "plan";
+  EXPECT_GT(plan_replans, 0);
+  o.replan_when_plan_enters_obstacle = false;
+  const FlightLog without = Fly(w.grid, w.start, w.goal, o);
+  EXPECT_EQ(without.summary.outcome, FlightOutcome::kCollision) << without.summary.message;
+  for (const FlightReference& r : without.references) EXPECT_NE(r.reason, "plan");
+}
+
 TEST(FlightTest, SameSeedSameFlightBitForBit) {
   const World w = Forest(0.28, 3);
   FlightOptions o;

@@ -79,7 +79,8 @@ bool FlightOptions::IsValid(std::string* error) const {
              std::round(ratio) < 1) {
     e = "flight: the MPCC step must be a whole number of control periods";
   } else if (!positive(reference_period_s) || !positive(max_flight_time_s) ||
-             !positive(stuck_time_s) || !positive(progress_period_s)) {
+             !positive(stuck_time_s) || !positive(progress_period_s) ||
+             !non_negative(plan_replan_interval_s)) {
     e = "flight: periods and time limits must be positive";
   } else if (!non_negative(body_radius_m) || !positive(goal_tolerance_m) ||
              !positive(goal_max_speed_mps) || !non_negative(stuck_progress_m) ||
@@ -191,6 +192,13 @@ class FlightSimulation {
   void PlanReference(const std::string& reason);
   void SolvePlan(const MpccState& initial);
   MpccState PlanFeedState() const;
+  // A knot of the plan's first half inside a known (inflated) obstacle.
+  bool PlanEntersObstacle() const {
+    for (size_t k = 0; k <= plan_.size() / 2 && k < plan_.size(); ++k) {
+      if (plan_[k].distance_m < 0.0) return true;
+    }
+    return false;
+  }
   void Record();
   void CheckEnd();
   void End(FlightOutcome outcome, const std::string& message) {
@@ -221,6 +229,7 @@ class FlightSimulation {
   int consecutive_failures_ = 0;
   bool map_changed_ = false;
   double best_distance_ = 0.0, best_distance_t_ = 0.0;
+  double last_plan_replan_t_ = -1e9;
   std::vector<double> solve_ms_;
   double tracking_squares_ = 0.0;
   bool ended_ = false;
@@ -262,7 +271,7 @@ void FlightSimulation::PlanReference(const std::string& reason) {
   consecutive_failures_ = 0;
   if (!log_.references.empty()) {
     ++summary.replans;
-    if (reason == "collision") ++summary.collision_replans;
+    if (reason == "collision" || reason == "plan") ++summary.collision_replans;
   }
   record.reference = result.reference;
   log_.references.push_back(std::move(record));
@@ -418,6 +427,12 @@ FlightLog FlightSimulation::Run() {
         local_->ResetWarmStart();
       }
       SolvePlan(initial);
+      if (options_.replan_when_plan_enters_obstacle && PlanEntersObstacle() &&
+          Now() - last_plan_replan_t_ >= options_.plan_replan_interval_s) {
+        last_plan_replan_t_ = Now();
+        PlanReference("plan");
+        if (ended_) break;
+      }
     }
     VehicleCommand command = SamplePlan(plan_, dt_, Now() - plan_t_);
     if (command.velocity_mps.head<2>().norm() > 0.2) {

@@ -143,6 +143,8 @@ const std::map<std::string, std::map<std::string, Setter>>& Setters() {
         {"stuck_progress_m", EVA_NUMBER(stuck_progress_m)},
         {"max_flight_time_s", EVA_NUMBER(max_flight_time_s)},
         {"plan_reset_error_m", EVA_NUMBER(plan_reset_error_m)},
+        {"replan_when_plan_enters_obstacle", EVA_BOOL(replan_when_plan_enters_obstacle)},
+        {"plan_replan_interval_s", EVA_NUMBER(plan_replan_interval_s)},
         {"max_reference_failures", EVA_INTEGER(max_reference_failures)}}},
   };
 #undef EVA_NUMBER

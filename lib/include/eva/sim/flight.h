@@ -7,7 +7,9 @@
 //      from the vehicle's position to the goal at the start, every
 //      reference_period_s (2 s), and at once when the remaining reference
 //      passes through an occupied voxel of the map as known now (checked
-//      each tick in which the known map has changed, i.e. at 100 Hz);
+//      each tick in which the known map has changed, i.e. at 100 Hz), and
+//      (eva's addition, replan_when_plan_enters_obstacle) when the local
+//      plan's first half enters a known obstacle;
 //   3. the local planner, the High-level MPCC (high_level_mpcc.h) or, for
 //      the baseline, the SDDM governor (sddm_governor.h), is solved every
 //      mpcc.dt_s (50 ms) and after every new reference, warm-started. As the authors'
@@ -81,6 +83,15 @@ struct FlightOptions {
   double stuck_progress_m = 0.5;
   double max_flight_time_s = 120.0;
   double plan_reset_error_m = 1.0;
+  // eva's addition to the paper's triggers: replan the reference when a knot
+  // of the local plan's first half (1 s) lies inside a known (inflated)
+  // obstacle, at most every plan_replan_interval_s. The MPCC's collision
+  // term is soft: when a replanned reference passes an obstacle on the other
+  // side than the plan, tracking pulls the plan into it (measured with range
+  // sensing and the quadrotor on 20 seeds: collisions at 0.28 and 0.40
+  // pillars/m^2 from 15 % and 25 % to 0 % and 10 %). Off: the paper's loop.
+  bool replan_when_plan_enters_obstacle = true;
+  double plan_replan_interval_s = 0.2;
   int max_reference_failures = 5;
   // How far from the vehicle A* may start when the vehicle itself is closer
   // to an obstacle than the A* clearance.
@@ -109,7 +120,7 @@ struct FlightOptions {
 
 struct FlightReference {
   double t_s = 0.0;
-  std::string reason;  // "start", "periodic" or "collision".
+  std::string reason;  // "start", "periodic", "collision" (the reference) or "plan".
   bool ok = false;
   std::string message;  // A* message when it failed.
   ReferenceTrajectory reference;
@@ -142,7 +153,7 @@ struct FlightSummary {
   int mpcc_solves = 0;
   int mpcc_failures = 0;
   int replans = 0;            // References after the first.
-  int collision_replans = 0;  // Of which triggered by the reference check.
+  int collision_replans = 0;  // Of which triggered by the reference or plan check.
   int reference_failures = 0;
   int plan_resets = 0;  // MPCC restarted from the vehicle's state.
   int64_t revealed_voxels = 0;
