@@ -144,3 +144,23 @@ TEST(PcdIoTest, WriteThenReadRoundTripsAndRefusesToOverwrite) {
 
 }  // namespace
 }  // namespace eva
+
+namespace eva {
+namespace {
+
+// Found by the fuzzer (tests/fuzz/regressions/pcd): a second header after
+// DATA, which PCL would read as the layout (and allocate terabytes for).
+TEST(PcdIoTest, RejectsHeaderLinesAfterData) {
+  const std::string path = test::SourcePath("tests/fuzz/regressions/pcd/header_after_data.pcd");
+  try {
+    ReadPcdPoints(path, nullptr);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(":12: PCD header line 'SIZE' after DATA"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace eva

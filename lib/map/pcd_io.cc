@@ -141,6 +141,28 @@ PcdLayout CheckPcdFile(const std::string& path, uint64_t file_size) {
     }
   }
   if (!have_data) throw Error(path + ": not a PCD file (no DATA line in the header)");
+  if (header["DATA"].empty() || header["DATA"][0] != "ascii") {
+    // PCL's reader goes on reading header lines after DATA (skipping empty and
+    // '#' lines) until one does not start with a header key, and lets them
+    // redefine the layout: such a file would be read with another layout than
+    // the one checked here (a fuzzed file made PCL allocate terabytes).
+    static const char* kPrefixes[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
+                                      "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    std::ifstream after(path, std::ios::binary);
+    after.seekg(static_cast<std::streamoff>(data_offset));
+    for (int number = header_lines + 1; std::getline(after, line); ++number) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      const size_t start = line.find_first_not_of("\t ");
+      if (start == std::string::npos || line[start] == '#') continue;
+      for (const char* prefix : kPrefixes) {
+        if (line.compare(start, std::strlen(prefix), prefix) == 0) {
+          throw Error(path + ":" + std::to_string(number) + ": PCD header line '" +
+                      std::string(prefix) + "' after DATA");
+        }
+      }
+      break;
+    }
+  }
   for (const char* key : {"FIELDS", "SIZE", "TYPE", "WIDTH"}) {
     if (header[key].empty())
       throw Error(path + ": PCD header has no " + std::string(key) + " line");
