@@ -138,6 +138,24 @@ TEST(FlightTest, ReplansWhenThePlanEntersAKnownObstacle) {
   for (const FlightReference& r : without.references) EXPECT_NE(r.reason, "plan");
 }
 
+// The open forest where the shifted warm start settled in a stall (the
+// vehicle stopped 35 m from the goal, every solve "converging" at three times
+// the cost a fresh start reaches): the MPCC's cold restart gets it going.
+TEST(FlightTest, AStalledWarmStartIsRestartedCold) {
+  const World w = Forest(0.04, 4);
+  FlightOptions o;
+  o.vehicle = VehicleKind::kQuadrotor;
+  o.sensing.mode = SensingMode::kRange;
+  const FlightLog restarted = Fly(w.grid, w.start, w.goal, o);
+  EXPECT_EQ(restarted.summary.outcome, FlightOutcome::kGoal) << restarted.summary.message;
+  int restarts = 0;
+  for (const FlightPlan& p : restarted.plans) restarts += p.summary.cold_restart;
+  EXPECT_GT(restarts, 0);
+  o.mpcc.stall_speed_mps = 0.0;
+  const FlightLog stalled = Fly(w.grid, w.start, w.goal, o);
+  EXPECT_EQ(stalled.summary.outcome, FlightOutcome::kStuck) << stalled.summary.message;
+}
+
 TEST(FlightTest, SameSeedSameFlightBitForBit) {
   const World w = Forest(0.28, 3);
   FlightOptions o;

@@ -42,6 +42,8 @@ bool HighLevelMpccOptions::IsValid(std::string* error) const {
     e = "EASA and collision parameters must be finite";
   else if (max_iterations <= 0 || !positive(max_time_s))
     e = "iterations and time limit must be positive";
+  else if (!non_negative(stall_speed_mps))
+    e = "stall_speed_mps must be zero or positive";
   if (e.empty()) return true;
   if (error != nullptr) *error = "High-level MPCC: " + e;
   return false;
@@ -115,19 +117,57 @@ void HighLevelMpcc::ColdStart(const MpccState& initial) {
 
 HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
   const auto t0 = std::chrono::steady_clock::now();
-  HighLevelMpccSummary summary;
   const int n = options_.horizon;
-  const double dt = options_.dt_s;
   const std::vector<Eigen::Vector4d> previous = control_points_;
-
   // Warm start: shift the previous control points by one step.
-  if (static_cast<int>(previous.size()) == n + 3) {
-    summary.warm_started = true;
+  const bool warm = static_cast<int>(previous.size()) == n + 3;
+  if (warm) {
     for (int k = 0; k + 1 < n + 3; ++k) control_points_[k] = previous[k + 1];
     control_points_[n + 2] = 2.0 * previous[n + 2] - previous[n + 1];
   } else {
     ColdStart(initial);
   }
+  HighLevelMpccSummary summary = Minimize(initial);
+  summary.warm_started = warm;
+  if (warm && Stalled(initial)) {
+    // A warm start can settle in a stall that a fresh start escapes: solve
+    // again from the reference and keep the cheaper plan.
+    const std::vector<Eigen::Vector4d> warm_solution = control_points_;
+    ColdStart(initial);
+    HighLevelMpccSummary cold = Minimize(initial);
+    cold.warm_started = false;
+    cold.cold_restart = true;
+    cold.iterations += summary.iterations;
+    cold.evaluations += summary.evaluations;
+    if (cold.final_cost < summary.final_cost) {
+      summary = cold;
+    } else {
+      control_points_ = warm_solution;
+      summary.cold_restart = true;
+      summary.iterations = cold.iterations;
+      summary.evaluations = cold.evaluations;
+    }
+  }
+  summary.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+bool HighLevelMpcc::Stalled(const MpccState& initial) const {
+  const double threshold = options_.stall_speed_mps;
+  if (!(threshold > 0.0) || initial.velocity_mps.norm() >= threshold) return false;
+  const double horizon_s = options_.horizon * options_.dt_s;
+  const MpccState end = StateAtKnot(options_.horizon);
+  const bool barely_moves = (end.position_m - initial.position_m).norm() < threshold * horizon_s;
+  // Somewhere to go: the reference goes on well beyond the plan's end.
+  const Eigen::Vector3d ahead = reference_->Position(reference_->duration_s());
+  return barely_moves && (ahead - end.position_m).norm() > threshold * horizon_s;
+}
+
+HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
+  HighLevelMpccSummary summary;
+  const int n = options_.horizon;
+  const double dt = options_.dt_s;
   for (int c = 0; c < 4; ++c) {
     const auto init = InitialControlPoints(Channel(initial, c), dt);
     for (int k = 0; k < 3; ++k) control_points_[k][c] = init[k];
@@ -225,8 +265,6 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
   summary.feasibility_cost = terms[internal::kFeasibility];
   summary.final_cost = summary.tracking_cost + summary.progress_cost + summary.easa_cost +
                        summary.collision_cost + summary.feasibility_cost;
-  summary.solve_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }
 

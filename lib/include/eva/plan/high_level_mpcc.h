@@ -73,6 +73,12 @@ struct HighLevelMpccOptions {
   int max_iterations = 200;
   double max_time_s = 0.1;
   double function_tolerance = 1e-4;  // Relative, as the original planner's ftol_rel.
+  // A warm-started plan that barely moves (starting slower than this and
+  // covering less than this speed times the horizon, with the reference going
+  // on farther) is solved again from a cold start and the cheaper plan kept:
+  // the shifted warm start can settle in a stall (measured: a flight stopped
+  // in open forest at cost 150 where a cold start reached 50). 0: never.
+  double stall_speed_mps = 0.3;
 
   bool IsValid(std::string* error) const;
 };
@@ -87,6 +93,7 @@ struct HighLevelMpccSummary {
   std::string termination;
   bool converged = false;
   bool warm_started = false;
+  bool cold_restart = false;  // A stalled warm start was solved again (stall_speed_mps).
   double solve_ms = 0.0;
 
   std::string BriefReport() const;
@@ -134,6 +141,9 @@ class HighLevelMpcc {
 
  private:
   void ColdStart(const MpccState& initial);
+  // The LBFGS solve from the current control points (the guess).
+  HighLevelMpccSummary Minimize(const MpccState& initial);
+  bool Stalled(const MpccState& initial) const;
 
   const EsdfInterpolator* esdf_;
   const ReferenceTrajectory* reference_;
