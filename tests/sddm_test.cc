@@ -202,7 +202,9 @@ TEST(SddmGovernor, StaysOnThePathWithinItsSpeedAndBound) {
     // The robot stays clear of the pillar (its centre-to-centre distance).
     EXPECT_GT(k.distance_m, 0.0) << "t " << k.t_s;
     // While the governor moves, its margin covers the robot's bound.
-    if (!c.steps[i].halted) EXPECT_GT(c.steps[i].energy_margin, 0.0);
+    if (!c.steps[i].halted) {
+      EXPECT_GT(c.steps[i].energy_margin, 0.0);
+    }
   }
   EXPECT_GT(max_speed, 2.5);  // It does fly at speed in the open,
   EXPECT_LE(max_speed, options.max_speed_mps * 1.05);

@@ -5,12 +5,16 @@
 // On every problem of the flight the paper's own formulation (condensed jerk
 // inputs, dense eq. (A), NLopt LD_LBFGS; tests/condensed_mpcc_reference.h)
 // solves the same problem too, warm-started from its own previous solution.
-// Prints, for both, the median, p99 and max solve time and the mean final
-// cost, and the ratio of the medians.
+// A third solver, eva at a tighter tolerance (1e-6, or the first argument),
+// solves the same
+// problems too, warm-started from its own solutions: the time eva needs for
+// a cost at or below NLopt's. Prints, for each, the median, p99 and max solve
+// time and the mean final cost, and the ratios of the medians.
 //
-//   build/tests/bench/mpcc_bench
+//   build/tests/bench/mpcc_bench [TIGHT_TOLERANCE]
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "condensed_mpcc_reference.h"
@@ -36,10 +40,15 @@ struct Times {
 
 }  // namespace
 
-int main() {
-  std::printf("%-8s %-5s %6s | %-32s | %-32s | %s | %s\n", "density", "EASA", "solves",
-              "eva: median / p99 / max ms, cost", "NLopt: median / p99 / max ms, cost", "NLopt/eva",
-              "flight s");
+int main(int argc, char** argv) {
+  const double tight_tolerance = argc > 1 ? std::atof(argv[1]) : 1e-6;
+  if (!(tight_tolerance > 0.0)) {
+    std::fprintf(stderr, "usage: mpcc_bench [TIGHT_TOLERANCE > 0]\n");
+    return 2;
+  }
+  std::printf("%-8s %-5s %6s | %-32s | %-32s | %-32s | %s | %s | %s\n", "density", "EASA",
+              "solves", "eva: median / p99 / max ms, cost", "eva tight: median / p99 / max, cost",
+              "NLopt: median / p99 / max ms, cost", "NLopt/eva", "NLopt/eva tight", "flight s");
   for (double density : {0.04, 0.16, 0.28, 0.40}) {
     eva::MapGeneratorOptions g;
     g.density_per_m2 = density;
@@ -56,16 +65,22 @@ int main() {
       eva::HighLevelMpccOptions o;
       o.use_easa = use_easa;
       eva::HighLevelMpcc mpcc(field, plan.reference, o);
+      eva::HighLevelMpccOptions tight_options = o;
+      tight_options.function_tolerance = tight_tolerance;
+      eva::HighLevelMpcc tight(field, plan.reference, tight_options);
       eva::test::CondensedMpccReference paper(field, plan.reference, o);
       std::vector<Eigen::Vector4d> paper_jerks(o.horizon, Eigen::Vector4d::Zero());
       eva::MpccState s;
       s.position_m = map.scenario.start_m;
-      Times ours, theirs;
+      Times ours, ours_tight, theirs;
       int steps = 0;
       for (; steps < 1200 && (s.position_m - map.scenario.goal_m).norm() > 0.3; ++steps) {
         const eva::HighLevelMpccSummary summary = mpcc.Solve(s);
         ours.ms.push_back(summary.solve_ms);
         ours.cost += summary.final_cost;
+        const eva::HighLevelMpccSummary tight_summary = tight.Solve(s);
+        ours_tight.ms.push_back(tight_summary.solve_ms);
+        ours_tight.cost += tight_summary.final_cost;
         const auto r = paper.Solve(s, &paper_jerks);
         theirs.ms.push_back(r.solve_ms);
         theirs.cost += r.final_cost;
@@ -75,13 +90,15 @@ int main() {
         s = mpcc.StateAtKnot(1);
       }
       const size_t n = ours.ms.size();
-      const double ours_median = ours.Median(), theirs_median = theirs.Median();
+      const double ours_median = ours.Median(), tight_median = ours_tight.Median(),
+                   theirs_median = theirs.Median();
       std::printf(
           "%-8.2f %-5s %6zu | %6.3f / %6.3f / %6.3f, %8.3f | %6.3f / %6.3f / %6.3f, %8.3f | "
-          "%9.2f | %6.2f\n",
+          "%6.3f / %6.3f / %6.3f, %8.3f | %9.2f | %14.2f | %6.2f\n",
           density, use_easa ? "on" : "off", n, ours_median, ours.P99(), ours.ms.back(),
-          ours.cost / n, theirs_median, theirs.P99(), theirs.ms.back(), theirs.cost / n,
-          theirs_median / ours_median, steps * o.dt_s);
+          ours.cost / n, tight_median, ours_tight.P99(), ours_tight.ms.back(),
+          ours_tight.cost / n, theirs_median, theirs.P99(), theirs.ms.back(), theirs.cost / n,
+          theirs_median / ours_median, theirs_median / tight_median, steps * o.dt_s);
     }
   }
   return 0;
