@@ -69,3 +69,23 @@ TEST(ScenarioTest, ErrorsNameTheFieldAndLine) {
 
 }  // namespace
 }  // namespace eva
+
+namespace eva {
+namespace {
+
+// Found by the fuzzer (tests/fuzz/regressions/yaml): a scalar where the
+// bounds mapping belongs made yaml-cpp throw out of the reader.
+TEST(ScenarioTest, AScalarWhereAMappingBelongsIsAnError) {
+  const std::string dir = test::ScratchDir("scenario_scalar_bounds");
+  std::ofstream(dir + "/s.yaml") << "map: forest.pcd\nbounds: res).\nstart: [0, 0, 1]\n"
+                                    "goal: [1, 0, 1]\n";
+  try {
+    ReadScenario(dir + "/s.yaml");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), dir + "/s.yaml:2: expected a mapping with the field 'min'");
+  }
+}
+
+}  // namespace
+}  // namespace eva

@@ -70,6 +70,11 @@ Eigen::Vector3d ReadYamlVector(const std::string& path, const YAML::Node& node,
 
 YAML::Node RequireYamlField(const std::string& path, const YAML::Node& parent,
                             const std::string& field) {
+  if (!parent.IsMap()) {
+    const int line = parent.Mark().line;
+    throw Error(path + (line >= 0 ? ":" + std::to_string(line + 1) : std::string()) +
+                ": expected a mapping with the field '" + field + "'");
+  }
   const YAML::Node node = parent[field];
   if (!node) throw Error(path + ": missing field '" + field + "'");
   return node;

@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "eva/common/error.h"
+
 namespace eva::internal {
 
 // "path: field 'name' (line N)".
@@ -22,7 +24,21 @@ std::string ReadYamlString(const std::string& path, const YAML::Node& node,
                            const std::string& field);
 Eigen::Vector3d ReadYamlVector(const std::string& path, const YAML::Node& node,
                                const std::string& field);
+// `parent` must be a mapping holding `field` (eva::Error otherwise).
 YAML::Node RequireYamlField(const std::string& path, const YAML::Node& parent,
                             const std::string& field);
+
+// Runs `read()`, turning any yaml-cpp exception it lets through (a subscript
+// of a scalar, a key that is itself a mapping, ...) into an eva::Error naming
+// the file: the readers check what they expect, this catches what they did
+// not foresee (found by fuzzing: a scalar where a mapping was expected).
+template <typename Read>
+auto GuardYaml(const std::string& path, Read&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const YAML::Exception& e) {
+    throw Error(path + ": malformed YAML (" + e.what() + ")");
+  }
+}
 
 }  // namespace eva::internal

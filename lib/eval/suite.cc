@@ -148,7 +148,9 @@ SuiteScenario ReadScenarioEntry(const std::string& path, const YAML::Node& s, in
 
 }  // namespace
 
-Suite ReadSuite(const std::string& path) {
+namespace {
+
+Suite ReadSuiteFile(const std::string& path) {
   const YAML::Node root = internal::LoadYamlFile(path);
   if (!root.IsMap()) throw Error(path + ": a suite must be a YAML mapping");
   CheckKeys(path, root, "suite", {"name", "seeds", "scenarios", "variants", "logs"});
@@ -227,6 +229,12 @@ Suite ReadSuite(const std::string& path) {
     }
   }
   return suite;
+}
+
+}  // namespace
+
+Suite ReadSuite(const std::string& path) {
+  return internal::GuardYaml(path, [&] { return ReadSuiteFile(path); });
 }
 
 std::vector<SuiteRun> SuiteRuns(const Suite& suite, int seeds,

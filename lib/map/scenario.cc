@@ -33,7 +33,9 @@ std::string Scenario::MapPath() const {
   return (fs::path(source_path).parent_path() / p).string();
 }
 
-Scenario ReadScenario(const std::string& path) {
+namespace {
+
+Scenario ReadScenarioFile(const std::string& path) {
   const YAML::Node root = internal::LoadYamlFile(path);
   if (!root.IsMap()) throw Error(path + ": a scenario must be a YAML mapping");
   Scenario s;
@@ -68,6 +70,12 @@ Scenario ReadScenario(const std::string& path) {
       s.generator[kv.first.as<std::string>()] = kv.second.as<std::string>("");
   }
   return s;
+}
+
+}  // namespace
+
+Scenario ReadScenario(const std::string& path) {
+  return internal::GuardYaml(path, [&] { return ReadScenarioFile(path); });
 }
 
 std::string ScenarioToYaml(const Scenario& s) {

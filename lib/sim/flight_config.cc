@@ -158,8 +158,16 @@ const std::map<std::string, std::map<std::string, Setter>>& Setters() {
 
 namespace internal {
 
+void ApplyFlightConfigSections(const YAML::Node& root, const std::string& path,
+                               FlightOptions* options);
+
 void ApplyFlightConfigNode(const YAML::Node& root, const std::string& path,
                            FlightOptions* options) {
+  GuardYaml(path, [&] { ApplyFlightConfigSections(root, path, options); });
+}
+
+void ApplyFlightConfigSections(const YAML::Node& root, const std::string& path,
+                               FlightOptions* options) {
   if (!root || root.IsNull()) return;
   if (!root.IsMap()) throw Error(path + ": a planner configuration must be a YAML mapping");
   const auto& setters = Setters();
