@@ -130,6 +130,14 @@ TEST(MeshLoaderTest, MemoryReaderMatchesTheFileReader) {
   EXPECT_THROW(ReadMeshTrianglesFromMemory("", "obj", "empty", nullptr), Error);
 }
 
+// Found by the fuzzer (tests/fuzz/regressions/mesh): a PLY with an empty
+// face, on which assimp's triangulation aborted the process.
+TEST(MeshLoaderTest, APlyWithAnEmptyFaceIsAnErrorNotAnAbort) {
+  std::string bytes = Slurp(test::SourcePath("tests/fuzz/regressions/mesh/ply_empty_face"));
+  bytes.erase(0, 1);  // The fuzz target's format byte.
+  EXPECT_THROW(ReadMeshTrianglesFromMemory(bytes, "ply", "empty_face.ply", nullptr), Error);
+}
+
 TEST(MeshLoaderTest, BoundsFromTheDataEncloseTheMesh) {
   const std::string obj = WriteCubeObj(test::ScratchDir("mesh_bounds"));
   MapLoadOptions o;

@@ -116,3 +116,27 @@ TEST(OctomapLoaderTest, BadTreesGiveAClearError) {
 
 }  // namespace
 }  // namespace eva
+
+namespace eva {
+namespace {
+
+// Found by the fuzzer (tests/fuzz/regressions/octomap): a corrupt node
+// stream that OctoMap's reader would grow into gigabytes of nodes.
+TEST(OctomapLoaderTest, RejectsARunawayNodeStreamBeforeOctomapReadsIt) {
+  // The fuzz input after its format byte (0: .bt).
+  const std::string input = test::SourcePath("tests/fuzz/regressions/octomap/runaway_tree.bt");
+  std::ifstream in(input, std::ios::binary);
+  in.get();
+  const std::string dir = test::ScratchDir("octomap_runaway");
+  std::ofstream(dir + "/tree.bt", std::ios::binary) << in.rdbuf();
+  try {
+    ReadOctomapOccupiedBoxes(dir + "/tree.bt", nullptr);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("OctoMap tree is truncated or corrupt"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace eva

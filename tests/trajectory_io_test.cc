@@ -248,3 +248,23 @@ TEST(TrajectoryIo, BadRowsNameTheLineOrAreSkippedAndCounted) {
 
 }  // namespace
 }  // namespace eva
+
+namespace eva {
+namespace {
+
+// Found by the fuzzer (tests/fuzz/regressions/rosbag): the shipped test bag
+// with one record length corrupted, for which rosbag_storage asked for 2 GB.
+TEST(TrajectoryIo, RejectsABagRecordLongerThanTheFile) {
+  const std::string bag = test::SourcePath("tests/fuzz/regressions/rosbag/huge_header_length.bag");
+  try {
+    ReadTrajectory(bag);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a readable ROS1 bag (record at byte"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace eva

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 
 #include "eva/common/error.h"
@@ -32,10 +33,128 @@ double StampOf(const ros::Time& header, const ros::Time& received) {
 
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
+// Checks the records rosbag_storage reads when it opens a bag (format 2.0:
+// "#ROSBAG V2.0\n", records of [u32 header length][header][u32 data
+// length][data]; the file header gives index_pos, conn_count and
+// chunk_count; at index_pos come the connection and chunk-info records; each
+// chunk info points to a chunk) before it does: it allocates whatever length
+// a record claims, so a corrupt length made it ask for gigabytes (found by
+// fuzz_rosbag). Every length read must fit in the file (or in its chunk), and
+// a chunk's uncompressed size must equal its data's length when it is not
+// compressed, and be at most kMaxChunkBytes when it is. Real bags may hold
+// unused bytes between records, so the file is not walked end to end.
+constexpr uint64_t kMaxHeaderBytes = 64u << 20;
+constexpr uint64_t kMaxChunkBytes = 1u << 30;
+
+uint64_t ReadLittleEndian(const std::string& bytes, size_t at, int width) {
+  uint64_t v = 0;
+  for (int i = width - 1; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+  return v;
+}
+
+class BagChecker {
+ public:
+  explicit BagChecker(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+    in_.seekg(0, std::ios::end);
+    size_ = static_cast<uint64_t>(in_.tellg());
+  }
+
+  void Check() {
+    std::string magic(13, '\0');
+    in_.seekg(0);
+    in_.read(&magic[0], 13);
+    if (!in_ || magic != "#ROSBAG V2.0\n") {
+      throw Error(path_ + ": not a ROS1 bag (no '#ROSBAG V2.0' line)");
+    }
+    const Record file = Read(13, size_);
+    const uint64_t index_pos = Number(file, "index_pos", 8);
+    const uint64_t connections = Number(file, "conn_count", 4);
+    const uint64_t chunks = Number(file, "chunk_count", 4);
+    uint64_t at = index_pos;
+    for (uint64_t k = 0; k < connections + chunks; ++k) {
+      const Record r = Read(at, size_);
+      if (k >= connections) CheckChunk(Number(r, "chunk_pos", 8));
+      at = r.end;
+    }
+  }
+
+ private:
+  struct Record {
+    uint64_t at = 0, data_at = 0, data_length = 0, end = 0;
+    std::map<std::string, std::string> fields;
+  };
+
+  [[noreturn]] void Fail(uint64_t at, const std::string& why) const {
+    throw Error(path_ + ": not a readable ROS1 bag (record at byte " + std::to_string(at) + ": " +
+                why + ")");
+  }
+
+  uint64_t Length(uint64_t at) {
+    std::string word(4, '\0');
+    in_.seekg(static_cast<std::streamoff>(at));
+    in_.read(&word[0], 4);
+    return ReadLittleEndian(word, 0, 4);
+  }
+
+  // The record at `at`, which must end by `end`.
+  Record Read(uint64_t at, uint64_t end) {
+    Record r;
+    r.at = at;
+    if (at > end || end - at < 8) Fail(at, "truncated");
+    const uint64_t header_length = Length(at);
+    if (header_length > end - at - 8 || header_length > kMaxHeaderBytes) {
+      Fail(at, "header length " + std::to_string(header_length) + " beyond the data");
+    }
+    std::string header(header_length, '\0');
+    in_.read(&header[0], static_cast<std::streamsize>(header_length));
+    r.data_at = at + 8 + header_length;
+    r.data_length = Length(at + 4 + header_length);
+    if (r.data_length > end - r.data_at) {
+      Fail(at, "data length " + std::to_string(r.data_length) + " beyond the data");
+    }
+    r.end = r.data_at + r.data_length;
+    for (size_t f = 0; f + 4 <= header.size();) {
+      const uint64_t length = ReadLittleEndian(header, f, 4);
+      if (length > header.size() - f - 4) Fail(at, "header field beyond the header");
+      const std::string field = header.substr(f + 4, length);
+      const size_t eq = field.find('=');
+      if (eq != std::string::npos) r.fields[field.substr(0, eq)] = field.substr(eq + 1);
+      f += 4 + length;
+    }
+    return r;
+  }
+
+  uint64_t Number(const Record& r, const std::string& name, int width) const {
+    const auto it = r.fields.find(name);
+    if (it == r.fields.end() || it->second.size() != static_cast<size_t>(width)) {
+      Fail(r.at, "no " + name + " field");
+    }
+    return ReadLittleEndian(it->second, 0, width);
+  }
+
+  void CheckChunk(uint64_t at) {
+    const Record chunk = Read(at, size_);
+    const auto compression = chunk.fields.find("compression");
+    if (compression == chunk.fields.end()) Fail(at, "chunk without compression");
+    const uint64_t uncompressed = Number(chunk, "size", 4);
+    if (compression->second == "none") {
+      if (uncompressed != chunk.data_length) Fail(at, "chunk size differs from its data");
+      for (uint64_t inner = chunk.data_at; inner < chunk.end;) inner = Read(inner, chunk.end).end;
+    } else if (uncompressed > kMaxChunkBytes) {
+      Fail(at, "chunk of " + std::to_string(uncompressed) + " bytes uncompressed");
+    }
+  }
+
+  std::string path_;
+  std::ifstream in_;
+  uint64_t size_ = 0;
+};
+
 }  // namespace
 
 Trajectory ReadBag(const std::string& path, const std::string& topic, RowValidator* validator,
                    TrajectoryReadSummary* summary) {
+  BagChecker(path).Check();
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);

@@ -35,8 +35,23 @@ void CheckPlyHeader(std::istream& in, const std::string& name) {
   throw Error(name + ": PLY header has no end_header line");
 }
 
-constexpr unsigned kImportSteps =
-    aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_JoinIdenticalVertices;
+// Triangulation and node transforms run after the import, and the
+// triangulation only when a face has more than three corners: assimp 5.2's
+// Triangulate step aborts the process (an ai_assert) on a mesh without
+// polygons whose flags claim some, which a malformed PLY with an empty face
+// produced (found by fuzz_mesh).
+const aiScene* Triangulated(Assimp::Importer& importer, const aiScene* imported) {
+  if (imported == nullptr) return nullptr;
+  bool polygons = false;
+  for (unsigned m = 0; m < imported->mNumMeshes; ++m) {
+    const aiMesh* mesh = imported->mMeshes[m];
+    for (unsigned f = 0; f < mesh->mNumFaces && !polygons; ++f) {
+      polygons = mesh->mFaces[f].mNumIndices > 3;
+    }
+  }
+  return importer.ApplyPostProcessing(aiProcess_PreTransformVertices |
+                                      (polygons ? aiProcess_Triangulate : 0u));
+}
 
 // The triangles of an imported scene (`scene` may be null: assimp failed).
 std::vector<Triangle> TrianglesOfScene(const aiScene* scene, const Assimp::Importer& importer,
@@ -101,7 +116,9 @@ std::vector<Triangle> ReadMeshTriangles(const std::string& path, MeshReadSummary
     CheckPlyHeader(in, path);
   }
   Assimp::Importer importer;
-  return TrianglesOfScene(importer.ReadFile(path, kImportSteps), importer, path, summary);
+  const aiScene* scene =
+      Triangulated(importer, importer.ReadFile(path, aiProcess_ValidateDataStructure));
+  return TrianglesOfScene(scene, importer, path, summary);
 }
 
 std::vector<Triangle> ReadMeshTrianglesFromMemory(const std::string& bytes,
@@ -116,7 +133,9 @@ std::vector<Triangle> ReadMeshTrianglesFromMemory(const std::string& bytes,
   }
   Assimp::Importer importer;
   const aiScene* scene =
-      importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportSteps, ext.substr(1).c_str());
+      Triangulated(importer, importer.ReadFileFromMemory(bytes.data(), bytes.size(),
+                                                         aiProcess_ValidateDataStructure,
+                                                         ext.substr(1).c_str()));
   return TrianglesOfScene(scene, importer, name, summary);
 }
 

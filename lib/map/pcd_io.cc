@@ -134,7 +134,14 @@ PcdLayout CheckPcdFile(const std::string& path, uint64_t file_size) {
       throw Error(path + ":" + std::to_string(number) + ": not a PCD header line: '" +
                   line.substr(0, 60) + "'");
     }
-    header[key == "COLUMNS" ? "FIELDS" : key] = values;
+    const std::string canonical = key == "COLUMNS" ? "FIELDS" : key;
+    // PCL reads a repeated key again, in order, with the fields of the time
+    // (a fuzzed file with two FIELDS lines crashed it): each key once.
+    if (header.count(canonical) != 0) {
+      throw Error(path + ":" + std::to_string(number) + ": PCD header: repeated '" + canonical +
+                  "' line");
+    }
+    header[canonical] = values;
     if (key == "DATA") {
       have_data = true;
       break;
