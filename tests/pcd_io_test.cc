@@ -142,6 +142,22 @@ TEST(PcdIoTest, WriteThenReadRoundTripsAndRefusesToOverwrite) {
   EXPECT_EQ(ReadPcdPoints(path, nullptr).size(), 1u);
 }
 
+// Found by the fuzzer (tests/fuzz/regressions/pcd): a header starting with a
+// blank line ("\r" alone), where PCL stops reading the header and then reads
+// the data with no layout.
+TEST(PcdIoTest, RejectsABlankHeaderLine) {
+  const std::string path = test::ScratchDir("pcd_blank") + "/blank.pcd";
+  std::ofstream(path)
+      << "\r\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+         "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  try {
+    ReadPcdPoints(path, nullptr);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), path + ":1: blank line in the PCD header");
+  }
+}
+
 }  // namespace
 }  // namespace eva
 

@@ -252,17 +252,20 @@ TEST(TrajectoryIo, BadRowsNameTheLineOrAreSkippedAndCounted) {
 namespace eva {
 namespace {
 
-// Found by the fuzzer (tests/fuzz/regressions/rosbag): the shipped test bag
-// with one record length corrupted, for which rosbag_storage asked for 2 GB.
+// Found by the fuzzer (tests/fuzz/regressions/rosbag): the test bag with a
+// chunk's, or a chunk index record's, length corrupted, for which
+// rosbag_storage asked for 2.3 GB.
 TEST(TrajectoryIo, RejectsABagRecordLongerThanTheFile) {
-  const std::string bag = test::SourcePath("tests/fuzz/regressions/rosbag/huge_header_length.bag");
-  try {
-    ReadTrajectory(bag);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("not a readable ROS1 bag (record at byte"),
-              std::string::npos)
-        << e.what();
+  for (const char* name : {"huge_header_length.bag", "huge_index_record.bag"}) {
+    const std::string bag = test::SourcePath(std::string("tests/fuzz/regressions/rosbag/") + name);
+    try {
+      ReadTrajectory(bag);
+      ADD_FAILURE() << "expected an error for " << name;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("not a readable ROS1 bag (record at byte"),
+                std::string::npos)
+          << e.what();
+    }
   }
 }
 

@@ -37,7 +37,8 @@ bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 // "#ROSBAG V2.0\n", records of [u32 header length][header][u32 data
 // length][data]; the file header gives index_pos, conn_count and
 // chunk_count; at index_pos come the connection and chunk-info records; each
-// chunk info points to a chunk) before it does: it allocates whatever length
+// chunk info points to a chunk, followed by one index record per connection
+// in it) before it does: it allocates whatever length
 // a record claims, so a corrupt length made it ask for gigabytes (found by
 // fuzz_rosbag). Every length read must fit in the file (or in its chunk), and
 // a chunk's uncompressed size must equal its data's length when it is not
@@ -73,7 +74,12 @@ class BagChecker {
     uint64_t at = index_pos;
     for (uint64_t k = 0; k < connections + chunks; ++k) {
       const Record r = Read(at, size_);
-      if (k >= connections) CheckChunk(Number(r, "chunk_pos", 8));
+      if (k >= connections) {
+        // The chunk, then one index record per connection in it.
+        uint64_t index = CheckChunk(Number(r, "chunk_pos", 8));
+        const uint64_t indexed = Number(r, "count", 4);
+        for (uint64_t c = 0; c < indexed; ++c) index = Read(index, size_).end;
+      }
       at = r.end;
     }
   }
@@ -132,7 +138,8 @@ class BagChecker {
     return ReadLittleEndian(it->second, 0, width);
   }
 
-  void CheckChunk(uint64_t at) {
+  // Returns where the chunk's index records start.
+  uint64_t CheckChunk(uint64_t at) {
     const Record chunk = Read(at, size_);
     const auto compression = chunk.fields.find("compression");
     if (compression == chunk.fields.end()) Fail(at, "chunk without compression");
@@ -143,6 +150,7 @@ class BagChecker {
     } else if (uncompressed > kMaxChunkBytes) {
       Fail(at, "chunk of " + std::to_string(uncompressed) + " bytes uncompressed");
     }
+    return chunk.end;
   }
 
   std::string path_;

@@ -121,8 +121,14 @@ PcdLayout CheckPcdFile(const std::string& path, uint64_t file_size) {
   for (int number = 1; number <= 100 && std::getline(in, line); ++number) {
     header_lines = number;
     data_offset += line.size() + 1;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
+    if (line.empty()) continue;  // PCL skips empty lines...
+    if (line.find_first_not_of(" \t\r") == std::string::npos) {
+      // ...but stops reading the header at a blank one ("\r" alone, say),
+      // and then reads the file with no layout (a fuzzed file crashed it).
+      throw Error(path + ":" + std::to_string(number) + ": blank line in the PCD header");
+    }
+    if (line.back() == '\r') line.pop_back();
+    if (line[0] == '#') continue;
     std::istringstream words(line);
     std::string key, word;
     words >> key;
