@@ -180,3 +180,23 @@ TEST(PcdIoTest, RejectsHeaderLinesAfterData) {
 
 }  // namespace
 }  // namespace eva
+
+namespace eva {
+namespace {
+
+// Found by the fuzzer (tests/fuzz/regressions/pcd): WIDTH x HEIGHT beyond 64
+// bits in eva's own layout check.
+TEST(PcdIoTest, RejectsAPointCountBeyondTwoToTheForty) {
+  const std::string path = test::ScratchDir("pcd_overflow") + "/big.pcd";
+  std::ofstream(path) << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                         "WIDTH 222222223030\nHEIGHT 122222222\nPOINTS 1\nDATA binary\n";
+  try {
+    ReadPcdPoints(path, nullptr);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": PCD header: WIDTH x HEIGHT is over 2^40 points");
+  }
+}
+
+}  // namespace
+}  // namespace eva

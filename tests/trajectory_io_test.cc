@@ -256,7 +256,8 @@ namespace {
 // chunk's, or a chunk index record's, length corrupted, for which
 // rosbag_storage asked for 2.3 GB.
 TEST(TrajectoryIo, RejectsABagRecordLongerThanTheFile) {
-  for (const char* name : {"huge_header_length.bag", "huge_index_record.bag"}) {
+  for (const char* name :
+       {"huge_header_length.bag", "huge_index_record.bag", "partial_header_field.bag"}) {
     const std::string bag = test::SourcePath(std::string("tests/fuzz/regressions/rosbag/") + name);
     try {
       ReadTrajectory(bag);

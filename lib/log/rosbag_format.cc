@@ -119,15 +119,34 @@ class BagChecker {
       Fail(at, "data length " + std::to_string(r.data_length) + " beyond the data");
     }
     r.end = r.data_at + r.data_length;
-    for (size_t f = 0; f + 4 <= header.size();) {
+    r.fields = Fields(at, header);
+    const auto op = r.fields.find("op");
+    if (op != r.fields.end() && op->second == std::string(1, '\x07')) {
+      // A connection record's data is a header too (topic, type, ...).
+      if (r.data_length > kMaxHeaderBytes) Fail(at, "connection header too long");
+      std::string data(r.data_length, '\0');
+      in_.seekg(static_cast<std::streamoff>(r.data_at));
+      in_.read(&data[0], static_cast<std::streamsize>(r.data_length));
+      Fields(at, data);
+    }
+    return r;
+  }
+
+  // The [u32 length][name=value] fields of a header, which they must fill
+  // exactly (ros::Header::parse trusts every length it reads).
+  std::map<std::string, std::string> Fields(uint64_t at, const std::string& header) const {
+    std::map<std::string, std::string> fields;
+    size_t f = 0;
+    while (f + 4 <= header.size()) {
       const uint64_t length = ReadLittleEndian(header, f, 4);
       if (length > header.size() - f - 4) Fail(at, "header field beyond the header");
       const std::string field = header.substr(f + 4, length);
       const size_t eq = field.find('=');
-      if (eq != std::string::npos) r.fields[field.substr(0, eq)] = field.substr(eq + 1);
+      if (eq != std::string::npos) fields[field.substr(0, eq)] = field.substr(eq + 1);
       f += 4 + length;
     }
-    return r;
+    if (f != header.size()) Fail(at, "header fields do not fill the header");
+    return fields;
   }
 
   uint64_t Number(const Record& r, const std::string& name, int width) const {

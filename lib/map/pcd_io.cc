@@ -206,6 +206,9 @@ PcdLayout CheckPcdFile(const std::string& path, uint64_t file_size) {
   const int64_t height =
       header["HEIGHT"].empty() ? 1 : ParseCount(path, "HEIGHT", header["HEIGHT"][0]);
   PcdLayout layout;
+  if (height != 0 && width > (int64_t{1} << 40) / height) {
+    throw Error(path + ": PCD header: WIDTH x HEIGHT is over 2^40 points");
+  }
   layout.points = width * height;
   if (!header["POINTS"].empty() &&
       ParseCount(path, "POINTS", header["POINTS"][0]) != layout.points) {
