@@ -138,6 +138,21 @@ TEST(MeshLoaderTest, APlyWithAnEmptyFaceIsAnErrorNotAnAbort) {
   EXPECT_THROW(ReadMeshTrianglesFromMemory(bytes, "ply", "empty_face.ply", nullptr), Error);
 }
 
+// Found by the fuzzer (tests/fuzz/regressions/mesh): a COLLADA file on which
+// assimp's importer dereferences a null pointer. The import runs in a child
+// process, so this is an error, not a crash of eva.
+TEST(MeshLoaderTest, AnImporterCrashIsAnError) {
+  std::string bytes = Slurp(test::SourcePath("tests/fuzz/regressions/mesh/collada_importer_segv"));
+  bytes.erase(0, 1);  // The fuzz target's format byte.
+  try {
+    ReadMeshTrianglesFromMemory(bytes, "dae", "bad.dae", nullptr);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("bad.dae: the mesh importer (assimp) crashed", 0), 0u)
+        << e.what();
+  }
+}
+
 TEST(MeshLoaderTest, BoundsFromTheDataEncloseTheMesh) {
   const std::string obj = WriteCubeObj(test::ScratchDir("mesh_bounds"));
   MapLoadOptions o;
