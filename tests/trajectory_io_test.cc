@@ -255,6 +255,19 @@ namespace {
 // Found by the fuzzer (tests/fuzz/regressions/rosbag): the test bag with a
 // chunk's, or a chunk index record's, length corrupted, for which
 // rosbag_storage asked for 2.3 GB.
+// Found by the fuzzer: a bag whose odometry message does not deserialize
+// (ros::serialization threw an exception eva did not catch).
+TEST(TrajectoryIo, AMessageThatDoesNotDeserializeIsAnError) {
+  const std::string bag = test::SourcePath("tests/fuzz/regressions/rosbag/message_overrun.bag");
+  try {
+    ReadTrajectory(bag);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(bag + ": corrupt ROS1 bag message"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(TrajectoryIo, RejectsABagRecordLongerThanTheFile) {
   for (const char* name :
        {"huge_header_length.bag", "huge_index_record.bag", "partial_header_field.bag"}) {

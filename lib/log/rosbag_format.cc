@@ -326,6 +326,12 @@ Trajectory ReadBag(const std::string& path, const std::string& topic, RowValidat
     return trajectory;
   } catch (const rosbag::BagException& e) {
     throw Error(path + ": corrupt or truncated ROS1 bag (" + e.what() + ")");
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    // A message that does not deserialize (ros::serialization's stream
+    // overrun, found by fuzz_rosbag).
+    throw Error(path + ": corrupt ROS1 bag message (" + e.what() + ")");
   }
 }
 
