@@ -269,8 +269,8 @@ TEST(TrajectoryIo, AMessageThatDoesNotDeserializeIsAnError) {
 }
 
 TEST(TrajectoryIo, RejectsABagRecordLongerThanTheFile) {
-  for (const char* name :
-       {"huge_header_length.bag", "huge_index_record.bag", "partial_header_field.bag"}) {
+  for (const char* name : {"huge_header_length.bag", "huge_index_record.bag",
+                           "partial_header_field.bag", "index_offset_beyond_chunk.bag"}) {
     const std::string bag = test::SourcePath(std::string("tests/fuzz/regressions/rosbag/") + name);
     try {
       ReadTrajectory(bag);

@@ -76,9 +76,14 @@ class BagChecker {
       const Record r = Read(at, size_);
       if (k >= connections) {
         // The chunk, then one index record per connection in it.
-        uint64_t index = CheckChunk(Number(r, "chunk_pos", 8));
+        uint64_t uncompressed = 0;
+        uint64_t index = CheckChunk(Number(r, "chunk_pos", 8), &uncompressed);
         const uint64_t indexed = Number(r, "count", 4);
-        for (uint64_t c = 0; c < indexed; ++c) index = Read(index, size_).end;
+        for (uint64_t c = 0; c < indexed; ++c) {
+          const Record entries = Read(index, size_);
+          CheckIndexEntries(entries, uncompressed);
+          index = entries.end;
+        }
       }
       at = r.end;
     }
@@ -157,12 +162,29 @@ class BagChecker {
     return ReadLittleEndian(it->second, 0, width);
   }
 
-  // Returns where the chunk's index records start.
-  uint64_t CheckChunk(uint64_t at) {
+  // An index record's entries (u64 time, u32 offset) point into its chunk
+  // (rosbag reads a message header at each offset without checking it).
+  void CheckIndexEntries(const Record& r, uint64_t chunk_bytes) {
+    const uint64_t count = Number(r, "count", 4);
+    if (r.data_length != count * 12) Fail(r.at, "index entries do not fill the record");
+    std::string data(r.data_length, '\0');
+    in_.seekg(static_cast<std::streamoff>(r.data_at));
+    in_.read(&data[0], static_cast<std::streamsize>(r.data_length));
+    for (uint64_t e = 0; e < count; ++e) {
+      if (ReadLittleEndian(data, e * 12 + 8, 4) + 8 > chunk_bytes) {
+        Fail(r.at, "index entry beyond its chunk");
+      }
+    }
+  }
+
+  // Returns where the chunk's index records start; *bytes: its size
+  // uncompressed.
+  uint64_t CheckChunk(uint64_t at, uint64_t* bytes) {
     const Record chunk = Read(at, size_);
     const auto compression = chunk.fields.find("compression");
     if (compression == chunk.fields.end()) Fail(at, "chunk without compression");
     const uint64_t uncompressed = Number(chunk, "size", 4);
+    *bytes = uncompressed;
     if (compression->second == "none") {
       if (uncompressed != chunk.data_length) Fail(at, "chunk size differs from its data");
       for (uint64_t inner = chunk.data_at; inner < chunk.end;) inner = Read(inner, chunk.end).end;
