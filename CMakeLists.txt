@@ -65,12 +65,16 @@ find_library(ROSCPP_SERIALIZATION_LIB roscpp_serialization REQUIRED)
 find_library(ROSTIME_LIB rostime REQUIRED)
 find_library(CPP_COMMON_LIB cpp_common REQUIRED)
 find_library(CONSOLE_BRIDGE_LIB console_bridge REQUIRED)
+# eva checks a bag's chunks before rosbag reads them, decompressing them as it
+# does (both libraries come with librosbag-storage-dev).
+find_library(ROSLZ4_LIB roslz4 REQUIRED)
+find_library(BZ2_LIB bz2 REQUIRED)
 add_library(eva_rosbag INTERFACE)
 target_include_directories(eva_rosbag SYSTEM INTERFACE
   /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils
   /usr/include/rcutils /usr/include/ament_index_cpp)
 target_link_libraries(eva_rosbag INTERFACE ${ROSBAG_STORAGE_LIB} ${ROSCPP_SERIALIZATION_LIB}
-  ${ROSTIME_LIB} ${CPP_COMMON_LIB} ${CONSOLE_BRIDGE_LIB})
+  ${ROSTIME_LIB} ${CPP_COMMON_LIB} ${CONSOLE_BRIDGE_LIB} ${ROSLZ4_LIB} ${BZ2_LIB})
 
 set(EVA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 

@@ -252,11 +252,9 @@ TEST(TrajectoryIo, BadRowsNameTheLineOrAreSkippedAndCounted) {
 namespace eva {
 namespace {
 
-// Found by the fuzzer (tests/fuzz/regressions/rosbag): the test bag with a
-// chunk's, or a chunk index record's, length corrupted, for which
-// rosbag_storage asked for 2.3 GB.
-// Found by the fuzzer: a bag whose odometry message does not deserialize
-// (ros::serialization threw an exception eva did not catch).
+// Found by the fuzzer (tests/fuzz/regressions/rosbag): a bag whose odometry
+// message does not deserialize (ros::serialization threw an exception eva did
+// not catch).
 TEST(TrajectoryIo, AMessageThatDoesNotDeserializeIsAnError) {
   const std::string bag = test::SourcePath("tests/fuzz/regressions/rosbag/message_overrun.bag");
   try {
@@ -268,9 +266,14 @@ TEST(TrajectoryIo, AMessageThatDoesNotDeserializeIsAnError) {
   }
 }
 
+// Found by the fuzzer: the test bag with a chunk's, or a chunk index
+// record's, length corrupted (rosbag_storage asked for 2.3 GB), a header field
+// ending inside its header, an index entry past its chunk or inside a record
+// (rosbag read past its buffers).
 TEST(TrajectoryIo, RejectsABagRecordLongerThanTheFile) {
   for (const char* name : {"huge_header_length.bag", "huge_index_record.bag",
-                           "partial_header_field.bag", "index_offset_beyond_chunk.bag"}) {
+                           "partial_header_field.bag", "index_offset_beyond_chunk.bag",
+                           "index_offset_inside_record.bag"}) {
     const std::string bag = test::SourcePath(std::string("tests/fuzz/regressions/rosbag/") + name);
     try {
       ReadTrajectory(bag);
@@ -280,6 +283,85 @@ TEST(TrajectoryIo, RejectsABagRecordLongerThanTheFile) {
                 std::string::npos)
           << e.what();
     }
+  }
+}
+
+// Chunks compressed with bz2 and lz4 (as `rosbag record --bz2/--lz4` writes
+// them) read as the uncompressed bag does; eva decompresses them to check
+// them before rosbag reads them.
+TEST(TrajectoryIo, ReadsCompressedBags) {
+  const std::string dir = ScratchDir("trajectory_compressed_bags");
+  TrajectoryReadOptions options;
+  options.topic = "/vicon/odom";
+  std::vector<Trajectory> read;
+  for (const char* compression : {"none", "bz2", "lz4"}) {
+    const std::string bag = dir + "/" + compression + ".bag";
+    ASSERT_EQ(std::system(("/usr/bin/python3 '" + SourcePath("tests/data/write_test_bag.py") +
+                           "' '" + bag + "' " + compression)
+                              .c_str()),
+              0);
+    read.push_back(ReadTrajectory(bag, options));
+    ASSERT_EQ(read.back().size(), 50u) << compression;
+  }
+  EXPECT_NE(test::Slurp(dir + "/none.bag"), test::Slurp(dir + "/bz2.bag"));
+  for (size_t k = 1; k < read.size(); ++k) {
+    for (size_t i = 0; i < read[0].size(); ++i) {
+      EXPECT_EQ(read[k].samples[i].t_s, read[0].samples[i].t_s);
+      EXPECT_EQ(read[k].samples[i].position_m, read[0].samples[i].position_m);
+      EXPECT_EQ(read[k].samples[i].velocity_mps, read[0].samples[i].velocity_mps);
+    }
+  }
+}
+
+// An index entry moved one byte into its message record, in an uncompressed
+// and in compressed chunks: refused, naming the record (rosbag would parse
+// the message header from the wrong bytes and read past its buffer).
+TEST(TrajectoryIo, RejectsAnIndexEntryInsideARecordOfAnyChunk) {
+  const std::string dir = ScratchDir("trajectory_shifted_index");
+  for (const char* compression : {"none", "bz2", "lz4"}) {
+    const std::string bag = dir + "/" + compression + ".bag";
+    const std::string shifted = dir + "/" + compression + "_shifted.bag";
+    ASSERT_EQ(std::system(("/usr/bin/python3 '" + SourcePath("tests/data/write_test_bag.py") +
+                           "' '" + bag + "' " + compression + " && /usr/bin/python3 '" +
+                           SourcePath("tests/data/shift_bag_index_entry.py") + "' '" + bag +
+                           "' '" + shifted + "'")
+                              .c_str()),
+              0);
+    try {
+      ReadTrajectory(shifted);
+      ADD_FAILURE() << "expected an error for " << compression;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(shifted + ": not a readable ROS1 bag (record at byte"),
+                std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("index entry not at a record of its chunk"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+// A compressed chunk whose bytes are damaged does not decompress: an error
+// naming the chunk, not whatever the decompressor produced.
+TEST(TrajectoryIo, RejectsADamagedCompressedChunk) {
+  const std::string dir = ScratchDir("trajectory_damaged_chunk");
+  const std::string bag = dir + "/bz2.bag";
+  ASSERT_EQ(std::system(("/usr/bin/python3 '" + SourcePath("tests/data/write_test_bag.py") + "' '" +
+                         bag + "' bz2")
+                            .c_str()),
+            0);
+  std::string bytes = test::Slurp(bag);
+  const size_t stream = bytes.find("BZh");  // The chunk's bz2 stream.
+  ASSERT_NE(stream, std::string::npos);
+  bytes[stream + 40] = static_cast<char>(bytes[stream + 40] ^ 0x5a);
+  WriteText(dir + "/damaged.bag", bytes);
+  try {
+    ReadTrajectory(dir + "/damaged.bag");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bz2 chunk that does not decompress to its size"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Writes a ROS1 bag with Debian's python3 rosbag module, for eva's tests.
 
-Usage: write_test_bag.py OUT.bag
+Usage: write_test_bag.py OUT.bag [COMPRESSION]
+COMPRESSION: none (default), bz2 or lz4 (how the chunks are stored).
 Topics:
   /vicon/odom   nav_msgs/Odometry, 50 messages at 20 Hz: p = (t, 2t, 0.5), yaw
                 pi/2 (so the body-frame twist (2, -1, 0) is (1, 2, 0) in the
@@ -20,7 +21,7 @@ from geometry_msgs.msg import PoseStamped, TwistStamped
 from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 
-bag = rosbag.Bag(sys.argv[1], "w")
+bag = rosbag.Bag(sys.argv[1], "w", compression=sys.argv[2] if len(sys.argv) > 2 else "none")
 try:
     for i in range(50):
         t = 0.05 * i
