@@ -10,6 +10,9 @@ void FlightArguments::Register(CLI::App* app) {
   app->add_flag("--no-easa", no_easa, "Drop the EASA term (the ablation)");
   app->add_option("--planner", planner, "mpcc (default: the paper's High-level MPCC) or sddm");
   app->add_option("--sensing", sensing, "full (default) or range");
+  app->add_option("--unknown", unknown,
+                  "Unseen space to the local planner with range sensing: free (default, as the "
+                  "original) or occupied");
   app->add_option("--vehicle", vehicle, "ideal (default) or quadrotor");
   app->add_option("--seed", seed, "Seed of the vehicle's state-estimation noise");
   app->add_option("--position-noise", position_noise_m,
@@ -26,6 +29,11 @@ FlightOptions FlightArguments::ToOptions(double inflation_radius_m) const {
   if (no_easa) o.mpcc.use_easa = false;
   if (!planner.empty()) o.planner = ParsePlannerKind(planner);
   if (!sensing.empty()) o.sensing.mode = ParseSensingMode(sensing);
+  if (unknown == "occupied" || unknown == "free") {
+    o.sensing.unknown_is_occupied = unknown == "occupied";
+  } else if (!unknown.empty()) {
+    throw Error("--unknown: '" + unknown + "' is neither free nor occupied");
+  }
   if (!vehicle.empty()) o.vehicle = ParseVehicleKind(vehicle);
   if (seed) o.quadrotor.seed = *seed;
   if (position_noise_m) o.quadrotor.position_noise_m = *position_noise_m;

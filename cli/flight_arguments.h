@@ -15,6 +15,7 @@ struct FlightArguments {
   bool no_easa = false;
   std::string planner;  // mpcc|sddm; empty: the configuration's.
   std::string sensing;  // Empty: the configuration's.
+  std::string unknown;  // free|occupied; empty: the configuration's.
   std::string vehicle;
   std::optional<uint64_t> seed;
   std::optional<double> position_noise_m, velocity_noise_mps;

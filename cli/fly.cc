@@ -65,7 +65,8 @@ int Run(const FlyArguments& args) {
     };
   }
   std::cerr << "eva fly: " << map.summary.path << " (" << spec.DimsString() << " voxels), "
-            << SensingModeName(options.sensing.mode) << " sensing, "
+            << SensingModeName(options.sensing.mode) << " sensing"
+            << (options.sensing.unknown_is_occupied ? " (unseen space occupied), " : ", ")
             << VehicleKindName(options.vehicle) << " vehicle, "
             << (options.planner == PlannerKind::kSddm
                     ? std::string("SDDM governor")
@@ -80,6 +81,7 @@ int Run(const FlyArguments& args) {
   extra["planner"] = PlannerKindName(options.planner);
   extra["use_easa"] = options.mpcc.use_easa;
   extra["sensing"] = SensingModeName(options.sensing.mode);
+  extra["unknown_is_occupied"] = options.sensing.unknown_is_occupied;
   extra["vehicle"] = VehicleKindName(options.vehicle);
   extra["seed"] = options.quadrotor.seed;
   CreateOutputDirectory(args.out);

@@ -62,6 +62,25 @@ TEST(CliFlyTest, FliesAGeneratedForestAndWritesTheFlightDirectory) {
   EXPECT_EQ(test::RunEva(dir, "fly f.yaml --quiet --out run --force").exit_code, 0);
 }
 
+// --unknown occupied: unseen space occupied to the local planner; the
+// summary says so and the flight, slower, still reaches the goal.
+TEST(CliFlyTest, UnseenSpaceCanBeOccupiedToThePlanner) {
+  const std::string dir = test::ScratchDir("cli_fly_unknown");
+  ASSERT_EQ(test::RunEva(dir, "map gen forest --density 0.16 --seed 1 --out f.pcd").exit_code, 0);
+  double flight_time_s[2];
+  for (int occupied = 0; occupied < 2; ++occupied) {
+    const std::string out = occupied ? "occupied" : "free";
+    const auto r =
+        test::RunEva(dir, "fly f.yaml --sensing range --unknown " + out + " --quiet --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::Slurp(dir + "/" + out + "/summary.json"));
+    EXPECT_EQ(j["unknown_is_occupied"].get<bool>(), occupied == 1);
+    EXPECT_EQ(j["outcome"], "goal");
+    flight_time_s[occupied] = j["flight_time_s"].get<double>();
+  }
+  EXPECT_GT(flight_time_s[1], flight_time_s[0]);
+}
+
 TEST(CliFlyTest, ANegativeVerdictExitsOneAndStillWritesTheFlight) {
   const std::string dir = test::ScratchDir("cli_fly_timeout");
   ASSERT_EQ(test::RunEva(dir, "map gen forest --density 0.04 --seed 1 --out f.pcd").exit_code, 0);
@@ -87,6 +106,10 @@ TEST(CliFlyTest, BadInputExitsTwoAndNamesTheProblem) {
            {"fly f.yaml --config missing.yaml --out x", "missing.yaml: no such file"},
            {"fly f.yaml --vehicle car --out x", "unknown vehicle 'car'"},
            {"fly f.yaml --sensing lidar --out x", "unknown sensing mode"},
+           {"fly f.yaml --unknown maybe --out x",
+            "--unknown: 'maybe' is neither free nor occupied"},
+           {"fly f.yaml --unknown occupied --planner sddm --out x",
+            "unknown_is_occupied is for the MPCC planner"},
            {"fly nothere.yaml --out x", "nothere.yaml"},
            {"fly f.yaml --out /proc/eva_cannot_write_here", "/proc"},
        }) {

@@ -127,6 +127,47 @@ TEST(EsdfTest, UpdateAfterAddingObstaclesIsExactWithinTheRadius) {
   }
 }
 
+// After obstacles are added and removed in a box, the general update equals
+// the full transform of the new grid (brute force) at every voxel whose
+// distance, of either sign, is below the radius, and is at least the radius
+// in magnitude elsewhere, with the right sign. Removing starts from a grid
+// mostly occupied (as unseen space is to the local planner), so distances
+// grow, which the adding-only update cannot do.
+TEST(EsdfTest, UpdateAfterChangeIsExactWithinTheRadiusAfterAddingAndRemoving) {
+  const double radius = 0.35;
+  std::mt19937 rng(12);
+  for (uint32_t seed = 1; seed <= 4; ++seed) {
+    OccupancyGrid grid = test::RandomGrid({22, 17, 9}, 0.1, seed % 2 ? 0.8 : 0.05, seed);
+    Esdf esdf = Esdf::Compute(grid);
+    std::vector<float> scratch;
+    for (int update = 0; update < 4; ++update) {
+      std::uniform_int_distribution<int> x(0, 16), y(0, 11), z(0, 4);
+      const Eigen::Vector3i lo(x(rng), y(rng), z(rng));
+      const Eigen::Vector3i hi = lo + Eigen::Vector3i(5, 4, 3);
+      const bool occupy = update % 2 == 1;
+      for (int k = lo.z(); k < hi.z(); ++k)
+        for (int j = lo.y(); j < hi.y(); ++j)
+          for (int i = lo.x(); i < hi.x(); ++i) grid.SetOccupied(Eigen::Vector3i(i, j, k), occupy);
+      esdf.UpdateAfterChange(grid, lo, hi, radius, nullptr, &scratch);
+      const Eigen::Vector3i dims = grid.spec().dims;
+      for (int k = 0; k < dims.z(); ++k)
+        for (int j = 0; j < dims.y(); ++j)
+          for (int i = 0; i < dims.x(); ++i) {
+            const Eigen::Vector3i v(i, j, k);
+            const double truth =
+                BruteForceSigned(grid, v, Eigen::Vector3i::Zero(), dims, esdf.far_distance_m());
+            if (std::abs(truth) < radius) {
+              ASSERT_NEAR(esdf.At(v), truth, 1e-5) << "voxel " << v.transpose();
+            } else if (truth > 0.0) {
+              ASSERT_GE(esdf.At(v), radius - 1e-5) << "voxel " << v.transpose();
+            } else {
+              ASSERT_LE(esdf.At(v), -radius + 1e-5) << "voxel " << v.transpose();
+            }
+          }
+    }
+  }
+}
+
 TEST(EsdfTest, EmptyAndFullGridsGiveTheFarDistance) {
   GridSpec spec = GridSpec::FromBounds({0, 0, 0}, {1, 2, 3}, 0.1);
   OccupancyGrid empty(spec);

@@ -156,6 +156,47 @@ TEST(FlightTest, AStalledWarmStartIsRestartedCold) {
   EXPECT_EQ(stalled.summary.outcome, FlightOutcome::kStuck) << stalled.summary.message;
 }
 
+// With unseen space occupied to the local planner, the plans keep to the
+// space the sensor has seen (the collision term's threshold from its
+// frontier), so they reach less far ahead than with unseen space free, where
+// the 2 s horizon at 3 m/s reaches 6 m, beyond the 5 m range; the flights
+// still reach the goal without collision, later.
+TEST(FlightTest, UnseenSpaceAsOccupiedKeepsThePlansInSeenSpace) {
+  for (const double density : {0.16, 0.40}) {
+    const World w = Forest(density, 1);
+    FlightOptions o;
+    o.vehicle = VehicleKind::kQuadrotor;
+    o.sensing.mode = SensingMode::kRange;
+    const FlightLog free_log = Fly(w.grid, w.start, w.goal, o);
+    o.sensing.unknown_is_occupied = true;
+    const FlightLog occupied = Fly(w.grid, w.start, w.goal, o);
+    for (const FlightLog* log : {&free_log, &occupied}) {
+      ASSERT_EQ(log->summary.outcome, FlightOutcome::kGoal) << log->summary.message;
+      EXPECT_GE(log->summary.min_clearance_m, o.body_radius_m);
+    }
+    const auto reach = [](const FlightLog& log, double* max_m, double* min_distance_m) {
+      *max_m = 0.0;
+      *min_distance_m = 1e9;
+      for (const FlightPlan& p : log.plans) {
+        *max_m = std::max(*max_m, (p.knots.back().position_m - p.knots.front().position_m).norm());
+        for (const MpccKnotSample& k : p.knots) {
+          *min_distance_m = std::min(*min_distance_m, k.distance_m);
+        }
+      }
+    };
+    double free_reach, free_min, occupied_reach, occupied_min;
+    reach(free_log, &free_reach, &free_min);
+    reach(occupied, &occupied_reach, &occupied_min);
+    // Measured: reach 6.06 / 5.06 m free, 4.50 / 4.22 m occupied; every
+    // knot at least 0.25 m inside seen, obstacle-free space.
+    EXPECT_GT(free_reach, occupied_reach + 0.5) << density;
+    EXPECT_LT(occupied_reach, o.sensing.range_m - 0.25) << density;
+    EXPECT_GT(occupied_min, 0.0) << density;
+    EXPECT_GT(free_min, 0.0) << density;
+    EXPECT_GT(occupied.summary.flight_time_s, free_log.summary.flight_time_s) << density;
+  }
+}
+
 TEST(FlightTest, SameSeedSameFlightBitForBit) {
   const World w = Forest(0.28, 3);
   FlightOptions o;

@@ -78,6 +78,68 @@ TEST(Sensing, RangeModeRevealsWhatIsInViewAndAccumulates) {
   EXPECT_LT(expected.CountOccupied(), truth.CountOccupied());
 }
 
+// With unknown_is_occupied, the local map is the known obstacles plus every
+// voxel never seen: seen means in view (as above) or within the near range
+// all around, from any of the poses so far (brute force). The near ball
+// reveals obstacles too. The local field is exact within the update radius
+// (both signs: seen space removes "obstacles"); the known map and field are
+// those of the same obstacles as always.
+TEST(Sensing, UnknownAsOccupiedKeepsUnseenSpaceOccupiedForTheLocalPlanner) {
+  const OccupancyGrid truth = Forest();
+  const GridSpec& spec = truth.spec();
+  SensingOptions o;
+  o.mode = SensingMode::kRange;
+  o.range_m = 3.0;
+  o.max_height_difference_m = 0.8;
+  o.unknown_is_occupied = true;
+  o.near_range_m = 1.0;
+  Sensor sensor(truth, o);
+  EXPECT_EQ(sensor.local_map().CountOccupied(), spec.NumVoxels());
+  EXPECT_EQ(sensor.unseen_voxels(), spec.NumVoxels());
+  std::vector<uint8_t> seen(spec.NumVoxels(), 0);
+  OccupancyGrid revealed(spec);
+  const std::vector<std::pair<Eigen::Vector3d, double>> poses = {
+      {{-5.0, 0.0, 1.0}, 0.0}, {{-2.0, 0.5, 1.2}, 0.4}, {{1.0, -0.5, 1.0}, M_PI}};
+  for (const auto& [position, heading] : poses) {
+    sensor.Sense(position, heading);
+    for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
+      const Eigen::Vector3d d = spec.Centre(spec.VoxelOfIndex(i)) - position;
+      const bool in_view = (d.norm() <= o.range_m && std::abs(d.z()) <= o.max_height_difference_m &&
+                            d.x() * std::cos(heading) + d.y() * std::sin(heading) >= 0.0) ||
+                           d.norm() <= o.near_range_m;
+      if (!in_view) continue;
+      seen[i] = 1;
+      if (truth.IsOccupied(i)) revealed.SetOccupied(i);
+    }
+    OccupancyGrid known = revealed;
+    known.Inflate(o.inflation_radius_m);
+    EXPECT_EQ(sensor.known_map().cells(), known.cells());
+    OccupancyGrid local = known;
+    int64_t unseen = 0;
+    for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
+      if (!seen[i]) local.SetOccupied(i);
+      unseen += !seen[i];
+    }
+    EXPECT_EQ(sensor.unseen_voxels(), unseen);
+    ASSERT_EQ(sensor.local_map().cells(), local.cells());
+    const Esdf reference = Esdf::Compute(local);
+    const double r = o.esdf_update_radius_m;
+    for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
+      const float value = sensor.local_esdf().At(i);
+      if (std::abs(reference.At(i)) < r) {
+        ASSERT_NEAR(value, reference.At(i), 1e-5) << i;
+      } else if (reference.At(i) > 0.0f) {
+        ASSERT_GE(value, r - 1e-5) << i;
+      } else {
+        ASSERT_LE(value, -r + 1e-5) << i;
+      }
+    }
+  }
+  // Some space seen, most of the grid not.
+  EXPECT_GT(sensor.unseen_voxels(), spec.NumVoxels() / 4);
+  EXPECT_LT(sensor.unseen_voxels(), spec.NumVoxels() * 3 / 4);
+}
+
 TEST(Sensing, RejectsInvalidOptions) {
   SensingOptions o;
   o.range_m = -1.0;

@@ -271,9 +271,9 @@ TEST(TrajectoryIo, AMessageThatDoesNotDeserializeIsAnError) {
 // ending inside its header, an index entry past its chunk or inside a record
 // (rosbag read past its buffers).
 TEST(TrajectoryIo, RejectsABagRecordLongerThanTheFile) {
-  for (const char* name : {"huge_header_length.bag", "huge_index_record.bag",
-                           "partial_header_field.bag", "index_offset_beyond_chunk.bag",
-                           "index_offset_inside_record.bag"}) {
+  for (const char* name :
+       {"huge_header_length.bag", "huge_index_record.bag", "partial_header_field.bag",
+        "index_offset_beyond_chunk.bag", "index_offset_inside_record.bag"}) {
     const std::string bag = test::SourcePath(std::string("tests/fuzz/regressions/rosbag/") + name);
     try {
       ReadTrajectory(bag);
@@ -323,8 +323,8 @@ TEST(TrajectoryIo, RejectsAnIndexEntryInsideARecordOfAnyChunk) {
     const std::string shifted = dir + "/" + compression + "_shifted.bag";
     ASSERT_EQ(std::system(("/usr/bin/python3 '" + SourcePath("tests/data/write_test_bag.py") +
                            "' '" + bag + "' " + compression + " && /usr/bin/python3 '" +
-                           SourcePath("tests/data/shift_bag_index_entry.py") + "' '" + bag +
-                           "' '" + shifted + "'")
+                           SourcePath("tests/data/shift_bag_index_entry.py") + "' '" + bag + "' '" +
+                           shifted + "'")
                               .c_str()),
               0);
     try {

@@ -1,12 +1,11 @@
 // ROS1 bags through Debian's rosbag_storage (no ROS master, no roscpp).
+#include <bzlib.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <roslz4/lz4s.h>
-
-#include <bzlib.h>
 
 #include <algorithm>
 #include <cmath>

@@ -58,10 +58,7 @@ void Esdf::UpdateAfterAddingObstacles(const OccupancyGrid& grid, const Eigen::Ve
   if (!(radius_m >= 0.0) || !std::isfinite(radius_m)) {
     throw Error("ESDF update: the radius must be zero or positive");
   }
-  if (grid.spec().dims != spec_.dims || grid.spec().origin_m != spec_.origin_m ||
-      grid.spec().resolution_m != spec_.resolution_m) {
-    throw Error("ESDF update: the occupancy grid does not match the field's grid");
-  }
+  CheckGrid(grid);
   const auto start = std::chrono::steady_clock::now();
   const int pad = static_cast<int>(std::ceil(radius_m / spec_.resolution_m)) + 1;
   const Eigen::Vector3i lo = (changed_lo.array() - pad).matrix().cwiseMax(0).cwiseMin(spec_.dims);
@@ -109,13 +106,61 @@ void Esdf::UpdateAfterAddingObstacles(const OccupancyGrid& grid, const Eigen::Ve
   }
   if (summary != nullptr) FillSummary(b, occupied, min_d, max_d, start, summary);
 }
+void Esdf::UpdateAfterChange(const OccupancyGrid& grid, const Eigen::Vector3i& changed_lo,
+                             const Eigen::Vector3i& changed_hi, double radius_m,
+                             EsdfSummary* summary, std::vector<float>* scratch) {
+  if (!(radius_m >= 0.0) || !std::isfinite(radius_m)) {
+    throw Error("ESDF update: the radius must be zero or positive");
+  }
+  CheckGrid(grid);
+  const auto start = std::chrono::steady_clock::now();
+  const int pad = static_cast<int>(std::ceil(radius_m / spec_.resolution_m)) + 1;
+  const auto grown = [&](int by, Eigen::Vector3i* lo, Eigen::Vector3i* hi) {
+    *lo = (changed_lo.array() - by).matrix().cwiseMax(0).cwiseMin(spec_.dims);
+    *hi = (changed_hi.array() + by).matrix().cwiseMax(*lo).cwiseMin(spec_.dims);
+  };
+  // Voxels within `pad` of the change are rewritten from a transform of the
+  // box twice as far out: every voxel of the other kind within radius_m of
+  // them lies in it. Farther voxels cannot have changed below radius_m.
+  Eigen::Vector3i lo, hi, write_lo, write_hi;
+  grown(2 * pad, &lo, &hi);
+  grown(pad, &write_lo, &write_hi);
+  std::vector<float> local;
+  std::vector<float>& squared = scratch != nullptr ? *scratch : local;
+  internal::SquaredDistanceToOtherKind(spec_, grid.cells().data(), lo, hi, &squared);
+  const Eigen::Vector3i box = hi - lo;
+  const float res = static_cast<float>(spec_.resolution_m);
+  const float far = static_cast<float>(far_distance_m_);
+  int64_t voxels = 0, occupied = 0;
+  float min_d = far, max_d = -far;
+  for (int k = write_lo.z(); k < write_hi.z(); ++k) {
+    for (int j = write_lo.y(); j < write_hi.y(); ++j) {
+      const int64_t row = spec_.Index(write_lo.x(), j, k);
+      const int64_t b = (static_cast<int64_t>(k - lo.z()) * box.y() + (j - lo.y())) * box.x() +
+                        (write_lo.x() - lo.x());
+      for (int i = 0; i < write_hi.x() - write_lo.x(); ++i, ++voxels) {
+        const bool occ = grid.cells()[row + i] != 0;
+        occupied += occ;
+        const float d = SignedDistance(squared[b + i], occ, res, far);
+        values_[row + i] = d;
+        min_d = std::min(min_d, d);
+        max_d = std::max(max_d, d);
+      }
+    }
+  }
+  if (summary != nullptr) FillSummary(voxels, occupied, min_d, max_d, start, summary);
+}
 
-void Esdf::RecomputeBox(const OccupancyGrid& grid, const Eigen::Vector3i& lo_in,
-                        const Eigen::Vector3i& hi_in, EsdfSummary* summary) {
+void Esdf::CheckGrid(const OccupancyGrid& grid) const {
   if (grid.spec().dims != spec_.dims || grid.spec().origin_m != spec_.origin_m ||
       grid.spec().resolution_m != spec_.resolution_m) {
     throw Error("ESDF update: the occupancy grid does not match the field's grid");
   }
+}
+
+void Esdf::RecomputeBox(const OccupancyGrid& grid, const Eigen::Vector3i& lo_in,
+                        const Eigen::Vector3i& hi_in, EsdfSummary* summary) {
+  CheckGrid(grid);
   const auto start = std::chrono::steady_clock::now();
   const Eigen::Vector3i lo = lo_in.cwiseMax(0).cwiseMin(spec_.dims);
   const Eigen::Vector3i hi = hi_in.cwiseMax(lo).cwiseMin(spec_.dims);

@@ -75,6 +75,9 @@ bool FlightOptions::IsValid(std::string* error) const {
     // e is set.
   } else if (planner == PlannerKind::kSddm && std::abs(sddm.dt_s - mpcc.dt_s) > 1e-12) {
     e = "flight: sddm.dt_s must equal mpcc.dt_s (the loop's planning period)";
+  } else if (planner == PlannerKind::kSddm && sensing.unknown_is_occupied) {
+    // SDDM's distance index is over every occupied voxel: all unseen space.
+    e = "flight: sensing.unknown_is_occupied is for the MPCC planner, not SDDM";
   } else if (!positive(control_period_s) || std::abs(ratio - std::round(ratio)) > 1e-9 ||
              std::round(ratio) < 1) {
     e = "flight: the MPCC step must be a whole number of control periods";
@@ -169,6 +172,7 @@ class FlightSimulation {
         truth_(true_esdf_),
         sensor_(true_map, options.sensing),
         known_field_(sensor_.known_esdf(), options.reference.interpolation),
+        local_field_(sensor_.local_esdf(), options.reference.interpolation),
         planner_(sensor_.known_esdf(), options.reference),
         period_(options.control_period_s),
         dt_(options.mpcc.dt_s) {
@@ -192,10 +196,11 @@ class FlightSimulation {
   void PlanReference(const std::string& reason);
   void SolvePlan(const MpccState& initial);
   MpccState PlanFeedState() const;
-  // A knot of the plan's first half inside a known (inflated) obstacle.
+  // A knot of the plan's first half inside a known (inflated) obstacle (not
+  // unseen space, which the local field may count as occupied).
   bool PlanEntersObstacle() const {
     for (size_t k = 0; k <= plan_.size() / 2 && k < plan_.size(); ++k) {
-      if (plan_[k].distance_m < 0.0) return true;
+      if (known_field_.Evaluate(plan_[k].position_m).distance_m < 0.0) return true;
     }
     return false;
   }
@@ -215,6 +220,7 @@ class FlightSimulation {
   const EsdfInterpolator truth_;
   Sensor sensor_;
   const EsdfInterpolator known_field_;
+  const EsdfInterpolator local_field_;  // The local planner's (sensing.h).
   ReferencePlanner planner_;
   const double period_, dt_;
   std::unique_ptr<Vehicle> vehicle_;
@@ -298,7 +304,7 @@ void FlightSimulation::PlanReference(const std::string& reason) {
   if (local_) {
     state.theta_s = local_->SetReference(*reference_, theta_reached, progress_point);
   } else if (options_.planner == PlannerKind::kMpcc) {
-    local_ = std::make_unique<MpccPlanner>(known_field_, *reference_, options_.mpcc);
+    local_ = std::make_unique<MpccPlanner>(local_field_, *reference_, options_.mpcc);
   } else {
     local_ = std::make_unique<SddmGovernor>(sensor_.known_map(), *reference_, options_.sddm);
   }

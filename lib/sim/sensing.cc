@@ -28,6 +28,8 @@ bool SensingOptions::IsValid(std::string* error) const {
     e = "inflation radius must be zero or positive";
   } else if (!std::isfinite(esdf_update_radius_m) || esdf_update_radius_m < 0.0) {
     e = "ESDF update radius must be zero or positive";
+  } else if (!std::isfinite(near_range_m) || near_range_m < 0.0) {
+    e = "near range must be zero or positive";
   }
   if (e.empty()) return true;
   if (error != nullptr) *error = "sensing: " + e;
@@ -46,6 +48,14 @@ Sensor::Sensor(const OccupancyGrid& true_map, const SensingOptions& options) : o
   }
   known_ = OccupancyGrid(spec);
   esdf_ = Esdf::FromValues(spec, std::vector<float>(spec.NumVoxels(), Esdf::FarDistance(spec)));
+  if (separate_local()) {
+    seen_.assign(spec.NumVoxels(), 0);
+    unseen_voxels_ = spec.NumVoxels();
+    local_ = OccupancyGrid(spec);
+    for (int64_t i = 0; i < spec.NumVoxels(); ++i) local_.SetOccupied(i);
+    local_esdf_ =
+        Esdf::FromValues(spec, std::vector<float>(spec.NumVoxels(), -Esdf::FarDistance(spec)));
+  }
   for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
     if (true_map.IsOccupied(i)) hidden_.push_back(i);
   }
@@ -61,23 +71,50 @@ Sensor::Sensor(const OccupancyGrid& true_map, const SensingOptions& options) : o
   }
 }
 
+bool Sensor::InView(const Eigen::Vector3d& d, const Eigen::Vector2d& heading) const {
+  const double d2 = d.squaredNorm();
+  if (separate_local() && d2 <= options_.near_range_m * options_.near_range_m) return true;
+  return d2 <= options_.range_m * options_.range_m &&
+         std::abs(d.z()) <= options_.max_height_difference_m &&
+         (!options_.front_half_space || d.head<2>().dot(heading) >= 0.0);
+}
+
+void Sensor::MarkSeen(const Eigen::Vector3d& position_m, const Eigen::Vector2d& heading,
+                      Eigen::Vector3i* lo, Eigen::Vector3i* hi) {
+  const GridSpec& spec = known_.spec();
+  const double reach = std::max(options_.range_m, options_.near_range_m);
+  const double up = std::max(options_.max_height_difference_m, options_.near_range_m);
+  const Eigen::Vector3d extent(reach, reach, up);
+  const Eigen::Vector3i from = spec.VoxelOf(position_m - extent).cwiseMax(0);
+  const Eigen::Vector3i to =
+      spec.VoxelOf(position_m + extent).cwiseMin(spec.dims - Eigen::Vector3i::Ones());
+  for (int k = from.z(); k <= to.z(); ++k) {
+    for (int j = from.y(); j <= to.y(); ++j) {
+      for (int i = from.x(); i <= to.x(); ++i) {
+        const Eigen::Vector3i v(i, j, k);
+        const int64_t index = spec.Index(v);
+        if (seen_[index] || !InView(spec.Centre(v) - position_m, heading)) continue;
+        seen_[index] = 1;
+        --unseen_voxels_;
+        *lo = lo->cwiseMin(v);
+        *hi = hi->cwiseMax(v + Eigen::Vector3i::Ones());
+      }
+    }
+  }
+}
+
 SensingUpdate Sensor::Sense(const Eigen::Vector3d& position_m, double heading_rad) {
   SensingUpdate update;
   if (options_.mode == SensingMode::kFull) return update;
   const auto start = std::chrono::steady_clock::now();
   const GridSpec& spec = known_.spec();
   const Eigen::Vector2d heading(std::cos(heading_rad), std::sin(heading_rad));
-  const double range2 = options_.range_m * options_.range_m;
   Eigen::Vector3i lo = spec.dims, hi = Eigen::Vector3i::Zero();
   size_t kept = 0;
   for (size_t n = 0; n < hidden_.size(); ++n) {
     const int64_t index = hidden_[n];
     const Eigen::Vector3i v = spec.VoxelOfIndex(index);
-    const Eigen::Vector3d d = spec.Centre(v) - position_m;
-    const bool seen = d.squaredNorm() <= range2 &&
-                      std::abs(d.z()) <= options_.max_height_difference_m &&
-                      (!options_.front_half_space || d.head<2>().dot(heading) >= 0.0);
-    if (!seen) {
+    if (!InView(spec.Centre(v) - position_m, heading)) {
       hidden_[kept++] = index;
       continue;
     }
@@ -91,10 +128,31 @@ SensingUpdate Sensor::Sense(const Eigen::Vector3d& position_m, double heading_ra
     }
   }
   hidden_.resize(kept);
-  update.map_changed = (hi.array() > lo.array()).all();
+  const auto non_empty = [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+    return (b.array() > a.array()).all();
+  };
+  update.map_changed = non_empty(lo, hi);
   if (update.map_changed) {
     esdf_.UpdateAfterAddingObstacles(known_, lo, hi, options_.esdf_update_radius_m, nullptr,
                                      &scratch_);
+  }
+  if (separate_local()) {
+    // The local map changes where voxels were seen and where known obstacles
+    // grew (their inflation can reach voxels seen before).
+    Eigen::Vector3i local_lo = lo, local_hi = hi;
+    MarkSeen(position_m, heading, &local_lo, &local_hi);
+    if (non_empty(local_lo, local_hi)) {
+      for (int k = local_lo.z(); k < local_hi.z(); ++k) {
+        for (int j = local_lo.y(); j < local_hi.y(); ++j) {
+          for (int i = local_lo.x(); i < local_hi.x(); ++i) {
+            const int64_t index = spec.Index(i, j, k);
+            local_.SetOccupied(index, known_.IsOccupied(index) || !seen_[index]);
+          }
+        }
+      }
+      local_esdf_.UpdateAfterChange(local_, local_lo, local_hi, options_.esdf_update_radius_m,
+                                    nullptr, &local_scratch_);
+    }
   }
   update.update_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

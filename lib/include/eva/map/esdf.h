@@ -67,6 +67,16 @@ class Esdf {
                                   const Eigen::Vector3i& changed_hi, double radius_m,
                                   EsdfSummary* summary = nullptr,
                                   std::vector<float>* scratch = nullptr);
+  // After any change of `grid` (obstacles added or removed) inside the box
+  // [changed_lo, changed_hi): makes the field exact at every voxel whose
+  // distance (of either sign) is below radius_m, and at least radius_m in
+  // magnitude elsewhere, from one transform of the box grown by twice
+  // radius_m (every voxel within radius_m of the change is rewritten from
+  // it). Dearer than UpdateAfterAddingObstacles, which cannot remove
+  // obstacles. `scratch` as there.
+  void UpdateAfterChange(const OccupancyGrid& grid, const Eigen::Vector3i& changed_lo,
+                         const Eigen::Vector3i& changed_hi, double radius_m,
+                         EsdfSummary* summary = nullptr, std::vector<float>* scratch = nullptr);
   const GridSpec& spec() const { return spec_; }
   const std::vector<float>& values() const { return values_; }
   float At(const Eigen::Vector3i& v) const { return values_[spec_.Index(v)]; }
@@ -80,6 +90,8 @@ class Esdf {
 
  private:
   explicit Esdf(const GridSpec& spec);
+  // Throws eva::Error when `grid` does not have this field's spec.
+  void CheckGrid(const OccupancyGrid& grid) const;
   GridSpec spec_;
   std::vector<float> values_;
   double far_distance_m_ = 0.0;

@@ -5,7 +5,7 @@
 //   mpcc:      {use_easa: false, max_speed_mps: 2.0, easa_weight: 0.2}
 //   sddm:      {c1: 1, c2: 4, gain_scale: 3, max_speed_mps: 3}
 //   reference: {local_range_m: 10, heuristic_weight: 2}
-//   sensing:   {mode: range, range_m: 5}
+//   sensing:   {mode: range, range_m: 5, unknown_is_occupied: false}
 //   vehicle:   {kind: quadrotor, position_noise_m: 0.02, seed: 3}
 //   flight:    {body_radius_m: 0.15, max_flight_time_s: 60}
 //

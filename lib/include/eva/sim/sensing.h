@@ -12,7 +12,17 @@
 //          (Esdf::UpdateAfterAddingObstacles), exact up to
 //          esdf_update_radius_m, which must cover what the planner looks at
 //          (the EASA distance, 2 m by default).
-// Space not yet sensed is free to the planner, as in the original.
+// Space not yet sensed is free to the planner, as in the original. With
+// unknown_is_occupied (range mode), the local planner's field (local_map(),
+// local_esdf()) treats space never seen as occupied: a voxel is seen when its
+// centre is in the view above, or within near_range_m of the vehicle all
+// around (its own surroundings; without them the unseen half-space behind
+// the vehicle would touch it); that ball reveals obstacles too. The known
+// map (what the reference's A* plans through, optimistically) is unchanged:
+// a goal in unseen space stays reachable, while the local plan keeps to seen
+// space and slows down at its frontier. The local field is updated with
+// Esdf::UpdateAfterChange (seen space removes "obstacles"), exact up to
+// esdf_update_radius_m as well.
 #pragma once
 
 #include <Eigen/Core>
@@ -37,6 +47,8 @@ struct SensingOptions {
   double period_s = 0.08;  // The authors' sensor runs at 12 Hz.
   double inflation_radius_m = 0.1;
   double esdf_update_radius_m = 2.0;  // The MPCC's EASA distance, its farthest look.
+  bool unknown_is_occupied = false;   // For the local planner (range mode); see above.
+  double near_range_m = 1.0;          // Seen all around, with unknown_is_occupied.
 
   bool IsValid(std::string* error) const;
 };
@@ -58,6 +70,11 @@ class Sensor {
 
   const OccupancyGrid& known_map() const { return known_; }
   const Esdf& known_esdf() const { return esdf_; }
+  // The local planner's map and field: the known ones, or with
+  // unknown_is_occupied, the known obstacles and all unseen space.
+  const OccupancyGrid& local_map() const { return separate_local() ? local_ : known_; }
+  const Esdf& local_esdf() const { return separate_local() ? local_esdf_ : esdf_; }
+  int64_t unseen_voxels() const { return unseen_voxels_; }
   int64_t unrevealed_voxels() const { return static_cast<int64_t>(hidden_.size()); }
 
  private:
@@ -67,6 +84,20 @@ class Sensor {
   std::vector<int64_t> hidden_;                  // True obstacle voxels not yet seen.
   std::vector<Eigen::Vector3i> inflation_ball_;  // Offsets within the inflation radius.
   std::vector<float> scratch_;                   // The ESDF update's buffer.
+
+  bool separate_local() const {
+    return options_.unknown_is_occupied && options_.mode == SensingMode::kRange;
+  }
+  // Marks what is in view from `position_m` as seen; returns the box of the
+  // voxels seen for the first time ([lo, hi), empty when none).
+  void MarkSeen(const Eigen::Vector3d& position_m, const Eigen::Vector2d& heading,
+                Eigen::Vector3i* lo, Eigen::Vector3i* hi);
+  bool InView(const Eigen::Vector3d& offset_m, const Eigen::Vector2d& heading) const;
+  std::vector<uint8_t> seen_;  // With unknown_is_occupied: per voxel, seen yet.
+  int64_t unseen_voxels_ = 0;
+  OccupancyGrid local_;  // Known obstacles and unseen voxels.
+  Esdf local_esdf_;
+  std::vector<float> local_scratch_;
 };
 
 }  // namespace eva
