@@ -24,7 +24,7 @@ struct CondensedMpccReference::Terms {
   double sqrt_feasibility_weight;
   Terms(const EsdfInterpolator& f, const ReferenceTrajectory& r, const HighLevelMpccOptions& o,
         const internal::MpccLimits& l)
-      : field(&f),
+      : field(&f, HUGE_VAL),  // Every derivative everywhere: no shortcut shared with eva's.
         tracking(&r, o.tracking_weight, o.dt_s),
         progress(o.max_progress_rate, o.progress_weight, o.dt_s),
         collision(&field, o.collision_threshold_m, o.collision_weight, o.dt_s),

@@ -115,6 +115,35 @@ TEST(EsdfInterpolatorTest, TricubicGradientIsContinuousAcrossCellPlanesTrilinear
   EXPECT_GT(linear_jump, 0.1);  // The check above can tell a jump when there is one.
 }
 
+// Derivatives only below a distance: the value is bit-identical to the full
+// evaluation everywhere (Distance() too), gradient and Hessian identical below
+// the limit and zero at or beyond it; inside and outside the grid.
+TEST(EsdfInterpolatorTest, DerivativesOnlyBelowALimitKeepTheValueExactly) {
+  const OccupancyGrid grid = test::RandomGrid({24, 18, 12}, 0.1, 0.01, 5);
+  const Esdf esdf = Esdf::Compute(grid);
+  const EsdfInterpolator field(esdf);
+  const double limit = 0.3;
+  int below = 0, beyond = 0;
+  for (const Eigen::Vector3d& p : RandomPoints(grid.spec(), -0.3, 2000, 8)) {
+    const DistanceSample full = field.Evaluate(p);
+    const DistanceSample cut = field.Evaluate(p, limit);
+    ASSERT_EQ(cut.distance_m, full.distance_m);
+    ASSERT_EQ(field.Distance(p), full.distance_m);
+    ASSERT_EQ(cut.in_bounds, full.in_bounds);
+    if (full.distance_m < limit) {
+      ++below;
+      ASSERT_EQ(cut.gradient, full.gradient);
+      ASSERT_EQ(cut.hessian, full.hessian);
+    } else {
+      ++beyond;
+      ASSERT_EQ(cut.gradient, Eigen::Vector3d::Zero());
+      ASSERT_EQ(cut.hessian, Eigen::Matrix3d::Zero());
+    }
+  }
+  EXPECT_GT(below, 200);
+  EXPECT_GT(beyond, 200);
+}
+
 TEST(EsdfInterpolatorTest, OutsideTheGridProjectsOntoTheNearestCentre) {
   const Esdf esdf = ForestField();
   const GridSpec& spec = esdf.spec();

@@ -43,7 +43,9 @@ class MpccResidualsTest : public ::testing::Test {
   OccupancyGrid grid_;
   Esdf esdf_;
   EsdfInterpolator field_;
-  MemoizedField memo_{&field_};
+  // Derivatives below 2 m, the farthest threshold of the terms below (the
+  // default EASA distance), beyond which they vanish.
+  MemoizedField memo_{&field_, 2.0};
   ReferenceTrajectory reference_;
   const double dt_ = 0.05;
 };

@@ -48,6 +48,28 @@ inline CubicWeights CatmullRom(double t) {
   return k;
 }
 
+// The 4 x 4 x 4 samples around u (voxel-centre units, on the grid) and their
+// weights: offsets into the values along each axis (clamped at the border).
+struct TricubicStencil {
+  CubicWeights wx, wy, wz;
+  int64_t ox[4], oy[4], oz[4];
+};
+
+TricubicStencil Stencil(const GridSpec& spec, const Eigen::Vector3d& u) {
+  const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
+  const AxisCell cx = LocateAxis(u.x(), nx), cy = LocateAxis(u.y(), ny), cz = LocateAxis(u.z(), nz);
+  TricubicStencil k;
+  k.wx = CatmullRom(cx.t);
+  k.wy = CatmullRom(cy.t);
+  k.wz = CatmullRom(cz.t);
+  for (int a = 0; a < 4; ++a) {
+    k.ox[a] = std::clamp(cx.index - 1 + a, 0, nx - 1);
+    k.oy[a] = static_cast<int64_t>(std::clamp(cy.index - 1 + a, 0, ny - 1)) * nx;
+    k.oz[a] = static_cast<int64_t>(std::clamp(cz.index - 1 + a, 0, nz - 1)) * nx * ny;
+  }
+  return k;
+}
+
 }  // namespace
 
 Interpolation ParseInterpolation(const std::string& name) {
@@ -56,18 +78,45 @@ Interpolation ParseInterpolation(const std::string& name) {
   throw Error("unknown interpolation '" + name + "' (expected tricubic or trilinear)");
 }
 
-DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m) const {
+Eigen::Vector3d EsdfInterpolator::Project(const Eigen::Vector3d& p_m, bool clamped[3],
+                                          bool* in_bounds) const {
   const GridSpec& spec = esdf_->spec();
   Eigen::Vector3d u = (p_m - spec.origin_m) / spec.resolution_m - Eigen::Vector3d::Constant(0.5);
-  bool clamped[3];
-  bool in_bounds = true;
+  *in_bounds = true;
   for (int a = 0; a < 3; ++a) {
     const double hi = spec.dims[a] - 1.0;
     // A NaN coordinate is projected to the first centre instead of propagating.
     const double ua = std::isnan(u[a]) ? 0.0 : u[a];
     clamped[a] = !(ua >= 0.0 && ua <= hi);
     u[a] = std::clamp(ua, 0.0, hi);
-    in_bounds = in_bounds && ua >= -0.5 && ua < hi + 0.5;
+    *in_bounds = *in_bounds && ua >= -0.5 && ua < hi + 0.5;
+  }
+  return u;
+}
+
+double EsdfInterpolator::Distance(const Eigen::Vector3d& p_m) const {
+  return Evaluate(p_m, -HUGE_VAL).distance_m;
+}
+
+DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m) const {
+  return Evaluate(p_m, HUGE_VAL);
+}
+
+DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m,
+                                          double derivatives_below_m) const {
+  bool clamped[3];
+  bool in_bounds = true;
+  const Eigen::Vector3d u = Project(p_m, clamped, &in_bounds);
+  if (interpolation_ == Interpolation::kTricubic && derivatives_below_m < HUGE_VAL) {
+    const double value = TricubicValue(u);
+    if (!(value < derivatives_below_m)) {
+      DistanceSample far;
+      far.distance_m = value;
+      far.gradient.setZero();
+      far.hessian.setZero();
+      far.in_bounds = in_bounds;
+      return far;
+    }
   }
   DistanceSample s =
       interpolation_ == Interpolation::kTricubic ? EvaluateTricubic(u) : EvaluateTrilinear(u);
@@ -82,18 +131,29 @@ DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m) const {
   return s;
 }
 
-DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u) const {
-  const GridSpec& spec = esdf_->spec();
+double EsdfInterpolator::TricubicValue(const Eigen::Vector3d& u) const {
   const float* f = esdf_->values().data();
-  const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
-  const AxisCell cx = LocateAxis(u.x(), nx), cy = LocateAxis(u.y(), ny), cz = LocateAxis(u.z(), nz);
-  const CubicWeights wx = CatmullRom(cx.t), wy = CatmullRom(cy.t), wz = CatmullRom(cz.t);
-  int64_t ox[4], oy[4], oz[4];
-  for (int a = 0; a < 4; ++a) {
-    ox[a] = std::clamp(cx.index - 1 + a, 0, nx - 1);
-    oy[a] = static_cast<int64_t>(std::clamp(cy.index - 1 + a, 0, ny - 1)) * nx;
-    oz[a] = static_cast<int64_t>(std::clamp(cz.index - 1 + a, 0, nz - 1)) * nx * ny;
+  const TricubicStencil k = Stencil(esdf_->spec(), u);
+  const CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
+  const int64_t *ox = k.ox, *oy = k.oy, *oz = k.oz;
+  double v = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    double b = 0.0;
+    for (int r = 0; r < 4; ++r) {
+      const float* row = f + oz[c] + oy[r];
+      b += wy.w[r] * (wx.w[0] * row[ox[0]] + wx.w[1] * row[ox[1]] + wx.w[2] * row[ox[2]] +
+                      wx.w[3] * row[ox[3]]);
+    }
+    v += wz.w[c] * b;
   }
+  return v;
+}
+
+DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u) const {
+  const float* f = esdf_->values().data();
+  const TricubicStencil k = Stencil(esdf_->spec(), u);
+  const CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
+  const int64_t *ox = k.ox, *oy = k.oy, *oz = k.oz;
   // Contract x, then y, then z, keeping the derivative orders needed for the
   // value, gradient and Hessian.
   double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hyy = 0, hzz = 0, hxy = 0, hxz = 0, hyz = 0;
@@ -123,7 +183,7 @@ DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u) cons
     hxz += wz.dw[c] * b10;
     hyz += wz.dw[c] * b01;
   }
-  const double inv = 1.0 / spec.resolution_m;
+  const double inv = 1.0 / esdf_->spec().resolution_m;
   const double inv2 = inv * inv;
   DistanceSample s;
   s.distance_m = v;

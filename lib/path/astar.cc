@@ -123,9 +123,11 @@ AStarSearch::AStarSearch(const Esdf& esdf, const AStarOptions& options)
   stride_z_ = static_cast<int64_t>(pd.x()) * pd.y();
   const int64_t n = stride_z_ * pd.z();
   stamp_.assign(n, 0);
-  state_.resize(n);
-  g_.resize(n);
-  parent_.resize(n);
+  // Read only where stamped: left uninitialized (no page is touched, let
+  // alone zeroed, before a search reaches it).
+  state_.reset(new uint8_t[n]);
+  g_.reset(new double[n]);
+  parent_.reset(new int64_t[n]);
 }
 
 AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,

@@ -27,9 +27,13 @@ MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTraje
     blocks_.push_back({std::unique_ptr<ceres::CostFunction>(cost), first, term});
     max_residuals_ = std::max(max_residuals_, cost->num_residuals());
   };
+  // The collision and EASA terms vanish, with their derivatives, beyond their
+  // distance thresholds.
+  const double derivatives_below_m =
+      o.use_easa ? std::max(o.collision_threshold_m, o.easa_distance_m) : o.collision_threshold_m;
   // Knot i (1..N) is control points c_{i-1}, c_i, c_{i+1}, stored from index i.
   for (int i = 1; i <= o.horizon; ++i) {
-    fields_.push_back(std::make_unique<MemoizedField>(field));
+    fields_.push_back(std::make_unique<MemoizedField>(field, derivatives_below_m));
     const MemoizedField* knot_field = fields_.back().get();
     add(new MpccTrackingResidual(reference, o.tracking_weight, dt), i, kTracking);
     add(new MpccProgressResidual(o.max_progress_rate, o.progress_weight, dt), i, kProgress);

@@ -40,17 +40,22 @@ namespace eva::internal {
 // evaluation. Not thread-safe (the MPCC evaluates its blocks in one thread).
 class MemoizedField {
  public:
-  explicit MemoizedField(const EsdfInterpolator* field) : field_(field) {}
+  // `derivatives_below_m`: the farthest distance at which a term using the
+  // field has a cost; beyond it the gradient and Hessian are not computed
+  // (left zero), since every such term and its derivatives vanish there.
+  MemoizedField(const EsdfInterpolator* field, double derivatives_below_m)
+      : field_(field), derivatives_below_m_(derivatives_below_m) {}
   const DistanceSample& At(const Eigen::Vector3d& p) const {
     if (!(p == position_)) {
       position_ = p;
-      sample_ = field_->Evaluate(p);
+      sample_ = field_->Evaluate(p, derivatives_below_m_);
     }
     return sample_;
   }
 
  private:
   const EsdfInterpolator* field_;
+  double derivatives_below_m_;
   mutable Eigen::Vector3d position_ = Eigen::Vector3d::Constant(std::nan(""));
   mutable DistanceSample sample_;
 };

@@ -1,5 +1,6 @@
 #include "eva/sim/sensing.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -59,6 +60,9 @@ Sensor::Sensor(const OccupancyGrid& true_map, const SensingOptions& options) : o
   for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
     if (true_map.IsOccupied(i)) hidden_.push_back(i);
   }
+  // By x, so that a sensing step scans only the slab within reach.
+  std::stable_sort(hidden_.begin(), hidden_.end(),
+                   [nx = spec.dims.x()](int64_t a, int64_t b) { return a % nx < b % nx; });
   // The same dilation as OccupancyGrid::Inflate: centres within the radius.
   const int r = static_cast<int>(std::floor(options.inflation_radius_m / spec.resolution_m));
   const double r2 = std::pow(options.inflation_radius_m / spec.resolution_m, 2) + 1e-9;
@@ -110,8 +114,18 @@ SensingUpdate Sensor::Sense(const Eigen::Vector3d& position_m, double heading_ra
   const GridSpec& spec = known_.spec();
   const Eigen::Vector2d heading(std::cos(heading_rad), std::sin(heading_rad));
   Eigen::Vector3i lo = spec.dims, hi = Eigen::Vector3i::Zero();
-  size_t kept = 0;
-  for (size_t n = 0; n < hidden_.size(); ++n) {
+  // The hidden voxels whose x lies within reach (hidden_ is sorted by x).
+  const double reach = std::max(options_.range_m, separate_local() ? options_.near_range_m : 0.0);
+  const int nx = spec.dims.x();
+  const auto x_of = [nx](int64_t index) { return static_cast<int>(index % nx); };
+  const int x_lo = spec.VoxelOf(position_m - Eigen::Vector3d(reach, 0, 0)).x() - 1;
+  const int x_hi = spec.VoxelOf(position_m + Eigen::Vector3d(reach, 0, 0)).x() + 1;
+  const auto first = std::lower_bound(hidden_.begin(), hidden_.end(), x_lo,
+                                      [&](int64_t index, int x) { return x_of(index) < x; });
+  const auto last = std::upper_bound(first, hidden_.end(), x_hi,
+                                     [&](int x, int64_t index) { return x < x_of(index); });
+  size_t kept = static_cast<size_t>(first - hidden_.begin());
+  for (size_t n = kept; n < static_cast<size_t>(last - hidden_.begin()); ++n) {
     const int64_t index = hidden_[n];
     const Eigen::Vector3i v = spec.VoxelOfIndex(index);
     if (!InView(spec.Centre(v) - position_m, heading)) {
@@ -127,7 +141,7 @@ SensingUpdate Sensor::Sense(const Eigen::Vector3d& position_m, double heading_ra
       hi = hi.cwiseMax(w + Eigen::Vector3i::Ones());
     }
   }
-  hidden_.resize(kept);
+  hidden_.erase(hidden_.begin() + static_cast<std::ptrdiff_t>(kept), last);
   const auto non_empty = [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
     return (b.array() > a.array()).all();
   };

@@ -50,14 +50,24 @@ class EsdfInterpolator {
       : esdf_(&esdf), interpolation_(interpolation) {}
 
   DistanceSample Evaluate(const Eigen::Vector3d& p_m) const;
-  double Distance(const Eigen::Vector3d& p_m) const { return Evaluate(p_m).distance_m; }
+  // The same value, with the gradient and Hessian only where the value is
+  // below `derivatives_below_m` (zero beyond it): for costs that vanish
+  // beyond a distance, which need no derivatives there. The tricubic value
+  // alone is about a third of the work of all ten quantities.
+  DistanceSample Evaluate(const Eigen::Vector3d& p_m, double derivatives_below_m) const;
+  // The value alone.
+  double Distance(const Eigen::Vector3d& p_m) const;
 
   Interpolation interpolation() const { return interpolation_; }
   const Esdf& esdf() const { return *esdf_; }
 
  private:
+  // p_m in voxel-centre units, projected onto the grid's centres; which axes
+  // were projected, and whether p_m lies inside the grid.
+  Eigen::Vector3d Project(const Eigen::Vector3d& p_m, bool clamped[3], bool* in_bounds) const;
   // At u, in voxel-centre units, already projected onto the grid's centres.
   DistanceSample EvaluateTricubic(const Eigen::Vector3d& u) const;
+  double TricubicValue(const Eigen::Vector3d& u) const;
   DistanceSample EvaluateTrilinear(const Eigen::Vector3d& u) const;
 
   const Esdf* esdf_;

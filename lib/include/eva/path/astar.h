@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -80,9 +81,9 @@ class AStarSearch {
   int64_t stride_y_ = 0, stride_z_ = 0;  // Of the grid padded by one voxel.
   uint32_t round_ = 0;
   std::vector<uint32_t> stamp_;  // state_, g_, parent_ are valid where stamp_ == round_.
-  std::vector<uint8_t> state_;
-  std::vector<double> g_;
-  std::vector<int64_t> parent_;
+  std::unique_ptr<uint8_t[]> state_;
+  std::unique_ptr<double[]> g_;
+  std::unique_ptr<int64_t[]> parent_;
 };
 
 // One search with a fresh AStarSearch.
