@@ -53,10 +53,9 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
   int knot_residuals() const final { return kResiduals; }
   bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const final {
     if (d_state == nullptr) return EvaluateKnot(knot, residuals, nullptr);
-    Eigen::Map<StateJacobian> j(d_state);
-    j.setZero();
     StateJacobian local = StateJacobian::Zero();
     const bool ok = EvaluateKnot(knot, residuals, &local);
+    Eigen::Map<StateJacobian> j(d_state);
     j = local;
     return ok;
   }

@@ -86,9 +86,12 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
       if (!std::isfinite(sum)) return false;
       if (terms != nullptr) terms[block.kind] += sum;
       if (gradient == nullptr || sum == 0.0) continue;
-      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 12, Eigen::RowMajor>> j(jac, m,
-                                                                                           12);
-      d_state += 2.0 * j.transpose() * Eigen::Map<const Eigen::VectorXd>(r, m);
+      // d_state += 2 J^T r, row by row (J is m x 12, row-major; m <= 7).
+      for (int k = 0; k < m; ++k) {
+        if (r[k] == 0.0) continue;
+        d_state.noalias() +=
+            (2.0 * r[k]) * Eigen::Map<const Eigen::Matrix<double, 12, 1>>(jac + 12 * k);
+      }
     }
     if (gradient == nullptr) continue;
     for (int b = 0; b < 3; ++b) {
