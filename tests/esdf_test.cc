@@ -30,6 +30,14 @@ double BruteForceSigned(const OccupancyGrid& grid, const Eigen::Vector3i& v,
   return inside ? -d : d;
 }
 
+// Sets the voxels of the box [lo, hi) occupied or free.
+void SetBlock(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, bool occupied,
+              OccupancyGrid* grid) {
+  for (int k = lo.z(); k < hi.z(); ++k)
+    for (int j = lo.y(); j < hi.y(); ++j)
+      for (int i = lo.x(); i < hi.x(); ++i) grid->SetOccupied(Eigen::Vector3i(i, j, k), occupied);
+}
+
 void ExpectMatchesBruteForce(const OccupancyGrid& grid, const Esdf& esdf, const Eigen::Vector3i& lo,
                              const Eigen::Vector3i& hi) {
   for (int k = lo.z(); k < hi.z(); ++k)
@@ -102,9 +110,7 @@ TEST(EsdfTest, UpdateAfterAddingObstaclesIsExactWithinTheRadius) {
       std::uniform_int_distribution<int> x(0, 18), y(0, 13), z(0, 6);
       const Eigen::Vector3i lo(x(rng), y(rng), z(rng));
       const Eigen::Vector3i hi = lo + Eigen::Vector3i(3, 2, 2);
-      for (int k = lo.z(); k < hi.z(); ++k)
-        for (int j = lo.y(); j < hi.y(); ++j)
-          for (int i = lo.x(); i < hi.x(); ++i) grid.SetOccupied(Eigen::Vector3i(i, j, k));
+      SetBlock(lo, hi, true, &grid);
       esdf.UpdateAfterAddingObstacles(grid, lo, hi, radius, nullptr, &scratch);
       const Eigen::Vector3i dims = grid.spec().dims;
       for (int k = 0; k < dims.z(); ++k)
@@ -145,9 +151,7 @@ TEST(EsdfTest, UpdateAfterChangeIsExactWithinTheRadiusAfterAddingAndRemoving) {
       const Eigen::Vector3i lo(x(rng), y(rng), z(rng));
       const Eigen::Vector3i hi = lo + Eigen::Vector3i(5, 4, 3);
       const bool occupy = update % 2 == 1;
-      for (int k = lo.z(); k < hi.z(); ++k)
-        for (int j = lo.y(); j < hi.y(); ++j)
-          for (int i = lo.x(); i < hi.x(); ++i) grid.SetOccupied(Eigen::Vector3i(i, j, k), occupy);
+      SetBlock(lo, hi, occupy, &grid);
       esdf.UpdateAfterChange(grid, lo, hi, radius, nullptr, &scratch);
       const Eigen::Vector3i dims = grid.spec().dims;
       for (int k = 0; k < dims.z(); ++k)

@@ -19,6 +19,24 @@ OccupancyGrid Forest() {
   return GeneratedMapGrid(GenerateMap(MapKind::kForest, o, "forest.pcd"), 0.0);
 }
 
+// Range sensing over a short range, as the tests below use it.
+SensingOptions ShortRange() {
+  SensingOptions o;
+  o.mode = SensingMode::kRange;
+  o.range_m = 3.0;
+  o.max_height_difference_m = 0.8;
+  return o;
+}
+
+// The view of range sensing, written out independently of Sensor: within
+// range and height difference in the front half-space, or within `near_m`.
+bool InViewBruteForce(const Eigen::Vector3d& d, double heading, const SensingOptions& o,
+                      double near_m) {
+  return (d.norm() <= o.range_m && std::abs(d.z()) <= o.max_height_difference_m &&
+          d.x() * std::cos(heading) + d.y() * std::sin(heading) >= 0.0) ||
+         d.norm() <= near_m;
+}
+
 TEST(Sensing, FullModeKnowsTheInflatedMap) {
   const OccupancyGrid truth = Forest();
   SensingOptions o;
@@ -37,10 +55,7 @@ TEST(Sensing, FullModeKnowsTheInflatedMap) {
 TEST(Sensing, RangeModeRevealsWhatIsInViewAndAccumulates) {
   const OccupancyGrid truth = Forest();
   const GridSpec& spec = truth.spec();
-  SensingOptions o;
-  o.mode = SensingMode::kRange;
-  o.range_m = 3.0;
-  o.max_height_difference_m = 0.8;
+  const SensingOptions o = ShortRange();
   Sensor sensor(truth, o);
   EXPECT_EQ(sensor.known_map().CountOccupied(), 0);
   OccupancyGrid expected(spec);
@@ -51,9 +66,7 @@ TEST(Sensing, RangeModeRevealsWhatIsInViewAndAccumulates) {
     int64_t revealed = 0;
     for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
       if (!truth.IsOccupied(i) || expected.IsOccupied(i)) continue;
-      const Eigen::Vector3d d = spec.Centre(spec.VoxelOfIndex(i)) - position;
-      if (d.norm() <= o.range_m && std::abs(d.z()) <= o.max_height_difference_m &&
-          d.x() * std::cos(heading) + d.y() * std::sin(heading) >= 0.0) {
+      if (InViewBruteForce(spec.Centre(spec.VoxelOfIndex(i)) - position, heading, o, 0.0)) {
         expected.SetOccupied(i);
         ++revealed;
       }
@@ -87,10 +100,7 @@ TEST(Sensing, RangeModeRevealsWhatIsInViewAndAccumulates) {
 TEST(Sensing, UnknownAsOccupiedKeepsUnseenSpaceOccupiedForTheLocalPlanner) {
   const OccupancyGrid truth = Forest();
   const GridSpec& spec = truth.spec();
-  SensingOptions o;
-  o.mode = SensingMode::kRange;
-  o.range_m = 3.0;
-  o.max_height_difference_m = 0.8;
+  SensingOptions o = ShortRange();
   o.unknown_is_occupied = true;
   o.near_range_m = 1.0;
   Sensor sensor(truth, o);
@@ -103,11 +113,10 @@ TEST(Sensing, UnknownAsOccupiedKeepsUnseenSpaceOccupiedForTheLocalPlanner) {
   for (const auto& [position, heading] : poses) {
     sensor.Sense(position, heading);
     for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
-      const Eigen::Vector3d d = spec.Centre(spec.VoxelOfIndex(i)) - position;
-      const bool in_view = (d.norm() <= o.range_m && std::abs(d.z()) <= o.max_height_difference_m &&
-                            d.x() * std::cos(heading) + d.y() * std::sin(heading) >= 0.0) ||
-                           d.norm() <= o.near_range_m;
-      if (!in_view) continue;
+      if (!InViewBruteForce(spec.Centre(spec.VoxelOfIndex(i)) - position, heading, o,
+                            o.near_range_m)) {
+        continue;
+      }
       seen[i] = 1;
       if (truth.IsOccupied(i)) revealed.SetOccupied(i);
     }

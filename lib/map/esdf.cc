@@ -55,14 +55,10 @@ Esdf Esdf::FromValues(const GridSpec& spec, std::vector<float> values) {
 void Esdf::UpdateAfterAddingObstacles(const OccupancyGrid& grid, const Eigen::Vector3i& changed_lo,
                                       const Eigen::Vector3i& changed_hi, double radius_m,
                                       EsdfSummary* summary, std::vector<float>* scratch) {
-  if (!(radius_m >= 0.0) || !std::isfinite(radius_m)) {
-    throw Error("ESDF update: the radius must be zero or positive");
-  }
   CheckGrid(grid);
   const auto start = std::chrono::steady_clock::now();
-  const int pad = static_cast<int>(std::ceil(radius_m / spec_.resolution_m)) + 1;
-  const Eigen::Vector3i lo = (changed_lo.array() - pad).matrix().cwiseMax(0).cwiseMin(spec_.dims);
-  const Eigen::Vector3i hi = (changed_hi.array() + pad).matrix().cwiseMax(lo).cwiseMin(spec_.dims);
+  Eigen::Vector3i lo, hi;
+  GrownBox(changed_lo, changed_hi, UpdatePad(radius_m), &lo, &hi);
   const Eigen::Vector3i box = hi - lo;
   std::vector<float> local;
   std::vector<float>& squared = scratch != nullptr ? *scratch : local;
@@ -106,25 +102,19 @@ void Esdf::UpdateAfterAddingObstacles(const OccupancyGrid& grid, const Eigen::Ve
   }
   if (summary != nullptr) FillSummary(b, occupied, min_d, max_d, start, summary);
 }
+
 void Esdf::UpdateAfterChange(const OccupancyGrid& grid, const Eigen::Vector3i& changed_lo,
                              const Eigen::Vector3i& changed_hi, double radius_m,
                              EsdfSummary* summary, std::vector<float>* scratch) {
-  if (!(radius_m >= 0.0) || !std::isfinite(radius_m)) {
-    throw Error("ESDF update: the radius must be zero or positive");
-  }
   CheckGrid(grid);
   const auto start = std::chrono::steady_clock::now();
-  const int pad = static_cast<int>(std::ceil(radius_m / spec_.resolution_m)) + 1;
-  const auto grown = [&](int by, Eigen::Vector3i* lo, Eigen::Vector3i* hi) {
-    *lo = (changed_lo.array() - by).matrix().cwiseMax(0).cwiseMin(spec_.dims);
-    *hi = (changed_hi.array() + by).matrix().cwiseMax(*lo).cwiseMin(spec_.dims);
-  };
+  const int pad = UpdatePad(radius_m);
   // Voxels within `pad` of the change are rewritten from a transform of the
   // box twice as far out: every voxel of the other kind within radius_m of
   // them lies in it. Farther voxels cannot have changed below radius_m.
   Eigen::Vector3i lo, hi, write_lo, write_hi;
-  grown(2 * pad, &lo, &hi);
-  grown(pad, &write_lo, &write_hi);
+  GrownBox(changed_lo, changed_hi, 2 * pad, &lo, &hi);
+  GrownBox(changed_lo, changed_hi, pad, &write_lo, &write_hi);
   std::vector<float> local;
   std::vector<float>& squared = scratch != nullptr ? *scratch : local;
   internal::SquaredDistanceToOtherKind(spec_, grid.cells().data(), lo, hi, &squared);
@@ -149,6 +139,19 @@ void Esdf::UpdateAfterChange(const OccupancyGrid& grid, const Eigen::Vector3i& c
     }
   }
   if (summary != nullptr) FillSummary(voxels, occupied, min_d, max_d, start, summary);
+}
+
+int Esdf::UpdatePad(double radius_m) const {
+  if (!(radius_m >= 0.0) || !std::isfinite(radius_m)) {
+    throw Error("ESDF update: the radius must be zero or positive");
+  }
+  return static_cast<int>(std::ceil(radius_m / spec_.resolution_m)) + 1;
+}
+
+void Esdf::GrownBox(const Eigen::Vector3i& lo_in, const Eigen::Vector3i& hi_in, int by,
+                    Eigen::Vector3i* lo, Eigen::Vector3i* hi) const {
+  *lo = (lo_in.array() - by).matrix().cwiseMax(0).cwiseMin(spec_.dims);
+  *hi = (hi_in.array() + by).matrix().cwiseMax(*lo).cwiseMin(spec_.dims);
 }
 
 void Esdf::CheckGrid(const OccupancyGrid& grid) const {

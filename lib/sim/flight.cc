@@ -200,7 +200,7 @@ class FlightSimulation {
   // unseen space, which the local field may count as occupied).
   bool PlanEntersObstacle() const {
     for (size_t k = 0; k <= plan_.size() / 2 && k < plan_.size(); ++k) {
-      if (known_field_.Evaluate(plan_[k].position_m).distance_m < 0.0) return true;
+      if (known_field_.Distance(plan_[k].position_m) < 0.0) return true;
     }
     return false;
   }

@@ -86,9 +86,8 @@ bool Sensor::InView(const Eigen::Vector3d& d, const Eigen::Vector2d& heading) co
 void Sensor::MarkSeen(const Eigen::Vector3d& position_m, const Eigen::Vector2d& heading,
                       Eigen::Vector3i* lo, Eigen::Vector3i* hi) {
   const GridSpec& spec = known_.spec();
-  const double reach = std::max(options_.range_m, options_.near_range_m);
   const double up = std::max(options_.max_height_difference_m, options_.near_range_m);
-  const Eigen::Vector3d extent(reach, reach, up);
+  const Eigen::Vector3d extent(Reach(), Reach(), up);
   const Eigen::Vector3i from = spec.VoxelOf(position_m - extent).cwiseMax(0);
   const Eigen::Vector3i to =
       spec.VoxelOf(position_m + extent).cwiseMin(spec.dims - Eigen::Vector3i::Ones());
@@ -115,7 +114,7 @@ SensingUpdate Sensor::Sense(const Eigen::Vector3d& position_m, double heading_ra
   const Eigen::Vector2d heading(std::cos(heading_rad), std::sin(heading_rad));
   Eigen::Vector3i lo = spec.dims, hi = Eigen::Vector3i::Zero();
   // The hidden voxels whose x lies within reach (hidden_ is sorted by x).
-  const double reach = std::max(options_.range_m, separate_local() ? options_.near_range_m : 0.0);
+  const double reach = Reach();
   const int nx = spec.dims.x();
   const auto x_of = [nx](int64_t index) { return static_cast<int>(index % nx); };
   const int x_lo = spec.VoxelOf(position_m - Eigen::Vector3d(reach, 0, 0)).x() - 1;

@@ -92,6 +92,12 @@ class Esdf {
   explicit Esdf(const GridSpec& spec);
   // Throws eva::Error when `grid` does not have this field's spec.
   void CheckGrid(const OccupancyGrid& grid) const;
+  // The voxels an update looks beyond its change, for radius_m (throws
+  // eva::Error when it is negative or not finite).
+  int UpdatePad(double radius_m) const;
+  // [lo_in, hi_in) grown by `by` voxels on every side, clipped to the grid.
+  void GrownBox(const Eigen::Vector3i& lo_in, const Eigen::Vector3i& hi_in, int by,
+                Eigen::Vector3i* lo, Eigen::Vector3i* hi) const;
   GridSpec spec_;
   std::vector<float> values_;
   double far_distance_m_ = 0.0;

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,10 @@ class Sensor {
   void MarkSeen(const Eigen::Vector3d& position_m, const Eigen::Vector2d& heading,
                 Eigen::Vector3i* lo, Eigen::Vector3i* hi);
   bool InView(const Eigen::Vector3d& offset_m, const Eigen::Vector2d& heading) const;
+  // The farthest InView reaches from the vehicle (m).
+  double Reach() const {
+    return std::max(options_.range_m, separate_local() ? options_.near_range_m : 0.0);
+  }
   std::vector<uint8_t> seen_;  // With unknown_is_occupied: per voxel, seen yet.
   int64_t unseen_voxels_ = 0;
   OccupancyGrid local_;  // Known obstacles and unseen voxels.
