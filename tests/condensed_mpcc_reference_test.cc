@@ -24,6 +24,9 @@ TEST(CondensedMpccReferenceTest, SameObjectiveAndTheSameOptimumOnForestProblems)
   HighLevelMpccOptions options;
   options.function_tolerance = 1e-8;
   options.max_iterations = 1000;
+  // Bounded by iterations, not wall time: under the sanitizers a solve took
+  // longer than the default 0.1 s and stopped above the optimum.
+  options.max_time_s = 60.0;
   HighLevelMpcc mpcc(field, plan.reference, options);
   test::CondensedMpccReference reference(field, plan.reference, options);
   MpccState s;
