@@ -32,6 +32,7 @@ add_library(eva
   plan/obstacle_distance_index.cc
   plan/sddm_governor.cc
   plan/mpcc_objective.cc
+  plan/mpcc_preconditioner.cc
   map/polyline_clearance.cc
   common/text_fields.cc
   log/trajectory.cc

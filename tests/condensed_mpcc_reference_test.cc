@@ -20,7 +20,7 @@ TEST(CondensedMpccReferenceTest, SameObjectiveAndTheSameOptimumOnForestProblems)
   ASSERT_TRUE(plan.ok());
   const EsdfInterpolator field(esdf);
   // Solved tightly: the test is about the two formulations, not the default
-  // tolerance (at 1e-4 eva stops a few percent above the optimum; mpcc_bench).
+  // tolerance (the next test).
   HighLevelMpccOptions options;
   options.function_tolerance = 1e-8;
   options.max_iterations = 1000;
@@ -49,6 +49,46 @@ TEST(CondensedMpccReferenceTest, SameObjectiveAndTheSameOptimumOnForestProblems)
     s = mpcc.StateAtKnot(1);
   }
   EXPECT_EQ(compared, 8);
+}
+
+// At the default tolerance, on the problems of a flight through the 0.28
+// forest (each solver warm-started from its own solutions, as in mpcc_bench),
+// eva ends at a lower cost than the paper's formulation with NLopt and needs
+// fewer evaluations of the objective. Measured: mean cost 53.70 against
+// 54.21, 21.6 evaluations against 37.0 per solve; before the preconditioner
+// (L-BFGS on the jerks) eva ended 2.6 % above NLopt's cost.
+TEST(CondensedMpccReferenceTest, EvaEndsLowerThanNloptWithFewerEvaluations) {
+  MapGeneratorOptions g;
+  g.density_per_m2 = 0.28;
+  const GeneratedMap map = GenerateMap(MapKind::kForest, g, "f.pcd");
+  const Esdf esdf = Esdf::Compute(GeneratedMapGrid(map));
+  const ReferencePlan plan = PlanReference(esdf, map.scenario.start_m, map.scenario.goal_m, {});
+  ASSERT_TRUE(plan.ok());
+  const EsdfInterpolator field(esdf);
+  HighLevelMpccOptions options;
+  options.max_time_s = 60.0;  // Bounded by iterations (sanitizers, loaded machines).
+  HighLevelMpcc mpcc(field, plan.reference, options);
+  test::CondensedMpccReference reference(field, plan.reference, options);
+  std::vector<Eigen::Vector4d> jerks(options.horizon, Eigen::Vector4d::Zero());
+  MpccState s;
+  s.position_m = map.scenario.start_m;
+  double eva_cost = 0.0, nlopt_cost = 0.0, eva_evaluations = 0.0, nlopt_evaluations = 0.0;
+  int solves = 0;
+  for (; solves < 1200 && (s.position_m - map.scenario.goal_m).norm() > 0.3; ++solves) {
+    const HighLevelMpccSummary summary = mpcc.Solve(s);
+    const test::CondensedMpccReference::Result r = reference.Solve(s, &jerks);
+    eva_cost += summary.final_cost;
+    eva_evaluations += summary.evaluations;
+    nlopt_cost += r.final_cost;
+    nlopt_evaluations += r.evaluations;
+    jerks.erase(jerks.begin());
+    jerks.push_back(jerks.back());
+    s = mpcc.StateAtKnot(1);
+  }
+  ASSERT_GT(solves, 300);
+  ASSERT_LT(solves, 1200);  // The flight reached the goal.
+  EXPECT_LT(eva_cost, nlopt_cost);
+  EXPECT_LT(eva_evaluations, 0.8 * nlopt_evaluations);
 }
 
 }  // namespace

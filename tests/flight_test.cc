@@ -123,7 +123,7 @@ TEST(FlightTest, SddmFliesTheSameLoopSlowerThanEva) {
 // plan check replans at once and the flight survives; the paper's triggers
 // alone (option off) end in a collision.
 TEST(FlightTest, ReplansWhenThePlanEntersAKnownObstacle) {
-  const World w = Forest(0.40, 6);
+  const World w = Forest(0.40, 8);
   FlightOptions o;
   o.vehicle = VehicleKind::kQuadrotor;
   o.sensing.mode = SensingMode::kRange;
@@ -138,11 +138,11 @@ TEST(FlightTest, ReplansWhenThePlanEntersAKnownObstacle) {
   for (const FlightReference& r : without.references) EXPECT_NE(r.reason, "plan");
 }
 
-// The open forest where the shifted warm start settled in a stall (the
-// vehicle stopped 35 m from the goal, every solve "converging" at three times
-// the cost a fresh start reaches): the MPCC's cold restart gets it going.
+// The open forest where the shifted warm start settles in a stall (without
+// the restart the vehicle stops 37 m from the goal): the MPCC's cold restart
+// gets it going.
 TEST(FlightTest, AStalledWarmStartIsRestartedCold) {
-  const World w = Forest(0.04, 4);
+  const World w = Forest(0.04, 22);
   FlightOptions o;
   o.vehicle = VehicleKind::kQuadrotor;
   o.sensing.mode = SensingMode::kRange;

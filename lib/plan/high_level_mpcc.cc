@@ -11,9 +11,14 @@
 #include "eva/plan/jerk_bspline.h"
 #include "plan/easa.h"
 #include "plan/mpcc_objective.h"
+#include "plan/mpcc_preconditioner.h"
 
 namespace eva {
 namespace {
+
+// The free control points c_2 .. c_{N+1} are stored from index 3 on (c_{-1}
+// first).
+constexpr int kFirstFree = 3;
 
 KnotState Channel(const MpccState& s, int c) {
   if (c < 3) return {s.position_m[c], s.velocity_mps[c], s.acceleration_mps2[c]};
@@ -67,6 +72,11 @@ const HighLevelMpccOptions& Validated(const HighLevelMpccOptions& options) {
   return options;
 }
 
+// |d rho / d theta| on average (m per reference second).
+double MeanSpeed(const ReferenceTrajectory& reference) {
+  return reference.duration_s() > 0.0 ? reference.LengthM() / reference.duration_s() : 0.0;
+}
+
 }  // namespace
 
 HighLevelMpcc::HighLevelMpcc(const EsdfInterpolator& esdf, const ReferenceTrajectory& reference,
@@ -74,13 +84,16 @@ HighLevelMpcc::HighLevelMpcc(const EsdfInterpolator& esdf, const ReferenceTrajec
     : esdf_(&esdf),
       reference_(&reference),
       options_(Validated(options)),
-      objective_(std::make_unique<internal::MpccObjective>(&esdf, &reference, options)) {}
+      objective_(std::make_unique<internal::MpccObjective>(&esdf, &reference, options)),
+      preconditioner_(
+          std::make_unique<internal::MpccPreconditioner>(options, MeanSpeed(reference))) {}
 
 HighLevelMpcc::~HighLevelMpcc() = default;
 
 void HighLevelMpcc::SetReference(const ReferenceTrajectory& reference, double theta_shift_s) {
   reference_ = &reference;
   objective_ = std::make_unique<internal::MpccObjective>(esdf_, &reference, options_);
+  preconditioner_ = std::make_unique<internal::MpccPreconditioner>(options_, MeanSpeed(reference));
   for (auto& cp : control_points_) cp[3] -= theta_shift_s;
 }
 
@@ -119,11 +132,13 @@ HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = options_.horizon;
   const std::vector<Eigen::Vector4d> previous = control_points_;
-  // Warm start: shift the previous control points by one step.
+  // Warm start: shift the previous control points by one step, the new last
+  // interval repeating the last jerk.
   const bool warm = static_cast<int>(previous.size()) == n + 3;
   if (warm) {
     for (int k = 0; k + 1 < n + 3; ++k) control_points_[k] = previous[k + 1];
-    control_points_[n + 2] = 2.0 * previous[n + 2] - previous[n + 1];
+    control_points_[n + 2] =
+        4.0 * previous[n + 2] - 6.0 * previous[n + 1] + 4.0 * previous[n] - previous[n - 1];
   } else {
     ColdStart(initial);
   }
@@ -174,64 +189,53 @@ HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
   }
   const std::vector<Eigen::Vector4d> start_guess = control_points_;
 
-  // The limits are cubic penalties, flat at their bounds: a Gauss-Newton
-  // model cannot see them coming, and in control-point coordinates the
-  // problem is badly scaled (a jerk is a third difference / dt^3). As the
-  // paper (NLopt LD_LBFGS on the jerk inputs), eva minimizes the sum of the
-  // squared residual blocks by limited-memory BFGS in jerk coordinates: the
-  // blocks give the gradient with respect to the control points, which the
-  // adjoint of the B-spline recursion c_s = c_{s-3} - 3 c_{s-2} + 3 c_{s-1} +
-  // dt^3 u_{s-3} maps to the jerks u.
-  const double dt3 = dt * dt * dt;
-  struct JerkObjective : public ceres::FirstOrderFunction {
+  // Limited-memory BFGS on z = L^T x, x the free control points c_2 ..
+  // c_{N+1} and L L^T a fixed approximation of the Hessian
+  // (mpcc_preconditioner.h). The residual blocks give the gradient in x; L^-1
+  // maps it to z.
+  struct ScaledObjective : public ceres::FirstOrderFunction {
     const internal::MpccObjective* objective;
+    const internal::MpccPreconditioner* preconditioner;
     std::vector<Eigen::Vector4d>* points;
-    double dt3;
     int n;
-    mutable std::vector<Eigen::Vector4d> g, gbar;  // Scratch.
+    mutable std::vector<Eigen::Vector4d> g;  // Scratch.
+    mutable std::vector<double> x;
     mutable int evaluations = 0;
-    // The control points of the jerks (the first three are the initial state's).
-    void SetControlPoints(const double* jerks) const {
-      auto& cp = *points;
-      for (int s = 3; s < n + 3; ++s) {
-        const Eigen::Map<const Eigen::Vector4d> u(jerks + 4 * (s - 3));
-        cp[s] = cp[s - 3] - 3.0 * cp[s - 2] + 3.0 * cp[s - 1] + dt3 * u;
-      }
+    // The control points at z (the first three are the initial state's).
+    void SetControlPoints(const double* z) const {
+      x.assign(z, z + 4 * n);
+      preconditioner->SolveTransposed(x.data());
+      for (int k = 0; k < n; ++k)
+        (*points)[kFirstFree + k] = Eigen::Map<const Eigen::Vector4d>(&x[4 * k]);
     }
-    bool Evaluate(const double* jerks, double* cost, double* gradient) const override {
+    bool Evaluate(const double* z, double* cost, double* gradient) const override {
       ++evaluations;
-      SetControlPoints(jerks);
-      const auto& cp = *points;
+      SetControlPoints(z);
       double terms[internal::kNumTerms];
-      if (!objective->Evaluate(cp, gradient != nullptr ? &g : nullptr, terms)) return false;
+      if (!objective->Evaluate(*points, gradient != nullptr ? &g : nullptr, terms)) return false;
       // Ceres' convention, 1/2 sum r^2 (the line search's constants are tuned to it).
       *cost = 0.0;
       for (double t : terms) *cost += 0.5 * t;
       if (gradient != nullptr) {
-        gbar.assign(n + 6, Eigen::Vector4d::Zero());
-        for (int s = n + 2; s >= 3; --s) {
-          gbar[s] = g[s] + 3.0 * gbar[s + 1] - 3.0 * gbar[s + 2] + gbar[s + 3];
-          Eigen::Map<Eigen::Vector4d> out(gradient + 4 * (s - 3));
-          out = 0.5 * dt3 * gbar[s];
-        }
+        for (int i = 0; i < 4 * n; ++i) gradient[i] = 0.5 * g[kFirstFree + i / 4][i % 4];
+        preconditioner->Solve(gradient);
       }
       return true;
     }
     int NumParameters() const override { return 4 * n; }
   };
-  auto* jerk_objective = new JerkObjective;
-  jerk_objective->objective = objective_.get();
-  jerk_objective->points = &control_points_;
-  jerk_objective->dt3 = dt3;
-  jerk_objective->n = n;
-  ceres::GradientProblem problem(jerk_objective);
-  std::vector<double> x(4 * n);
-  for (int s = 3; s < n + 3; ++s) {
-    Eigen::Map<Eigen::Vector4d> jerk(&x[4 * (s - 3)]);
-    jerk = (control_points_[s] - control_points_[s - 3] + 3.0 * control_points_[s - 2] -
-            3.0 * control_points_[s - 1]) /
-           dt3;
+  auto* scaled = new ScaledObjective;
+  scaled->objective = objective_.get();
+  scaled->preconditioner = preconditioner_.get();
+  scaled->points = &control_points_;
+  scaled->n = n;
+  ceres::GradientProblem problem(scaled);
+  std::vector<double> z(4 * n);
+  for (int k = 0; k < n; ++k) {
+    Eigen::Map<Eigen::Vector4d> zk(&z[4 * k]);
+    zk = control_points_[kFirstFree + k];
   }
+  preconditioner_->MultiplyTransposed(z.data());
   ceres::GradientProblemSolver::Options solver;
   solver.line_search_direction_type = ceres::LBFGS;
   solver.max_lbfgs_rank = 16;
@@ -241,8 +245,8 @@ HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
   solver.function_tolerance = options_.function_tolerance;
   solver.logging_type = ceres::SILENT;
   ceres::GradientProblemSolver::Summary result;
-  ceres::Solve(solver, problem, x.data(), &result);
-  jerk_objective->SetControlPoints(x.data());
+  ceres::Solve(solver, problem, z.data(), &result);
+  scaled->SetControlPoints(z.data());
 
   bool finite = true;
   for (const auto& cp : control_points_) finite = finite && cp.allFinite();
@@ -254,7 +258,7 @@ HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
   }
   summary.converged = finite && result.termination_type == ceres::CONVERGENCE;
   summary.iterations = static_cast<int>(result.iterations.size()) - 1;
-  summary.evaluations = jerk_objective->evaluations;
+  summary.evaluations = scaled->evaluations;
   summary.initial_cost = 2.0 * result.initial_cost;
   double terms[internal::kNumTerms];
   objective_->Evaluate(control_points_, nullptr, terms);

@@ -28,6 +28,7 @@ namespace {
 struct Times {
   std::vector<double> ms;
   double cost = 0.0;
+  double evaluations = 0.0;  // Of the objective and its gradient, summed.
   double Median() {
     std::sort(ms.begin(), ms.end());
     return ms[ms.size() / 2];
@@ -46,9 +47,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: mpcc_bench [TIGHT_TOLERANCE > 0]\n");
     return 2;
   }
-  std::printf("%-8s %-5s %6s | %-32s | %-32s | %-32s | %s | %s | %s\n", "density", "EASA",
-              "solves", "eva: median / p99 / max ms, cost", "eva tight: median / p99 / max, cost",
-              "NLopt: median / p99 / max ms, cost", "NLopt/eva", "NLopt/eva tight", "flight s");
+  std::printf(
+      "%-8s %-5s %6s | %-38s | %-38s | %-38s | %s | %s | %s\n", "density", "EASA", "solves",
+      "eva: median / p99 / max ms, cost, evals", "eva tight: median / p99 / max, cost, evals",
+      "NLopt: median / p99 / max ms, cost, evals", "NLopt/eva", "NLopt/eva tight", "flight s");
   for (double density : {0.04, 0.16, 0.28, 0.40}) {
     eva::MapGeneratorOptions g;
     g.density_per_m2 = density;
@@ -78,12 +80,15 @@ int main(int argc, char** argv) {
         const eva::HighLevelMpccSummary summary = mpcc.Solve(s);
         ours.ms.push_back(summary.solve_ms);
         ours.cost += summary.final_cost;
+        ours.evaluations += summary.evaluations;
         const eva::HighLevelMpccSummary tight_summary = tight.Solve(s);
         ours_tight.ms.push_back(tight_summary.solve_ms);
         ours_tight.cost += tight_summary.final_cost;
+        ours_tight.evaluations += tight_summary.evaluations;
         const auto r = paper.Solve(s, &paper_jerks);
         theirs.ms.push_back(r.solve_ms);
         theirs.cost += r.final_cost;
+        theirs.evaluations += r.evaluations;
         // Warm start for the next problem: shift by one step.
         paper_jerks.erase(paper_jerks.begin());
         paper_jerks.push_back(paper_jerks.back());
@@ -93,12 +98,13 @@ int main(int argc, char** argv) {
       const double ours_median = ours.Median(), tight_median = ours_tight.Median(),
                    theirs_median = theirs.Median();
       std::printf(
-          "%-8.2f %-5s %6zu | %6.3f / %6.3f / %6.3f, %8.3f | %6.3f / %6.3f / %6.3f, %8.3f | "
-          "%6.3f / %6.3f / %6.3f, %8.3f | %9.2f | %14.2f | %6.2f\n",
+          "%-8.2f %-5s %6zu | %6.3f / %6.3f / %6.3f, %8.3f, %5.1f | %6.3f / %6.3f / %6.3f, %8.3f, "
+          "%5.1f | %6.3f / %6.3f / %6.3f, %8.3f, %5.1f | %9.2f | %15.2f | %6.2f\n",
           density, use_easa ? "on" : "off", n, ours_median, ours.P99(), ours.ms.back(),
-          ours.cost / n, tight_median, ours_tight.P99(), ours_tight.ms.back(),
-          ours_tight.cost / n, theirs_median, theirs.P99(), theirs.ms.back(), theirs.cost / n,
-          theirs_median / ours_median, theirs_median / tight_median, steps * o.dt_s);
+          ours.cost / n, ours.evaluations / n, tight_median, ours_tight.P99(), ours_tight.ms.back(),
+          ours_tight.cost / n, ours_tight.evaluations / n, theirs_median, theirs.P99(),
+          theirs.ms.back(), theirs.cost / n, theirs.evaluations / n, theirs_median / ours_median,
+          theirs_median / tight_median, steps * o.dt_s);
     }
   }
   return 0;

@@ -21,16 +21,20 @@
 // paper. `use_easa = false` drops the EASA blocks and nothing else (the
 // ablation).
 //
-// Solve() warm-starts from the previous solution shifted by one step (the
-// receding horizon: call it every dt with the state reached) or, on the first
+// Solve() warm-starts from the previous solution shifted by one step, its new
+// last interval repeating the last jerk (the receding horizon: call it every
+// dt with the state reached) or, on the first
 // call and after ResetWarmStart(), starts from the reference. The minimizer
-// is a limited-memory BFGS line search in jerk coordinates (as the paper's
-// NLopt LD_LBFGS): the residual blocks give the cost and its gradient with
-// respect to the control points, mapped to the jerks by the adjoint of the
-// B-spline recursion. (Levenberg-Marquardt on the control points was tried:
-// the cubic limit penalties are flat at their bounds, so its Gauss-Newton
-// steps overshoot into them and it stalls at rest.) A solve that fails keeps
-// the best plan it found and says so; the plan never holds NaN.
+// is Ceres' limited-memory BFGS line search, as the paper's NLopt LD_LBFGS,
+// but preconditioned: it works on z = L^T x, x the free control points and
+// L L^T a fixed banded approximation of the Hessian (mpcc_preconditioner.h),
+// where the problem is nearly isotropic (on the jerks, as the paper, or on
+// the control points it is not, and L-BFGS stops early: 1-4 % above NLopt's
+// cost at the same tolerance before this). The residual blocks give the
+// gradient in x, L^-1 maps it to z. (Levenberg-Marquardt on the control
+// points was tried: the cubic limit penalties are flat at their bounds, so
+// its Gauss-Newton steps overshoot into them and it stalls.) A solve that
+// fails keeps the best plan it found and says so; the plan never holds NaN.
 #pragma once
 
 #include <Eigen/Core>
@@ -110,7 +114,8 @@ struct MpccKnotSample {
 
 namespace internal {
 class MpccObjective;
-}
+class MpccPreconditioner;
+}  // namespace internal
 
 class HighLevelMpcc {
  public:
@@ -149,7 +154,8 @@ class HighLevelMpcc {
   const ReferenceTrajectory* reference_;
   HighLevelMpccOptions options_;
   std::unique_ptr<internal::MpccObjective> objective_;  // The residual blocks.
-  std::vector<Eigen::Vector4d> control_points_;         // c_{-1} .. c_{N+1}, (x, y, z, theta).
+  std::unique_ptr<internal::MpccPreconditioner> preconditioner_;
+  std::vector<Eigen::Vector4d> control_points_;  // c_{-1} .. c_{N+1}, (x, y, z, theta).
 };
 
 }  // namespace eva

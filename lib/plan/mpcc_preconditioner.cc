@@ -1,0 +1,84 @@
+#include "plan/mpcc_preconditioner.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+
+#include "eva/common/error.h"
+#include "eva/plan/jerk_bspline.h"
+
+namespace eva::internal {
+namespace {
+
+// Control point c_s is stored at index s + 1 (c_{-1} first); the free ones
+// start at c_2.
+constexpr int kFirstFree = 3;
+
+// Adds scale * w w^T to `h` for weights w on stored control points first ..
+// first + size - 1, dropping the fixed ones.
+void AddOuterProduct(const double* w, int size, int first, double scale, Eigen::MatrixXd* h) {
+  for (int a = 0; a < size; ++a)
+    for (int b = 0; b < size; ++b) {
+      const int i = first + a - kFirstFree, j = first + b - kFirstFree;
+      if (i >= 0 && j >= 0) (*h)(i, j) += scale * w[a] * w[b];
+    }
+}
+
+}  // namespace
+
+MpccPreconditioner::MpccPreconditioner(const HighLevelMpccOptions& o, double reference_speed_mps)
+    : n_(o.horizon), factor_(o.horizon) {
+  const double dt = o.dt_s;
+  const KnotWeights weights(dt);
+  const double jerk[4] = {-1.0 / (dt * dt * dt), 3.0 / (dt * dt * dt), -3.0 / (dt * dt * dt),
+                          1.0 / (dt * dt * dt)};
+  const double theta_speed = std::max(reference_speed_mps, 0.1);
+  for (int c = 0; c < 4; ++c) {
+    Eigen::MatrixXd& h = matrices_[c];
+    h = Eigen::MatrixXd::Zero(n_, n_);
+    const double sensitivity = c < 3 ? 1.0 : theta_speed;
+    // Knot i (1 .. N) is stored control points i .. i + 2.
+    for (int i = 1; i <= n_; ++i) {
+      AddOuterProduct(weights.p.data(), 3, i, 2.0 * o.tracking_weight * sensitivity * sensitivity,
+                      &h);
+      if (c == 3) AddOuterProduct(weights.v.data(), 3, i, 2.0 * o.progress_weight, &h);
+    }
+    // Interval i (0 .. N-1) is stored control points i .. i + 3.
+    for (int i = 0; i < n_; ++i) AddOuterProduct(jerk, 4, i, kNominalJerkCurvature, &h);
+    const Eigen::LLT<Eigen::MatrixXd> llt(h);
+    if (llt.info() != Eigen::Success) throw Error("High-level MPCC: singular preconditioner");
+    const Eigen::MatrixXd l = llt.matrixL();
+    for (int k = 0; k < n_; ++k)
+      for (int j = 0; j <= kBand; ++j) factor_[k][j][c] = k - j >= 0 ? l(k, k - j) : 0.0;
+  }
+}
+
+void MpccPreconditioner::MultiplyTransposed(double* x) const {
+  // (L^T x)_k = sum_j L(k + j, k) x_{k + j}: in increasing k, x_{k+j} not yet overwritten.
+  for (int k = 0; k < n_; ++k) {
+    Eigen::Map<Eigen::Vector4d> xk(x + 4 * k);
+    Eigen::Vector4d sum = factor_[k][0].cwiseProduct(xk);
+    for (int j = 1; j <= kBand && k + j < n_; ++j)
+      sum += factor_[k + j][j].cwiseProduct(Eigen::Map<const Eigen::Vector4d>(x + 4 * (k + j)));
+    xk = sum;
+  }
+}
+
+void MpccPreconditioner::SolveTransposed(double* z) const {
+  for (int k = n_ - 1; k >= 0; --k) {
+    Eigen::Map<Eigen::Vector4d> zk(z + 4 * k);
+    for (int j = 1; j <= kBand && k + j < n_; ++j)
+      zk -= factor_[k + j][j].cwiseProduct(Eigen::Map<const Eigen::Vector4d>(z + 4 * (k + j)));
+    zk = zk.cwiseQuotient(factor_[k][0]);
+  }
+}
+
+void MpccPreconditioner::Solve(double* g) const {
+  for (int k = 0; k < n_; ++k) {
+    Eigen::Map<Eigen::Vector4d> gk(g + 4 * k);
+    for (int j = 1; j <= kBand && k - j >= 0; ++j)
+      gk -= factor_[k][j].cwiseProduct(Eigen::Map<const Eigen::Vector4d>(g + 4 * (k - j)));
+    gk = gk.cwiseQuotient(factor_[k][0]);
+  }
+}
+
+}  // namespace eva::internal
