@@ -22,20 +22,29 @@ TEST(CliReplanTest, ReplansAndReFliesALoggedFlight) {
                                        "/flight.bag' --every 100 --vehicle quadrotor --sensing "
                                        "range --seed 1 --out rp");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("open loop: 15 of 15 instants planned"), std::string::npos) << r.out;
+  // The bag holds the flight of flight.csv (eva's CSV log, a header line and
+  // one line per sample); --every 100 plans from samples 0, 100, ...
+  const std::string logged = test::Slurp(data + "/flight.csv");
+  const long samples = std::count(logged.begin(), logged.end(), '\n') - 1;
+  const long instants = (samples + 99) / 100;
+  const std::string planned = std::to_string(instants);
+  EXPECT_NE(r.out.find("open loop: " + planned + " of " + planned + " instants planned"),
+            std::string::npos)
+      << r.out;
   const auto j = nlohmann::json::parse(test::Slurp(dir + "/rp/replan.json"));
-  EXPECT_EQ(j["log"]["samples"], 1496);
+  EXPECT_EQ(j["log"]["samples"], samples);
   EXPECT_EQ(j["log"]["topic"], "/eva/odometry");
-  EXPECT_EQ(j["open_loop"]["planned"], 15);
+  EXPECT_EQ(j["open_loop"]["planned"], instants);
   // Each 2 s plan from a logged state stays near what was flown from there.
   EXPECT_LT(j["open_loop"]["position_rms_m"]["mean"].get<double>(), 0.5);
   const std::string csv = test::Slurp(dir + "/rp/open_loop.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 16);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), instants + 1);
   // The same planner re-flies the same flight. It starts one control step in,
-  // and the loop (replanning, range sensing, EASA) amplifies that: measured,
-  // the re-flight takes the same side of every pillar but slows for one that
-  // the logged flight passed at 3 m/s (15.63 s against 14.95 s, position
-  // RMSE 1.47 m at the same time from the start).
+  // and the loop (replanning, range sensing, EASA) amplifies that: measured
+  // on two versions of the logged flight, the re-flight takes the same side
+  // of every pillar but slows for a pillar the logged flight passed faster
+  // (15.25 s against 15.05 s, position RMSE 0.87 m at the same time from the
+  // start; 15.63 against 14.95 s, 1.47 m, on the other).
   const auto& c = j["closed_loop"];
   EXPECT_EQ(c["outcome"], "goal");
   EXPECT_NEAR(c["flight_time_s"]["replanned"].get<double>(),

@@ -118,12 +118,15 @@ TEST(FlightTest, SddmFliesTheSameLoopSlowerThanEva) {
   }
 }
 
-// The forest where the reference was replanned around a pillar on the other
+// A forest where the reference was replanned around a pillar on the other
 // side than the MPCC's plan, which tracking then pulled into the pillar: the
 // plan check replans at once and the flight survives; the paper's triggers
-// alone (option off) end in a collision.
+// alone (option off) end in a collision. Such flights are rare and depend on
+// the planner's every detail: this seed was found by a search over seeds 1-30
+// at 0.40 (two of them replanned for the plan; in the other, both end in a
+// collision). When a planner change moves it, search again.
 TEST(FlightTest, ReplansWhenThePlanEntersAKnownObstacle) {
-  const World w = Forest(0.40, 8);
+  const World w = Forest(0.40, 15);
   FlightOptions o;
   o.vehicle = VehicleKind::kQuadrotor;
   o.sensing.mode = SensingMode::kRange;

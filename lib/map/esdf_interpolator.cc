@@ -127,54 +127,62 @@ DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u,
   const TricubicStencil k = Stencil(esdf_->spec(), u);
   const CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
   const int64_t *ox = k.ox, *oy = k.oy, *oz = k.oz;
-  // Contract x, then y, then z: first the value alone, then, when it is
-  // below the limit, the derivative orders needed for the gradient and
-  // Hessian (the same sums: the value does not depend on the limit).
-  double a0[4][4];  // [z][y]: the rows contracted along x.
-  double b00[4];    // And along y.
-  double v = 0;
-  for (int c = 0; c < 4; ++c) {
-    b00[c] = 0;
-    for (int b = 0; b < 4; ++b) {
-      const float* row = f + oz[c] + oy[b];
-      const double s0 = row[ox[0]], s1 = row[ox[1]], s2 = row[ox[2]], s3 = row[ox[3]];
-      a0[c][b] = wx.w[0] * s0 + wx.w[1] * s1 + wx.w[2] * s2 + wx.w[3] * s3;
-      b00[c] += wy.w[b] * a0[c][b];
-    }
-    v += wz.w[c] * b00[c];
-  }
   DistanceSample s;
-  s.distance_m = v;
-  if (!(v < derivatives_below_m)) {
-    s.gradient.setZero();
-    s.hessian.setZero();
-    return s;
+  s.gradient.setZero();
+  s.hessian.setZero();
+  // Contract x, then y, then z. The derivatives are wanted only below the
+  // limit, which the value decides; the sample nearest to u predicts it (the
+  // field changes by less than a voxel across the stencil's centre cell):
+  // when it says "near", one pass computes everything, otherwise a pass
+  // computes the value alone, and the full pass follows only if the value
+  // turned out below the limit. Both passes compute the value by the same
+  // sums, so it does not depend on the path taken.
+  const double resolution_m = esdf_->spec().resolution_m;
+  const double nearest = f[oz[1] + oy[1] + ox[1]];
+  if (!(nearest - resolution_m < derivatives_below_m)) {
+    double v = 0;
+    for (int c = 0; c < 4; ++c) {
+      double b00 = 0;
+      for (int b = 0; b < 4; ++b) {
+        const float* row = f + oz[c] + oy[b];
+        b00 += wy.w[b] * (wx.w[0] * row[ox[0]] + wx.w[1] * row[ox[1]] + wx.w[2] * row[ox[2]] +
+                          wx.w[3] * row[ox[3]]);
+      }
+      v += wz.w[c] * b00;
+    }
+    s.distance_m = v;
+    if (!(v < derivatives_below_m)) return s;
   }
-  double gx = 0, gy = 0, gz = 0, hxx = 0, hyy = 0, hzz = 0, hxy = 0, hxz = 0, hyz = 0;
+  double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hyy = 0, hzz = 0, hxy = 0, hxz = 0, hyz = 0;
   for (int c = 0; c < 4; ++c) {
-    double b01 = 0, b02 = 0, b10 = 0, b11 = 0, b20 = 0;  // b[x order][y order]
+    double b00 = 0, b01 = 0, b02 = 0, b10 = 0, b11 = 0, b20 = 0;  // b[x order][y order]
     for (int b = 0; b < 4; ++b) {
       const float* row = f + oz[c] + oy[b];
       const double s0 = row[ox[0]], s1 = row[ox[1]], s2 = row[ox[2]], s3 = row[ox[3]];
+      const double a0 = wx.w[0] * s0 + wx.w[1] * s1 + wx.w[2] * s2 + wx.w[3] * s3;
       const double a1 = wx.dw[0] * s0 + wx.dw[1] * s1 + wx.dw[2] * s2 + wx.dw[3] * s3;
       const double a2 = wx.ddw[0] * s0 + wx.ddw[1] * s1 + wx.ddw[2] * s2 + wx.ddw[3] * s3;
-      b01 += wy.dw[b] * a0[c][b];
-      b02 += wy.ddw[b] * a0[c][b];
+      b00 += wy.w[b] * a0;
+      b01 += wy.dw[b] * a0;
+      b02 += wy.ddw[b] * a0;
       b10 += wy.w[b] * a1;
       b11 += wy.dw[b] * a1;
       b20 += wy.w[b] * a2;
     }
+    v += wz.w[c] * b00;
     gx += wz.w[c] * b10;
     gy += wz.w[c] * b01;
-    gz += wz.dw[c] * b00[c];
+    gz += wz.dw[c] * b00;
     hxx += wz.w[c] * b20;
     hyy += wz.w[c] * b02;
-    hzz += wz.ddw[c] * b00[c];
+    hzz += wz.ddw[c] * b00;
     hxy += wz.w[c] * b11;
     hxz += wz.dw[c] * b10;
     hyz += wz.dw[c] * b01;
   }
-  const double inv = 1.0 / esdf_->spec().resolution_m;
+  s.distance_m = v;
+  if (!(v < derivatives_below_m)) return s;
+  const double inv = 1.0 / resolution_m;
   const double inv2 = inv * inv;
   s.gradient = Eigen::Vector3d(gx, gy, gz) * inv;
   s.hessian << hxx, hxy, hxz, hxy, hyy, hyz, hxz, hyz, hzz;

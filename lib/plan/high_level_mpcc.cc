@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -201,6 +202,10 @@ HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
     mutable std::vector<Eigen::Vector4d> g;  // Scratch.
     mutable std::vector<double> x;
     mutable int evaluations = 0;
+    // The last point evaluated and its terms: usually the solution, whose
+    // terms the summary then needs not evaluate again.
+    mutable std::vector<double> last_z;
+    mutable std::array<double, internal::kNumTerms> last_terms;
     // The control points at z (the first three are the initial state's).
     void SetControlPoints(const double* z) const {
       x.assign(z, z + 4 * n);
@@ -211,11 +216,13 @@ HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
     bool Evaluate(const double* z, double* cost, double* gradient) const override {
       ++evaluations;
       SetControlPoints(z);
-      double terms[internal::kNumTerms];
+      last_z.clear();
+      double* terms = last_terms.data();
       if (!objective->Evaluate(*points, gradient != nullptr ? &g : nullptr, terms)) return false;
+      last_z.assign(z, z + 4 * n);
       // Ceres' convention, 1/2 sum r^2 (the line search's constants are tuned to it).
       *cost = 0.0;
-      for (double t : terms) *cost += 0.5 * t;
+      for (double t : last_terms) *cost += 0.5 * t;
       if (gradient != nullptr) {
         for (int i = 0; i < 4 * n; ++i) gradient[i] = 0.5 * g[kFirstFree + i / 4][i % 4];
         preconditioner->Solve(gradient);
@@ -250,18 +257,20 @@ HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
 
   bool finite = true;
   for (const auto& cp : control_points_) finite = finite && cp.allFinite();
+  std::array<double, internal::kNumTerms> terms = scaled->last_terms;
+  bool have_terms = scaled->last_z == z;
   if (!finite || result.termination_type == ceres::FAILURE) {
     control_points_ = start_guess;  // The best plan there is: the guess.
     summary.termination = "FAILURE: kept the initial guess (" + result.message + ")";
+    have_terms = false;
   } else {
     summary.termination = ceres::TerminationTypeToString(result.termination_type);
   }
+  if (!have_terms) objective_->Evaluate(control_points_, nullptr, terms.data());
   summary.converged = finite && result.termination_type == ceres::CONVERGENCE;
   summary.iterations = static_cast<int>(result.iterations.size()) - 1;
   summary.evaluations = scaled->evaluations;
   summary.initial_cost = 2.0 * result.initial_cost;
-  double terms[internal::kNumTerms];
-  objective_->Evaluate(control_points_, nullptr, terms);
   summary.tracking_cost = terms[internal::kTracking];
   summary.progress_cost = terms[internal::kProgress];
   summary.easa_cost = terms[internal::kEasa];

@@ -40,24 +40,26 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
  public:
   // d residuals / d (p, v, a): columns 0-3 p, 4-7 v, 8-11 a.
   using StateJacobian = Eigen::Matrix<double, kResiduals, 12, Eigen::RowMajor>;
+  // The terms write it in place: into the evaluator's buffer or a local.
+  using StateJacobianMap = Eigen::Map<StateJacobian>;
 
   explicit KnotResidual(double dt_s) : weights_(dt_s), dt_s_(dt_s) {}
 
   // The term at a knot given directly by its state (for other
   // parameterizations of the same objective, e.g. condensed jerk inputs).
   bool EvaluateAt(const MpccKnot& knot, double* residuals, StateJacobian* d_state) const {
-    if (d_state != nullptr) d_state->setZero();
-    return EvaluateKnot(knot, residuals, d_state);
+    if (d_state == nullptr) return EvaluateKnot(knot, residuals, nullptr);
+    d_state->setZero();
+    StateJacobianMap d(d_state->data());
+    return EvaluateKnot(knot, residuals, &d);
   }
 
   int knot_residuals() const final { return kResiduals; }
   bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const final {
     if (d_state == nullptr) return EvaluateKnot(knot, residuals, nullptr);
-    StateJacobian local = StateJacobian::Zero();
-    const bool ok = EvaluateKnot(knot, residuals, &local);
-    Eigen::Map<StateJacobian> j(d_state);
-    j = local;
-    return ok;
+    StateJacobianMap d(d_state);
+    d.setZero();
+    return EvaluateKnot(knot, residuals, &d);
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -71,8 +73,9 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
       knot.a[c] = s.a;
     }
     StateJacobian d_state = StateJacobian::Zero();
+    StateJacobianMap d(d_state.data());
     const bool want_jacobians = jacobians != nullptr;
-    if (!EvaluateKnot(knot, residuals, want_jacobians ? &d_state : nullptr)) return false;
+    if (!EvaluateKnot(knot, residuals, want_jacobians ? &d : nullptr)) return false;
     if (!want_jacobians) return true;
     for (int b = 0; b < 3; ++b) {
       if (jacobians[b] == nullptr) continue;
@@ -88,7 +91,7 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
   // Fills the residuals and, when `d_state` is not null, their derivatives
   // (zero-initialized). Returns false only on a programming error.
   virtual bool EvaluateKnot(const MpccKnot& knot, double* residuals,
-                            StateJacobian* d_state) const = 0;
+                            StateJacobianMap* d_state) const = 0;
 
  private:
   KnotWeights weights_;

@@ -51,7 +51,8 @@ MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTraje
     if (const auto* term = dynamic_cast<const KnotTerm*>(block.cost.get())) {
       knots_[block.first_control_point].push_back({term, block.first_control_point, block.term});
     } else {
-      interval_blocks_.push_back(&block);
+      jerk_blocks_.push_back(
+          {&dynamic_cast<const MpccJerkLimitResidual&>(*block.cost), block.first_control_point});
     }
   }
 }
@@ -100,28 +101,26 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
                                 d_state.segment<4>(8) * weights_.a[b];
     }
   }
-  // The blocks on intervals (jerk limits), through Ceres' interface.
-  for (const Block* block : interval_blocks_) {
-    const int parameters = static_cast<int>(block->cost->parameter_block_sizes().size());
-    const double* values[4];
-    double* jacobians[4];
-    for (int b = 0; b < parameters; ++b) {
-      values[b] = cp[block->first_control_point + b].data();
-      jacobians[b] = jac + b * 4 * max_residuals_;
+  // The jerk limits: the jerk of each interval from its four control points,
+  // the residuals on it, and the chain rule back (d jerk / d c_b is
+  // coefficient[b]).
+  const double dt3 = dt_s_ * dt_s_ * dt_s_;
+  const double coefficient[4] = {-1.0 / dt3, 3.0 / dt3, -3.0 / dt3, 1.0 / dt3};
+  MpccJerkLimitResidual::JerkJacobian d_jerk;
+  for (const JerkBlock& block : jerk_blocks_) {
+    const int first = block.first_control_point;
+    Eigen::Vector3d jerk;
+    for (int k = 0; k < 3; ++k) {
+      jerk[k] = JerkFromControlPoints(cp[first][k], cp[first + 1][k], cp[first + 2][k],
+                                      cp[first + 3][k], dt_s_);
     }
-    if (!block->cost->Evaluate(values, r, gradient != nullptr ? jacobians : nullptr)) return false;
-    const int m = block->cost->num_residuals();
-    double sum = 0.0;
-    for (int k = 0; k < m; ++k) sum += r[k] * r[k];
+    block.term->EvaluateAtJerk(jerk, r, gradient != nullptr ? &d_jerk : nullptr);
+    const double sum = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
     if (!std::isfinite(sum)) return false;
-    if (terms != nullptr) terms[block->term] += sum;
+    if (terms != nullptr) terms[kFeasibility] += sum;
     if (gradient == nullptr || sum == 0.0) continue;
-    const Eigen::Map<const Eigen::VectorXd> rv(r, m);
-    for (int b = 0; b < parameters; ++b) {
-      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>> j(
-          jacobians[b], m, 4);
-      (*gradient)[block->first_control_point + b] += 2.0 * j.transpose() * rv;
-    }
+    const Eigen::Vector3d g = 2.0 * d_jerk.transpose() * Eigen::Map<const Eigen::Vector3d>(r);
+    for (int b = 0; b < 4; ++b) (*gradient)[first + b].head<3>() += coefficient[b] * g;
   }
   return true;
 }

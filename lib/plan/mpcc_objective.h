@@ -51,9 +51,14 @@ class MpccObjective {
   std::vector<std::unique_ptr<MemoizedField>> fields_;  // One per knot.
   std::vector<Block> blocks_;                           // Owns every block.
   // The per-knot blocks grouped by knot (evaluated through KnotTerm: the
-  // knot's state and the chain rule once per knot), and the others.
+  // knot's state and the chain rule once per knot).
   std::vector<std::vector<KnotBlock>> knots_;
-  std::vector<const Block*> interval_blocks_;
+  // The blocks on intervals (the jerk limits), evaluated on the jerk.
+  struct JerkBlock {
+    const MpccJerkLimitResidual* term;
+    int first_control_point;  // Of its 4.
+  };
+  std::vector<JerkBlock> jerk_blocks_;
   KnotWeights weights_;
   double dt_s_;
   int max_residuals_ = 0;

@@ -10,7 +10,8 @@ MpccTrackingResidual::MpccTrackingResidual(const ReferenceTrajectory* reference,
                                            double dt_s)
     : KnotResidual<3>(dt_s), reference_(reference), sqrt_weight_(std::sqrt(weight)) {}
 
-bool MpccTrackingResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
+bool MpccTrackingResidual::EvaluateKnot(const MpccKnot& knot, double* r,
+                                        StateJacobianMap* d) const {
   const double theta = knot.p[3];
   const Eigen::Vector3d e = knot.p.head<3>() - reference_->Position(theta);
   Eigen::Map<Eigen::Vector3d>(r, 3) = sqrt_weight_ * e;
@@ -24,7 +25,8 @@ bool MpccTrackingResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJa
 MpccProgressResidual::MpccProgressResidual(double target_rate, double weight, double dt_s)
     : KnotResidual<1>(dt_s), target_rate_(target_rate), sqrt_weight_(std::sqrt(weight)) {}
 
-bool MpccProgressResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
+bool MpccProgressResidual::EvaluateKnot(const MpccKnot& knot, double* r,
+                                        StateJacobianMap* d) const {
   r[0] = sqrt_weight_ * (knot.v[3] - target_rate_);
   if (d != nullptr) (*d)(0, 7) = sqrt_weight_;
   return true;
@@ -37,7 +39,8 @@ MpccCollisionResidual::MpccCollisionResidual(const MemoizedField* esdf, double t
       threshold_m_(threshold_m),
       sqrt_weight_(std::sqrt(weight)) {}
 
-bool MpccCollisionResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
+bool MpccCollisionResidual::EvaluateKnot(const MpccKnot& knot, double* r,
+                                         StateJacobianMap* d) const {
   const DistanceSample& s = esdf_->At(knot.p.head<3>());
   const HingeValue h = CollisionHinge(s.distance_m, threshold_m_);
   r[0] = sqrt_weight_ * h.residual;
@@ -52,7 +55,7 @@ MpccEasaResidual::MpccEasaResidual(const MemoizedField* esdf, const EasaParamete
       parameters_(parameters),
       sqrt_weight_(std::sqrt(weight)) {}
 
-bool MpccEasaResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
+bool MpccEasaResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const {
   const EasaValue e = EvaluateEasa(esdf_->At(knot.p.head<3>()), knot.v.head<3>(), parameters_);
   r[0] = sqrt_weight_ * e.residual;
   if (d != nullptr) {
@@ -90,10 +93,15 @@ void LimitVector(const Eigen::Vector3d& x, double max, bool per_axis, double sqr
     }
     return;
   }
-  const double norm = x.norm();
+  r[row + 1] = r[row + 2] = 0.0;
+  const double squared_norm = x.squaredNorm();
+  if (squared_norm <= max * max) {  // Within the limit (no square root: most knots are).
+    r[row] = 0.0;
+    return;
+  }
+  const double norm = std::sqrt(squared_norm);
   const LimitValue l = CubicLimit(norm, -1.0, max, sqrt_weight);
   r[row] = l.residual;
-  r[row + 1] = r[row + 2] = 0.0;
   if (d != nullptr && norm > 0.0)
     d->template block<1, 3>(row, column) = l.derivative * x.transpose() / norm;
 }
@@ -103,7 +111,8 @@ void LimitVector(const Eigen::Vector3d& x, double max, bool per_axis, double sqr
 MpccKnotLimitResidual::MpccKnotLimitResidual(const MpccLimits& limits, double weight, double dt_s)
     : KnotResidual<7>(dt_s), limits_(limits), sqrt_weight_(std::sqrt(weight)) {}
 
-bool MpccKnotLimitResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const {
+bool MpccKnotLimitResidual::EvaluateKnot(const MpccKnot& knot, double* r,
+                                         StateJacobianMap* d) const {
   LimitVector(knot.v.head<3>(), limits_.max_speed_mps, limits_.per_axis, sqrt_weight_, 0, 4, r, d);
   LimitVector(knot.a.head<3>(), limits_.max_acceleration_mps2, limits_.per_axis, sqrt_weight_, 3, 8,
               r, d);
@@ -124,9 +133,8 @@ bool MpccJerkLimitResidual::Evaluate(double const* const* parameters, double* re
     jerk[k] = JerkFromControlPoints(parameters[0][k], parameters[1][k], parameters[2][k],
                                     parameters[3][k], dt_s_);
   }
-  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> d_jerk = Eigen::Matrix3d::Zero();
-  LimitVector(jerk, limits_.max_jerk_mps3, limits_.per_axis, sqrt_weight_, 0, 0, residuals,
-              jacobians != nullptr ? &d_jerk : nullptr);
+  JerkJacobian d_jerk;
+  EvaluateAtJerk(jerk, residuals, jacobians != nullptr ? &d_jerk : nullptr);
   if (jacobians == nullptr) return true;
   const double dt3 = dt_s_ * dt_s_ * dt_s_;
   const double coefficient[4] = {-1.0 / dt3, 3.0 / dt3, -3.0 / dt3, 1.0 / dt3};
@@ -137,6 +145,12 @@ bool MpccJerkLimitResidual::Evaluate(double const* const* parameters, double* re
     j.leftCols<3>() = coefficient[b] * d_jerk;
   }
   return true;
+}
+
+void MpccJerkLimitResidual::EvaluateAtJerk(const Eigen::Vector3d& jerk, double* residuals,
+                                           JerkJacobian* d_jerk) const {
+  if (d_jerk != nullptr) d_jerk->setZero();
+  LimitVector(jerk, limits_.max_jerk_mps3, limits_.per_axis, sqrt_weight_, 0, 0, residuals, d_jerk);
 }
 
 }  // namespace eva::internal

@@ -65,7 +65,7 @@ class MpccTrackingResidual : public KnotResidual<3> {
   MpccTrackingResidual(const ReferenceTrajectory* reference, double weight, double dt_s);
 
  protected:
-  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
 
  private:
   const ReferenceTrajectory* reference_;
@@ -77,7 +77,7 @@ class MpccProgressResidual : public KnotResidual<1> {
   MpccProgressResidual(double target_rate, double weight, double dt_s);
 
  protected:
-  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
 
  private:
   double target_rate_;
@@ -89,7 +89,7 @@ class MpccCollisionResidual : public KnotResidual<1> {
   MpccCollisionResidual(const MemoizedField* esdf, double threshold_m, double weight, double dt_s);
 
  protected:
-  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
 
  private:
   const MemoizedField* esdf_;
@@ -103,7 +103,7 @@ class MpccEasaResidual : public KnotResidual<1> {
                    double dt_s);
 
  protected:
-  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
 
  private:
   const MemoizedField* esdf_;
@@ -132,7 +132,7 @@ class MpccKnotLimitResidual : public KnotResidual<7> {
   MpccKnotLimitResidual(const MpccLimits& limits, double weight, double dt_s);
 
  protected:
-  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobian* d) const override;
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
 
  private:
   MpccLimits limits_;
@@ -141,9 +141,14 @@ class MpccKnotLimitResidual : public KnotResidual<7> {
 
 class MpccJerkLimitResidual : public ceres::SizedCostFunction<3, 4, 4, 4, 4> {
  public:
+  using JerkJacobian = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
   MpccJerkLimitResidual(const MpccLimits& limits, double weight, double dt_s);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
+  // The residuals at the interval's jerk and, when `d_jerk` is not null,
+  // their derivatives with respect to it (for an evaluator that computes the
+  // jerk itself; Evaluate applies the chain rule to the control points).
+  void EvaluateAtJerk(const Eigen::Vector3d& jerk, double* residuals, JerkJacobian* d_jerk) const;
 
  private:
   MpccLimits limits_;
