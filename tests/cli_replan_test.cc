@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "cli_test_util.h"
 #include "test_util.h"
@@ -22,11 +24,17 @@ TEST(CliReplanTest, ReplansAndReFliesALoggedFlight) {
                                        "/flight.bag' --every 100 --vehicle quadrotor --sensing "
                                        "range --seed 1 --out rp");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  // The bag holds the flight of flight.csv (eva's CSV log, a header line and
-  // one line per sample); --every 100 plans from samples 0, 100, ...
-  const std::string logged = test::Slurp(data + "/flight.csv");
-  const long samples = std::count(logged.begin(), logged.end(), '\n') - 1;
-  const long instants = (samples + 99) / 100;
+  // The bag holds the flight of flight.csv (eva's CSV log: a header line, then
+  // one line per sample, time first). --every 100 plans from samples 0, 100,
+  // ... that have at least one planning step (0.05 s) of log after them.
+  std::ifstream logged(data + "/flight.csv");
+  std::string line;
+  std::getline(logged, line);
+  std::vector<double> times;
+  while (std::getline(logged, line)) times.push_back(std::stod(line));
+  const long samples = static_cast<long>(times.size());
+  long instants = 0;
+  for (long i = 0; i < samples; i += 100) instants += times[i] + 0.05 <= times.back() + 1e-9;
   const std::string planned = std::to_string(instants);
   EXPECT_NE(r.out.find("open loop: " + planned + " of " + planned + " instants planned"),
             std::string::npos)
@@ -40,11 +48,11 @@ TEST(CliReplanTest, ReplansAndReFliesALoggedFlight) {
   const std::string csv = test::Slurp(dir + "/rp/open_loop.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), instants + 1);
   // The same planner re-flies the same flight. It starts one control step in,
-  // and the loop (replanning, range sensing, EASA) amplifies that: measured
-  // on two versions of the logged flight, the re-flight takes the same side
-  // of every pillar but slows for a pillar the logged flight passed faster
-  // (15.25 s against 15.05 s, position RMSE 0.87 m at the same time from the
-  // start; 15.63 against 14.95 s, 1.47 m, on the other).
+  // and the loop (replanning, range sensing, EASA) amplifies that: the
+  // re-flight takes the same side of every pillar but slows for a pillar the
+  // logged flight passed faster (measured: 15.79 s against 15.03 s, position
+  // RMSE 1.27 m at the same time from the start; 0.87 and 1.47 m with the two
+  // previous versions of the solver and of the logged flight).
   const auto& c = j["closed_loop"];
   EXPECT_EQ(c["outcome"], "goal");
   EXPECT_NEAR(c["flight_time_s"]["replanned"].get<double>(),

@@ -54,8 +54,8 @@ TEST(CondensedMpccReferenceTest, SameObjectiveAndTheSameOptimumOnForestProblems)
 // At the default tolerance, on the problems of a flight through the 0.28
 // forest (each solver warm-started from its own solutions, as in mpcc_bench),
 // eva ends at a lower cost than the paper's formulation with NLopt and needs
-// fewer evaluations of the objective. Measured: mean cost 53.70 against
-// 54.21, 21.6 evaluations against 37.0 per solve; before the preconditioner
+// fewer evaluations of the objective. Measured: mean cost 54.11 against
+// 54.71, 20.7 evaluations against 36.2 per solve; before the preconditioner
 // (L-BFGS on the jerks) eva ended 2.6 % above NLopt's cost.
 TEST(CondensedMpccReferenceTest, EvaEndsLowerThanNloptWithFewerEvaluations) {
   MapGeneratorOptions g;

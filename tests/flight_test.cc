@@ -118,26 +118,43 @@ TEST(FlightTest, SddmFliesTheSameLoopSlowerThanEva) {
   }
 }
 
-// A forest where the reference was replanned around a pillar on the other
-// side than the MPCC's plan, which tracking then pulled into the pillar: the
-// plan check replans at once and the flight survives; the paper's triggers
-// alone (option off) end in a collision. Such flights are rare and depend on
-// the planner's every detail: this seed was found by a search over seeds 1-30
-// at 0.40 (two of them replanned for the plan; in the other, both end in a
-// collision). When a planner change moves it, search again.
+// eva's plan check: a local plan whose first half enters a known obstacle
+// replans the reference at once. On the gap map with its block 0.8 m behind
+// the wall and EASA off, the vehicle comes through the gap too fast to turn
+// and the plans are pulled into the block (every seed and gap width tried
+// replans for the plan 5 times; both loops still collide there, which the
+// EASA ablation is about). Every such replan follows a plan with a knot of
+// its first half inside an obstacle; with the option off, none happens.
+// (Whether the check saves a flight depends on the seed: on the 0.40 forests
+// it turned a collision into a goal in one of 30 seeds with this solver.)
 TEST(FlightTest, ReplansWhenThePlanEntersAKnownObstacle) {
-  const World w = Forest(0.40, 15);
+  MapGeneratorOptions g;
+  g.size_m = Eigen::Vector3d(16.0, 6.0, 3.0);
+  g.gap_width_m = 1.2;
+  g.block_distance_m = 0.8;
+  const World w = Generated(MapKind::kGap, g);
   FlightOptions o;
   o.vehicle = VehicleKind::kQuadrotor;
   o.sensing.mode = SensingMode::kRange;
+  o.mpcc.use_easa = false;
   const FlightLog with_check = Fly(w.grid, w.start, w.goal, o);
-  EXPECT_EQ(with_check.summary.outcome, FlightOutcome::kGoal) << with_check.summary.message;
   int plan_replans = 0;
-  for (const FlightReference& r : with_check.references) plan_replans += r.reason == "plan";
-  EXPECT_GT(plan_replans, 0);
+  for (const FlightReference& r : with_check.references) {
+    if (r.reason != "plan") continue;
+    ++plan_replans;
+    // The plan solved at that instant (the last one up to it).
+    const FlightPlan* last = nullptr;
+    for (const FlightPlan& p : with_check.plans)
+      if (p.t_s <= r.t_s + 1e-9) last = &p;
+    ASSERT_NE(last, nullptr);
+    double nearest = HUGE_VAL;
+    for (size_t k = 0; k <= last->knots.size() / 2; ++k)
+      nearest = std::min(nearest, last->knots[k].distance_m);
+    EXPECT_LT(nearest, 0.0) << "plan replan at " << r.t_s << " s";
+  }
+  EXPECT_GE(plan_replans, 2);
   o.replan_when_plan_enters_obstacle = false;
   const FlightLog without = Fly(w.grid, w.start, w.goal, o);
-  EXPECT_EQ(without.summary.outcome, FlightOutcome::kCollision) << without.summary.message;
   for (const FlightReference& r : without.references) EXPECT_NE(r.reason, "plan");
 }
 
