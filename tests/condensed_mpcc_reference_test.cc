@@ -11,14 +11,27 @@
 namespace eva {
 namespace {
 
-TEST(CondensedMpccReferenceTest, SameObjectiveAndTheSameOptimumOnForestProblems) {
-  MapGeneratorOptions g;
-  g.density_per_m2 = 0.28;
-  const GeneratedMap map = GenerateMap(MapKind::kForest, g, "f.pcd");
-  const Esdf esdf = Esdf::Compute(GeneratedMapGrid(map));
-  const ReferencePlan plan = PlanReference(esdf, map.scenario.start_m, map.scenario.goal_m, {});
-  ASSERT_TRUE(plan.ok());
-  const EsdfInterpolator field(esdf);
+// The paper's 0.28 forest (seed 1) and eva's reference across it.
+class CondensedMpccReferenceTest : public ::testing::Test {
+ protected:
+  CondensedMpccReferenceTest()
+      : map(GenerateMap(MapKind::kForest, Density(0.28), "f.pcd")),
+        esdf(Esdf::Compute(GeneratedMapGrid(map))),
+        plan(PlanReference(esdf, map.scenario.start_m, map.scenario.goal_m, {})),
+        field(esdf) {}
+  void SetUp() override { ASSERT_TRUE(plan.ok()) << plan.astar.message; }
+  static MapGeneratorOptions Density(double per_m2) {
+    MapGeneratorOptions g;
+    g.density_per_m2 = per_m2;
+    return g;
+  }
+  const GeneratedMap map;
+  const Esdf esdf;
+  const ReferencePlan plan;
+  const EsdfInterpolator field;
+};
+
+TEST_F(CondensedMpccReferenceTest, SameObjectiveAndTheSameOptimumOnForestProblems) {
   // Solved tightly: the test is about the two formulations, not the default
   // tolerance (the next test).
   HighLevelMpccOptions options;
@@ -57,14 +70,7 @@ TEST(CondensedMpccReferenceTest, SameObjectiveAndTheSameOptimumOnForestProblems)
 // fewer evaluations of the objective. Measured: mean cost 54.11 against
 // 54.71, 20.7 evaluations against 36.2 per solve; before the preconditioner
 // (L-BFGS on the jerks) eva ended 2.6 % above NLopt's cost.
-TEST(CondensedMpccReferenceTest, EvaEndsLowerThanNloptWithFewerEvaluations) {
-  MapGeneratorOptions g;
-  g.density_per_m2 = 0.28;
-  const GeneratedMap map = GenerateMap(MapKind::kForest, g, "f.pcd");
-  const Esdf esdf = Esdf::Compute(GeneratedMapGrid(map));
-  const ReferencePlan plan = PlanReference(esdf, map.scenario.start_m, map.scenario.goal_m, {});
-  ASSERT_TRUE(plan.ok());
-  const EsdfInterpolator field(esdf);
+TEST_F(CondensedMpccReferenceTest, EvaEndsLowerThanNloptWithFewerEvaluations) {
   HighLevelMpccOptions options;
   options.max_time_s = 60.0;  // Bounded by iterations (sanitizers, loaded machines).
   HighLevelMpcc mpcc(field, plan.reference, options);

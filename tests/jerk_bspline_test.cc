@@ -49,6 +49,14 @@ TEST(JerkBsplineTest, WeightsAreTheDerivativesOfTheKnotState) {
     EXPECT_NEAR(s.v - base.v, w.v[k], 1e-9);
     EXPECT_NEAR(s.a - base.a, w.a[k], 1e-7);
   }
+  const std::array<double, 4> jw = JerkWeights(dt);
+  const double e[4] = {0.3, -0.2, 0.7, 0.1};
+  const double jerk = JerkFromControlPoints(e[0], e[1], e[2], e[3], dt);
+  for (int k = 0; k < 4; ++k) {
+    double f[4] = {e[0], e[1], e[2], e[3]};
+    f[k] += 1.0;
+    EXPECT_NEAR(JerkFromControlPoints(f[0], f[1], f[2], f[3], dt) - jerk, jw[k], 1e-6);
+  }
 }
 
 }  // namespace

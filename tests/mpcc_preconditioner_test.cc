@@ -38,7 +38,6 @@ TEST(MpccPreconditionerTest, IsTheHessianOfItsModelPerChannel) {
   HighLevelMpccOptions o;
   o.horizon = 12;
   const double speed = 1.7;
-  const MpccPreconditioner p(o, speed);
   for (int c = 0; c < 4; ++c) {
     const bool theta = c == 3;
     const double s = theta ? speed : 1.0;
@@ -62,13 +61,15 @@ TEST(MpccPreconditionerTest, IsTheHessianOfItsModelPerChannel) {
       }
     // Absolute: the jerk term's entries (about 1e8) would hide an error in
     // the others (about 1e2) under a relative bound.
-    EXPECT_LT((p.Matrix(c) - h).cwiseAbs().maxCoeff(), 1e-4) << "channel " << c;
+    EXPECT_LT((MpccPreconditioner::ChannelMatrix(o, speed, c) - h).cwiseAbs().maxCoeff(), 1e-4)
+        << "channel " << c;
   }
 }
 
 TEST(MpccPreconditionerTest, AppliesTheCholeskyFactorOfItsMatrix) {
   HighLevelMpccOptions o;  // The default horizon, 40 steps.
-  const MpccPreconditioner p(o, 2.3);
+  const double speed = 2.3;
+  const MpccPreconditioner p(o, speed);
   const int n = o.horizon;
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -79,7 +80,7 @@ TEST(MpccPreconditionerTest, AppliesTheCholeskyFactorOfItsMatrix) {
   for (int c = 0; c < 4; ++c) {
     Eigen::VectorXd xc(n);
     for (int k = 0; k < n; ++k) xc[k] = x[4 * k + c];
-    const Eigen::VectorXd pc = p.Matrix(c) * xc;
+    const Eigen::VectorXd pc = MpccPreconditioner::ChannelMatrix(o, speed, c) * xc;
     for (int k = 0; k < n; ++k) px[4 * k + c] = pc[k];
   }
   Eigen::VectorXd z = x;

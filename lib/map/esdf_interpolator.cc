@@ -131,12 +131,13 @@ DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u,
   s.gradient.setZero();
   s.hessian.setZero();
   // Contract x, then y, then z. The derivatives are wanted only below the
-  // limit, which the value decides; the sample nearest to u predicts it (the
-  // field changes by less than a voxel across the stencil's centre cell):
-  // when it says "near", one pass computes everything, otherwise a pass
-  // computes the value alone, and the full pass follows only if the value
-  // turned out below the limit. Both passes compute the value by the same
-  // sums, so it does not depend on the path taken.
+  // limit, which the value decides; the sample at the first corner of u's
+  // cell predicts it (a distance field changes by at most the distance, and
+  // the corner is within a voxel's diagonal): when it says "near", one pass
+  // computes everything, otherwise a pass computes the value alone and the
+  // full pass follows only if the value turned out below the limit. A wrong
+  // guess costs a pass, never the result: both passes compute the value by
+  // the same sums.
   const double resolution_m = esdf_->spec().resolution_m;
   const double nearest = f[oz[1] + oy[1] + ox[1]];
   if (!(nearest - resolution_m < derivatives_below_m)) {

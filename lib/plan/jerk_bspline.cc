@@ -24,6 +24,11 @@ double JerkFromControlPoints(double c_prev, double c, double c_next, double c_af
   return (c_after - 3.0 * c_next + 3.0 * c - c_prev) / (dt * dt * dt);
 }
 
+std::array<double, 4> JerkWeights(double dt) {
+  const double dt3 = dt * dt * dt;
+  return {-1.0 / dt3, 3.0 / dt3, -3.0 / dt3, 1.0 / dt3};
+}
+
 double NextControlPoint(double c_prev, double c, double c_next, double jerk, double dt) {
   return jerk * dt * dt * dt + 3.0 * c_next - 3.0 * c + c_prev;
 }

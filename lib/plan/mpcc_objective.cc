@@ -63,7 +63,7 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
   if (gradient != nullptr) gradient->assign(cp.size(), Eigen::Vector4d::Zero());
   if (terms != nullptr) std::fill(terms, terms + kNumTerms, 0.0);
   residuals_.resize(max_residuals_);
-  jacobians_.resize(4 * static_cast<size_t>(max_residuals_) * 12);
+  jacobians_.resize(static_cast<size_t>(max_residuals_) * 12);  // One knot term's.
   double* r = residuals_.data();
   double* jac = jacobians_.data();
   // Per knot: its state once, every term on it, the chain rule once.
@@ -102,10 +102,8 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
     }
   }
   // The jerk limits: the jerk of each interval from its four control points,
-  // the residuals on it, and the chain rule back (d jerk / d c_b is
-  // coefficient[b]).
-  const double dt3 = dt_s_ * dt_s_ * dt_s_;
-  const double coefficient[4] = {-1.0 / dt3, 3.0 / dt3, -3.0 / dt3, 1.0 / dt3};
+  // the residuals on it, and the chain rule back.
+  const std::array<double, 4> coefficient = JerkWeights(dt_s_);
   MpccJerkLimitResidual::JerkJacobian d_jerk;
   for (const JerkBlock& block : jerk_blocks_) {
     const int first = block.first_control_point;

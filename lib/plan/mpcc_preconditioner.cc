@@ -25,26 +25,28 @@ void AddOuterProduct(const double* w, int size, int first, double scale, Eigen::
 
 }  // namespace
 
+Eigen::MatrixXd MpccPreconditioner::ChannelMatrix(const HighLevelMpccOptions& o,
+                                                  double reference_speed_mps, int channel) {
+  const int n = o.horizon;
+  const KnotWeights weights(o.dt_s);
+  const std::array<double, 4> jerk = JerkWeights(o.dt_s);
+  const double sensitivity = channel < 3 ? 1.0 : std::max(reference_speed_mps, 0.1);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+  // Knot i (1 .. N) is stored control points i .. i + 2.
+  for (int i = 1; i <= n; ++i) {
+    AddOuterProduct(weights.p.data(), 3, i, 2.0 * o.tracking_weight * sensitivity * sensitivity,
+                    &h);
+    if (channel == 3) AddOuterProduct(weights.v.data(), 3, i, 2.0 * o.progress_weight, &h);
+  }
+  // Interval i (0 .. N-1) is stored control points i .. i + 3.
+  for (int i = 0; i < n; ++i) AddOuterProduct(jerk.data(), 4, i, kNominalJerkCurvature, &h);
+  return h;
+}
+
 MpccPreconditioner::MpccPreconditioner(const HighLevelMpccOptions& o, double reference_speed_mps)
     : n_(o.horizon), factor_(o.horizon) {
-  const double dt = o.dt_s;
-  const KnotWeights weights(dt);
-  const double jerk[4] = {-1.0 / (dt * dt * dt), 3.0 / (dt * dt * dt), -3.0 / (dt * dt * dt),
-                          1.0 / (dt * dt * dt)};
-  const double theta_speed = std::max(reference_speed_mps, 0.1);
   for (int c = 0; c < 4; ++c) {
-    Eigen::MatrixXd& h = matrices_[c];
-    h = Eigen::MatrixXd::Zero(n_, n_);
-    const double sensitivity = c < 3 ? 1.0 : theta_speed;
-    // Knot i (1 .. N) is stored control points i .. i + 2.
-    for (int i = 1; i <= n_; ++i) {
-      AddOuterProduct(weights.p.data(), 3, i, 2.0 * o.tracking_weight * sensitivity * sensitivity,
-                      &h);
-      if (c == 3) AddOuterProduct(weights.v.data(), 3, i, 2.0 * o.progress_weight, &h);
-    }
-    // Interval i (0 .. N-1) is stored control points i .. i + 3.
-    for (int i = 0; i < n_; ++i) AddOuterProduct(jerk, 4, i, kNominalJerkCurvature, &h);
-    const Eigen::LLT<Eigen::MatrixXd> llt(h);
+    const Eigen::LLT<Eigen::MatrixXd> llt(ChannelMatrix(o, reference_speed_mps, c));
     if (llt.info() != Eigen::Success) throw Error("High-level MPCC: singular preconditioner");
     const Eigen::MatrixXd l = llt.matrixL();
     for (int k = 0; k < n_; ++k)

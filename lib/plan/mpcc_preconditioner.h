@@ -42,13 +42,14 @@ class MpccPreconditioner {
   void SolveTransposed(double* z) const;     // z <- L^-T z (z to x).
   void Solve(double* g) const;               // g <- L^-1 g (a gradient in x to one in z).
 
-  // P itself, per channel (dense, for tests).
-  const Eigen::MatrixXd& Matrix(int channel) const { return matrices_[channel]; }
+  // P for one channel (0-2: x, y, z; 3: theta), dense: what the constructor
+  // factors.
+  static Eigen::MatrixXd ChannelMatrix(const HighLevelMpccOptions& options,
+                                       double reference_speed_mps, int channel);
 
  private:
   static constexpr int kBand = 3;  // Sub-diagonals of L (a jerk spans four control points).
   int n_;
-  std::array<Eigen::MatrixXd, 4> matrices_;
   // factor_[k][j]: L(k, k - j) for the four channels, j = 0 .. kBand.
   std::vector<std::array<Eigen::Vector4d, kBand + 1>> factor_;
 };

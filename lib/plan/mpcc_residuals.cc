@@ -136,8 +136,7 @@ bool MpccJerkLimitResidual::Evaluate(double const* const* parameters, double* re
   JerkJacobian d_jerk;
   EvaluateAtJerk(jerk, residuals, jacobians != nullptr ? &d_jerk : nullptr);
   if (jacobians == nullptr) return true;
-  const double dt3 = dt_s_ * dt_s_ * dt_s_;
-  const double coefficient[4] = {-1.0 / dt3, 3.0 / dt3, -3.0 / dt3, 1.0 / dt3};
+  const std::array<double, 4> coefficient = JerkWeights(dt_s_);
   for (int b = 0; b < 4; ++b) {
     if (jacobians[b] == nullptr) continue;
     Eigen::Map<Eigen::Matrix<double, 3, 4, Eigen::RowMajor>> j(jacobians[b]);

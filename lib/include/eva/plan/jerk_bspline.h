@@ -36,6 +36,8 @@ KnotState KnotFromControlPoints(double c_prev, double c, double c_next, double d
 
 // The jerk on [t_i, t_{i+1}) from c_{i-1} .. c_{i+2}.
 double JerkFromControlPoints(double c_prev, double c, double c_next, double c_after, double dt_s);
+// d jerk / d(c_{i-1}, c_i, c_{i+1}, c_{i+2}): (-1, 3, -3, 1) / dt^3.
+std::array<double, 4> JerkWeights(double dt_s);
 
 // The next control point c_{i+2} that gives jerk j on [t_i, t_{i+1}).
 double NextControlPoint(double c_prev, double c, double c_next, double jerk, double dt_s);
