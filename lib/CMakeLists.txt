@@ -33,6 +33,7 @@ add_library(eva
   plan/sddm_governor.cc
   plan/mpcc_objective.cc
   plan/mpcc_preconditioner.cc
+  plan/lbfgs_minimizer.cc
   map/polyline_clearance.cc
   common/text_fields.cc
   log/trajectory.cc

@@ -158,11 +158,11 @@ TEST(FlightTest, ReplansWhenThePlanEntersAKnownObstacle) {
   for (const FlightReference& r : without.references) EXPECT_NE(r.reason, "plan");
 }
 
-// The open forest where the shifted warm start settles in a stall (without
+// The sparse forest where the shifted warm start settles in a stall (without
 // the restart the vehicle stops 37 m from the goal): the MPCC's cold restart
 // gets it going.
 TEST(FlightTest, AStalledWarmStartIsRestartedCold) {
-  const World w = Forest(0.04, 22);
+  const World w = Forest(0.08, 22);
   FlightOptions o;
   o.vehicle = VehicleKind::kQuadrotor;
   o.sensing.mode = SensingMode::kRange;

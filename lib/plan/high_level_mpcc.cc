@@ -1,7 +1,5 @@
 #include "eva/plan/high_level_mpcc.h"
 
-#include <ceres/ceres.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -11,6 +9,7 @@
 #include "eva/common/error.h"
 #include "eva/plan/jerk_bspline.h"
 #include "plan/easa.h"
+#include "plan/lbfgs_minimizer.h"
 #include "plan/mpcc_objective.h"
 #include "plan/mpcc_preconditioner.h"
 
@@ -201,7 +200,6 @@ HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
     int n;
     mutable std::vector<Eigen::Vector4d> g;  // Scratch.
     mutable std::vector<double> x;
-    mutable int evaluations = 0;
     // The last point evaluated and its terms: usually the solution, whose
     // terms the summary then needs not evaluate again.
     mutable std::vector<double> last_z;
@@ -214,63 +212,57 @@ HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
         (*points)[kFirstFree + k] = Eigen::Map<const Eigen::Vector4d>(&x[4 * k]);
     }
     bool Evaluate(const double* z, double* cost, double* gradient) const override {
-      ++evaluations;
       SetControlPoints(z);
       last_z.clear();
       double* terms = last_terms.data();
       if (!objective->Evaluate(*points, gradient != nullptr ? &g : nullptr, terms)) return false;
       last_z.assign(z, z + 4 * n);
-      // Ceres' convention, 1/2 sum r^2 (the line search's constants are tuned to it).
+      // The paper's cost itself: P models its Hessian, so that in z the
+      // Hessian is close to the identity and the unit step close to Newton's.
       *cost = 0.0;
-      for (double t : last_terms) *cost += 0.5 * t;
+      for (double t : last_terms) *cost += t;
       if (gradient != nullptr) {
-        for (int i = 0; i < 4 * n; ++i) gradient[i] = 0.5 * g[kFirstFree + i / 4][i % 4];
+        for (int i = 0; i < 4 * n; ++i) gradient[i] = g[kFirstFree + i / 4][i % 4];
         preconditioner->Solve(gradient);
       }
       return true;
     }
     int NumParameters() const override { return 4 * n; }
   };
-  auto* scaled = new ScaledObjective;
-  scaled->objective = objective_.get();
-  scaled->preconditioner = preconditioner_.get();
-  scaled->points = &control_points_;
-  scaled->n = n;
-  ceres::GradientProblem problem(scaled);
+  ScaledObjective scaled;
+  scaled.objective = objective_.get();
+  scaled.preconditioner = preconditioner_.get();
+  scaled.points = &control_points_;
+  scaled.n = n;
   std::vector<double> z(4 * n);
   for (int k = 0; k < n; ++k) {
     Eigen::Map<Eigen::Vector4d> zk(&z[4 * k]);
     zk = control_points_[kFirstFree + k];
   }
   preconditioner_->MultiplyTransposed(z.data());
-  ceres::GradientProblemSolver::Options solver;
-  solver.line_search_direction_type = ceres::LBFGS;
-  solver.max_lbfgs_rank = 16;
-  solver.use_approximate_eigenvalue_bfgs_scaling = true;
-  solver.max_num_iterations = options_.max_iterations;
-  solver.max_solver_time_in_seconds = options_.max_time_s;
+  internal::LbfgsOptions solver;
+  solver.max_iterations = options_.max_iterations;
+  solver.max_time_s = options_.max_time_s;
   solver.function_tolerance = options_.function_tolerance;
-  solver.logging_type = ceres::SILENT;
-  ceres::GradientProblemSolver::Summary result;
-  ceres::Solve(solver, problem, z.data(), &result);
-  scaled->SetControlPoints(z.data());
+  const internal::LbfgsSummary result = internal::MinimizeLbfgs(scaled, solver, z.data());
+  scaled.SetControlPoints(z.data());
 
   bool finite = true;
   for (const auto& cp : control_points_) finite = finite && cp.allFinite();
-  std::array<double, internal::kNumTerms> terms = scaled->last_terms;
-  bool have_terms = scaled->last_z == z;
-  if (!finite || result.termination_type == ceres::FAILURE) {
+  std::array<double, internal::kNumTerms> terms = scaled.last_terms;
+  bool have_terms = scaled.last_z == z;
+  if (!finite || result.termination == internal::LbfgsTermination::kFailure) {
     control_points_ = start_guess;  // The best plan there is: the guess.
     summary.termination = "FAILURE: kept the initial guess (" + result.message + ")";
     have_terms = false;
   } else {
-    summary.termination = ceres::TerminationTypeToString(result.termination_type);
+    summary.termination = internal::ToString(result.termination) + " (" + result.message + ")";
   }
   if (!have_terms) objective_->Evaluate(control_points_, nullptr, terms.data());
-  summary.converged = finite && result.termination_type == ceres::CONVERGENCE;
-  summary.iterations = static_cast<int>(result.iterations.size()) - 1;
-  summary.evaluations = scaled->evaluations;
-  summary.initial_cost = 2.0 * result.initial_cost;
+  summary.converged = finite && result.termination == internal::LbfgsTermination::kConverged;
+  summary.iterations = result.iterations;
+  summary.evaluations = result.evaluations;
+  summary.initial_cost = result.initial_cost;
   summary.tracking_cost = terms[internal::kTracking];
   summary.progress_cost = terms[internal::kProgress];
   summary.easa_cost = terms[internal::kEasa];

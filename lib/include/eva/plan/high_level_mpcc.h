@@ -25,7 +25,8 @@
 // last interval repeating the last jerk (the receding horizon: call it every
 // dt with the state reached) or, on the first
 // call and after ResetWarmStart(), starts from the reference. The minimizer
-// is Ceres' limited-memory BFGS line search, as the paper's NLopt LD_LBFGS,
+// is limited-memory BFGS with a Wolfe line search, as the paper's NLopt
+// LD_LBFGS (eva's own, with Ceres' rules and settings: lbfgs_minimizer.h),
 // but preconditioned: it works on z = L^T x, x the free control points and
 // L L^T a fixed banded approximation of the Hessian (mpcc_preconditioner.h),
 // where the problem is nearly isotropic (on the jerks, as the paper, or on

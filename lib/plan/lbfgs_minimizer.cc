@@ -1,0 +1,254 @@
+#include "plan/lbfgs_minimizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <utility>
+
+namespace eva::internal {
+
+LbfgsMemory::LbfgsMemory(int num_parameters, int rank)
+    : rank_(std::max(rank, 1)),
+      s_(num_parameters, rank_ + 1),
+      y_(num_parameters, rank_ + 1),
+      rho_(rank_ + 1),
+      alpha_(rank_ + 1) {}
+
+bool LbfgsMemory::Commit(int column) {
+  const double sy = s_.col(column).dot(y_.col(column));
+  if (!(sy > 1e-10 * s_.col(column).norm() * y_.col(column).norm())) return false;
+  rho_[column] = 1.0 / sy;
+  if (count_ == rank_) {
+    first_ = Column(1);  // The oldest pair's column becomes the free one.
+  } else {
+    ++count_;
+  }
+  return true;
+}
+
+void LbfgsMemory::Direction(const Eigen::VectorXd& g, Eigen::VectorXd* d) const {
+  *d = g;
+  for (int i = count_ - 1; i >= 0; --i) {
+    const int c = Column(i);
+    alpha_[c] = rho_[c] * s_.col(c).dot(*d);
+    *d -= alpha_[c] * y_.col(c);
+  }
+  if (count_ > 0) {
+    const int newest = Column(count_ - 1);
+    *d *= 1.0 / (rho_[newest] * y_.col(newest).squaredNorm());  // gamma = s^T y / y^T y.
+  }
+  for (int i = 0; i < count_; ++i) {
+    const int c = Column(i);
+    *d += (alpha_[c] - rho_[c] * y_.col(c).dot(*d)) * s_.col(c);
+  }
+  *d = -*d;
+}
+
+std::string ToString(LbfgsTermination termination) {
+  switch (termination) {
+    case LbfgsTermination::kConverged:
+      return "CONVERGENCE";
+    case LbfgsTermination::kNoConvergence:
+      return "NO_CONVERGENCE";
+    case LbfgsTermination::kLineSearchFailed:
+      return "LINE_SEARCH_FAILED";
+    case LbfgsTermination::kFailure:
+      break;
+  }
+  return "FAILURE";
+}
+
+namespace {
+
+// phi(step) = f(x + step d) and its slope phi'(step) = g(x + step d)^T d.
+struct Trial {
+  double step = 0.0, cost = 0.0, slope = 0.0;
+  bool ok = false;  // Evaluated and finite.
+};
+
+// The minimizer of the cubic through a and b (values and slopes), kept in
+// [lo, hi]; the midpoint of [lo, hi] when there is none.
+double CubicStep(const Trial& a, const Trial& b, double lo, double hi) {
+  if (a.ok && b.ok && a.step != b.step) {
+    const double d1 = a.slope + b.slope - 3.0 * (a.cost - b.cost) / (a.step - b.step);
+    const double discriminant = d1 * d1 - a.slope * b.slope;
+    if (discriminant >= 0.0) {
+      const double d2 = std::copysign(std::sqrt(discriminant), b.step - a.step);
+      const double t =
+          b.step - (b.step - a.step) * (b.slope + d2 - d1) / (b.slope - a.slope + 2.0 * d2);
+      if (std::isfinite(t)) return std::clamp(t, lo, hi);
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+// The strong-Wolfe line search along d from x (Nocedal & Wright Alg. 3.5 and
+// 3.6). On success, x_new, g_new and *cost_new hold the accepted point and
+// the function was last evaluated there.
+class WolfeLineSearch {
+ public:
+  WolfeLineSearch(const ceres::FirstOrderFunction& f, const LbfgsOptions& options,
+                  const Eigen::VectorXd& x, double cost, const Eigen::VectorXd& d, double slope,
+                  int* evaluations)
+      : f_(f),
+        o_(options),
+        x_(x),
+        d_(d),
+        start_{0.0, cost, slope, true},
+        evaluations_(evaluations) {}
+
+  bool Search(double first_step, Eigen::VectorXd* x_new, Eigen::VectorXd* g_new, double* cost_new) {
+    x_new_ = x_new;
+    g_new_ = g_new;
+    cost_new_ = cost_new;
+    Trial previous = start_;
+    double step = first_step;
+    while (used_ < o_.max_line_search_evaluations) {
+      const Trial t = Try(step);
+      if (!SufficientDecrease(t) || (previous.step > 0.0 && t.cost >= previous.cost))
+        return Zoom(previous, t);
+      if (Curvature(t)) return true;
+      if (t.slope >= 0.0) return Zoom(t, previous);
+      const double next = CubicStep(previous, t, 1.1 * t.step, o_.max_step_expansion * t.step);
+      previous = t;
+      step = next;
+    }
+    return false;
+  }
+
+ private:
+  Trial Try(double step) {
+    ++used_;
+    ++*evaluations_;
+    *x_new_ = x_ + step * d_;
+    Trial t;
+    t.step = step;
+    t.ok = f_.Evaluate(x_new_->data(), cost_new_, g_new_->data()) && std::isfinite(*cost_new_) &&
+           g_new_->allFinite();
+    if (t.ok) {
+      t.cost = *cost_new_;
+      t.slope = g_new_->dot(d_);
+    }
+    return t;
+  }
+  bool SufficientDecrease(const Trial& t) const {
+    return t.ok && t.cost <= start_.cost + o_.sufficient_decrease * t.step * start_.slope;
+  }
+  bool Curvature(const Trial& t) const { return std::abs(t.slope) <= -o_.curvature * start_.slope; }
+
+  // lo: the best step so far satisfying sufficient decrease; the bracket
+  // [lo, hi] (either order) holds a step satisfying both conditions.
+  bool Zoom(Trial lo, Trial hi) {
+    while (used_ < o_.max_line_search_evaluations) {
+      const double width = std::abs(hi.step - lo.step);
+      if (width <= 1e-12 * std::max(1.0, lo.step)) break;
+      const double a = std::min(lo.step, hi.step) + 0.1 * width;
+      const double b = std::max(lo.step, hi.step) - 0.1 * width;
+      const Trial t = Try(CubicStep(lo, hi, a, b));
+      if (!SufficientDecrease(t) || t.cost >= lo.cost) {
+        hi = t;
+        continue;
+      }
+      if (Curvature(t)) return true;
+      if (t.slope * (hi.step - lo.step) >= 0.0) hi = lo;
+      lo = t;
+    }
+    // Out of evaluations: the best decrease found will do.
+    return lo.step > 0.0 && Try(lo.step).ok;
+  }
+
+  const ceres::FirstOrderFunction& f_;
+  const LbfgsOptions& o_;
+  const Eigen::VectorXd& x_;
+  const Eigen::VectorXd& d_;
+  const Trial start_;
+  int* evaluations_;
+  int used_ = 0;
+  Eigen::VectorXd *x_new_ = nullptr, *g_new_ = nullptr;
+  double* cost_new_ = nullptr;
+};
+
+}  // namespace
+
+LbfgsSummary MinimizeLbfgs(const ceres::FirstOrderFunction& f, const LbfgsOptions& o,
+                           double* x_io) {
+  const auto start = std::chrono::steady_clock::now();
+  const int n = f.NumParameters();
+  Eigen::Map<Eigen::VectorXd> x_out(x_io, n);
+  Eigen::VectorXd x = x_out, g(n), d(n), x_new(n), g_new(n);
+  LbfgsMemory memory(n, o.rank);
+  LbfgsSummary summary;
+  double cost = 0.0;
+  ++summary.evaluations;
+  if (!f.Evaluate(x.data(), &cost, g.data()) || !std::isfinite(cost) || !g.allFinite()) {
+    summary.message = "the function failed at the start";
+    return summary;
+  }
+  summary.initial_cost = cost;
+  double previous_cost = cost;
+  while (true) {
+    if (g.lpNorm<Eigen::Infinity>() <= o.gradient_tolerance) {
+      summary.termination = LbfgsTermination::kConverged;
+      summary.message = "gradient tolerance reached";
+      break;
+    }
+    if (summary.iterations >= o.max_iterations) {
+      summary.termination = LbfgsTermination::kNoConvergence;
+      summary.message = "iteration limit reached";
+      break;
+    }
+    const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+    if (elapsed.count() >= o.max_time_s) {
+      summary.termination = LbfgsTermination::kNoConvergence;
+      summary.message = "time limit reached";
+      break;
+    }
+    memory.Direction(g, &d);
+    double slope = g.dot(d);
+    if (!(slope < 0.0)) {  // Not a descent direction: start the memory over.
+      memory.Clear();
+      d = -g;
+      slope = -g.squaredNorm();
+    }
+    double new_cost = 0.0;
+    WolfeLineSearch line_search(f, o, x, cost, d, slope, &summary.evaluations);
+    // The first trial step, as Ceres': at most 1; without curvature pairs
+    // 1 / max|g|, otherwise the step at which the last decrease would repeat
+    // along a quadratic model (Nocedal & Wright eq. 3.60).
+    double first_step = std::min(1.0, 2.0 * (cost - previous_cost) / slope);
+    if (memory.size() == 0 || !(first_step > 0.0))
+      first_step = std::min(1.0, 1.0 / g.lpNorm<Eigen::Infinity>());
+    if (!line_search.Search(first_step, &x_new, &g_new, &new_cost)) {
+      if (memory.size() > 0) {  // Try once more along the steepest descent.
+        memory.Clear();
+        continue;
+      }
+      summary.termination = LbfgsTermination::kLineSearchFailed;
+      summary.message = "the line search found no acceptable step";
+      break;
+    }
+    ++summary.iterations;
+    const double step_norm = (x_new - x).norm();
+    const double x_norm = x.norm();
+    memory.Add(x_new - x, g_new - g);
+    std::swap(x, x_new);
+    std::swap(g, g_new);
+    previous_cost = cost;
+    cost = new_cost;
+    if (std::abs(previous_cost - cost) <= o.function_tolerance * std::abs(previous_cost)) {
+      summary.termination = LbfgsTermination::kConverged;
+      summary.message = "function tolerance reached";
+      break;
+    }
+    if (step_norm <= o.parameter_tolerance * (x_norm + o.parameter_tolerance)) {
+      summary.termination = LbfgsTermination::kConverged;
+      summary.message = "parameter tolerance reached";
+      break;
+    }
+  }
+  x_out = x;
+  summary.final_cost = cost;
+  return summary;
+}
+
+}  // namespace eva::internal

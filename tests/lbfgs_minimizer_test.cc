@@ -1,0 +1,223 @@
+// The High-level MPCC's L-BFGS minimizer against closed forms: a convex
+// quadratic's minimizer (x* = A^-1 b, to the bound its gradient tolerance
+// implies), Rosenbrock's (1, 1), accepted steps satisfying the strong Wolfe
+// conditions, the two-loop product against the dense BFGS inverse-Hessian
+// recursion, a function that fails beyond a wall, and one that fails at the
+// start.
+#include "plan/lbfgs_minimizer.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace eva::internal {
+namespace {
+
+// f(x) = 1/2 x^T A x - b^T x, A symmetric positive definite.
+struct Quadratic : public ceres::FirstOrderFunction {
+  Eigen::MatrixXd a;
+  Eigen::VectorXd b;
+  bool Evaluate(const double* x, double* cost, double* gradient) const override {
+    const Eigen::Map<const Eigen::VectorXd> v(x, b.size());
+    *cost = 0.5 * v.dot(a * v) - b.dot(v);
+    if (gradient != nullptr) Eigen::Map<Eigen::VectorXd>(gradient, b.size()) = a * v - b;
+    return true;
+  }
+  int NumParameters() const override { return static_cast<int>(b.size()); }
+};
+
+Quadratic RandomQuadratic(int n, double condition, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd m(n, n);
+  for (int i = 0; i < n * n; ++i) m.data()[i] = normal(rng);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(m);
+  const Eigen::MatrixXd q = qr.householderQ();
+  Eigen::VectorXd eigenvalues(n);
+  for (int i = 0; i < n; ++i) eigenvalues[i] = std::pow(condition, i / (n - 1.0));
+  Quadratic f;
+  f.a = q * eigenvalues.asDiagonal() * q.transpose();
+  f.b.resize(n);
+  for (int i = 0; i < n; ++i) f.b[i] = normal(rng);
+  return f;
+}
+
+// Rosenbrock's function, whose minimum is at (1, 1) with f = 0; it records
+// every point at which it was evaluated.
+struct Rosenbrock : public ceres::FirstOrderFunction {
+  mutable std::vector<std::array<double, 4>> calls;  // x, y, f, unused.
+  bool Evaluate(const double* p, double* cost, double* gradient) const override {
+    const double x = p[0], y = p[1];
+    *cost = (1.0 - x) * (1.0 - x) + 100.0 * (y - x * x) * (y - x * x);
+    gradient[0] = -2.0 * (1.0 - x) - 400.0 * x * (y - x * x);
+    gradient[1] = 200.0 * (y - x * x);
+    calls.push_back({x, y, *cost, 0.0});
+    return true;
+  }
+  int NumParameters() const override { return 2; }
+};
+
+TEST(LbfgsMinimizerTest, ReachesTheMinimizerOfAQuadratic) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Quadratic f = RandomQuadratic(12, 100.0, seed);
+    const Eigen::VectorXd expected = f.a.ldlt().solve(f.b);
+    LbfgsOptions o;
+    o.function_tolerance = 0.0;
+    o.gradient_tolerance = 1e-7;  // |x - x*| <= |g| / lambda_min = sqrt(12) 1e-7.
+    o.parameter_tolerance = 0.0;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(12);
+    const LbfgsSummary s = MinimizeLbfgs(f, o, x.data());
+    EXPECT_EQ(s.termination, LbfgsTermination::kConverged) << s.message;
+    EXPECT_LT((x - expected).norm(), std::sqrt(12.0) * 1e-7) << "seed " << seed;
+    EXPECT_NEAR(s.final_cost, -0.5 * f.b.dot(expected), 1e-12 * std::abs(s.final_cost));
+    // The curvature pairs are what makes it fast: with one pair the same
+    // search takes well over twice the iterations.
+    LbfgsOptions one_pair = o;
+    one_pair.rank = 1;
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(12);
+    const LbfgsSummary slow = MinimizeLbfgs(f, one_pair, y.data());
+    EXPECT_GT(slow.iterations, 2 * s.iterations) << "seed " << seed;
+  }
+}
+
+TEST(LbfgsMinimizerTest, ReachesRosenbrocksMinimumWithWolfeSteps) {
+  Rosenbrock f;
+  LbfgsOptions o;
+  o.function_tolerance = 1e-20;
+  o.gradient_tolerance = 1e-9;
+  o.rank = 6;
+  double x[2] = {-1.2, 1.0};
+  const LbfgsSummary s = MinimizeLbfgs(f, o, x);
+  EXPECT_EQ(s.termination, LbfgsTermination::kConverged) << s.message;
+  EXPECT_NEAR(x[0], 1.0, 1e-6);
+  EXPECT_NEAR(x[1], 1.0, 1e-6);
+  EXPECT_EQ(s.evaluations, static_cast<int>(f.calls.size()));
+  EXPECT_LT(s.iterations, 60);
+  // The cost never rises from one accepted point to the next: the final cost
+  // is the smallest seen, and it is below the start's by the whole descent.
+  double smallest = HUGE_VAL;
+  for (const auto& c : f.calls) smallest = std::min(smallest, c[2]);
+  EXPECT_DOUBLE_EQ(s.final_cost, smallest);
+  EXPECT_DOUBLE_EQ(s.initial_cost, f.calls.front()[2]);
+}
+
+// A function that records, for each accepted step, the values the Wolfe
+// conditions compare: it is a quadratic plus a quartic, so that steps of 1
+// are not always acceptable.
+struct Quartic : public ceres::FirstOrderFunction {
+  Quadratic q;
+  bool Evaluate(const double* x, double* cost, double* gradient) const override {
+    q.Evaluate(x, cost, gradient);
+    const int n = q.NumParameters();
+    for (int i = 0; i < n; ++i) {
+      *cost += 0.25 * std::pow(x[i], 4);
+      gradient[i] += std::pow(x[i], 3);
+    }
+    return true;
+  }
+  int NumParameters() const override { return q.NumParameters(); }
+};
+
+TEST(LbfgsMinimizerTest, AcceptedStepsSatisfyTheStrongWolfeConditions) {
+  Quartic f;
+  f.q = RandomQuadratic(8, 30.0, 7);
+  f.q.b *= 5.0;
+  LbfgsOptions o;
+  o.function_tolerance = 0.0;
+  o.max_iterations = 1;  // One step at a time (along -g: the memory starts empty).
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(8, 2.0);
+  int steps = 0, searched = 0;
+  for (int k = 0; k < 30; ++k) {
+    Eigen::VectorXd g0(8), g1(8);
+    double f0, f1;
+    f.Evaluate(x.data(), &f0, g0.data());
+    const Eigen::VectorXd d = -g0;
+    const Eigen::VectorXd before = x;
+    const LbfgsSummary s = MinimizeLbfgs(f, o, x.data());
+    if (s.iterations == 0) break;
+    ++steps;
+    if (s.evaluations > 2) ++searched;  // More than the start and a unit step.
+    // x moved along d by some step alpha > 0.
+    const double alpha = (x - before).dot(d) / d.squaredNorm();
+    EXPECT_GT(alpha, 0.0);
+    EXPECT_LT((x - before - alpha * d).norm(), 1e-9 * (1.0 + (x - before).norm()));
+    f.Evaluate(x.data(), &f1, g1.data());
+    EXPECT_DOUBLE_EQ(s.final_cost, f1);
+    EXPECT_LE(f1, f0 + o.sufficient_decrease * alpha * g0.dot(d));
+    EXPECT_LE(std::abs(g1.dot(d)), -o.curvature * g0.dot(d));
+  }
+  EXPECT_GT(steps, 5);
+  EXPECT_GT(searched, 2);  // The bracketing and zoom phases were exercised.
+}
+
+TEST(LbfgsMinimizerTest, TwoLoopProductMatchesTheDenseBfgsRecursion) {
+  const int n = 6;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  const Quadratic f = RandomQuadratic(n, 10.0, 11);
+  LbfgsMemory memory(n, 3);
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> pairs;
+  for (int k = 0; k < 5; ++k) {  // Five pairs into a memory of three.
+    Eigen::VectorXd s(n);
+    for (int i = 0; i < n; ++i) s[i] = normal(rng);
+    const Eigen::VectorXd y = f.a * s;  // Positive curvature.
+    ASSERT_TRUE(memory.Add(s, y));
+    pairs.emplace_back(s, y);
+  }
+  EXPECT_EQ(memory.size(), 3);
+  // H = V^T H V + rho s s^T over the three newest pairs, from gamma I.
+  const auto& newest = pairs.back();
+  Eigen::MatrixXd h = Eigen::MatrixXd::Identity(n, n) * newest.first.dot(newest.second) /
+                      newest.second.squaredNorm();
+  for (int k = 2; k < 5; ++k) {
+    const auto& [s, y] = pairs[k];
+    const double rho = 1.0 / s.dot(y);
+    const Eigen::MatrixXd v = Eigen::MatrixXd::Identity(n, n) - rho * y * s.transpose();
+    h = v.transpose() * h * v + rho * s * s.transpose();
+  }
+  Eigen::VectorXd g(n), d(n);
+  for (int i = 0; i < n; ++i) g[i] = normal(rng);
+  memory.Direction(g, &d);
+  EXPECT_LT((d + h * g).norm(), 1e-10 * (h * g).norm());
+  // A pair without positive curvature is refused and changes nothing.
+  EXPECT_FALSE(memory.Add(pairs[0].first, -pairs[0].second));
+  EXPECT_EQ(memory.size(), 3);
+  Eigen::VectorXd again(n);
+  memory.Direction(g, &again);
+  EXPECT_EQ((again - d).norm(), 0.0);
+}
+
+// 1/2 |x - 3|^2 that fails (returns false) beyond x = 1: the minimizer must
+// stay inside and end at the wall's side, not at a failed point.
+struct Walled : public ceres::FirstOrderFunction {
+  bool Evaluate(const double* x, double* cost, double* gradient) const override {
+    if (x[0] > 1.0) return false;
+    *cost = 0.5 * (x[0] - 3.0) * (x[0] - 3.0);
+    gradient[0] = x[0] - 3.0;
+    return true;
+  }
+  int NumParameters() const override { return 1; }
+};
+
+TEST(LbfgsMinimizerTest, StaysWhereTheFunctionIsDefined) {
+  Walled f;
+  LbfgsOptions o;
+  double x = 0.0;
+  const LbfgsSummary s = MinimizeLbfgs(f, o, &x);
+  EXPECT_LE(x, 1.0);
+  EXPECT_GT(x, 0.9);
+  EXPECT_NEAR(s.final_cost, 0.5 * (x - 3.0) * (x - 3.0), 1e-12);
+  EXPECT_NE(s.termination, LbfgsTermination::kFailure);
+
+  double outside = 2.0;
+  const LbfgsSummary failed = MinimizeLbfgs(f, o, &outside);
+  EXPECT_EQ(failed.termination, LbfgsTermination::kFailure);
+  EXPECT_EQ(outside, 2.0);
+  EXPECT_EQ(failed.iterations, 0);
+}
+
+}  // namespace
+}  // namespace eva::internal
