@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -48,13 +49,13 @@ Quadratic RandomQuadratic(int n, double condition, unsigned seed) {
 // Rosenbrock's function, whose minimum is at (1, 1) with f = 0; it records
 // every point at which it was evaluated.
 struct Rosenbrock : public ceres::FirstOrderFunction {
-  mutable std::vector<std::array<double, 4>> calls;  // x, y, f, unused.
+  mutable std::vector<std::array<double, 3>> calls;  // x, y, f.
   bool Evaluate(const double* p, double* cost, double* gradient) const override {
     const double x = p[0], y = p[1];
     *cost = (1.0 - x) * (1.0 - x) + 100.0 * (y - x * x) * (y - x * x);
     gradient[0] = -2.0 * (1.0 - x) - 400.0 * x * (y - x * x);
     gradient[1] = 200.0 * (y - x * x);
-    calls.push_back({x, y, *cost, 0.0});
+    calls.push_back({x, y, *cost});
     return true;
   }
   int NumParameters() const override { return 2; }
@@ -104,9 +105,8 @@ TEST(LbfgsMinimizerTest, ReachesRosenbrocksMinimumWithWolfeSteps) {
   EXPECT_DOUBLE_EQ(s.initial_cost, f.calls.front()[2]);
 }
 
-// A function that records, for each accepted step, the values the Wolfe
-// conditions compare: it is a quadratic plus a quartic, so that steps of 1
-// are not always acceptable.
+// A quadratic plus a quartic, so that the first trial step is not always
+// acceptable and the line search has to bracket and zoom.
 struct Quartic : public ceres::FirstOrderFunction {
   Quadratic q;
   bool Evaluate(const double* x, double* cost, double* gradient) const override {

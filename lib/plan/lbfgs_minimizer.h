@@ -4,11 +4,12 @@
 // The method is the textbook one (Nocedal & Wright, Numerical Optimization,
 // 2nd ed.): the two-loop recursion of Alg. 7.4 with H0 = (s^T y / y^T y) I
 // from the newest pair; the line search of Alg. 3.5 and 3.6, trial steps by
-// safeguarded cubic interpolation (eq. 3.59). Its settings and rules are
-// those of Ceres' GradientProblemSolver with LBFGS and a Wolfe line search,
-// which eva used before: the same defaults, the same first trial step
-// (1 / max|g| without curvature pairs, else eq. 3.60, at most 1), the same
-// stopping tests (an iteration changing the cost by at most
+// safeguarded cubic interpolation (eq. 3.59), zoom trials kept a tenth of
+// the bracket inside it. Its rules follow Ceres' GradientProblemSolver with
+// LBFGS and a Wolfe line search, which eva used before: the same Wolfe
+// constants (c1 1e-4, c2 0.9, expansion up to 10x, 20 trials), the same
+// first trial step (1 / max|g| without curvature pairs, else eq. 3.60, at
+// most 1), the same stopping tests (an iteration changing the cost by at most
 // function_tolerance times the cost, the gradient's max norm at most
 // gradient_tolerance, or a step at most parameter_tolerance relative to x).
 //
@@ -24,7 +25,6 @@
 
 #include <Eigen/Core>
 #include <string>
-#include <vector>
 
 namespace eva::internal {
 
