@@ -23,9 +23,10 @@ AxisCell LocateAxis(double u, int n) {
   return c;
 }
 
-// Catmull-Rom weights for samples at offsets -1, 0, 1, 2 and their first and
-// second derivatives with respect to t.
+// Catmull-Rom weights for samples at offsets -1, 0, 1, 2 and, when asked
+// for (AddDerivatives), their first and second derivatives with respect to t.
 struct CubicWeights {
+  double t = 0.0;
   double w[4], dw[4], ddw[4];
 };
 
@@ -33,19 +34,25 @@ inline CubicWeights CatmullRom(double t) {
   const double t2 = t * t;
   const double t3 = t2 * t;
   CubicWeights k;
+  k.t = t;
   k.w[0] = 0.5 * (-t3 + 2.0 * t2 - t);
   k.w[1] = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0);
   k.w[2] = 0.5 * (-3.0 * t3 + 4.0 * t2 + t);
   k.w[3] = 0.5 * (t3 - t2);
-  k.dw[0] = 0.5 * (-3.0 * t2 + 4.0 * t - 1.0);
-  k.dw[1] = 0.5 * (9.0 * t2 - 10.0 * t);
-  k.dw[2] = 0.5 * (-9.0 * t2 + 8.0 * t + 1.0);
-  k.dw[3] = 0.5 * (3.0 * t2 - 2.0 * t);
-  k.ddw[0] = -3.0 * t + 2.0;
-  k.ddw[1] = 9.0 * t - 5.0;
-  k.ddw[2] = -9.0 * t + 4.0;
-  k.ddw[3] = 3.0 * t - 1.0;
   return k;
+}
+
+inline void AddDerivatives(CubicWeights* k) {
+  const double t = k->t;
+  const double t2 = t * t;
+  k->dw[0] = 0.5 * (-3.0 * t2 + 4.0 * t - 1.0);
+  k->dw[1] = 0.5 * (9.0 * t2 - 10.0 * t);
+  k->dw[2] = 0.5 * (-9.0 * t2 + 8.0 * t + 1.0);
+  k->dw[3] = 0.5 * (3.0 * t2 - 2.0 * t);
+  k->ddw[0] = -3.0 * t + 2.0;
+  k->ddw[1] = 9.0 * t - 5.0;
+  k->ddw[2] = -9.0 * t + 4.0;
+  k->ddw[3] = 3.0 * t - 1.0;
 }
 
 // The 4 x 4 x 4 samples around u (voxel-centre units, on the grid) and their
@@ -124,8 +131,8 @@ DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m,
 DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u,
                                                   double derivatives_below_m) const {
   const float* f = esdf_->values().data();
-  const TricubicStencil k = Stencil(esdf_->spec(), u);
-  const CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
+  TricubicStencil k = Stencil(esdf_->spec(), u);
+  CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
   const int64_t *ox = k.ox, *oy = k.oy, *oz = k.oz;
   DistanceSample s;
   s.gradient.setZero();
@@ -154,6 +161,9 @@ DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u,
     s.distance_m = v;
     if (!(v < derivatives_below_m)) return s;
   }
+  AddDerivatives(&wx);
+  AddDerivatives(&wy);
+  AddDerivatives(&wz);
   double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hyy = 0, hzz = 0, hxy = 0, hxz = 0, hyz = 0;
   for (int c = 0; c < 4; ++c) {
     double b00 = 0, b01 = 0, b02 = 0, b10 = 0, b11 = 0, b20 = 0;  // b[x order][y order]

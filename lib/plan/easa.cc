@@ -10,9 +10,15 @@ double EasaRiskWeight(double beta, double alpha) {
   return x > 0.0 ? 2.0 * std::exp(-x) / (1.0 + std::exp(-x)) : 2.0 / (1.0 + std::exp(x));
 }
 
+namespace {
+
+// d eta / d beta from eta itself.
+double RiskWeightDerivative(double eta, double alpha) { return -alpha * eta * (1.0 - 0.5 * eta); }
+
+}  // namespace
+
 double EasaRiskWeightDerivative(double beta, double alpha) {
-  const double eta = EasaRiskWeight(beta, alpha);
-  return -alpha * eta * (1.0 - 0.5 * eta);
+  return RiskWeightDerivative(EasaRiskWeight(beta, alpha), alpha);
 }
 
 EasaValue EvaluateEasa(const DistanceSample& field, const Eigen::Vector3d& v,
@@ -31,7 +37,7 @@ EasaValue EvaluateEasa(const DistanceSample& field, const Eigen::Vector3d& v,
   out.residual = sqrt_eta * h * excess;
 
   // d sqrt(eta) / d beta = (d eta / d beta) / (2 sqrt(eta)).
-  const double dsqrt_eta = EasaRiskWeightDerivative(out.beta, q.alpha) / (2.0 * sqrt_eta);
+  const double dsqrt_eta = RiskWeightDerivative(out.eta, q.alpha) / (2.0 * sqrt_eta);
   const Eigen::Matrix3d& hess = field.hessian;
   const Eigen::Vector3d dbeta_dv = g / (speed * gnorm) - out.beta * v / (speed * speed);
   const Eigen::Vector3d dbeta_dp =

@@ -56,7 +56,14 @@ MpccEasaResidual::MpccEasaResidual(const MemoizedField* esdf, const EasaParamete
       sqrt_weight_(std::sqrt(weight)) {}
 
 bool MpccEasaResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const {
-  const EasaValue e = EvaluateEasa(esdf_->At(knot.p.head<3>()), knot.v.head<3>(), parameters_);
+  const DistanceSample& field = esdf_->At(knot.p.head<3>());
+  // Beyond the threshold the residual and its derivatives are zero whatever
+  // eta is (EvaluateEasa returns the same); most knots are there.
+  if (!(field.distance_m < parameters_.distance_threshold_m)) {
+    r[0] = 0.0;
+    return true;
+  }
+  const EasaValue e = EvaluateEasa(field, knot.v.head<3>(), parameters_);
   r[0] = sqrt_weight_ * e.residual;
   if (d != nullptr) {
     d->block<1, 3>(0, 0) = sqrt_weight_ * e.d_position.transpose();
