@@ -23,6 +23,18 @@ struct MpccKnot {
   Eigen::Vector4d p, v, a;  // (x, y, z, theta) and their derivatives.
 };
 
+// The state of all four channels at a knot from its control points c_{i-1},
+// c_i, c_{i+1}: the formulas of jerk_bspline.h as products with the
+// precomputed weights (no divisions in the objective's inner loop).
+inline MpccKnot KnotAt(const KnotWeights& w, const Eigen::Vector4d& c_prev,
+                       const Eigen::Vector4d& c, const Eigen::Vector4d& c_next) {
+  MpccKnot k;
+  k.p = w.p[0] * c_prev + w.p[1] * c + w.p[2] * c_next;
+  k.v = w.v[0] * c_prev + w.v[2] * c_next;  // w.v[1] is zero.
+  k.a = w.a[0] * c_prev + w.a[1] * c + w.a[2] * c_next;
+  return k;
+}
+
 // The terms of one knot seen through one interface, so that an evaluator can
 // compute the knot's state once for all of them and apply the chain rule once
 // (mpcc_objective.h).
@@ -43,7 +55,7 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
   // The terms write it in place: into the evaluator's buffer or a local.
   using StateJacobianMap = Eigen::Map<StateJacobian>;
 
-  explicit KnotResidual(double dt_s) : weights_(dt_s), dt_s_(dt_s) {}
+  explicit KnotResidual(double dt_s) : weights_(dt_s) {}
 
   // The term at a knot given directly by its state (for other
   // parameterizations of the same objective, e.g. condensed jerk inputs).
@@ -64,14 +76,9 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const final {
-    MpccKnot knot;
-    for (int c = 0; c < 4; ++c) {
-      const KnotState s =
-          KnotFromControlPoints(parameters[0][c], parameters[1][c], parameters[2][c], dt_s_);
-      knot.p[c] = s.p;
-      knot.v[c] = s.v;
-      knot.a[c] = s.a;
-    }
+    using Point = Eigen::Map<const Eigen::Vector4d>;
+    const MpccKnot knot =
+        KnotAt(weights_, Point(parameters[0]), Point(parameters[1]), Point(parameters[2]));
     StateJacobian d_state = StateJacobian::Zero();
     StateJacobianMap d(d_state.data());
     const bool want_jacobians = jacobians != nullptr;
@@ -95,7 +102,6 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
 
  private:
   KnotWeights weights_;
-  double dt_s_;
 };
 
 }  // namespace eva::internal

@@ -70,14 +70,7 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
   for (const std::vector<KnotBlock>& blocks : knots_) {
     if (blocks.empty()) continue;
     const int first = blocks.front().first_control_point;
-    MpccKnot knot;
-    for (int c = 0; c < 4; ++c) {
-      const KnotState s =
-          KnotFromControlPoints(cp[first][c], cp[first + 1][c], cp[first + 2][c], dt_s_);
-      knot.p[c] = s.p;
-      knot.v[c] = s.v;
-      knot.a[c] = s.a;
-    }
+    const MpccKnot knot = KnotAt(weights_, cp[first], cp[first + 1], cp[first + 2]);
     Eigen::Matrix<double, 12, 1> d_state = Eigen::Matrix<double, 12, 1>::Zero();
     for (const KnotBlock& block : blocks) {
       const int m = block.term->knot_residuals();
@@ -107,11 +100,9 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
   MpccJerkLimitResidual::JerkJacobian d_jerk;
   for (const JerkBlock& block : jerk_blocks_) {
     const int first = block.first_control_point;
-    Eigen::Vector3d jerk;
-    for (int k = 0; k < 3; ++k) {
-      jerk[k] = JerkFromControlPoints(cp[first][k], cp[first + 1][k], cp[first + 2][k],
-                                      cp[first + 3][k], dt_s_);
-    }
+    const Eigen::Vector3d jerk = (coefficient[0] * cp[first] + coefficient[1] * cp[first + 1] +
+                                  coefficient[2] * cp[first + 2] + coefficient[3] * cp[first + 3])
+                                     .head<3>();
     block.term->EvaluateAtJerk(jerk, r, gradient != nullptr ? &d_jerk : nullptr);
     const double sum = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
     if (!std::isfinite(sum)) return false;

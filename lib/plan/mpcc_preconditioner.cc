@@ -44,13 +44,15 @@ Eigen::MatrixXd MpccPreconditioner::ChannelMatrix(const HighLevelMpccOptions& o,
 }
 
 MpccPreconditioner::MpccPreconditioner(const HighLevelMpccOptions& o, double reference_speed_mps)
-    : n_(o.horizon), factor_(o.horizon) {
+    : n_(o.horizon), factor_(o.horizon), inverse_diagonal_(o.horizon) {
   for (int c = 0; c < 4; ++c) {
     const Eigen::LLT<Eigen::MatrixXd> llt(ChannelMatrix(o, reference_speed_mps, c));
     if (llt.info() != Eigen::Success) throw Error("High-level MPCC: singular preconditioner");
     const Eigen::MatrixXd l = llt.matrixL();
-    for (int k = 0; k < n_; ++k)
+    for (int k = 0; k < n_; ++k) {
       for (int j = 0; j <= kBand; ++j) factor_[k][j][c] = k - j >= 0 ? l(k, k - j) : 0.0;
+      inverse_diagonal_[k][c] = 1.0 / l(k, k);
+    }
   }
 }
 
@@ -70,7 +72,7 @@ void MpccPreconditioner::SolveTransposed(double* z) const {
     Eigen::Map<Eigen::Vector4d> zk(z + 4 * k);
     for (int j = 1; j <= kBand && k + j < n_; ++j)
       zk -= factor_[k + j][j].cwiseProduct(Eigen::Map<const Eigen::Vector4d>(z + 4 * (k + j)));
-    zk = zk.cwiseQuotient(factor_[k][0]);
+    zk = zk.cwiseProduct(inverse_diagonal_[k]);
   }
 }
 
@@ -79,7 +81,7 @@ void MpccPreconditioner::Solve(double* g) const {
     Eigen::Map<Eigen::Vector4d> gk(g + 4 * k);
     for (int j = 1; j <= kBand && k - j >= 0; ++j)
       gk -= factor_[k][j].cwiseProduct(Eigen::Map<const Eigen::Vector4d>(g + 4 * (k - j)));
-    gk = gk.cwiseQuotient(factor_[k][0]);
+    gk = gk.cwiseProduct(inverse_diagonal_[k]);
   }
 }
 

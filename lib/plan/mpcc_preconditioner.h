@@ -52,6 +52,7 @@ class MpccPreconditioner {
   int n_;
   // factor_[k][j]: L(k, k - j) for the four channels, j = 0 .. kBand.
   std::vector<std::array<Eigen::Vector4d, kBand + 1>> factor_;
+  std::vector<Eigen::Vector4d> inverse_diagonal_;  // 1 / L(k, k): products, not divisions.
 };
 
 }  // namespace eva::internal

@@ -58,7 +58,7 @@ MpccEasaResidual::MpccEasaResidual(const MemoizedField* esdf, const EasaParamete
 bool MpccEasaResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const {
   const DistanceSample& field = esdf_->At(knot.p.head<3>());
   // Beyond the threshold the residual and its derivatives are zero whatever
-  // eta is (EvaluateEasa returns the same); most knots are there.
+  // eta is (EvaluateEasa returns the same), so eta is not computed there.
   if (!(field.distance_m < parameters_.distance_threshold_m)) {
     r[0] = 0.0;
     return true;
