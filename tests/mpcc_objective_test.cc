@@ -84,5 +84,27 @@ TEST_F(MpccObjectiveTest, GradientMatchesCentralDifferences) {
   }
 }
 
+// Sensing updates the map in place between solves; the knots remember the
+// field at their last positions, so the objective must forget it before a
+// solve (HighLevelMpcc does) or a knot that has not moved sees the old map.
+TEST_F(MpccObjectiveTest, ForgettingTheFieldSeesAMapUpdatedInPlace) {
+  MpccObjective objective(&field_, &reference_, options_);
+  double before[kNumTerms], after[kNumTerms], fresh[kNumTerms];
+  ASSERT_TRUE(objective.Evaluate(points_, nullptr, before));
+  // Obstacles all along the first half of the reference.
+  OccupancyGrid grid = grid_;
+  for (int64_t i = 0; i < grid.spec().NumVoxels(); ++i) {
+    const Eigen::Vector3d c = grid.spec().Centre(grid.spec().VoxelOfIndex(i));
+    for (int k = 0; k < 30; ++k)
+      if ((c - reference_.knots()[k]).norm() < 0.3) grid.SetOccupied(i);
+  }
+  esdf_ = Esdf::Compute(grid);  // field_ interpolates the new values.
+  objective.ForgetField();
+  ASSERT_TRUE(objective.Evaluate(points_, nullptr, after));
+  ASSERT_TRUE(MpccObjective(&field_, &reference_, options_).Evaluate(points_, nullptr, fresh));
+  for (int t = 0; t < kNumTerms; ++t) EXPECT_EQ(after[t], fresh[t]) << "term " << t;
+  EXPECT_GT(after[kCollision], 2.0 * before[kCollision]);  // 9.9 before, 65.5 after.
+}
+
 }  // namespace
 }  // namespace eva::internal

@@ -57,6 +57,10 @@ MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTraje
   }
 }
 
+void MpccObjective::ForgetField() {
+  for (const auto& field : fields_) field->Forget();
+}
+
 bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
                              std::vector<Eigen::Vector4d>* gradient,
                              double terms[kNumTerms]) const {
@@ -74,12 +78,18 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
     Eigen::Matrix<double, 12, 1> d_state = Eigen::Matrix<double, 12, 1>::Zero();
     for (const KnotBlock& block : blocks) {
       const int m = block.term->knot_residuals();
-      if (!block.term->EvaluateAtKnot(knot, r, gradient != nullptr ? jac : nullptr)) return false;
+      // The limits are inactive at most knots: their residuals first, and
+      // their Jacobian (7 x 12, zeroed on every call) only where one is not
+      // zero. The residuals are the same either way.
+      const bool probe = gradient != nullptr && block.kind == kFeasibility;
+      const bool want_jacobian = gradient != nullptr && !probe;
+      if (!block.term->EvaluateAtKnot(knot, r, want_jacobian ? jac : nullptr)) return false;
       double sum = 0.0;
       for (int k = 0; k < m; ++k) sum += r[k] * r[k];
       if (!std::isfinite(sum)) return false;
       if (terms != nullptr) terms[block.kind] += sum;
       if (gradient == nullptr || sum == 0.0) continue;
+      if (probe && !block.term->EvaluateAtKnot(knot, r, jac)) return false;
       // d_state += 2 J^T r, row by row (J is m x 12, row-major; m <= 7).
       for (int k = 0; k < m; ++k) {
         if (r[k] == 0.0) continue;

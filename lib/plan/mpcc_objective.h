@@ -37,6 +37,11 @@ class MpccObjective {
   bool Evaluate(const std::vector<Eigen::Vector4d>& control_points,
                 std::vector<Eigen::Vector4d>* gradient, double terms[kNumTerms]) const;
 
+  // Drops what the knots remember of the field (MemoizedField::Forget): to
+  // be called before a solve, since the field may have changed in place
+  // (sensing updates it between solves).
+  void ForgetField();
+
  private:
   struct Block {
     std::unique_ptr<ceres::CostFunction> cost;

@@ -12,12 +12,11 @@ MpccTrackingResidual::MpccTrackingResidual(const ReferenceTrajectory* reference,
 
 bool MpccTrackingResidual::EvaluateKnot(const MpccKnot& knot, double* r,
                                         StateJacobianMap* d) const {
-  const double theta = knot.p[3];
-  const Eigen::Vector3d e = knot.p.head<3>() - reference_->Position(theta);
-  Eigen::Map<Eigen::Vector3d>(r, 3) = sqrt_weight_ * e;
+  const ReferenceTrajectory::Point rho = reference_->At(knot.p[3]);
+  Eigen::Map<Eigen::Vector3d>(r, 3) = sqrt_weight_ * (knot.p.head<3>() - rho.position_m);
   if (d != nullptr) {
     d->block<3, 3>(0, 0) = sqrt_weight_ * Eigen::Matrix3d::Identity();
-    d->block<3, 1>(0, 3) = -sqrt_weight_ * reference_->Derivative(theta);
+    d->block<3, 1>(0, 3) = -sqrt_weight_ * rho.derivative_mps;
   }
   return true;
 }

@@ -38,6 +38,9 @@ namespace eva::internal {
 // blocks of one knot query the same point one after the other, so each knot
 // owns one of these and the field is interpolated once per knot and
 // evaluation. Not thread-safe (the MPCC evaluates its blocks in one thread).
+// Forget() must be called when the field may have changed in place: a knot
+// at exactly the position it had before (a vehicle holding still) would
+// otherwise see the old field.
 class MemoizedField {
  public:
   // `derivatives_below_m`: the farthest distance at which a term using the
@@ -52,6 +55,7 @@ class MemoizedField {
     }
     return sample_;
   }
+  void Forget() { position_ = Eigen::Vector3d::Constant(std::nan("")); }
 
  private:
   const EsdfInterpolator* field_;

@@ -14,19 +14,22 @@ ReferenceTrajectory::ReferenceTrajectory(std::vector<Eigen::Vector3d> knots_m, d
     throw Error("reference trajectory: dt must be positive");
 }
 
-Eigen::Vector3d ReferenceTrajectory::Position(double theta_s) const {
-  if (knots_.size() == 1 || !(theta_s > 0.0)) return knots_.front();
-  if (theta_s >= duration_s()) return knots_.back();
+ReferenceTrajectory::Point ReferenceTrajectory::At(double theta_s) const {
+  Point point{knots_.front(), Eigen::Vector3d::Zero()};
+  if (knots_.size() == 1 || !(theta_s >= 0.0 && theta_s <= duration_s())) {
+    if (theta_s > duration_s()) point.position_m = knots_.back();
+    return point;
+  }
   const double u = theta_s / dt_s_;
   const size_t i = std::min(static_cast<size_t>(u), knots_.size() - 2);
-  const double t = u - static_cast<double>(i);
-  return knots_[i] + t * (knots_[i + 1] - knots_[i]);
-}
-
-Eigen::Vector3d ReferenceTrajectory::Derivative(double theta_s) const {
-  if (knots_.size() == 1 || theta_s < 0.0 || theta_s > duration_s()) return Eigen::Vector3d::Zero();
-  const size_t i = std::min(static_cast<size_t>(theta_s / dt_s_), knots_.size() - 2);
-  return (knots_[i + 1] - knots_[i]) / dt_s_;
+  const Eigen::Vector3d step = knots_[i + 1] - knots_[i];
+  point.derivative_mps = step / dt_s_;
+  if (theta_s == duration_s()) {
+    point.position_m = knots_.back();  // Exactly, not by interpolation.
+  } else if (theta_s > 0.0) {
+    point.position_m = knots_[i] + (u - static_cast<double>(i)) * step;
+  }
+  return point;
 }
 
 double ReferenceTrajectory::LengthM() const {

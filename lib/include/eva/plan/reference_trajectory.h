@@ -26,10 +26,16 @@ class ReferenceTrajectory {
   double duration_s() const { return dt_s_ * (static_cast<double>(knots_.size()) - 1.0); }
   int horizon() const { return static_cast<int>(knots_.size()) - 1; }  // M.
 
-  Eigen::Vector3d Position(double theta_s) const;
+  Eigen::Vector3d Position(double theta_s) const { return At(theta_s).position_m; }
   // d rho / d theta (m/s): the input of the segment containing theta (the
   // segment to the right at a knot, the last one at the end).
-  Eigen::Vector3d Derivative(double theta_s) const;
+  Eigen::Vector3d Derivative(double theta_s) const { return At(theta_s).derivative_mps; }
+  // Both with one segment lookup (a NaN theta gives the first knot and a
+  // zero derivative).
+  struct Point {
+    Eigen::Vector3d position_m, derivative_mps;
+  };
+  Point At(double theta_s) const;
   double LengthM() const;
 
  private:
