@@ -154,6 +154,16 @@ TEST(ReferenceTrajectoryTest, IsTheFirstOrderModelsTrajectory) {
   EXPECT_EQ(r.Position(-1.0), Eigen::Vector3d(0, 0, 0));
   EXPECT_EQ(r.Position(5.0), Eigen::Vector3d(0.1, 0.2, 0));
   EXPECT_EQ(r.Derivative(5.0), Eigen::Vector3d::Zero());
+  // At the knots: the segment to the right, the last one at the end, where
+  // the position is the last knot exactly.
+  EXPECT_TRUE(r.Derivative(0.05).isApprox(Eigen::Vector3d(0, 4.0, 0)));
+  EXPECT_TRUE(r.Derivative(0.1).isApprox(Eigen::Vector3d(0, 4.0, 0)));
+  EXPECT_EQ(r.Position(0.1), Eigen::Vector3d(0.1, 0.2, 0));
+  EXPECT_TRUE(r.Derivative(0.0).isApprox(Eigen::Vector3d(2.0, 0, 0)));
+  EXPECT_EQ(r.Derivative(-1.0), Eigen::Vector3d::Zero());
+  const ReferenceTrajectory::Point nan = r.At(std::nan(""));
+  EXPECT_EQ(nan.position_m, Eigen::Vector3d(0, 0, 0));
+  EXPECT_EQ(nan.derivative_mps, Eigen::Vector3d::Zero());
   EXPECT_NEAR(r.LengthM(), 0.3, 1e-12);
   EXPECT_THROW(ReferenceTrajectory({}, 0.05), Error);
 }

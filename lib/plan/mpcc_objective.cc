@@ -78,7 +78,7 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
     Eigen::Matrix<double, 12, 1> d_state = Eigen::Matrix<double, 12, 1>::Zero();
     for (const KnotBlock& block : blocks) {
       const int m = block.term->knot_residuals();
-      // The limits are inactive at most knots: their residuals first, and
+      // The limits are inactive at many knots: their residuals first, and
       // their Jacobian (7 x 12, zeroed on every call) only where one is not
       // zero. The residuals are the same either way.
       const bool probe = gradient != nullptr && block.kind == kFeasibility;
