@@ -14,7 +14,7 @@ EasaParameters EasaParametersOf(const HighLevelMpccOptions& o) {
 
 MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTrajectory* reference,
                              const HighLevelMpccOptions& o)
-    : weights_(o.dt_s), dt_s_(o.dt_s) {
+    : weights_(o.dt_s), jerk_weights_(JerkWeights(o.dt_s)) {
   const double dt = o.dt_s;
   MpccLimits limits;
   limits.max_speed_mps = o.max_speed_mps;
@@ -106,20 +106,18 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
   }
   // The jerk limits: the jerk of each interval from its four control points,
   // the residuals on it, and the chain rule back.
-  const std::array<double, 4> coefficient = JerkWeights(dt_s_);
   MpccJerkLimitResidual::JerkJacobian d_jerk;
   for (const JerkBlock& block : jerk_blocks_) {
     const int first = block.first_control_point;
-    const Eigen::Vector3d jerk = (coefficient[0] * cp[first] + coefficient[1] * cp[first + 1] +
-                                  coefficient[2] * cp[first + 2] + coefficient[3] * cp[first + 3])
-                                     .head<3>();
+    const Eigen::Vector3d jerk =
+        IntervalJerk(jerk_weights_, cp[first], cp[first + 1], cp[first + 2], cp[first + 3]);
     block.term->EvaluateAtJerk(jerk, r, gradient != nullptr ? &d_jerk : nullptr);
     const double sum = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
     if (!std::isfinite(sum)) return false;
     if (terms != nullptr) terms[kFeasibility] += sum;
     if (gradient == nullptr || sum == 0.0) continue;
     const Eigen::Vector3d g = 2.0 * d_jerk.transpose() * Eigen::Map<const Eigen::Vector3d>(r);
-    for (int b = 0; b < 4; ++b) (*gradient)[first + b].head<3>() += coefficient[b] * g;
+    for (int b = 0; b < 4; ++b) (*gradient)[first + b].head<3>() += jerk_weights_[b] * g;
   }
   return true;
 }

@@ -65,7 +65,7 @@ class MpccObjective {
   };
   std::vector<JerkBlock> jerk_blocks_;
   KnotWeights weights_;
-  double dt_s_;
+  std::array<double, 4> jerk_weights_;  // JerkWeights(dt).
   int max_residuals_ = 0;
   // Scratch of Evaluate, kept to avoid allocating in the line search's loop
   // (so, like MemoizedField, one objective serves one thread).

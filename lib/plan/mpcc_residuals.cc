@@ -130,24 +130,22 @@ bool MpccKnotLimitResidual::EvaluateKnot(const MpccKnot& knot, double* r,
 }
 
 MpccJerkLimitResidual::MpccJerkLimitResidual(const MpccLimits& limits, double weight, double dt_s)
-    : limits_(limits), sqrt_weight_(std::sqrt(weight)), dt_s_(dt_s) {}
+    : limits_(limits), sqrt_weight_(std::sqrt(weight)), jerk_weights_(JerkWeights(dt_s)) {}
 
 bool MpccJerkLimitResidual::Evaluate(double const* const* parameters, double* residuals,
                                      double** jacobians) const {
-  Eigen::Vector3d jerk;
-  for (int k = 0; k < 3; ++k) {
-    jerk[k] = JerkFromControlPoints(parameters[0][k], parameters[1][k], parameters[2][k],
-                                    parameters[3][k], dt_s_);
-  }
+  using Point = Eigen::Map<const Eigen::Vector4d>;
+  const Eigen::Vector3d jerk =
+      IntervalJerk(jerk_weights_, Point(parameters[0]), Point(parameters[1]), Point(parameters[2]),
+                   Point(parameters[3]));
   JerkJacobian d_jerk;
   EvaluateAtJerk(jerk, residuals, jacobians != nullptr ? &d_jerk : nullptr);
   if (jacobians == nullptr) return true;
-  const std::array<double, 4> coefficient = JerkWeights(dt_s_);
   for (int b = 0; b < 4; ++b) {
     if (jacobians[b] == nullptr) continue;
     Eigen::Map<Eigen::Matrix<double, 3, 4, Eigen::RowMajor>> j(jacobians[b]);
     j.setZero();
-    j.leftCols<3>() = coefficient[b] * d_jerk;
+    j.leftCols<3>() = jerk_weights_[b] * d_jerk;
   }
   return true;
 }

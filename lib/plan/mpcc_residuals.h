@@ -25,6 +25,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 
 #include "eva/map/esdf_interpolator.h"
@@ -143,6 +144,15 @@ class MpccKnotLimitResidual : public KnotResidual<7> {
   double sqrt_weight_;
 };
 
+// The jerk (x, y, z) of the interval on control points c_{i-1} .. c_{i+2},
+// with `w` = JerkWeights(dt): how the objective and Evaluate below both
+// compute it.
+inline Eigen::Vector3d IntervalJerk(const std::array<double, 4>& w, const Eigen::Vector4d& c0,
+                                    const Eigen::Vector4d& c1, const Eigen::Vector4d& c2,
+                                    const Eigen::Vector4d& c3) {
+  return (w[0] * c0 + w[1] * c1 + w[2] * c2 + w[3] * c3).head<3>();
+}
+
 class MpccJerkLimitResidual : public ceres::SizedCostFunction<3, 4, 4, 4, 4> {
  public:
   using JerkJacobian = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
@@ -157,7 +167,7 @@ class MpccJerkLimitResidual : public ceres::SizedCostFunction<3, 4, 4, 4, 4> {
  private:
   MpccLimits limits_;
   double sqrt_weight_;
-  double dt_s_;
+  std::array<double, 4> jerk_weights_;  // JerkWeights(dt).
 };
 
 }  // namespace eva::internal
