@@ -16,6 +16,8 @@ add_executable(eva_cli
   ablate.cc
   bench.cc
   replan.cc
+  route_file.cc
+  log_reading.cc
 )
 set_target_properties(eva_cli PROPERTIES OUTPUT_NAME eva)
 target_compile_options(eva_cli PRIVATE ${EVA_WARNINGS})

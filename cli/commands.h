@@ -14,7 +14,7 @@ void AddMapQuery(CLI::App* parent);
 void AddMapSlice(CLI::App* parent);
 // Commands whose run can complete with a negative verdict set *exit_code (1).
 void AddPlanReference(CLI::App* parent, int* exit_code);
-void AddPlanLocal(CLI::App* parent);
+void AddPlanLocal(CLI::App* parent, int* exit_code);
 void AddFly(CLI::App* parent, int* exit_code);
 void AddCompare(CLI::App* parent);
 void AddAblate(CLI::App* parent);  // ablate and merge

@@ -15,6 +15,7 @@
 #include "eva/common/error.h"
 #include "eva/eval/trajectory_comparison.h"
 #include "eva/log/trajectory_io.h"
+#include "log_reading.h"
 #include "plots.h"
 
 namespace eva::cli {
@@ -29,6 +30,7 @@ struct CompareArguments {
   bool skip_bad_rows = false;
   std::string out;
   bool force = false, json = false, plot = false;
+  std::string plot_mode = "auto";
 };
 
 nlohmann::json StatsJson(const SampleStatistics& s) {
@@ -42,13 +44,7 @@ Trajectory Read(const std::string& path, const std::string& format, const std::s
   o.format = ParseTrajectoryFormat(format.empty() ? "auto" : format);
   o.topic = topic;
   o.skip_bad_rows = skip;
-  TrajectoryReadSummary s;
-  Trajectory t = ReadTrajectory(path, o, &s);
-  *info = {{"path", path},           {"format", s.format},
-           {"samples", t.size()},    {"duration_s", t.duration_s()},
-           {"bad_rows", s.bad_rows}, {"velocity", t.velocity_source}};
-  if (!s.topic.empty()) (*info)["topic"] = s.topic;
-  return t;
+  return ReadLogReporting(path, o, info);
 }
 
 int Run(CompareArguments args) {
@@ -116,7 +112,7 @@ int Run(CompareArguments args) {
                 c.axis_rmse_m.x(), c.axis_rmse_m.y(), c.axis_rmse_m.z(), c.association.matched(),
                 AlignmentModeName(args.options.alignment).c_str());
   }
-  if (args.plot) RunPlotScript("plot_compare.py", {args.out});
+  if (args.plot) RunPlotScript("plot_compare.py", {args.out, "--plot-mode", args.plot_mode});
   return 0;
 }
 
@@ -149,6 +145,7 @@ void AddCompare(CLI::App* parent) {
   cmd->add_flag("--force", args->force, "Overwrite existing results");
   cmd->add_flag("--json", args->json, "Print compare.json on stdout instead of the table");
   cmd->add_flag("--plot", args->plot, "Write DIR/plots/ (matplotlib)");
+  AddPlotModeOption(cmd, &args->plot_mode);
   cmd->callback([args]() { Run(*args); });
 }
 

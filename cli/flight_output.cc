@@ -37,6 +37,11 @@ nlohmann::json FlightSummaryJson(const FlightSummary& s) {
   j["reference_failures"] = s.reference_failures;
   j["plan_resets"] = s.plan_resets;
   j["revealed_voxels"] = s.revealed_voxels;
+  if (s.route_length_m > 0.0) {
+    j["route_length_m"] = s.route_length_m;
+    j["route_progress_m"] = s.route_progress_m;
+    j["route_coverage_m"] = s.route_coverage_m;
+  }
   j["sensing_ms"] = s.sensing_ms;
   j["reference_ms"] = s.reference_ms;
   j["sim_wall_s"] = s.sim_wall_s;

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   CLI::App* plan = app.add_subcommand("plan", "Plan with the EVA planner's layers");
   plan->require_subcommand(1);
   eva::cli::AddPlanReference(plan, &exit_code);
-  eva::cli::AddPlanLocal(plan);
+  eva::cli::AddPlanLocal(plan, &exit_code);
   eva::cli::AddFly(&app, &exit_code);
   eva::cli::AddCompare(&app);
   eva::cli::AddAblate(&app);

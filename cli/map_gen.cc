@@ -1,4 +1,4 @@
-// eva map gen forest|gate|ring|gap --out FILE.pcd: a seeded benchmark world,
+// eva map gen forest|gate|ring|gap|room --out FILE.pcd: a seeded benchmark world,
 // written as FILE.pcd and its scenario FILE.yaml.
 #include <filesystem>
 #include <iostream>
@@ -53,7 +53,7 @@ void AddMapGen(CLI::App* parent) {
   auto* cmd = parent->add_subcommand("gen", "Generate a seeded benchmark world (PCD + scenario)");
   auto args = std::make_shared<GenArguments>();
   MapGeneratorOptions& o = args->options;
-  cmd->add_option("kind", args->kind, "forest, gate, ring or gap")->required();
+  cmd->add_option("kind", args->kind, "forest, gate, ring, gap or room")->required();
   cmd->add_option("--out", args->out, "Output .pcd (the scenario goes beside it as .yaml)")
       ->required();
   cmd->add_option("--size", args->size, "World size X Y Z in metres (default 40 5 3)")->expected(3);

@@ -10,8 +10,6 @@
 namespace eva::cli {
 namespace {
 
-nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 void Run(const MapArguments& args, bool json) {
   const MapWithField m = LoadMapWithField(args);
   const MapLoadSummary& s = m.map.summary;
@@ -22,8 +20,9 @@ void Run(const MapArguments& args, bool json) {
   j["points"] = s.points;
   j["skipped_points"] = s.skipped_points;
   j["outside_bounds"] = s.outside_bounds;
-  j["bounds_min"] = Vec(spec.origin_m);
-  j["bounds_max"] = Vec(spec.MaxCorner());
+  j["bounds_min"] = Vec3Json(spec.origin_m);
+  j["bounds_max"] = Vec3Json(spec.MaxCorner());
+  j["bounds_source"] = s.bounds_source;
   j["resolution"] = spec.resolution_m;
   j["dims"] = {spec.dims.x(), spec.dims.y(), spec.dims.z()};
   j["voxels"] = spec.NumVoxels();
@@ -46,7 +45,7 @@ void Run(const MapArguments& args, bool json) {
             << "read             " << s.points << " " << unit << ", " << s.skipped_points
             << " non-finite skipped, " << s.outside_bounds << " outside the bounds\n"
             << "bounds           [" << spec.origin_m.transpose() << "] .. ["
-            << spec.MaxCorner().transpose() << "] m\n"
+            << spec.MaxCorner().transpose() << "] m (" << s.bounds_source << ")\n"
             << "grid             " << spec.DimsString() << " = " << spec.NumVoxels()
             << " voxels at " << spec.resolution_m << " m\n"
             << "occupied         " << s.occupied_before_inflation << " voxels, "

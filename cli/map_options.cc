@@ -1,5 +1,6 @@
 #include "map_options.h"
 
+#include <cstdio>
 #include <iostream>
 
 #include "eva/common/error.h"
@@ -26,6 +27,13 @@ void MapArguments::Register(CLI::App* app, bool positional) {
       ->capture_default_str();
 }
 
+void MapArguments::RegisterMargin(CLI::App* app) {
+  app->add_option("--margin", margin_m,
+                  "Without bounds, the grid holds the map's data and the start, goal, log or "
+                  "route with this margin around them (m)")
+      ->capture_default_str();
+}
+
 MapLoadOptions MapArguments::ToOptions() const {
   MapLoadOptions o;
   if (resolution_option != nullptr && resolution_option->count() > 0) o.resolution_m = resolution_m;
@@ -36,14 +44,41 @@ MapLoadOptions MapArguments::ToOptions() const {
   }
   o.fill_closed_meshes = fill;
   o.memory_budget_bytes = max_memory_gb * 1e9;
+  o.margin_m = margin_m;
   std::string error;
-  if (!o.IsValid(&error)) throw Error(error);
+  if (!o.IsValid(&error)) throw Error(path + ": " + error);
   return o;
 }
 
-MapWithField LoadMapWithField(const MapArguments& args) {
+nlohmann::json Vec3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+std::optional<OutsidePoint> FirstOutside(const std::vector<Eigen::Vector3d>& points,
+                                         const GridSpec& spec) {
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (spec.Contains(points[i])) continue;
+    const Eigen::Vector3d& p = points[i];
+    const Eigen::Vector3d lo = spec.origin_m, hi = spec.MaxCorner();
+    char sentence[240];
+    std::snprintf(sentence, sizeof(sentence),
+                  "(%.2f, %.2f, %.2f) lies outside [%.2f, %.2f] x [%.2f, %.2f] x [%.2f, %.2f]",
+                  p.x(), p.y(), p.z(), lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
+    return OutsidePoint{i, sentence};
+  }
+  return std::nullopt;
+}
+
+nlohmann::json MapBoundsJson(const LoadedMap& map) {
+  return {{"min", Vec3Json(map.grid.spec().origin_m)},
+          {"max", Vec3Json(map.grid.spec().MaxCorner())},
+          {"source", map.summary.bounds_source}};
+}
+
+MapWithField LoadMapWithField(const MapArguments& args,
+                              const std::vector<Eigen::Vector3d>& contain_points) {
   MapWithField m;
-  m.map = LoadMap(args.path, args.ToOptions());
+  MapLoadOptions options = args.ToOptions();
+  options.contain_points = contain_points;
+  m.map = LoadMap(args.path, options);
   std::cerr << "eva: loaded " << m.map.summary.path << " (" << m.map.summary.format << ", "
             << m.map.grid.spec().DimsString() << " voxels at " << m.map.grid.spec().resolution_m
             << " m)\n";

@@ -1,11 +1,19 @@
 // eva plan local: one High-level MPCC solve from a state on a reference.
 //   eva plan local --map MAP --reference reference.csv --state "px py pz vx vy vz ax ay az"
 //                  [--theta T] [--theta-rate R] [--no-easa] --out DIR
-// Writes DIR/horizon.csv (t, p, v, a, j, theta, theta rate, eta, ESDF) and
-// DIR/summary.json.
+// Without --theta the progress starts at the state's projection on the
+// reference (the nearest point; ties: the first along it), without
+// --theta-rate at the rate the state's velocity moves along the reference
+// there (as the closed loop starts a reference). Writes DIR/horizon.csv (t,
+// p, v, a, j, theta, theta rate, eta, ESDF) and DIR/summary.json. Exit 0
+// when the plan is usable: every knot outside the (inflated) obstacles and
+// its speed, acceleration and jerk within the limits up to
+// kLimitTolerance; 1 otherwise (the files are written either way).
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "commands.h"
@@ -18,12 +26,16 @@
 namespace eva::cli {
 namespace {
 
+// A plan within this fraction above a limit is within it: the limits are
+// penalties (mpcc_residuals.h), which leave small excesses.
+constexpr double kLimitTolerance = 0.05;
+
 struct LocalArguments {
   MapArguments map;
   std::string reference;
   double reference_dt_s = 0.05;
   std::vector<double> state;
-  double theta_s = 0.0, theta_rate = 0.0;
+  std::optional<double> theta_s, theta_rate;
   bool no_easa = false;
   HighLevelMpccOptions mpcc;
   std::string interpolation = "tricubic";
@@ -46,18 +58,31 @@ std::string HorizonCsv(const std::vector<MpccKnotSample>& knots) {
   return s.str();
 }
 
-void Run(LocalArguments args) {
+// The largest ratio of the plan's speed, acceleration and jerk to their
+// limits (per axis with per_axis_limits).
+double LimitRatio(const std::vector<MpccKnotSample>& horizon, const HighLevelMpccOptions& o) {
+  const auto size = [&](const Eigen::Vector3d& v) {
+    return o.per_axis_limits ? v.cwiseAbs().maxCoeff() : v.norm();
+  };
+  double ratio = 0.0;
+  for (const auto& k : horizon) {
+    ratio = std::max({ratio, size(k.velocity_mps) / o.max_speed_mps,
+                      size(k.acceleration_mps2) / o.max_acceleration_mps2,
+                      size(k.jerk_mps3) / o.max_jerk_mps3});
+  }
+  return ratio;
+}
+
+int Run(LocalArguments args) {
   if (args.map.path.empty()) throw Error("give --map MAP");
   if (args.state.size() != 9) throw Error("--state takes 9 numbers: px py pz vx vy vz ax ay az");
   MpccState initial;
   initial.position_m = {args.state[0], args.state[1], args.state[2]};
   initial.velocity_mps = {args.state[3], args.state[4], args.state[5]};
   initial.acceleration_mps2 = {args.state[6], args.state[7], args.state[8]};
-  initial.theta_s = args.theta_s;
-  initial.theta_rate = args.theta_rate;
   if (!initial.position_m.allFinite() || !initial.velocity_mps.allFinite() ||
-      !initial.acceleration_mps2.allFinite() || !std::isfinite(initial.theta_s) ||
-      !std::isfinite(initial.theta_rate)) {
+      !initial.acceleration_mps2.allFinite() || !std::isfinite(args.theta_s.value_or(0.0)) ||
+      !std::isfinite(args.theta_rate.value_or(0.0))) {
     throw Error("--state, --theta and --theta-rate must be finite numbers");
   }
   args.mpcc.use_easa = !args.no_easa;
@@ -65,9 +90,14 @@ void Run(LocalArguments args) {
   if (!args.mpcc.IsValid(&error)) throw Error(error);
   const Interpolation interpolation = ParseInterpolation(args.interpolation);
   const ReferenceTrajectory reference(ReadPointsCsv(args.reference), args.reference_dt_s);
+  initial.theta_s = args.theta_s.value_or(reference.Project(initial.position_m));
+  initial.theta_rate = args.theta_rate.value_or(std::min(
+      reference.ProgressRate(initial.theta_s, initial.velocity_mps), args.mpcc.max_progress_rate));
   CheckOutputDirectory(args.out, {"horizon.csv", "summary.json"}, args.force);
 
-  const MapWithField m = LoadMapWithField(args.map);
+  std::vector<Eigen::Vector3d> contain = reference.knots();
+  contain.push_back(initial.position_m);
+  const MapWithField m = LoadMapWithField(args.map, contain);
   if (!m.esdf.spec().Contains(initial.position_m))
     throw Error("the state's position lies outside the map");
   const EsdfInterpolator field(m.esdf, interpolation);
@@ -91,7 +121,14 @@ void Run(LocalArguments args) {
                 {"feasibility", s.feasibility_cost}};
   j["termination"] = s.termination;
   j["converged"] = s.converged;
+  const bool iteration_limit = !s.converged && s.iterations >= args.mpcc.max_iterations;
+  j["iteration_limit"] = iteration_limit;
   j["solve_ms"] = s.solve_ms;
+  j["theta"] = {{"initial", initial.theta_s},
+                {"initial_source", args.theta_s ? "given" : "projection"},
+                {"initial_rate", initial.theta_rate},
+                {"initial_rate_source", args.theta_rate ? "given" : "reference speed"},
+                {"final", horizon.empty() ? initial.theta_s : horizon.back().theta_s}};
   double min_distance = 1e9, max_speed = 0.0;
   for (const auto& k : horizon) {
     min_distance = std::min(min_distance, k.distance_m);
@@ -99,15 +136,40 @@ void Run(LocalArguments args) {
   }
   j["min_distance_m"] = min_distance;
   j["max_speed_mps"] = max_speed;
+  const double limit_ratio = LimitRatio(horizon, args.mpcc);
+  const bool collision_free = min_distance >= 0.0;
+  const bool within_limits = limit_ratio <= 1.0 + kLimitTolerance;
+  j["usable"] = {{"usable", collision_free && within_limits},
+                 {"collision_free", collision_free},
+                 {"within_limits", within_limits},
+                 {"max_limit_ratio", limit_ratio},
+                 {"limit_tolerance", kLimitTolerance}};
   CreateOutputDirectory(args.out);
   WriteFileAtomically(args.out + "/horizon.csv", args.force, HorizonCsv(horizon));
   WriteFileAtomically(args.out + "/summary.json", args.force, j.dump(2) + "\n");
-  std::cerr << "eva: " << s.BriefReport() << "\neva: wrote " << args.out << "/\n";
+  std::cerr << "eva: " << s.BriefReport() << "\n";
+  std::cerr << "eva: progress " << initial.theta_s << " s ("
+            << (args.theta_s ? "given" : "the state's projection on the reference") << ") -> "
+            << j["theta"]["final"].get<double>() << " s\n";
+  if (iteration_limit) {
+    std::cerr << "eva: warning: the solve stopped at its iteration limit (" << s.iterations
+              << " iterations) before converging\n";
+  }
+  std::cerr << "eva: wrote " << args.out << "/\n";
+  if (!collision_free) {
+    std::cerr << "eva: the plan is not usable: it enters an obstacle (ESDF " << min_distance
+              << " m)\n";
+  } else if (!within_limits) {
+    std::cerr << "eva: the plan is not usable: it exceeds a limit by "
+              << 100.0 * (limit_ratio - 1.0) << " % (tolerance " << 100.0 * kLimitTolerance
+              << " %)\n";
+  }
+  return collision_free && within_limits ? 0 : 1;
 }
 
 }  // namespace
 
-void AddPlanLocal(CLI::App* parent) {
+void AddPlanLocal(CLI::App* parent, int* exit_code) {
   auto* cmd = parent->add_subcommand("local", "One High-level MPCC solve (EASA) on a reference");
   auto args = std::make_shared<LocalArguments>();
   HighLevelMpccOptions& o = args->mpcc;
@@ -123,9 +185,10 @@ void AddPlanLocal(CLI::App* parent) {
       ->expected(1, 9)
       ->delimiter(' ')
       ->required();
-  cmd->add_option("--theta", args->theta_s, "Initial progress along the reference (s)")
-      ->capture_default_str();
-  cmd->add_option("--theta-rate", args->theta_rate, "Initial progress rate")->capture_default_str();
+  cmd->add_option("--theta", args->theta_s,
+                  "Initial progress along the reference (s; default: the state's projection)");
+  cmd->add_option("--theta-rate", args->theta_rate,
+                  "Initial progress rate (default: the state's velocity along the reference)");
   cmd->add_flag("--no-easa", args->no_easa, "Drop the EASA term (the ablation)");
   cmd->add_option("--max-speed", o.max_speed_mps, "Speed limit (m/s)")->capture_default_str();
   cmd->add_option("--max-acceleration", o.max_acceleration_mps2, "Acceleration limit (m/s^2)")
@@ -137,7 +200,8 @@ void AddPlanLocal(CLI::App* parent) {
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder")->required();
   cmd->add_flag("--force", args->force, "Overwrite existing results in the output folder");
-  cmd->callback([args] { Run(*args); });
+  args->map.RegisterMargin(cmd);
+  cmd->callback([args, exit_code] { *exit_code = Run(*args); });
 }
 
 }  // namespace eva::cli

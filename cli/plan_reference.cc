@@ -30,8 +30,6 @@ struct ReferenceArguments {
   bool force = false;
 };
 
-nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 std::string GuideCsv(const GuidePath& guide) {
   std::ostringstream s;
   s.precision(9);
@@ -74,6 +72,8 @@ int Run(ReferenceArguments args) {
   if (args.scenario.empty() && (args.start.empty() || args.goal.empty())) {
     throw Error("give --start X Y Z and --goal X Y Z, or --scenario S.yaml");
   }
+  if (!start.allFinite()) throw Error("--start must be three finite numbers");
+  if (!goal.allFinite()) throw Error("--goal must be three finite numbers");
   if (args.height_band.size() == 2) {
     args.planner.astar.min_z_m = args.height_band[0];
     args.planner.astar.max_z_m = args.height_band[1];
@@ -85,7 +85,7 @@ int Run(ReferenceArguments args) {
                                           "reference.png"};
   CheckOutputDirectory(args.out, files, args.force);
 
-  const MapWithField m = LoadMapWithField(map_args);
+  const MapWithField m = LoadMapWithField(map_args, {start, goal});
   const ReferencePlan plan = PlanReference(m.esdf, start, goal, args.planner);
   const AStarStatus status = plan.astar.status;
   if (status == AStarStatus::kStartOutsideMap || status == AStarStatus::kGoalOutsideMap ||
@@ -95,8 +95,9 @@ int Run(ReferenceArguments args) {
 
   nlohmann::json j;
   j["map"] = m.map.summary.path;
-  j["start"] = Vec(start);
-  j["goal"] = Vec(goal);
+  j["map_bounds"] = MapBoundsJson(m.map);
+  j["start"] = Vec3Json(start);
+  j["goal"] = Vec3Json(goal);
   j["astar"] = {{"status", AStarStatusName(status)},
                 {"message", plan.astar.message},
                 {"expansions", plan.astar.expansions},
@@ -163,7 +164,8 @@ void AddPlanReference(CLI::App* parent, int* exit_code) {
       parent->add_subcommand("reference", "A* guide path and Low-level MPC reference trajectory");
   auto args = std::make_shared<ReferenceArguments>();
   ReferencePlannerOptions& o = args->planner;
-  args->map.Register(cmd, /*required=*/false);
+  args->map.Register(cmd, /*positional=*/false);
+  args->map.RegisterMargin(cmd);
   cmd->add_option("--scenario", args->scenario, "Scenario YAML (map, bounds, start, goal)");
   cmd->add_option("--start", args->start, "Start X Y Z (metres)")->expected(3);
   cmd->add_option("--goal", args->goal, "Goal X Y Z (metres)")->expected(3);

@@ -16,6 +16,13 @@ std::string Quoted(const std::string& s) {
 
 }  // namespace
 
+void AddPlotModeOption(CLI::App* app, std::string* mode) {
+  app->add_option("--plot-mode", *mode,
+                  "Plane of the top views: xy, xz, yz, or auto (the two axes of largest extent)")
+      ->check(CLI::IsMember({"auto", "xy", "xz", "yz"}))
+      ->capture_default_str();
+}
+
 bool RunPlotScript(const std::string& script, const std::vector<std::string>& args) {
   const char* dir = std::getenv("EVA_SCRIPTS_DIR");
   // Debian's interpreter (python3-matplotlib), else whatever python3 is first.

@@ -17,6 +17,8 @@ add_library(eva
   map/esdf_slice_image.cc
   path/astar.cc
   path/guide_path.cc
+  path/route.cc
+  path/route_guide.cc
   plan/similarity_residual.cc
   plan/collision_residual.cc
   plan/smoothness_residual.cc

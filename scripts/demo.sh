@@ -3,8 +3,10 @@
 #  1. the maps: generate the paper's benchmark worlds, load them and the
 #     shipped real maps (PCD, OctoMap), print what was read and how fast the
 #     distance field was built, draw ESDF slices, plan a reference across each;
-#  2. replan on a logged flight (datasets/flights): what would the planner have
-#     planned from each logged state, and a re-flight compared with the log;
+#  2. replan on logged flights: the flight eva logged (datasets/flights), what
+#     would the planner have planned from each logged state, and a re-flight
+#     compared with the log; then the real EuRoC V1_02 flight
+#     (datasets/logs) in a room around it, re-flown along its route;
 #  3. the EASA ablation: the forest suite (4 densities x 2 variants x 3 seeds)
 #     and the gap suite, with their tables and plots.
 # Results go to out/demo/ (plots under */plots/).
@@ -56,6 +58,12 @@ echo
 echo "## Replanning on a logged flight ($FLIGHT/flight.bag)"
 "$EVA" replan --map "$FLIGHT/forest.yaml" --log "$FLIGHT/flight.bag" --every 50 \
   --vehicle quadrotor --sensing range --plot --out "$OUT/replan" --force
+EUROC=datasets/logs/euroc_V102_groundtruth.csv
+echo
+echo "## Replanning a real flight along its route ($EUROC, in an 8 x 10 x 3.2 m room)"
+"$EVA" map gen room --size 8 10 3.2 --out "$OUT/room.pcd" --force
+"$EVA" replan --map "$OUT/room.yaml" --log "$EUROC" --every 100 --plot \
+  --out "$OUT/replan_euroc" --force
 
 echo "eva demo: the EASA ablation (forest and gap suites, $JOBS jobs)" >&2
 for suite in forest gap; do
@@ -64,5 +72,5 @@ for suite in forest gap; do
   "$EVA" ablate "datasets/ablation/$suite.yaml" --jobs "$JOBS" --keep-flights --plot \
     --out "$OUT/ablation_$suite" --force
 done
-echo "eva demo: results in $OUT (maps.jsonl, slice_*.png, reference_*/, fly/, replan/," \
+echo "eva demo: results in $OUT (maps.jsonl, slice_*.png, reference_*/, fly/, replan/, replan_euroc/," \
      "ablation_forest/ and ablation_gap/ with runs.csv, table.md, results.db and plots/)" >&2

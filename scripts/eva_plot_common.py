@@ -64,18 +64,50 @@ def read_pcd_xyz(path):
         return column("x"), column("y"), column("z")
 
 
-def map_points(map_path, z_band=None):
-    """Obstacle points of a map file for a top view (PCD only; None otherwise)."""
+AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def plane_axes(mode, *xyz_arrays):
+    """The two axes (indices into x, y, z) of a top view: those of --plot-mode
+    (xy, xz, yz), or with "auto" the two along which the data (N x 3 arrays)
+    extends most, in x, y, z order."""
+    if mode and mode != "auto":
+        return AXES[mode[0]], AXES[mode[1]]
+    data = np.vstack([a for a in xyz_arrays if len(a)])
+    extent = data.max(axis=0) - data.min(axis=0)
+    return tuple(sorted(np.argsort(-extent)[:2]))
+
+
+def axis_name(index):
+    return "xyz"[index] + " (m)"
+
+
+def map_points(map_path, axes=(0, 1), band=None):
+    """Obstacle points of a map file for a view on `axes`, within `band` (lo,
+    hi) of the third axis (PCD only; None otherwise)."""
     if not map_path or not map_path.endswith(".pcd") or not os.path.exists(map_path):
         return None
     xyz = read_pcd_xyz(map_path)
     if xyz is None:
         return None
-    x, y, z = xyz
-    if z_band is not None:
-        keep = (z >= z_band[0]) & (z <= z_band[1])
-        x, y = x[keep], y[keep]
-    return x, y
+    xyz = np.vstack(xyz).T
+    if band is not None:
+        third = 3 - axes[0] - axes[1]
+        xyz = xyz[(xyz[:, third] >= band[0]) & (xyz[:, third] <= band[1])]
+    return xyz[:, axes[0]], xyz[:, axes[1]]
+
+
+def legend_outside(ax, fig=None):
+    """The legend below the axes, off the data."""
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        ax.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, -0.14),
+                  ncol=min(4, len(handles)), fontsize=7, frameon=False)
+
+
+def plot_mode_argument(parser):
+    parser.add_argument("--plot-mode", default="auto", choices=["auto", "xy", "xz", "yz"],
+                        help="plane of the top views (auto: the two axes of largest extent)")
 
 
 def plots_dir(result_dir):
@@ -86,6 +118,6 @@ def plots_dir(result_dir):
 
 def save(fig, path):
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     print("wrote " + path, file=sys.stderr)

@@ -39,7 +39,7 @@ class CliBadInputTest : public ::testing::Test {
     write("empty.bt", "");
     write("bad.obj", "garbage\n");
     write("nan.tum", "0 0 0 0 0 0 0 1\n1 nan 0 0 0 0 0 1\n2 0 0 0 0 0 0 1\n");
-    write("dup.tum", "0 0 0 0 0 0 0 1\n0 1 0 0 0 0 0 1\n2 0 0 0 0 0 0 1\n");
+    write("back.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n0.5 0 0 0 0 0 0 1\n2 0 0 0 0 0 0 1\n");
     write("cols.csv", "t,x,y\n0,0,0\n1,1,1\n");
     write("inf.csv", "t,x,y,z\n0,0,0,0\n1,inf,1,1\n2,2,2,2\n");
     write("euroc_bad.csv",
@@ -99,12 +99,16 @@ TEST_F(CliBadInputTest, EveryCaseExitsTwoNamesTheProblemAndWritesNothing) {
       {"map gen over an existing file", "map gen forest --out existing.pcd", "existing.pcd"},
       {"slice height", "map slice '" + lab + "' --z 100 --out x.png",
        "slice height z = 100.000 m lies outside"},
-      {"plan start outside",
-       "plan reference --map '" + lab + "' --start 1000 0 0 --goal 1 1 1 --out x",
+      // Without bounds the grid would grow to hold the start; with them, the
+      // start must lie inside.
+      {"plan start outside the bounds",
+       "plan reference --map '" + lab +
+           "' --bounds -4 -8 0 4 8 3 --start 1000 0 0 --goal 1 1 1 "
+           "--out x",
        "start (1000, 0, 0) lies outside the map"},
       // Flights.
       {"fly NaN goal", "fly --map '" + lab + "' --start 1 1 1 --goal 2 2 nan --out x",
-       "--goal lies outside"},
+       "--goal must be three finite numbers"},
       {"fly config type", "fly f.yaml --config config_type.yaml --out x",
        "config_type.yaml: field 'mpcc.max_speed_mps' (line 2) must be a number"},
       {"fly config key", "fly f.yaml --config config_key.yaml --out x",
@@ -117,7 +121,8 @@ TEST_F(CliBadInputTest, EveryCaseExitsTwoNamesTheProblemAndWritesNothing) {
       // Logs.
       {"TUM NaN", "compare nan.tum nan.tum --out x",
        "nan.tum:2: field 2 'nan' is not a finite number"},
-      {"TUM duplicate stamp", "compare dup.tum dup.tum --out x", "dup.tum:2: duplicate time stamp"},
+      {"TUM stamp going back", "compare back.tum back.tum --out x",
+       "back.tum:3: decreasing time stamp"},
       {"CSV missing column", "compare cols.csv cols.csv --out x",
        "cols.csv:1: the header has no column 'z'"},
       {"CSV infinity", "compare inf.csv inf.csv --out x",
@@ -145,7 +150,7 @@ TEST_F(CliBadInputTest, EveryCaseExitsTwoNamesTheProblemAndWritesNothing) {
        "baseline_bad.csv:2: expected key,metric,value"},
       {"bench missing", "bench nothere", "nothere: no such file"},
       {"replan log outside", "replan --map f.yaml --log far.tum --out x",
-       "the log lies outside the map (5 of 5 samples"},
+       "far.tum: the log leaves the map's bounds: sample 1 at (100.00, 0.00, 1.00)"},
   };
   ASSERT_GE(cases.size(), 30u);
   for (const BadInput& c : cases) {

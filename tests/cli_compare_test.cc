@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli_test_util.h"
 #include "eva/log/trajectory_io.h"
@@ -45,6 +46,40 @@ TEST(CliCompareTest, RecoversAMovedEurocTrajectoryAndExportsTum) {
   const auto none = test::RunEva(dir, "compare '" + gt + "' moved.tum --out n --json");
   ASSERT_EQ(none.exit_code, 0);
   EXPECT_GT(nlohmann::json::parse(none.out)["position_error_m"]["min"].get<double>(), 1.0);
+}
+
+// A TUM file as the TUM RGB-D benchmark's ground truth comes: a repeated
+// stamp. It loads, with a warning and the count in compare.json.
+TEST(CliCompareTest, ReadsALogWithRepeatedStamps) {
+  const std::string dir = test::ScratchDir("cli_compare_duplicates");
+  const std::string gt = test::SourcePath("datasets/logs/euroc_V102_groundtruth.csv");
+  Trajectory log = ReadTrajectory(gt);
+  log.samples.resize(2000);
+  WriteTrajectory(dir + "/clean.tum", log, TrajectoryFormat::kTum, false);
+  // Samples 100 and 1000 repeated, the copies 1 m off: had a copy been read
+  // instead of dropped, the comparison would show a 1 m error.
+  std::ofstream out(dir + "/dup.tum");
+  out.precision(9);
+  for (size_t i = 0; i < log.size(); ++i) {
+    const TrajectorySample& p = log.samples[i];
+    const auto row = [&](double dx) {
+      out << std::fixed << p.t_s << " " << p.position_m.x() + dx << " " << p.position_m.y() << " "
+          << p.position_m.z() << " 0 0 0 1\n";
+    };
+    row(0.0);
+    if (i == 100 || i == 1000) row(1.0);
+  }
+  out.close();
+  const auto r = test::RunEva(dir, "compare clean.tum dup.tum --out c --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("dup.tum: 2 rows repeat the time stamp of the row before"),
+            std::string::npos)
+      << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["est"]["duplicate_stamps"], 2);
+  EXPECT_EQ(j["ref"]["duplicate_stamps"], 0);
+  EXPECT_EQ(j["est"]["samples"], 2000);
+  EXPECT_LT(j["position_error_m"]["max"].get<double>(), 1e-6);
 }
 
 TEST(CliCompareTest, BagAgainstItselfAndTheErrorCases) {

@@ -1,5 +1,6 @@
 // End-to-end tests of `eva fly` through the real binary.
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include <filesystem>
 #include <fstream>
@@ -101,7 +102,9 @@ TEST(CliFlyTest, BadInputExitsTwoAndNamesTheProblem) {
   for (const Case& c : std::vector<Case>{
            {"fly --out x", "give a scenario"},
            {"fly --map f.pcd --out x", "--start"},
-           {"fly --map f.pcd --start -50 0 1 --goal 19 0 1 --out x", "--start lies outside"},
+           // Outside explicit bounds (without them the grid would hold the start).
+           {"fly --map f.pcd --bounds -20 -2.5 0 20 2.5 3 --start -50 0 1 --goal 19 0 1 --out x",
+            "--start lies outside"},
            {"fly f.yaml --config bad.yaml --out x", "bad.yaml: field 'mpcc.max_sped' (line 3)"},
            {"fly f.yaml --config missing.yaml --out x", "missing.yaml: no such file"},
            {"fly f.yaml --vehicle car --out x", "unknown vehicle 'car'"},
@@ -140,6 +143,93 @@ TEST(CliFlyTest, PlotsAreWrittenAsPngFiles) {
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
   }
   EXPECT_EQ(fly.err.find("warning: plotting failed"), std::string::npos) << fly.err;
+}
+
+// A start, a goal or a route outside the map's data: the grid holds them
+// with the margin, for every kind of map (point cloud, mesh, OctoMap).
+TEST(CliFlyTest, FliesFromAndToOutsideTheMapsData) {
+  const std::string dir = test::ScratchDir("cli_fly_outside");
+  // A pillar 1 m wide and 3 m high at the origin, three ways.
+  std::vector<Eigen::Vector3d> cells;
+  for (double x = -0.45; x < 0.5; x += 0.1)
+    for (double y = -0.45; y < 0.5; y += 0.1)
+      for (double z = 0.05; z < 3.0; z += 0.1) cells.emplace_back(x, y, z);
+  std::ofstream pcd(dir + "/p.pcd");
+  pcd << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " << cells.size()
+      << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << cells.size() << "\nDATA ascii\n";
+  for (const auto& c : cells) pcd << c.x() << " " << c.y() << " " << c.z() << "\n";
+  pcd.close();
+  std::ofstream obj(dir + "/p.obj");
+  obj << "v -0.5 -0.5 0\nv 0.5 -0.5 0\nv 0.5 0.5 0\nv -0.5 0.5 0\n"
+         "v -0.5 -0.5 3\nv 0.5 -0.5 3\nv 0.5 0.5 3\nv -0.5 0.5 3\n"
+         "f 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n"
+         "f 5 6 7\nf 5 7 8\nf 1 3 2\nf 1 4 3\n";
+  obj.close();
+  octomap::OcTree tree(0.1);
+  for (const auto& c : cells) tree.updateNode(octomap::point3d(c.x(), c.y(), c.z()), true);
+  ASSERT_TRUE(tree.writeBinary(dir + "/p.bt"));
+  for (const char* map : {"p.pcd", "p.obj", "p.bt"}) {
+    SCOPED_TRACE(map);
+    const std::string out = std::string("run_") + map;
+    const auto r = test::RunEva(dir, std::string("fly --map ") + map +
+                                         " --start -4 0.3 1 --goal 4 -0.3 1 --quiet --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::Slurp(dir + "/" + out + "/summary.json"));
+    EXPECT_EQ(j["outcome"], "goal");
+    EXPECT_EQ(j["map_bounds"]["source"], "data+points");
+    // The start and goal with the 1 m margin around them.
+    EXPECT_LE(j["map_bounds"]["min"][0].get<double>(), -5.0);
+    EXPECT_GE(j["map_bounds"]["max"][0].get<double>(), 5.0);
+    EXPECT_GT(j["min_clearance_m"].get<double>(), 0.1);
+  }
+}
+
+// A mission through waypoints: the route file is a CSV of x, y, z.
+TEST(CliFlyTest, FliesARouteOfWaypoints) {
+  const std::string dir = test::ScratchDir("cli_fly_route");
+  ASSERT_EQ(test::RunEva(dir, "map gen forest --density 0.04 --seed 1 --out f.pcd").exit_code, 0);
+  std::ofstream(dir + "/route.csv") << "x,y,z\n-18,0,1\n-10,1.5,1\n0,-1.5,1.5\n10,1.5,1\n-5,0,1\n";
+  const auto r = test::RunEva(dir, "fly --map f.yaml --route route.csv --quiet --out run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::Slurp(dir + "/run/summary.json"));
+  EXPECT_EQ(j["outcome"], "goal");
+  EXPECT_EQ(j["route_kind"], "waypoints");
+  // Out to x = 10 and back to x = -5: far more than the 13 m start to goal.
+  const double length = j["route_length_m"].get<double>();
+  EXPECT_GT(length, 40.0);
+  EXPECT_NEAR(j["path_length_m"].get<double>(), length, 0.15 * length);
+  EXPECT_LT(j["route_coverage_m"].get<double>(), 1.0);
+  const auto start = j["start"], goal = j["goal"];
+  EXPECT_DOUBLE_EQ(start[0].get<double>(), -18.0);
+  EXPECT_DOUBLE_EQ(goal[0].get<double>(), -5.0);
+}
+
+TEST(CliFlyTest, BadRoutesExitTwo) {
+  const std::string dir = test::ScratchDir("cli_fly_route_bad");
+  ASSERT_EQ(test::RunEva(dir, "map gen forest --density 0.04 --seed 1 --out f.pcd").exit_code, 0);
+  std::ofstream(dir + "/one.csv") << "x,y,z\n-18,0,1\n";
+  std::ofstream(dir + "/same.csv") << "x,y,z\n-18,0,1\n-18,0,1\n";
+  std::ofstream(dir + "/away.csv") << "x,y,z\n-18,0,1\n0,30,1\n";
+  struct Case {
+    std::string args, expected;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"--map f.yaml --route one.csv",
+            "one.csv: route: fewer than two distinct points (1 given)"},
+           {"--map f.yaml --route same.csv", "same.csv: route: fewer than two distinct points"},
+           {"--map f.yaml --route away.csv",
+            "away.csv: the route leaves the map's bounds: its point (0.00, 30.00, 1.00)"},
+           {"--map f.yaml --route nothere.csv", "nothere.csv: no such route file"},
+           {"--map f.yaml --route away.csv --start 0 0 1", "--route sets the start and the goal"},
+           {"--map f.pcd --start -18 0 1 --goal 18 0 1 --margin -2",
+            "f.pcd: margin must be zero or a positive number of metres, got -2"},
+       }) {
+    SCOPED_TRACE(c.args);
+    const auto r = test::RunEva(dir, "fly " + c.args + " --out x");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/x/summary.json"));
+  }
 }
 
 }  // namespace

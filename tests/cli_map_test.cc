@@ -34,6 +34,14 @@ TEST(CliMapTest, GenInfoQueryAndSliceWorkTogether) {
   EXPECT_EQ(j["bounds_min"][0].get<double>(), -20.0);
   EXPECT_EQ(j["bounds_max"][2].get<double>(), 3.0);
   EXPECT_GE(j["esdf_ms"].get<double>(), 0.0);
+  EXPECT_EQ(j["bounds_source"], "scenario");
+  // The cloud alone: bounds around its data; --bounds: the ones given.
+  for (const auto& [args, source] : std::vector<std::pair<std::string, std::string>>{
+           {"forest.pcd", "data"}, {"forest.pcd --bounds -20 -3 0 20 3 3", "given"}}) {
+    r = test::RunEva(dir, "map info " + args + " --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["bounds_source"], source) << args;
+  }
 
   const Esdf esdf = Esdf::Compute(m.grid);
   const EsdfInterpolator interp(esdf);

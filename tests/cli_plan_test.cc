@@ -1,9 +1,11 @@
 // End-to-end tests of `eva plan reference` through the real binary.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli_test_util.h"
 #include "eva/map/esdf_interpolator.h"
@@ -133,6 +135,61 @@ TEST(CliPlanLocalTest, OneSolveWritesTheHorizonAndItsSummary) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("outside the map"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/bad"));
+}
+
+// Without --theta, the progress starts at the state's projection on the
+// reference: from the middle of it, the plan goes forward along it.
+TEST(CliPlanLocalTest, FromTheMiddleOfAReferenceItPlansForward) {
+  const std::string dir = test::ScratchDir("cli_plan_local_middle");
+  ASSERT_EQ(test::RunEva(dir, "map gen forest --density 0.16 --seed 2 --out f.pcd").exit_code, 0);
+  ASSERT_EQ(test::RunEva(dir, "plan reference --scenario f.yaml --out ref").exit_code, 0);
+  // Knot 130 of the reference (theta 6.5 s, 13 m along), flying along it at
+  // 2.5 m/s.
+  std::ifstream in(dir + "/ref/reference.csv");
+  std::string line;
+  std::getline(in, line);
+  for (int i = 0; i <= 130; ++i) std::getline(in, line);
+  std::vector<double> f;
+  std::stringstream row(line);
+  for (std::string v; std::getline(row, v, ',');) f.push_back(std::stod(v));
+  const Eigen::Vector3d p(f[1], f[2], f[3]), d(f[4], f[5], f[6]);
+  const Eigen::Vector3d v = 2.5 * d.normalized();
+  std::ostringstream state;
+  state << p.x() << " " << p.y() << " " << p.z() << " " << v.x() << " " << v.y() << " " << v.z()
+        << " 0 0 0";
+  const auto r =
+      test::RunEva(dir, "plan local --map f.yaml --reference ref/reference.csv --state \"" +
+                            state.str() + "\" --out local");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::Slurp(dir + "/local/summary.json"));
+  EXPECT_EQ(j["theta"]["initial_source"], "projection");
+  // (reference.csv holds its knots and derivatives to a few digits.)
+  EXPECT_NEAR(j["theta"]["initial"].get<double>(), f[0], 1e-4);
+  EXPECT_EQ(j["theta"]["initial_rate_source"], "reference speed");
+  EXPECT_NEAR(j["theta"]["initial_rate"].get<double>(), 2.5 / d.norm(), 0.01);
+  // 2 s at 2 to 3 m/s: the progress advances by more than a second of
+  // reference (2 m/s), and the plan's end lies ahead along the reference.
+  EXPECT_GT(j["theta"]["final"].get<double>(), f[0] + 1.5);
+  const std::string csv = test::Slurp(dir + "/local/horizon.csv");
+  std::stringstream rows(csv);
+  std::string last;
+  for (std::string l; std::getline(rows, l);) last = l;
+  const double x_end = std::stod(last.substr(last.find(',') + 1));
+  EXPECT_GT(x_end, p.x() + 3.0);
+  EXPECT_TRUE(j["usable"]["usable"].get<bool>());
+  EXPECT_FALSE(j["iteration_limit"].get<bool>());
+
+  // A state far beyond the speed limit: the plan starts there, so it is not
+  // usable (exit 1), and says so.
+  std::ostringstream fast;
+  fast << p.x() << " " << p.y() << " " << p.z() << " 9 0 0 0 0 0";
+  const auto u =
+      test::RunEva(dir, "plan local --map f.yaml --reference ref/reference.csv --state \"" +
+                            fast.str() + "\" --out fast");
+  EXPECT_EQ(u.exit_code, 1) << u.err;
+  EXPECT_NE(u.err.find("the plan is not usable: it exceeds a limit"), std::string::npos) << u.err;
+  EXPECT_FALSE(nlohmann::json::parse(test::Slurp(dir + "/fast/summary.json"))["usable"]["usable"]
+                   .get<bool>());
 }
 
 }  // namespace

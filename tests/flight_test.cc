@@ -327,5 +327,35 @@ TEST(FlightTest, ConfigurationFilesSetOptionsAndNameBadKeys) {
   EXPECT_GT(FlightConfigKeys().size(), 50u);
 }
 
+// A route that ends where it began (a lap of a room, as a logged flight
+// often is): flown whole, where a mission to its last point ends at once.
+TEST(FlightTest, ARouteIsFlownWholeInOrderEvenWhenItEndsWhereItBegan) {
+  MapGeneratorOptions room;
+  room.size_m = Eigen::Vector3d(8, 8, 3);
+  const World w = Generated(MapKind::kRoom, room);
+  // A figure-eight of 2 m lobes at 1.2 m: it crosses itself at the origin.
+  std::vector<Eigen::Vector3d> lap;
+  for (int i = 0; i <= 800; ++i) {
+    const double t = 2.0 * M_PI * i / 800.0;
+    lap.emplace_back(2.5 * std::sin(t), 2.0 * std::sin(t) * std::cos(t), 1.2);
+  }
+  const Route route(lap);
+  FlightOptions o;
+  const FlightLog log = Fly(w.grid, FlightMission::AlongRoute(route), o);
+  const FlightSummary& s = log.summary;
+  ASSERT_EQ(s.outcome, FlightOutcome::kGoal) << s.message;
+  EXPECT_NEAR(s.route_length_m, route.length_m(), 1e-12);
+  EXPECT_GT(s.route_progress_m, route.length_m() - o.goal_tolerance_m);
+  EXPECT_GT(s.flight_time_s, route.length_m() / o.mpcc.max_speed_mps);
+  // Every route point is near the flown path: both lobes were flown.
+  EXPECT_LT(s.route_coverage_m, 0.3);
+  EXPECT_NEAR(s.path_length_m, route.length_m(), 0.1 * route.length_m());
+  for (double clearance : log.clearance_m) ASSERT_GE(clearance, o.body_radius_m);
+  // The same start and goal without the route: the goal at once.
+  const FlightLog direct = Fly(w.grid, route.front(), route.back(), o);
+  EXPECT_EQ(direct.summary.outcome, FlightOutcome::kGoal);
+  EXPECT_LT(direct.summary.flight_time_s, 0.1);
+}
+
 }  // namespace
 }  // namespace eva

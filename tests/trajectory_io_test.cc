@@ -160,6 +160,17 @@ TEST(TrajectoryIo, ReadsABagWrittenByPythonRosbag) {
   EXPECT_NEAR(pose.samples[12].velocity_mps.x(), 2.4, 1e-12);
   EXPECT_NEAR(pose.samples[12].acceleration_mps2.x(), 2.0, 1e-6);  // Derived: exact on t^2.
 
+  // Topic names match with or without the leading slash, as ROS resolves
+  // them in the root namespace.
+  options.topic = "vicon/odom";
+  EXPECT_EQ(ReadTrajectory(bag, options, &summary).size(), 50u);
+  EXPECT_EQ(summary.topic, "/vicon/odom");
+  options.topic = "/groundtruth";
+  options.derive_missing = false;
+  EXPECT_EQ(ReadTrajectory(bag, options, &summary).size(), 5u);
+  EXPECT_EQ(summary.topic, "groundtruth");
+  options.derive_missing = true;
+
   options.topic = "/nope";
   try {
     ReadTrajectory(bag, options);
@@ -192,6 +203,26 @@ TEST(TrajectoryIo, BagsWrittenByEvaReadWithPythonRosbag) {
   EXPECT_EQ(std::system(("/usr/bin/python3 -c \"" + script + "\"").c_str()), 0);
 }
 
+// The official TUM RGB-D ground truth (freiburg2_desk) repeats a stamp: the
+// first row stands, the others are dropped and counted, as evo reads it.
+TEST(TrajectoryIo, RowsRepeatingAStampAreDroppedAndCounted) {
+  const std::string dir = ScratchDir("trajectory_duplicates");
+  WriteText(dir + "/dup.tum",
+            "# timestamp tx ty tz qx qy qz qw\n1.0 0 0 0 0 0 0 1\n1.5 1 0 0 0 0 0 1\n"
+            "1.5 9 9 9 0 0 0 1\n2.0 2 0 0 0 0 0 1\n2.0 8 8 8 0 0 0 1\n2.0 7 7 7 0 0 0 1\n"
+            "2.5 3 0 0 0 0 0 1\n");
+  TrajectoryReadOptions options;
+  options.derive_missing = false;
+  TrajectoryReadSummary summary;
+  const Trajectory t = ReadTrajectory(dir + "/dup.tum", options, &summary);
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(summary.duplicate_stamps, 3);
+  EXPECT_EQ(summary.bad_rows, 0);
+  for (size_t i = 0; i < t.size(); ++i) {
+    EXPECT_DOUBLE_EQ(t.samples[i].position_m.x(), static_cast<double>(i));  // The first of each.
+  }
+}
+
 TEST(TrajectoryIo, BadRowsNameTheLineOrAreSkippedAndCounted) {
   const std::string dir = ScratchDir("trajectory_bad_rows");
   struct Case {
@@ -204,8 +235,6 @@ TEST(TrajectoryIo, BadRowsNameTheLineOrAreSkippedAndCounted) {
             "columns.tum:3: expected 8 fields"},
            {"nan.tum", header + good + "2.0 nan 0 0 0 0 0 1\n3.0 0 0 0 0 0 0 1\n",
             "nan.tum:3: field 2 'nan' is not a finite number"},
-           {"duplicate.tum", header + good + good + "3.0 0 0 0 0 0 0 1\n",
-            "duplicate.tum:3: duplicate time stamp"},
            {"decreasing.tum", header + "2.0 0 0 0 0 0 0 1\n" + good + "3.0 0 0 0 0 0 0 1\n",
             "decreasing.tum:3: decreasing time stamp"},
            {"word.csv", "t,x,y,z\n0,0,0,0\n1,0,zero,0\n2,0,0,0\n",

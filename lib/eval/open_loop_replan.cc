@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "eva/common/error.h"
 #include "eva/map/esdf_interpolator.h"
@@ -9,6 +10,17 @@
 #include "eva/plan/reference_planner.h"
 
 namespace eva {
+
+Route LoggedRoute(const Trajectory& log) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(log.size());
+  for (const auto& s : log.samples) points.push_back(s.position_m);
+  try {
+    return Route(points);
+  } catch (const Error& e) {
+    throw Error("the log as a route: " + std::string(e.what()));
+  }
+}
 
 int SamplesOutsideMap(const OccupancyGrid& map, const Trajectory& log) {
   int outside = 0;
@@ -63,6 +75,8 @@ std::vector<OpenLoopSample> ReplanOpenLoop(const OccupancyGrid& true_map, const 
   const EsdfInterpolator truth(true_esdf);
   ReferencePlanner planner(esdf, options.planner.reference);
   const Eigen::Vector3d goal = log.samples.back().position_m;
+  std::optional<Route> route;
+  if (options.along_route) route.emplace(LoggedRoute(log));
   const double dt = options.planner.mpcc.dt_s;
   std::vector<OpenLoopSample> out;
   for (size_t i = 0; i < log.size(); i += static_cast<size_t>(options.every)) {
@@ -82,7 +96,8 @@ std::vector<OpenLoopSample> ReplanOpenLoop(const OccupancyGrid& true_map, const 
                                               options.planner.start_search_radius_m);
       if (nearest) from = *nearest;
     }
-    ReferencePlan plan = planner.Plan(from, goal);
+    ReferencePlan plan = route ? planner.PlanAlongRoute(from, *route, route->InputArcLength(i))
+                               : planner.Plan(from, goal);
     if (!plan.ok()) {
       o.message = plan.astar.message;
       out.push_back(o);
@@ -94,11 +109,8 @@ std::vector<OpenLoopSample> ReplanOpenLoop(const OccupancyGrid& true_map, const 
     state.position_m = s.position_m;
     state.velocity_mps = s.velocity_mps;
     state.acceleration_mps2 = s.acceleration_mps2;
-    const Eigen::Vector3d tangent = plan.reference.Derivative(0.0);
-    if (tangent.squaredNorm() > 1e-12) {
-      state.theta_rate = std::clamp(s.velocity_mps.dot(tangent) / tangent.squaredNorm(), 0.0,
-                                    options.planner.mpcc.max_progress_rate);
-    }
+    state.theta_rate = std::min(plan.reference.ProgressRate(0.0, s.velocity_mps),
+                                options.planner.mpcc.max_progress_rate);
     o.solve_ms = mpcc.Solve(state).solve_ms;
     o.horizon = mpcc.Horizon();
     double squares = 0.0, speed_error = 0.0, planned_speed = 0.0, logged_speed = 0.0;

@@ -14,6 +14,7 @@
 
 #include "eva/common/error.h"
 #include "log/log_formats.h"
+#include "log/topic_name.h"
 
 namespace eva::internal {
 namespace {
@@ -295,8 +296,9 @@ Trajectory ReadBag(const std::string& path, const std::string& topic, RowValidat
                     list());
       }
     }
-    const auto it = types.find(chosen);
+    const auto it = FindTopic(types, chosen);
     if (it == types.end()) throw Error(path + ": no topic '" + chosen + "'; it has " + list());
+    chosen = it->first;  // As the bag names it.
     if (it->second != kOdometry && it->second != kPose) {
       throw Error(path + ": topic '" + chosen + "' holds " + it->second +
                   ", not nav_msgs/Odometry or geometry_msgs/PoseStamped");

@@ -12,9 +12,14 @@ void RowValidator::Reject(int64_t row, const std::string& why) {
 }
 
 bool RowValidator::AcceptStamp(int64_t row, long double stamp, double seconds) {
-  if (has_last_ && stamp <= last_raw_) {
-    Reject(row, std::string(stamp == last_raw_ ? "duplicate" : "decreasing") + " time stamp " +
-                    std::to_string(seconds) + " s (the previous row has " +
+  if (has_last_ && stamp == last_raw_) {
+    // Real logs repeat a stamp now and then (the TUM RGB-D ground truth
+    // does): the first row stands, the others are dropped and counted.
+    ++summary_->duplicate_stamps;
+    return false;
+  }
+  if (has_last_ && stamp < last_raw_) {
+    Reject(row, "decreasing time stamp " + std::to_string(seconds) + " s (the previous row has " +
                     std::to_string(last_s_) + " s)");
     return false;
   }

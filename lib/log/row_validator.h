@@ -1,6 +1,7 @@
 // The bad-row policy shared by the log readers: a row is rejected with a
-// reason (stop with an eva::Error naming where, or skip and count), and
-// accepted rows must have strictly increasing time stamps.
+// reason (stop with an eva::Error naming where, or skip and count), accepted
+// rows must have increasing time stamps, and a row with the stamp of the
+// previous accepted one is dropped and counted (duplicate_stamps).
 #pragma once
 
 #include <cstdint>
@@ -19,7 +20,8 @@ class RowValidator {
 
   // Throws eva::Error, or counts the row as skipped.
   void Reject(int64_t row, const std::string& why);
-  // False (after Reject) when `stamp` does not follow the last accepted one.
+  // False when `stamp` repeats the last accepted one (counted) or, after
+  // Reject, comes before it.
   // Stamps are compared as given (nanosecond integers are exact in long
   // double); `seconds` is for the message.
   bool AcceptStamp(int64_t row, long double stamp, double seconds);

@@ -130,6 +130,22 @@ std::vector<Solid> Gap(const MapGeneratorOptions& o, std::map<std::string, std::
   return solids;
 }
 
+// The world box's walls, floor and ceiling, wall_thickness_m thick, inside it.
+std::vector<Solid> Room(const MapGeneratorOptions& o, const Eigen::Vector3d& lo,
+                        const Eigen::Vector3d& hi, std::map<std::string, std::string>* params) {
+  const double t = o.wall_thickness_m;
+  std::vector<Solid> solids = {
+      Box(lo, {hi.x(), hi.y(), lo.z() + t}),  // Floor.
+      Box({lo.x(), lo.y(), hi.z() - t}, hi),  // Ceiling.
+      Box(lo, {lo.x() + t, hi.y(), hi.z()}),  // Walls: -x,
+      Box({hi.x() - t, lo.y(), lo.z()}, hi),  // +x,
+      Box(lo, {hi.x(), lo.y() + t, hi.z()}),  // -y,
+      Box({lo.x(), hi.y() - t, lo.z()}, hi),  // +y.
+  };
+  (*params)["wall_thickness"] = Num(t);
+  return solids;
+}
+
 }  // namespace
 
 MapKind ParseMapKind(const std::string& name) {
@@ -137,7 +153,8 @@ MapKind ParseMapKind(const std::string& name) {
   if (name == "gate") return MapKind::kGate;
   if (name == "ring") return MapKind::kRing;
   if (name == "gap") return MapKind::kGap;
-  throw Error("unknown map kind '" + name + "' (expected forest, gate, ring or gap)");
+  if (name == "room") return MapKind::kRoom;
+  throw Error("unknown map kind '" + name + "' (expected forest, gate, ring, gap or room)");
 }
 
 std::string MapKindName(MapKind kind) {
@@ -150,6 +167,8 @@ std::string MapKindName(MapKind kind) {
       return "ring";
     case MapKind::kGap:
       return "gap";
+    case MapKind::kRoom:
+      return "room";
   }
   return "";
 }
@@ -174,7 +193,8 @@ bool MapGeneratorOptions::IsValid(MapKind kind, std::string* error) const {
     msg << "min gap and clear radius must be zero or positive";
   } else if ((kind == MapKind::kGate && (!positive(gate_width_m) || !positive(gate_height_m))) ||
              (kind == MapKind::kGap && !positive(gap_width_m)) ||
-             ((kind == MapKind::kGate || kind == MapKind::kGap) && !positive(wall_thickness_m))) {
+             ((kind == MapKind::kGate || kind == MapKind::kGap || kind == MapKind::kRoom) &&
+              !positive(wall_thickness_m))) {
     msg << "gate/gap width, height and wall thickness must be positive";
   } else if (kind == MapKind::kRing &&
              (!positive(ring_tube_radius_m) || !(ring_radius_m > ring_tube_radius_m))) {
@@ -223,6 +243,9 @@ GeneratedMap GenerateMap(MapKind kind, const MapGeneratorOptions& o,
       break;
     case MapKind::kGap:
       solids = Gap(o, &s.generator);
+      break;
+    case MapKind::kRoom:
+      solids = Room(o, lo, hi, &s.generator);
       break;
   }
   out.obstacles = static_cast<int>(solids.size());

@@ -33,6 +33,11 @@ bool MapLoadOptions::IsValid(std::string* error) const {
   } else if (!std::isfinite(inflation_radius_m) || inflation_radius_m < 0.0) {
     msg << "inflation radius must be zero or a positive number of metres, got "
         << inflation_radius_m;
+  } else if (!std::isfinite(margin_m) || margin_m < 0.0) {
+    msg << "margin must be zero or a positive number of metres, got " << margin_m;
+  } else if (!std::all_of(contain_points.begin(), contain_points.end(),
+                          [](const Eigen::Vector3d& p) { return p.allFinite(); })) {
+    msg << "a point the grid must hold is not finite";
   } else if (!std::isfinite(memory_budget_bytes) || memory_budget_bytes <= 0.0) {
     msg << "memory budget must be positive, got " << memory_budget_bytes << " bytes";
   } else if (bounds && (!bounds->min().allFinite() || !bounds->max().allFinite() ||
@@ -54,10 +59,14 @@ LoadedMap LoadMap(const std::string& path, const MapLoadOptions& options_in) {
   LoadedMap result;
   MapLoadOptions options = options_in;
   std::string map_path = path;
+  result.summary.bounds_source = options.bounds ? "given" : "data";
   if (ext == ".yaml" || ext == ".yml") {
     result.scenario = ReadScenario(path);
     map_path = result.scenario->MapPath();
-    if (!options.bounds) options.bounds = result.scenario->bounds;
+    if (!options.bounds && result.scenario->bounds) {
+      options.bounds = result.scenario->bounds;
+      result.summary.bounds_source = "scenario";
+    }
     if (!options.resolution_m) options.resolution_m = result.scenario->resolution_m;
     const std::string inner = LowerExtension(map_path);
     if (inner == ".yaml" || inner == ".yml")
@@ -106,6 +115,11 @@ LoadedMap LoadMap(const std::string& path, const MapLoadOptions& options_in) {
       box.min() -= Eigen::Vector3d::Constant(res);
       box.max() += Eigen::Vector3d::Constant(res);
     }
+    for (const Eigen::Vector3d& p : options.contain_points) {
+      box.extend(p - Eigen::Vector3d::Constant(options.margin_m));
+      box.extend(p + Eigen::Vector3d::Constant(options.margin_m));
+    }
+    if (!options.contain_points.empty()) summary.bounds_source = "data+points";
     spec = GridSpec::AlignedAround(box.min(), box.max(), res);
   }
   spec.CheckMemoryBudget(options.memory_budget_bytes, map_path);

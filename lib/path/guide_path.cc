@@ -44,9 +44,6 @@ bool SegmentIsTraversable(const Esdf& esdf, const Eigen::Vector3d& a, const Eige
 GuidePath MakeGuidePath(const Esdf& esdf, const std::vector<Eigen::Vector3i>& cells,
                         const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,
                         const AStarOptions& astar, const GuidePathOptions& options) {
-  if (!(options.spacing_m > 0.0) || !std::isfinite(options.spacing_m)) {
-    throw Error("guide point spacing must be a positive number of metres");
-  }
   if (cells.empty()) throw Error("guide path: the A* path is empty");
   std::vector<Eigen::Vector3d> raw;
   raw.reserve(cells.size() + 1);
@@ -72,26 +69,37 @@ GuidePath MakeGuidePath(const Esdf& esdf, const std::vector<Eigen::Vector3i>& ce
     guide.vertices.pop_back();
   }
 
-  std::vector<double> cumulative = {0.0};
+  guide.points = ResamplePolyline(guide.vertices, options.spacing_m);
   for (size_t i = 1; i < guide.vertices.size(); ++i) {
-    cumulative.push_back(cumulative.back() + (guide.vertices[i] - guide.vertices[i - 1]).norm());
+    guide.length_m += (guide.vertices[i] - guide.vertices[i - 1]).norm();
   }
-  guide.length_m = cumulative.back();
-  const int intervals =
-      std::max(1, static_cast<int>(std::ceil(guide.length_m / options.spacing_m - 1e-9)));
-  guide.points.push_back(start_m);
-  if (guide.length_m == 0.0) return guide;  // Start and goal coincide: one point.
+  return guide;
+}
+
+std::vector<Eigen::Vector3d> ResamplePolyline(const std::vector<Eigen::Vector3d>& vertices,
+                                              double spacing_m) {
+  if (!(spacing_m > 0.0) || !std::isfinite(spacing_m)) {
+    throw Error("guide point spacing must be a positive number of metres");
+  }
+  if (vertices.empty()) throw Error("guide path: no vertices to resample");
+  std::vector<double> cumulative = {0.0};
+  for (size_t i = 1; i < vertices.size(); ++i) {
+    cumulative.push_back(cumulative.back() + (vertices[i] - vertices[i - 1]).norm());
+  }
+  const double length = cumulative.back();
+  std::vector<Eigen::Vector3d> points = {vertices.front()};
+  if (length == 0.0) return points;  // Start and end coincide: one point.
+  const int intervals = std::max(1, static_cast<int>(std::ceil(length / spacing_m - 1e-9)));
   size_t segment = 1;
   for (int k = 1; k < intervals; ++k) {
-    const double s = guide.length_m * k / intervals;
+    const double s = length * k / intervals;
     while (segment + 1 < cumulative.size() && cumulative[segment] < s) ++segment;
     const double t =
         (s - cumulative[segment - 1]) / (cumulative[segment] - cumulative[segment - 1]);
-    guide.points.push_back(guide.vertices[segment - 1] +
-                           t * (guide.vertices[segment] - guide.vertices[segment - 1]));
+    points.push_back(vertices[segment - 1] + t * (vertices[segment] - vertices[segment - 1]));
   }
-  guide.points.push_back(goal_m);
-  return guide;
+  points.push_back(vertices.back());
+  return points;
 }
 
 }  // namespace eva

@@ -15,6 +15,9 @@ bool ReferencePlannerOptions::IsValid(std::string* error) const {
     e = "reference speed must be positive";
   } else if (!(local_range_m >= 0.0) || !std::isfinite(local_range_m)) {
     e = "local range must be zero or positive";
+  } else if (!(route_lateral_acceleration_mps2 >= 0.0) ||
+             !std::isfinite(route_lateral_acceleration_mps2)) {
+    e = "route lateral acceleration must be zero or positive";
   } else if (!std::isfinite(reference_clearance_m)) {
     e = "reference clearance must be finite";
   } else if (!(collision_weight_growth > 1.0) || !std::isfinite(collision_weight_growth)) {
@@ -58,34 +61,57 @@ ReferencePlan ReferencePlanner::Plan(const Eigen::Vector3d& start_m,
         }
       }
     }
-    const EsdfInterpolator interp(*esdf_, options_.interpolation);
-    const double step = 0.25 * esdf_->spec().resolution_m;
-    plan.guide_min_clearance_m = MinimumClearance(interp, plan.guide.points, step).min_distance_m;
-    // No reference can be required to keep more clearance than its own guide
-    // (a start close to an obstacle, for instance the vehicle in flight).
-    const double required = std::min(options_.reference_clearance_m, plan.guide_min_clearance_m);
-    LowLevelMpcOptions mpc = options_.mpc;
-    std::vector<Eigen::Vector3d> initial = plan.guide.points;
-    while (true) {
-      LowLevelMpcSummary summary;
-      plan.reference = SolveLowLevelMpc(interp, plan.guide.points, mpc, &summary, &initial);
-      const double solve_ms = plan.mpc.solve_ms + summary.solve_ms;
-      const int iterations = plan.mpc.iterations + summary.iterations;
-      plan.mpc = summary;
-      plan.mpc.solve_ms = solve_ms;  // Over all solves.
-      plan.mpc.iterations = iterations;
-      plan.reference_min_clearance_m =
-          MinimumClearance(interp, plan.reference.knots(), step).min_distance_m;
-      plan.clearance_reached = plan.reference_min_clearance_m >= required;
-      if (plan.clearance_reached || plan.clearance_retries >= options_.max_clearance_retries) break;
-      ++plan.clearance_retries;
-      mpc.collision_weight *= options_.collision_weight_growth;
-      initial = plan.reference.knots();
-    }
+    Smooth(&plan);
   }
   plan.total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return plan;
+}
+
+ReferencePlan ReferencePlanner::PlanAlongRoute(const Eigen::Vector3d& start_m, const Route& route,
+                                               double from_m) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ReferencePlan plan;
+  RouteGuideOptions guide_options;
+  guide_options.spacing_m = options_.reference_speed_mps * options_.mpc.dt_s;
+  guide_options.dt_s = options_.mpc.dt_s;
+  guide_options.length_m = options_.local_range_m;
+  guide_options.lateral_acceleration_mps2 = options_.route_lateral_acceleration_mps2;
+  plan.guide = MakeRouteGuide(&search_, *esdf_, route, start_m, from_m, options_.astar,
+                              guide_options, &plan.route);
+  plan.astar = plan.route.astar;
+  if (plan.astar.ok()) Smooth(&plan);
+  plan.total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return plan;
+}
+
+void ReferencePlanner::Smooth(ReferencePlan* plan_out) const {
+  ReferencePlan& plan = *plan_out;
+  const EsdfInterpolator interp(*esdf_, options_.interpolation);
+  const double step = 0.25 * esdf_->spec().resolution_m;
+  plan.guide_min_clearance_m = MinimumClearance(interp, plan.guide.points, step).min_distance_m;
+  // No reference can be required to keep more clearance than its own guide
+  // (a start close to an obstacle, for instance the vehicle in flight).
+  const double required = std::min(options_.reference_clearance_m, plan.guide_min_clearance_m);
+  LowLevelMpcOptions mpc = options_.mpc;
+  std::vector<Eigen::Vector3d> initial = plan.guide.points;
+  while (true) {
+    LowLevelMpcSummary summary;
+    plan.reference = SolveLowLevelMpc(interp, plan.guide.points, mpc, &summary, &initial);
+    const double solve_ms = plan.mpc.solve_ms + summary.solve_ms;
+    const int iterations = plan.mpc.iterations + summary.iterations;
+    plan.mpc = summary;
+    plan.mpc.solve_ms = solve_ms;  // Over all solves.
+    plan.mpc.iterations = iterations;
+    plan.reference_min_clearance_m =
+        MinimumClearance(interp, plan.reference.knots(), step).min_distance_m;
+    plan.clearance_reached = plan.reference_min_clearance_m >= required;
+    if (plan.clearance_reached || plan.clearance_retries >= options_.max_clearance_retries) break;
+    ++plan.clearance_retries;
+    mpc.collision_weight *= options_.collision_weight_growth;
+    initial = plan.reference.knots();
+  }
 }
 
 ReferencePlan PlanReference(const Esdf& esdf, const Eigen::Vector3d& start_m,

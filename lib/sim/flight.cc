@@ -1,5 +1,6 @@
 #include "eva/sim/flight.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -47,6 +48,21 @@ std::string FlightOutcomeName(FlightOutcome outcome) {
       return "failure";
   }
   return "failure";
+}
+
+FlightMission FlightMission::ToGoal(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m) {
+  FlightMission m;
+  m.start_m = start_m;
+  m.goal_m = goal_m;
+  return m;
+}
+
+FlightMission FlightMission::AlongRoute(const Route& route) {
+  FlightMission m;
+  m.start_m = route.front();
+  m.goal_m = route.back();
+  m.route = route;
+  return m;
 }
 
 ReferencePlannerOptions FlightOptions::DefaultReferenceOptions() {
@@ -163,11 +179,12 @@ class MpccPlanner : public LocalPlanner {
 // The state of one flight; Run() is the loop described in flight.h.
 class FlightSimulation {
  public:
-  FlightSimulation(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,
-                   const Eigen::Vector3d& goal_m, const FlightOptions& options)
+  FlightSimulation(const OccupancyGrid& true_map, const FlightMission& mission,
+                   const FlightOptions& options)
       : options_(options),
         spec_(true_map.spec()),
-        goal_(goal_m),
+        goal_(mission.goal_m),
+        route_(mission.route),
         true_esdf_(Esdf::Compute(true_map)),
         truth_(true_esdf_),
         sensor_(true_map, options.sensing),
@@ -182,12 +199,13 @@ class FlightSimulation {
       vehicle_ = std::make_unique<QuadrotorVehicle>(options.quadrotor);
     }
     VehicleState initial;
-    initial.position_m = start_m;
-    const Eigen::Vector3d to_goal = goal_m - start_m;
-    yaw_ = std::atan2(to_goal.y(), to_goal.x());
+    initial.position_m = mission.start_m;
+    // Facing the goal, or the route a metre ahead.
+    const Eigen::Vector3d ahead = (route_ ? route_->At(1.0) : mission.goal_m) - mission.start_m;
+    yaw_ = std::atan2(ahead.y(), ahead.x());
     initial.orientation = OrientationFromYaw(yaw_);
     vehicle_->Reset(initial);
-    best_distance_ = to_goal.norm();
+    best_distance_ = DistanceToGo();
   }
 
   FlightLog Run();
@@ -212,10 +230,34 @@ class FlightSimulation {
     ended_ = true;
   }
   double Now() const { return static_cast<double>(tick_) * period_; }
+  // Along a route: the progress reached is the route point nearest to the
+  // vehicle between where the current reference joined the route and the
+  // route's arc length at the local planner's progress theta_s on it.
+  void UpdateRouteProgress(double theta_s) {
+    if (reference_arcs_.empty()) return;
+    const double u = std::clamp(theta_s / reference_->dt_s(), 0.0,
+                                static_cast<double>(reference_arcs_.size() - 1));
+    const size_t i = std::min(static_cast<size_t>(u), reference_arcs_.size() - 1);
+    const size_t j = std::min(i + 1, reference_arcs_.size() - 1);
+    const double planner_arc = reference_arcs_[i] + (u - static_cast<double>(i)) *
+                                                        (reference_arcs_[j] - reference_arcs_[i]);
+    route_progress_m_ =
+        route_->Project(vehicle_->state().position_m, reference_arcs_.front(), planner_arc);
+  }
+  // To the goal, or along the route from the progress reached, plus the
+  // vehicle's distance to the route there.
+  double DistanceToGo() const {
+    const Eigen::Vector3d& p = vehicle_->state().position_m;
+    if (!route_) return (p - goal_).norm();
+    return route_->length_m() - route_progress_m_ + (p - route_->At(route_progress_m_)).norm();
+  }
 
   const FlightOptions& options_;
   const GridSpec spec_;
   const Eigen::Vector3d goal_;
+  const std::optional<Route> route_;
+  double route_progress_m_ = 0.0;       // Arc length reached along route_.
+  std::vector<double> reference_arcs_;  // Route arc length at each knot of reference_.
   const Esdf true_esdf_;
   const EsdfInterpolator truth_;
   Sensor sensor_;
@@ -255,7 +297,9 @@ void FlightSimulation::PlanReference(const std::string& reason) {
                                             options_.start_search_radius_m);
     if (nearest) from = *nearest;
   }
-  ReferencePlan result = planner_.Plan(from, goal_);
+  if (!plan_.empty()) UpdateRouteProgress(PlanFeedState().theta_s);
+  ReferencePlan result = route_ ? planner_.PlanAlongRoute(from, *route_, route_progress_m_)
+                                : planner_.Plan(from, goal_);
   record.ok = result.ok();
   record.message = result.astar.message;
   record.plan_ms = MsSince(started);
@@ -281,6 +325,7 @@ void FlightSimulation::PlanReference(const std::string& reason) {
   }
   record.reference = result.reference;
   log_.references.push_back(std::move(record));
+  reference_arcs_ = result.route.arc_m;
   // The MPCC starts from where the plan has the vehicle now, on the new
   // reference at its start (the vehicle's position), at the progress rate
   // that the current velocity gives along it.
@@ -295,10 +340,8 @@ void FlightSimulation::PlanReference(const std::string& reason) {
   const Eigen::Vector3d progress_point =
       reference_ ? reference_->Position(theta_reached) : now.position_m;
   reference_ = std::make_unique<ReferenceTrajectory>(std::move(result.reference));
-  const Eigen::Vector3d tangent = reference_->Derivative(0.0);
-  const double t2 = tangent.squaredNorm();
-  state.theta_rate = t2 > 1e-12 ? std::max(0.0, state.velocity_mps.dot(tangent) / t2) : 0.0;
-  state.theta_rate = std::min(state.theta_rate, options_.mpcc.max_progress_rate);
+  state.theta_rate =
+      std::min(reference_->ProgressRate(0.0, state.velocity_mps), options_.mpcc.max_progress_rate);
   state.theta_acceleration = 0.0;
   state.theta_s = 0.0;
   if (local_) {
@@ -343,6 +386,7 @@ void FlightSimulation::SolvePlan(const MpccState& initial) {
   FlightPlan record;
   record.t_s = Now();
   record.reference_index = static_cast<int>(log_.references.size()) - 1;
+  UpdateRouteProgress(initial.theta_s);
   record.summary = local_->Solve(initial);
   record.knots = local_->Horizon();
   ++summary.mpcc_solves;
@@ -374,7 +418,7 @@ void FlightSimulation::CheckEnd() {
   const VehicleState& s = vehicle_->state();
   const double clearance = truth_.Distance(s.position_m);
   log_.clearance_m.push_back(clearance);
-  const double distance = (s.position_m - goal_).norm();
+  const double distance = DistanceToGo();
   if (clearance < options_.body_radius_m) {
     End(FlightOutcome::kCollision, "collision at t = " + std::to_string(Now()) +
                                        " s: " + std::to_string(clearance) + " m from an obstacle");
@@ -383,9 +427,9 @@ void FlightSimulation::CheckEnd() {
     End(FlightOutcome::kGoal, "goal reached");
   } else if (Now() >= options_.max_flight_time_s) {
     End(FlightOutcome::kTimeout, "timeout after " + std::to_string(options_.max_flight_time_s) +
-                                     " s, " + std::to_string(distance) + " m from the goal");
+                                     " s, " + std::to_string(distance) + " m to go");
   } else if (Now() - best_distance_t_ >= options_.stuck_time_s) {
-    End(FlightOutcome::kStuck, "stuck " + std::to_string(distance) + " m from the goal: no " +
+    End(FlightOutcome::kStuck, "stuck " + std::to_string(distance) + " m to go: no " +
                                    std::to_string(options_.stuck_progress_m) + " m closer in " +
                                    std::to_string(options_.stuck_time_s) + " s");
   }
@@ -452,7 +496,7 @@ FlightLog FlightSimulation::Run() {
     if (options_.progress && tick_ % progress_ticks == 0) {
       FlightProgress p;
       p.t_s = Now();
-      p.distance_to_goal_m = (vehicle_->state().position_m - goal_).norm();
+      p.distance_to_goal_m = DistanceToGo();
       p.speed_mps = vehicle_->state().velocity_mps.norm();
       p.references = static_cast<int>(log_.references.size());
       options_.progress(p);
@@ -467,6 +511,14 @@ FlightLog FlightSimulation::Run() {
   summary.jerk_integral = metrics.jerk_integral;
   summary.min_clearance_m =
       log_.flown.empty() ? truth_.Distance(vehicle_->state().position_m) : metrics.min_clearance_m;
+  if (route_) {
+    std::vector<Eigen::Vector3d> flown = {log_.flown.empty() ? vehicle_->state().position_m
+                                                             : log_.flown.samples[0].position_m};
+    for (const TrajectorySample& sample : log_.flown.samples) flown.push_back(sample.position_m);
+    summary.route_length_m = route_->length_m();
+    summary.route_progress_m = route_progress_m_;
+    summary.route_coverage_m = FarthestDistance(route_->points(), flown);
+  }
   const size_t n = log_.flown.size();
   summary.tracking_rms_m = n > 0 ? std::sqrt(tracking_squares_ / static_cast<double>(n)) : 0.0;
   const SampleStatistics solves = ComputeStatistics(solve_ms_);
@@ -478,22 +530,35 @@ FlightLog FlightSimulation::Run() {
 
 }  // namespace
 
-FlightLog Fly(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,
-              const Eigen::Vector3d& goal_m, const FlightOptions& options) {
+FlightLog Fly(const OccupancyGrid& true_map, const FlightMission& mission,
+              const FlightOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw Error(error);
   const GridSpec& spec = true_map.spec();
-  if (!start_m.allFinite() || !spec.Contains(start_m)) {
+  if (!mission.start_m.allFinite() || !spec.Contains(mission.start_m)) {
     throw Error("flight: the start lies outside the map");
   }
-  if (!goal_m.allFinite() || !spec.Contains(goal_m)) {
+  if (!mission.goal_m.allFinite() || !spec.Contains(mission.goal_m)) {
     throw Error("flight: the goal lies outside the map");
   }
+  if (mission.route) {
+    const auto& points = mission.route->points();
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (!spec.Contains(points[i])) {
+        throw Error("flight: route point " + std::to_string(i + 1) + " lies outside the map");
+      }
+    }
+  }
   const auto wall_start = Clock::now();
-  FlightSimulation simulation(true_map, start_m, goal_m, options);
+  FlightSimulation simulation(true_map, mission, options);
   FlightLog log = simulation.Run();
   log.summary.sim_wall_s = MsSince(wall_start) / 1000.0;  // With the set-up (true ESDF).
   return log;
+}
+
+FlightLog Fly(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,
+              const Eigen::Vector3d& goal_m, const FlightOptions& options) {
+  return Fly(true_map, FlightMission::ToGoal(start_m, goal_m), options);
 }
 
 }  // namespace eva

@@ -57,6 +57,7 @@ const std::map<std::string, std::map<std::string, Setter>>& Setters() {
       {"reference",
        {{"reference_speed_mps", EVA_NUMBER(reference.reference_speed_mps)},
         {"local_range_m", EVA_NUMBER(reference.local_range_m)},
+        {"route_lateral_acceleration_mps2", EVA_NUMBER(reference.route_lateral_acceleration_mps2)},
         {"reference_clearance_m", EVA_NUMBER(reference.reference_clearance_m)},
         {"collision_weight_growth", EVA_NUMBER(reference.collision_weight_growth)},
         {"max_clearance_retries", EVA_INTEGER(reference.max_clearance_retries)},

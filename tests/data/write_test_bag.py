@@ -10,6 +10,8 @@ Topics:
   /other/odom   nav_msgs/Odometry, 3 messages (a second odometry topic)
   /uav/pose     geometry_msgs/PoseStamped, 30 messages at 10 Hz: p = (t^2, 0, 1)
   /uav/twist    geometry_msgs/TwistStamped at the same stamps: v = (2t, 0, 0)
+  groundtruth   geometry_msgs/PoseStamped, 5 messages at 1 Hz: p = (t, 0, 1); a
+                relative name, which ROS resolves to /groundtruth
   /chatter      std_msgs/String
 """
 import math
@@ -55,6 +57,13 @@ try:
         v.header.stamp = stamp
         v.twist.linear.x = 2 * t
         bag.write("/uav/twist", v, stamp)
+    for i in range(5):
+        p = PoseStamped()
+        p.header.stamp = rospy.Time.from_sec(300.0 + i)
+        p.pose.position.x = float(i)
+        p.pose.position.z = 1.0
+        p.pose.orientation.w = 1.0
+        bag.write("groundtruth", p, p.header.stamp)
     bag.write("/chatter", String(data="hello"), rospy.Time.from_sec(100.0))
 finally:
     bag.close()

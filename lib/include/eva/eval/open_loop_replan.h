@@ -3,9 +3,10 @@
 //
 // At every `every`-th logged sample (from the first, while at least one MPCC
 // step of log is left), the logged state (position, velocity, acceleration)
-// is the initial state; the reference (A* + Low-level MPC) is planned from
-// there to the log's last position on the map, and the High-level MPCC is
-// solved once from a cold start. The planned horizon is compared with the
+// is the initial state; the reference is planned from there (A* to the log's
+// last position, or along the logged path ahead of the sample with
+// `along_route`: route_guide.h) and smoothed by the Low-level MPC, and the
+// High-level MPCC is solved once from a cold start. The planned horizon is compared with the
 // log over the same times (the log interpolated at the knots' times, within
 // its span): position error (RMS and max), speed error (mean |planned speed
 // - logged speed|), and the planned and flown mean speed and least clearance.
@@ -17,13 +18,17 @@
 
 #include "eva/log/trajectory.h"
 #include "eva/map/occupancy_grid.h"
+#include "eva/path/route.h"
 #include "eva/plan/high_level_mpcc.h"
 #include "eva/sim/flight.h"
 
 namespace eva {
 
 struct OpenLoopOptions {
-  int every = 20;         // Log samples between replans.
+  int every = 20;  // Log samples between replans.
+  // The references follow the logged path from each sample on (the route
+  // the log took), instead of A* to its last position.
+  bool along_route = false;
   FlightOptions planner;  // Its reference, mpcc and sensing.inflation_radius_m are used.
 };
 
@@ -46,6 +51,10 @@ struct OpenLoopSample {
 // or for invalid options.
 std::vector<OpenLoopSample> ReplanOpenLoop(const OccupancyGrid& true_map, const Trajectory& log,
                                            const OpenLoopOptions& options);
+
+// The path the log took, as a route (its positions in order). Throws
+// eva::Error when the log does not move (fewer than two distinct points).
+Route LoggedRoute(const Trajectory& log);
 
 // The number of samples of `log` outside the map's box.
 int SamplesOutsideMap(const OccupancyGrid& map, const Trajectory& log);

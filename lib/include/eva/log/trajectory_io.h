@@ -16,10 +16,12 @@
 //   auto   by extension (.bag, .tum, .txt = TUM, .csv: EuRoC when its header
 //          or its first time stamp says so, else eva's CSV).
 // Bad rows (wrong number of fields, non-numbers, NaN or infinity,
-// timestamps not strictly increasing) stop the read with an eva::Error that
-// names the file and line (or bag message), or with skip_bad_rows are skipped
-// and counted. Missing velocities and accelerations are derived by the
-// smoothing differentiator when derive_missing is set (the summary says so).
+// timestamps that go backwards) stop the read with an eva::Error that names
+// the file and line (or bag message), or with skip_bad_rows are skipped and
+// counted. A row with the same stamp as the previous one is dropped (the
+// first stands) and counted in duplicate_stamps, as evo reads such files. Missing velocities and
+// accelerations are derived by the smoothing differentiator when derive_missing is set (the summary
+// says so).
 #pragma once
 
 #include <string>
@@ -52,6 +54,7 @@ struct TrajectoryReadSummary {
   std::string velocity_topic;                 // Bags: the TwistStamped topic used, if any.
   int64_t rows = 0;                           // Rows or messages accepted.
   int64_t bad_rows = 0;                       // Skipped with skip_bad_rows.
+  int64_t duplicate_stamps = 0;               // Rows dropped for repeating a stamp.
   std::vector<std::string> bad_row_messages;  // The first 10, "file:line: why".
 };
 

@@ -16,7 +16,9 @@
 //   ring:   a thin torus in the plane x = 0 around the start-goal line;
 //   gap:    a wall with a narrow full-height gap off the centre line, and a
 //           block right behind the gap, so that the vehicle must turn after
-//           passing it (the paper's indoor test).
+//           passing it (the paper's indoor test);
+//   room:   the box's walls, floor and ceiling (wall_thickness_m) and
+//           nothing inside: an empty room to replan a logged flight in.
 // Throws eva::Error for invalid options or a forest too dense to place.
 #pragma once
 
@@ -31,9 +33,10 @@
 
 namespace eva {
 
-enum class MapKind { kForest, kGate, kRing, kGap };
+enum class MapKind { kForest, kGate, kRing, kGap, kRoom };
 
-// Parses "forest", "gate", "ring" or "gap"; throws eva::Error otherwise.
+// Parses "forest", "gate", "ring", "gap" or "room"; throws eva::Error
+// otherwise.
 MapKind ParseMapKind(const std::string& name);
 std::string MapKindName(MapKind kind);
 

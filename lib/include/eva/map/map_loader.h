@@ -5,9 +5,11 @@
 //   .bt, .ot            OctoMap tree (octomap_loader.h)
 //   .yaml, .yml         a Scenario (scenario.h): its map, bounds and resolution
 //   anything assimp reads (.obj .stl .ply .dae ...): a mesh (mesh_loader.h)
-// The pipeline: read obstacles -> grid spec (given bounds, or aligned around
-// the data) -> check the memory budget -> rasterize (obstacles outside given
-// bounds are dropped and counted) -> fill closed meshes (option) -> inflate.
+// The pipeline: read obstacles -> grid spec (given bounds, else the
+// scenario's, else aligned around the data and the points the grid must hold
+// with their margin) -> check the memory budget -> rasterize (obstacles
+// outside given bounds are dropped and counted) -> fill closed meshes
+// (option) -> inflate. Space outside the data is free.
 // Throws eva::Error naming the file for every bad input: unknown extension,
 // unreadable file, no obstacle inside the bounds, invalid options, a grid over
 // the memory budget (with the size it would need).
@@ -16,6 +18,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "eva/map/occupancy_grid.h"
 #include "eva/map/scenario.h"
@@ -25,8 +28,15 @@ namespace eva {
 struct MapLoadOptions {
   // Voxel size. Unset: the scenario's, else the OctoMap tree's, else 0.1 m.
   std::optional<double> resolution_m;
-  // Grid bounds. Unset: the scenario's, else aligned around the data.
+  // Grid bounds. Unset: the scenario's, else aligned around the data and
+  // contain_points.
   std::optional<Eigen::AlignedBox3d> bounds;
+  // Without bounds, the grid also holds these points (a start and a goal, a
+  // logged flight, a route) and margin_m around each (metres): take-off
+  // pads, goals and the first metres of a log often lie outside the mapped
+  // obstacles. Ignored when bounds are given or come from a scenario.
+  std::vector<Eigen::Vector3d> contain_points;
+  double margin_m = 1.0;
   // Obstacles are dilated by this radius (metres, exact Euclidean).
   double inflation_radius_m = 0.1;
   // Meshes: mark the inside of closed surfaces as occupied (solids), not only
@@ -49,7 +59,11 @@ struct MapLoadSummary {
   int64_t occupied_before_inflation = 0;
   int64_t filled_voxels = 0;         // Marked by fill_closed_meshes.
   double source_resolution_m = 0.0;  // OctoMap: the tree's resolution.
-  double load_ms = 0.0;              // Reading, rasterizing and inflating.
+  // What set the grid's bounds: "given" (the bounds option), "scenario",
+  // "data" (around the map's data), "data+points" (the data and
+  // contain_points with their margin).
+  std::string bounds_source;
+  double load_ms = 0.0;  // Reading, rasterizing and inflating.
 };
 
 struct LoadedMap {

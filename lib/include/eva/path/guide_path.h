@@ -35,6 +35,14 @@ struct GuidePath {
 bool SegmentIsTraversable(const Esdf& esdf, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                           const AStarOptions& options);
 
+// Points at equal arc length along the polyline `vertices`, the spacing
+// being the largest not above `spacing_m` that divides its length; the first
+// and last points are the first and last vertices, exactly (one point when
+// the polyline has no length). Throws eva::Error for a spacing that is not
+// positive or no vertex.
+std::vector<Eigen::Vector3d> ResamplePolyline(const std::vector<Eigen::Vector3d>& vertices,
+                                              double spacing_m);
+
 // `cells` is an A* path (at least one voxel); `start_m` and `goal_m` lie in
 // its first and last voxels. Throws eva::Error for a spacing that is not
 // positive.

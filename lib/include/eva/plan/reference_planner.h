@@ -22,6 +22,8 @@
 #include "eva/map/esdf_interpolator.h"
 #include "eva/path/astar.h"
 #include "eva/path/guide_path.h"
+#include "eva/path/route.h"
+#include "eva/path/route_guide.h"
 #include "eva/plan/low_level_mpc.h"
 #include "eva/plan/reference_trajectory.h"
 
@@ -35,6 +37,15 @@ struct ReferencePlannerOptions {
   // box start +- local_range_m in x and y, as in the original planner (10 m),
   // which replans it every 2 s. 0 (default): the whole way to the goal.
   double local_range_m = 0.0;
+  // Along a route (PlanAlongRoute): the reference slows where the route
+  // turns, to at most sqrt(a R) for a turn of radius R (route_guide.h), so
+  // that the flight follows the turns of a logged flight instead of cutting
+  // them. The MPCC's progress target is twice the reference's speed
+  // (max_progress_rate 2), so the flight turns at about 4 a = 3 m/s^2, half
+  // its acceleration limit (measured on EuRoC V1_02 in a room: the re-flown
+  // path 8.6 % shorter than the log's with 0.75, 16 % with 3, 31 % with
+  // none). 0: the reference speed everywhere.
+  double route_lateral_acceleration_mps2 = 0.75;
   // Required ESDF along the reference. A* keeps 0.3 m at voxel centres; in a
   // passage just wide enough for that, no path keeps more than about 0.3 m
   // minus half a voxel diagonal between the centres, hence 0.2 m.
@@ -54,6 +65,7 @@ struct ReferencePlan {
   ReferenceTrajectory reference;  // Empty unless astar.ok().
   double guide_min_clearance_m = 0.0;
   double reference_min_clearance_m = 0.0;
+  RouteGuideSummary route;         // PlanAlongRoute: the repairs of the route.
   int clearance_retries = 0;       // Re-solves with a heavier collision weight.
   bool clearance_reached = false;  // reference_min_clearance_m >= the requirement.
   double total_ms = 0.0;
@@ -69,8 +81,17 @@ class ReferencePlanner {
  public:
   ReferencePlanner(const Esdf& esdf, const ReferencePlannerOptions& options);
   ReferencePlan Plan(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m);
+  // The reference along a route instead of an A* path to a goal: the guide
+  // from start_m along `route` from arc length from_m (route_guide.h), for
+  // local_range_m of arc length (a loop can stay inside the local box), or to
+  // the route's end when local_range_m is 0. plan.astar reports the repairs'
+  // searches (kSuccess with no expansion when the route needed none).
+  ReferencePlan PlanAlongRoute(const Eigen::Vector3d& start_m, const Route& route, double from_m);
 
  private:
+  // The Low-level MPC on plan->guide, with the clearance re-solves.
+  void Smooth(ReferencePlan* plan) const;
+
   const Esdf* esdf_;
   ReferencePlannerOptions options_;
   AStarSearch search_;

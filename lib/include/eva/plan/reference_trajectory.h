@@ -38,6 +38,13 @@ class ReferenceTrajectory {
   Point At(double theta_s) const;
   double LengthM() const;
 
+  // The progress of the point of rho nearest to p_m (ties: the smallest
+  // theta): where a state off the reference projects onto it.
+  double Project(const Eigen::Vector3d& p_m) const;
+  // The progress rate at which velocity_mps moves along rho at theta:
+  // v . rho' / |rho'|^2, at least 0 (0 where rho' = 0).
+  double ProgressRate(double theta_s, const Eigen::Vector3d& velocity_mps) const;
+
  private:
   std::vector<Eigen::Vector3d> knots_;
   double dt_s_ = 0.05;

@@ -1,6 +1,21 @@
 // Fly: the paper's receding-horizon planner flown offline in closed loop
 // (Sec. V-A), deterministically, in discrete time, with no threads.
 //
+// The mission is a start and a goal (each reference is an A* path to the
+// goal), or a route (route.h: the path a logged flight took, or waypoints),
+// which the references follow in order (route_guide.h) from the vehicle's
+// progress along it, the goal being the route's end. The progress is the
+// route point nearest to the vehicle, searched forward from where the
+// current reference joined the route up to where the local planner's own
+// progress theta has reached on it (each reference knot knows the arc
+// length of its guide point): the route is flown in order and whole, loops
+// and figure-eights included, never short-cut, and a reference never skips
+// the route between the vehicle and the planner's carrot. (An unbounded
+// forward search stalls where the smoothed reference cuts a hairpin of the
+// route: on EuRoC V1_02 it stopped at 1.2 m of 75.8 while the vehicle flew
+// on.) The distance to go is the route left plus the vehicle's distance to
+// the route there.
+//
 // One tick per control period (10 ms):
 //   1. sensing, every sensing.period_s (sensing.h);
 //   2. the reference (A* + Low-level MPC, reference_planner.h) is planned
@@ -20,20 +35,23 @@
 //   4. the command is the latest plan at this time (position, velocity,
 //      acceleration and jerk; yaw along the horizontal velocity), and the
 //      vehicle (vehicle.h) advances by the control period.
-// The flight ends with one of: goal (within goal_tolerance_m, slower than
-// goal_max_speed_mps), collision (the true map's ESDF at the vehicle's
-// centre below body_radius_m), stuck (no approach to the goal by
-// stuck_progress_m within stuck_time_s), timeout (max_flight_time_s) or
+// The flight ends with one of: goal (the distance to go within
+// goal_tolerance_m, slower than goal_max_speed_mps), collision (the true
+// map's ESDF at the vehicle's centre below body_radius_m), stuck (the
+// distance to go not down by stuck_progress_m within stuck_time_s), timeout
+// (max_flight_time_s) or
 // failure (no reference could be planned max_reference_failures times in a
 // row). Every plan is kept in the log.
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "eva/log/trajectory.h"
 #include "eva/map/occupancy_grid.h"
+#include "eva/path/route.h"
 #include "eva/plan/high_level_mpcc.h"
 #include "eva/plan/reference_planner.h"
 #include "eva/plan/sddm_governor.h"
@@ -55,9 +73,20 @@ std::string PlannerKindName(PlannerKind kind);
 enum class FlightOutcome { kGoal, kCollision, kStuck, kTimeout, kFailure };
 std::string FlightOutcomeName(FlightOutcome outcome);  // goal|collision|stuck|timeout|failure
 
+// What to fly: from start_m to goal_m, or along a route (its first point to
+// its last).
+struct FlightMission {
+  Eigen::Vector3d start_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d goal_m = Eigen::Vector3d::Zero();
+  std::optional<Route> route;
+
+  static FlightMission ToGoal(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m);
+  static FlightMission AlongRoute(const Route& route);
+};
+
 struct FlightProgress {
   double t_s = 0.0;
-  double distance_to_goal_m = 0.0;
+  double distance_to_goal_m = 0.0;  // The distance to go (along the route, if any).
   double speed_mps = 0.0;
   int references = 0;
 };
@@ -157,6 +186,9 @@ struct FlightSummary {
   int reference_failures = 0;
   int plan_resets = 0;  // MPCC restarted from the vehicle's state.
   int64_t revealed_voxels = 0;
+  // Along a route (zero otherwise): its length, the progress reached along
+  // it, and the largest distance from a route point to the flown path.
+  double route_length_m = 0.0, route_progress_m = 0.0, route_coverage_m = 0.0;
   double sensing_ms = 0.0;  // Total, sensing and ESDF updates.
   double reference_ms = 0.0;
   double sim_wall_s = 0.0;
@@ -172,7 +204,11 @@ struct FlightLog {
 };
 
 // `true_map`: obstacles, not inflated (the planner inflates what it senses).
-// Throws eva::Error for invalid options, or a start or goal outside the map.
+// Throws eva::Error for invalid options, or a start, goal or route point
+// outside the map.
+FlightLog Fly(const OccupancyGrid& true_map, const FlightMission& mission,
+              const FlightOptions& options);
+// From start_m to goal_m.
 FlightLog Fly(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,
               const Eigen::Vector3d& goal_m, const FlightOptions& options);
 
