@@ -2,13 +2,25 @@
 
 #include "eva/common/error.h"
 #include "eva/sim/flight_config.h"
+#include "eva/sim/planner_registry.h"
 
 namespace eva::cli {
 
 void FlightArguments::Register(CLI::App* app) {
   app->add_option("--config", config, "Planner configuration YAML (see eva/sim/flight_config.h)");
   app->add_flag("--no-easa", no_easa, "Drop the EASA term (the ablation)");
-  app->add_option("--planner", planner, "mpcc (default: the paper's High-level MPCC) or sddm");
+  const PlannerRegistry registry = PlannerRegistry::BuiltIn();
+  std::string planners, profiles;
+  for (const auto& name : registry.PlannerNames()) {
+    planners += (planners.empty() ? "" : "; ") + name + ": " + registry.Planner(name).description;
+  }
+  for (const auto& name : registry.ProfileNames()) {
+    profiles += (profiles.empty() ? "" : "; ") + name + ": " + registry.Profile(name).description;
+  }
+  app->add_option("--planner", planner, "Local planner (default mpcc). " + planners);
+  app->add_option(
+      "--profile", profile,
+      "Planner profile (default: default); options given explicitly override it. " + profiles);
   app->add_option("--sensing", sensing, "full (default) or range");
   app->add_option("--unknown", unknown,
                   "Unseen space to the local planner with range sensing: free (default, as the "
@@ -23,11 +35,15 @@ void FlightArguments::Register(CLI::App* app) {
 }
 
 FlightOptions FlightArguments::ToOptions(double inflation_radius_m) const {
-  FlightOptions o;
+  const PlannerRegistry registry = PlannerRegistry::BuiltIn();
+  const std::string chosen =
+      !profile.empty() ? registry.Profile(profile).name
+                       : (!config.empty() ? FlightConfigProfile(config) : std::string("default"));
+  FlightOptions o = ProfileOptions(chosen, registry);
   o.sensing.inflation_radius_m = inflation_radius_m;
-  if (!config.empty()) ApplyFlightConfigFile(config, &o);
+  if (!config.empty()) ApplyFlightConfigFile(config, &o, /*apply_profile=*/false);
   if (no_easa) o.mpcc.use_easa = false;
-  if (!planner.empty()) o.planner = ParsePlannerKind(planner);
+  if (!planner.empty()) o.planner = registry.Planner(planner).name;
   if (!sensing.empty()) o.sensing.mode = ParseSensingMode(sensing);
   if (unknown == "occupied" || unknown == "free") {
     o.sensing.unknown_is_occupied = unknown == "occupied";
@@ -40,7 +56,7 @@ FlightOptions FlightArguments::ToOptions(double inflation_radius_m) const {
   if (velocity_noise_mps) o.quadrotor.velocity_noise_mps = *velocity_noise_mps;
   if (max_flight_time_s) o.max_flight_time_s = *max_flight_time_s;
   std::string error;
-  if (!o.IsValid(&error)) throw Error(error);
+  if (!o.IsValid(&error) || !registry.Check(o, &error)) throw Error(error);
   return o;
 }
 

@@ -14,6 +14,7 @@ struct FlightArguments {
   std::string config;  // --config P.yaml
   bool no_easa = false;
   std::string planner;  // mpcc|sddm; empty: the configuration's.
+  std::string profile;  // default|original; empty: the configuration's.
   std::string sensing;  // Empty: the configuration's.
   std::string unknown;  // free|occupied; empty: the configuration's.
   std::string vehicle;
@@ -22,7 +23,8 @@ struct FlightArguments {
   std::optional<double> max_flight_time_s;
 
   void Register(CLI::App* app);
-  // Defaults, then the configuration file, then the switches; the map's
+  // The profile's options (--profile, else the configuration's, else
+  // default), then the configuration file, then the switches; the map's
   // inflation radius becomes the sensing inflation. Throws eva::Error.
   FlightOptions ToOptions(double inflation_radius_m) const;
 };

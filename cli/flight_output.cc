@@ -53,7 +53,7 @@ namespace {
 
 std::string PlansCsv(const FlightLog& log) {
   std::string out =
-      "plan,t_plan,reference,solve_ms,iterations,evaluations,cost,termination,knot,t,x,y,z,vx,vy,"
+      "plan,t_plan,reference,solve_ms,iterations,evaluations,cost,status,knot,t,x,y,z,vx,vy,"
       "vz,ax,ay,az,"
       "theta,"
       "theta_rate,eta,distance\n";
@@ -68,11 +68,10 @@ std::string PlansCsv(const FlightLog& log) {
           "%.5f,%.5f,%.5f,%.4f,%.4f\n",
           p, plan.t_s, plan.reference_index, plan.summary.solve_ms, plan.summary.iterations,
           plan.summary.evaluations, plan.summary.final_cost,
-          plan.summary.termination.substr(0, plan.summary.termination.find_first_of(" ,:")).c_str(),
-          k, plan.t_s + s.t_s, s.position_m.x(), s.position_m.y(), s.position_m.z(),
-          s.velocity_mps.x(), s.velocity_mps.y(), s.velocity_mps.z(), s.acceleration_mps2.x(),
-          s.acceleration_mps2.y(), s.acceleration_mps2.z(), s.theta_s, s.theta_rate, s.eta,
-          s.distance_m);
+          LocalPlanStatusName(plan.summary.status).c_str(), k, plan.t_s + s.t_s, s.position_m.x(),
+          s.position_m.y(), s.position_m.z(), s.velocity_mps.x(), s.velocity_mps.y(),
+          s.velocity_mps.z(), s.acceleration_mps2.x(), s.acceleration_mps2.y(),
+          s.acceleration_mps2.z(), s.theta_s, s.theta_rate, s.eta, s.distance_m);
       out += row;
     }
   }

@@ -1,7 +1,8 @@
 // The files of a flight directory, as `eva fly` writes them:
 //   flight.csv    what was flown (eva's CSV log: t, x, y, z, v, a, q)
-//   plans.csv     every MPCC solve's horizon, one row per knot, with its
-//                 solve time
+//   plans.csv     every local plan's horizon, one row per knot, with its
+//                 solve time and status (converged, iteration_limit,
+//                 no_descent, failure)
 //   reference.csv every reference, one row per knot
 //   summary.json  FlightSummaryJson
 //   flight.bag    optional: the flight as nav_msgs/Odometry

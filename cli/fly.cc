@@ -13,6 +13,7 @@
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
 #include "eva/map/map_loader.h"
+#include "eva/sim/flight_config.h"
 #include "flight_arguments.h"
 #include "flight_output.h"
 #include "map_options.h"
@@ -98,11 +99,9 @@ int Run(const FlyArguments& args) {
   std::cerr << "eva fly: " << map.summary.path << " (" << spec.DimsString() << " voxels), "
             << SensingModeName(options.sensing.mode) << " sensing"
             << (options.sensing.unknown_is_occupied ? " (unseen space occupied), " : ", ")
-            << VehicleKindName(options.vehicle) << " vehicle, "
-            << (options.planner == PlannerKind::kSddm
-                    ? std::string("SDDM governor")
-                    : std::string("MPCC, EASA ") + (options.mpcc.use_easa ? "on" : "off"))
-            << "\n";
+            << VehicleKindName(options.vehicle) << " vehicle, planner " << options.planner
+            << " (profile " << options.profile << ", EASA "
+            << (options.mpcc.use_easa ? "on" : "off") << ")\n";
   const FlightLog log = Fly(map.grid, mission, options);
 
   nlohmann::json extra;
@@ -114,7 +113,9 @@ int Run(const FlyArguments& args) {
     extra["route_file"] = args.route;
     extra["route_kind"] = route_kind;
   }
-  extra["planner"] = PlannerKindName(options.planner);
+  extra["planner"] = options.planner;
+  extra["profile"] = options.profile;
+  extra["overridden"] = OverriddenProfileOptions(options);
   extra["use_easa"] = options.mpcc.use_easa;
   extra["sensing"] = SensingModeName(options.sensing.mode);
   extra["unknown_is_occupied"] = options.sensing.unknown_is_occupied;

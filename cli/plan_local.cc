@@ -20,6 +20,8 @@
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
 #include "eva/plan/high_level_mpcc.h"
+#include "eva/sim/flight_config.h"
+#include "eva/sim/planner_registry.h"
 #include "map_options.h"
 #include "points_csv.h"
 
@@ -37,8 +39,10 @@ struct LocalArguments {
   std::vector<double> state;
   std::optional<double> theta_s, theta_rate;
   bool no_easa = false;
-  HighLevelMpccOptions mpcc;
-  std::string interpolation = "tricubic";
+  std::string profile = "default";
+  std::optional<double> max_speed_mps, max_acceleration_mps2, max_jerk_mps3;
+  bool per_axis_limits = false;
+  std::optional<std::string> interpolation;
   std::string out;
   bool force = false;
 };
@@ -85,14 +89,21 @@ int Run(LocalArguments args) {
       !std::isfinite(args.theta_rate.value_or(0.0))) {
     throw Error("--state, --theta and --theta-rate must be finite numbers");
   }
-  args.mpcc.use_easa = !args.no_easa;
+  // The profile's options, then the ones given.
+  FlightOptions options = ProfileOptions(args.profile);
+  HighLevelMpccOptions& mpcc = options.mpcc;
+  if (args.no_easa) mpcc.use_easa = false;
+  if (args.max_speed_mps) mpcc.max_speed_mps = *args.max_speed_mps;
+  if (args.max_acceleration_mps2) mpcc.max_acceleration_mps2 = *args.max_acceleration_mps2;
+  if (args.max_jerk_mps3) mpcc.max_jerk_mps3 = *args.max_jerk_mps3;
+  if (args.per_axis_limits) mpcc.per_axis_limits = true;
+  if (args.interpolation) options.reference.interpolation = ParseInterpolation(*args.interpolation);
   std::string error;
-  if (!args.mpcc.IsValid(&error)) throw Error(error);
-  const Interpolation interpolation = ParseInterpolation(args.interpolation);
+  if (!mpcc.IsValid(&error)) throw Error(error);
   const ReferenceTrajectory reference(ReadPointsCsv(args.reference), args.reference_dt_s);
   initial.theta_s = args.theta_s.value_or(reference.Project(initial.position_m));
   initial.theta_rate = args.theta_rate.value_or(std::min(
-      reference.ProgressRate(initial.theta_s, initial.velocity_mps), args.mpcc.max_progress_rate));
+      reference.ProgressRate(initial.theta_s, initial.velocity_mps), mpcc.max_progress_rate));
   CheckOutputDirectory(args.out, {"horizon.csv", "summary.json"}, args.force);
 
   std::vector<Eigen::Vector3d> contain = reference.knots();
@@ -100,28 +111,27 @@ int Run(LocalArguments args) {
   const MapWithField m = LoadMapWithField(args.map, contain);
   if (!m.esdf.spec().Contains(initial.position_m))
     throw Error("the state's position lies outside the map");
-  const EsdfInterpolator field(m.esdf, interpolation);
-  HighLevelMpcc mpcc(field, reference, args.mpcc);
-  const HighLevelMpccSummary s = mpcc.Solve(initial);
-  const std::vector<MpccKnotSample> horizon = mpcc.Horizon();
+  const EsdfInterpolator field(m.esdf, options.reference.interpolation);
+  HighLevelMpcc planner(field, reference, mpcc);
+  const LocalPlanSummary s = planner.Solve(initial);
+  const std::vector<MpccKnotSample> horizon = planner.Horizon();
 
   nlohmann::json j;
   j["map"] = m.map.summary.path;
   j["reference"] = args.reference;
-  j["easa"] = args.mpcc.use_easa;
-  j["horizon"] = args.mpcc.horizon;
-  j["dt_s"] = args.mpcc.dt_s;
+  j["profile"] = options.profile;
+  j["overridden"] = OverriddenProfileOptions(options);
+  j["easa"] = mpcc.use_easa;
+  j["horizon"] = mpcc.horizon;
+  j["dt_s"] = mpcc.dt_s;
   j["iterations"] = s.iterations;
+  j["evaluations"] = s.evaluations;
   j["initial_cost"] = s.initial_cost;
   j["final_cost"] = s.final_cost;
-  j["costs"] = {{"tracking", s.tracking_cost},
-                {"progress", s.progress_cost},
-                {"easa", s.easa_cost},
-                {"collision", s.collision_cost},
-                {"feasibility", s.feasibility_cost}};
-  j["termination"] = s.termination;
-  j["converged"] = s.converged;
-  const bool iteration_limit = !s.converged && s.iterations >= args.mpcc.max_iterations;
+  for (const TermCost& c : s.costs) j["costs"][c.name] = c.cost;
+  j["status"] = LocalPlanStatusName(s.status);
+  j["message"] = s.message;
+  const bool iteration_limit = s.status == LocalPlanStatus::kIterationLimit;
   j["iteration_limit"] = iteration_limit;
   j["solve_ms"] = s.solve_ms;
   j["theta"] = {{"initial", initial.theta_s},
@@ -136,7 +146,7 @@ int Run(LocalArguments args) {
   }
   j["min_distance_m"] = min_distance;
   j["max_speed_mps"] = max_speed;
-  const double limit_ratio = LimitRatio(horizon, args.mpcc);
+  const double limit_ratio = LimitRatio(horizon, mpcc);
   const bool collision_free = min_distance >= 0.0;
   const bool within_limits = limit_ratio <= 1.0 + kLimitTolerance;
   j["usable"] = {{"usable", collision_free && within_limits},
@@ -147,13 +157,13 @@ int Run(LocalArguments args) {
   CreateOutputDirectory(args.out);
   WriteFileAtomically(args.out + "/horizon.csv", args.force, HorizonCsv(horizon));
   WriteFileAtomically(args.out + "/summary.json", args.force, j.dump(2) + "\n");
-  std::cerr << "eva: " << s.BriefReport() << "\n";
+  std::cerr << "eva: High-level MPCC: " << s.BriefReport() << "\n";
   std::cerr << "eva: progress " << initial.theta_s << " s ("
             << (args.theta_s ? "given" : "the state's projection on the reference") << ") -> "
             << j["theta"]["final"].get<double>() << " s\n";
   if (iteration_limit) {
-    std::cerr << "eva: warning: the solve stopped at its iteration limit (" << s.iterations
-              << " iterations) before converging\n";
+    std::cerr << "eva: warning: the solve stopped at its limit before converging (" << s.message
+              << ", " << s.iterations << " iterations)\n";
   }
   std::cerr << "eva: wrote " << args.out << "/\n";
   if (!collision_free) {
@@ -172,7 +182,6 @@ int Run(LocalArguments args) {
 void AddPlanLocal(CLI::App* parent, int* exit_code) {
   auto* cmd = parent->add_subcommand("local", "One High-level MPCC solve (EASA) on a reference");
   auto args = std::make_shared<LocalArguments>();
-  HighLevelMpccOptions& o = args->mpcc;
   args->map.Register(cmd, /*positional=*/false);
   cmd->add_option(
          "--reference", args->reference,
@@ -190,14 +199,18 @@ void AddPlanLocal(CLI::App* parent, int* exit_code) {
   cmd->add_option("--theta-rate", args->theta_rate,
                   "Initial progress rate (default: the state's velocity along the reference)");
   cmd->add_flag("--no-easa", args->no_easa, "Drop the EASA term (the ablation)");
-  cmd->add_option("--max-speed", o.max_speed_mps, "Speed limit (m/s)")->capture_default_str();
-  cmd->add_option("--max-acceleration", o.max_acceleration_mps2, "Acceleration limit (m/s^2)")
+  cmd->add_option("--profile", args->profile,
+                  "Planner profile: default or original (the authors' released code); the "
+                  "options below given explicitly override it")
       ->capture_default_str();
-  cmd->add_option("--max-jerk", o.max_jerk_mps3, "Jerk limit (m/s^3)")->capture_default_str();
-  cmd->add_flag("--per-axis-limits", o.per_axis_limits,
+  cmd->add_option("--max-speed", args->max_speed_mps, "Speed limit (m/s; default 3)");
+  cmd->add_option("--max-acceleration", args->max_acceleration_mps2,
+                  "Acceleration limit (m/s^2; default 6)");
+  cmd->add_option("--max-jerk", args->max_jerk_mps3, "Jerk limit (m/s^3; default 8)");
+  cmd->add_flag("--per-axis-limits", args->per_axis_limits,
                 "Limits per axis, as the paper writes them");
-  cmd->add_option("--interp", args->interpolation, "ESDF interpolation: tricubic or trilinear")
-      ->capture_default_str();
+  cmd->add_option("--interp", args->interpolation,
+                  "ESDF interpolation: tricubic (default), trilinear or trilinear-fd");
   cmd->add_option("--out", args->out, "Output folder")->required();
   cmd->add_flag("--force", args->force, "Overwrite existing results in the output folder");
   args->map.RegisterMargin(cmd);

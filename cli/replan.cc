@@ -28,6 +28,7 @@
 #include "eva/eval/trajectory_metrics.h"
 #include "eva/log/trajectory_io.h"
 #include "eva/map/map_loader.h"
+#include "eva/sim/flight_config.h"
 #include "flight_arguments.h"
 #include "flight_output.h"
 #include "log_reading.h"
@@ -137,6 +138,9 @@ int Run(const ReplanArguments& args) {
   j["map_bounds"] = MapBoundsJson(map);
   j["route"] = args.route;
   if (route) j["route_length_m"] = route->length_m();
+  j["planner"] = {{"planner", options.planner},
+                  {"profile", options.profile},
+                  {"overridden", OverriddenProfileOptions(options)}};
   j["open_loop"] = {{"instants", samples.size()},
                     {"planned", ok},
                     {"every", args.every},
@@ -161,7 +165,11 @@ int Run(const ReplanArguments& args) {
     const FlightLog flight = Fly(map.grid, mission, options);
     CreateOutputDirectory(dir + "refly");
     WriteFlightDirectory(dir + "refly", flight, false, args.force,
-                         {{"map", map.summary.path}, {"log", args.log}, {"route", args.route}});
+                         {{"map", map.summary.path},
+                          {"log", args.log},
+                          {"route", args.route},
+                          {"planner", options.planner},
+                          {"profile", options.profile}});
     const Esdf truth_esdf = Esdf::Compute(map.grid);
     const EsdfInterpolator truth(truth_esdf);
     const TrajectoryMetrics logged = ComputeTrajectoryMetrics(log, &truth);

@@ -28,6 +28,7 @@ add_library(eva
   plan/jerk_bspline.cc
   plan/easa.cc
   plan/mpcc_residuals.cc
+  plan/local_planner.cc
   plan/high_level_mpcc.cc
   plan/directional_metric.cc
   plan/damped_error_bound.cc
@@ -65,6 +66,8 @@ add_library(eva
   sim/sensing.cc
   sim/flight.cc
   sim/flight_config.cc
+  sim/planner_registry.cc
+  sim/original_profile.cc
   common/yaml_fields.cc
 )
 target_include_directories(eva PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -114,6 +114,8 @@ TEST(CliFlyTest, BadInputExitsTwoAndNamesTheProblem) {
            {"fly f.yaml --unknown occupied --planner sddm --out x",
             "unknown_is_occupied is for the MPCC planner"},
            {"fly nothere.yaml --out x", "nothere.yaml"},
+           {"fly f.yaml --profile fast --out x", "unknown profile 'fast' (default, original)"},
+           {"fly f.yaml --planner rrt --out x", "unknown planner 'rrt' (mpcc, sddm)"},
            {"fly f.yaml --out /proc/eva_cannot_write_here", "/proc"},
        }) {
     SCOPED_TRACE(c.args);
@@ -230,6 +232,30 @@ TEST(CliFlyTest, BadRoutesExitTwo) {
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir + "/x/summary.json"));
   }
+}
+
+// --profile original: the released code's rules; an option given with it
+// overrides the profile's value and the summary lists it.
+TEST(CliFlyTest, AProfileAndTheOptionsThatOverrideIt) {
+  const std::string dir = test::ScratchDir("cli_fly_profile");
+  const std::string scene = test::SourcePath("datasets/fidelity/pillar.yaml");
+  std::ofstream(dir + "/slow.yaml") << "mpcc: {max_speed_mps: 2.5}\n";
+  auto r = test::RunEva(dir, "fly '" + scene +
+                                 "' --profile original --no-easa --config slow.yaml "
+                                 "--quiet --out run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(test::Slurp(dir + "/run/summary.json"));
+  EXPECT_EQ(j["planner"], "mpcc");
+  EXPECT_EQ(j["profile"], "original");
+  EXPECT_EQ(j["overridden"], nlohmann::json({"mpcc.max_speed_mps", "mpcc.use_easa"}));
+  EXPECT_LT(j["max_speed_mps"].get<double>(), 2.5 * 1.1);
+  // The profile from the configuration file alone.
+  std::ofstream(dir + "/original.yaml") << "planner: {profile: original}\n";
+  r = test::RunEva(dir, "fly '" + scene + "' --config original.yaml --quiet --out run2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(test::Slurp(dir + "/run2/summary.json"));
+  EXPECT_EQ(j["profile"], "original");
+  EXPECT_TRUE(j["overridden"].empty());
 }
 
 }  // namespace

@@ -46,7 +46,7 @@ TEST_F(CondensedMpccReferenceTest, SameObjectiveAndTheSameOptimumOnForestProblem
   s.position_m = map.scenario.start_m;
   int compared = 0;
   for (int step = 0; step < 160; ++step) {
-    const HighLevelMpccSummary summary = mpcc.Solve(s);
+    const LocalPlanSummary summary = mpcc.Solve(s);
     if (step % 20 == 19) {
       // The same objective: the paper's formulation evaluated at eva's
       // solution gives eva's cost.
@@ -81,7 +81,7 @@ TEST_F(CondensedMpccReferenceTest, EvaEndsLowerThanNloptWithFewerEvaluations) {
   double eva_cost = 0.0, nlopt_cost = 0.0, eva_evaluations = 0.0, nlopt_evaluations = 0.0;
   int solves = 0;
   for (; solves < 1200 && (s.position_m - map.scenario.goal_m).norm() > 0.3; ++solves) {
-    const HighLevelMpccSummary summary = mpcc.Solve(s);
+    const LocalPlanSummary summary = mpcc.Solve(s);
     const test::CondensedMpccReference::Result r = reference.Solve(s, &jerks);
     eva_cost += summary.final_cost;
     eva_evaluations += summary.evaluations;

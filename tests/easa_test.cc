@@ -121,5 +121,54 @@ TEST(EasaTest, FlyingTowardsAnObstacleCostsMoreThanFlyingAway) {
   EXPECT_GT(towards.residual * towards.residual, 10 * away.residual * away.residual);
 }
 
+// The released code's form (degenerate_below > 0, absolute_gate): against
+// the closed form eta F V, F = (c - d1)^2 for |c| < d1, V = (|v| - v_min)^2,
+// and eta = 1 where |v| or |grad c| is below the threshold; never NaN.
+TEST(EasaTest, TheReleasedCodesFormItsGateAndItsDegenerateBranch) {
+  EasaParameters q;
+  q.degenerate_below = 1e-3;
+  q.absolute_gate = true;
+  const auto sample = [](double c, const Eigen::Vector3d& g) {
+    DistanceSample s;
+    s.distance_m = c;
+    s.gradient = g;
+    s.hessian = Eigen::Vector3d(0.4, -0.2, 0.1).asDiagonal();
+    return s;
+  };
+  const Eigen::Vector3d g(0.6, 0.8, 0.0);  // |g| = 1.
+  const Eigen::Vector3d v(-1.5, 0.5, 0.2);
+  const double c = 0.7, speed = v.norm();
+  const double beta = v.dot(g) / speed;
+  const double eta = 2.0 / (1.0 + std::exp(q.alpha * beta));
+  const EasaValue e = EvaluateEasa(sample(c, g), v, q);
+  EXPECT_NEAR(e.eta, eta, 1e-12);
+  EXPECT_NEAR(e.residual * e.residual, eta * (c - 2.0) * (c - 2.0) * (speed - 0.1) * (speed - 0.1),
+              1e-12);
+  // Its gradient against central differences (the Hessian held fixed, as
+  // the field's would be within a cell).
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Vector3d dv = Eigen::Vector3d::Zero();
+    dv[k] = 1e-6;
+    const double fd = (EvaluateEasa(sample(c, g), v + dv, q).residual -
+                       EvaluateEasa(sample(c, g), v - dv, q).residual) /
+                      2e-6;
+    EXPECT_NEAR(e.d_velocity[k], fd, 1e-6) << k;
+  }
+  // Hover: eta = 1, V = v_min^2, the derivative with respect to v zero (the
+  // released code divides 0 by 0 here).
+  const EasaValue hover = EvaluateEasa(sample(c, g), Eigen::Vector3d::Zero(), q);
+  EXPECT_EQ(hover.eta, 1.0);
+  EXPECT_NEAR(hover.residual * hover.residual, (c - 2.0) * (c - 2.0) * 0.01, 1e-12);
+  EXPECT_TRUE(hover.d_velocity.allFinite() && hover.d_position.allFinite());
+  EXPECT_EQ(hover.d_velocity, Eigen::Vector3d::Zero());
+  // A vanishing gradient (a corridor's medial axis): eta = 1 as well.
+  EXPECT_EQ(EvaluateEasa(sample(c, Eigen::Vector3d(1e-4, 0, 0)), v, q).eta, 1.0);
+  // The gate: no cost beyond d1 and deeper than -d1 inside an obstacle.
+  EXPECT_EQ(EvaluateEasa(sample(2.1, g), v, q).residual, 0.0);
+  EXPECT_EQ(EvaluateEasa(sample(-2.1, g), v, q).residual, 0.0);
+  q.absolute_gate = false;
+  EXPECT_GT(std::abs(EvaluateEasa(sample(-2.1, g), v, q).residual), 0.0);
+}
+
 }  // namespace
 }  // namespace eva::internal

@@ -161,5 +161,30 @@ TEST(EsdfInterpolatorTest, OutsideTheGridProjectsOntoTheNearestCentre) {
   EXPECT_FALSE(nan.in_bounds);
 }
 
+// The released code's "Hessian" (kTrilinearDiagonalHessian): second
+// differences of the voxel values, so exact on a quadratic field: f = 3 x^2
+// - 2 y^2 + 0.5 z^2 + x y gives the diagonal (6, -4, 1) at every point away
+// from the border, and no mixed terms; distance and gradient are the
+// trilinear ones.
+TEST(EsdfInterpolatorTest, TheReleasedCodesDiagonalHessianOnAQuadraticField) {
+  const GridSpec spec = TestSpec();
+  const Esdf esdf = SampledField(spec, [](const Eigen::Vector3d& p) {
+    return 3.0 * p.x() * p.x() - 2.0 * p.y() * p.y() + 0.5 * p.z() * p.z() + p.x() * p.y();
+  });
+  const EsdfInterpolator fd(esdf, Interpolation::kTrilinearDiagonalHessian);
+  const EsdfInterpolator trilinear(esdf, Interpolation::kTrilinear);
+  for (const Eigen::Vector3d& p : RandomPoints(spec, 0.35, 200, 11)) {
+    const DistanceSample s = fd.Evaluate(p), t = trilinear.Evaluate(p);
+    EXPECT_NEAR(s.hessian(0, 0), 6.0, 1e-3) << p.transpose();
+    EXPECT_NEAR(s.hessian(1, 1), -4.0, 1e-3) << p.transpose();
+    EXPECT_NEAR(s.hessian(2, 2), 1.0, 1e-3) << p.transpose();
+    EXPECT_EQ(s.hessian(0, 1), 0.0);
+    EXPECT_EQ(s.hessian(1, 2), 0.0);
+    EXPECT_EQ(s.distance_m, t.distance_m);
+    EXPECT_EQ(s.gradient, t.gradient);
+  }
+  EXPECT_EQ(InterpolationName(ParseInterpolation("trilinear-fd")), "trilinear-fd");
+}
+
 }  // namespace
 }  // namespace eva

@@ -107,14 +107,14 @@ TEST(FlightTest, SddmFliesTheSameLoopSlowerThanEva) {
     o.vehicle = VehicleKind::kQuadrotor;
     o.sensing.mode = SensingMode::kRange;
     const FlightLog eva = Fly(w.grid, w.start, w.goal, o);
-    o.planner = PlannerKind::kSddm;
+    o.planner = "sddm";
     const FlightLog sddm = Fly(w.grid, w.start, w.goal, o);
     ASSERT_EQ(sddm.summary.outcome, FlightOutcome::kGoal) << sddm.summary.message;
     ASSERT_EQ(eva.summary.outcome, FlightOutcome::kGoal) << eva.summary.message;
     EXPECT_GE(sddm.summary.min_clearance_m, o.body_radius_m);
     EXPECT_GT(sddm.summary.flight_time_s, eva.summary.flight_time_s + 1.0) << density;
     EXPECT_LE(sddm.summary.max_speed_mps, o.sddm.max_speed_mps * 1.1);
-    EXPECT_EQ(sddm.plans.front().summary.termination.rfind("GOVERNOR_", 0), 0u);
+    EXPECT_EQ(sddm.plans.front().summary.message.rfind("governor ", 0), 0u);
   }
 }
 

@@ -35,6 +35,24 @@ TEST(MinimumTimeAlongPath, StraightLineClosedForms) {
   EXPECT_NEAR(MinimumTimeAlongPath(Line(d, 0.01), limits), expected, 2e-3);
 }
 
+// Per-axis limits: along x the box allows v and a exactly; along the xy
+// diagonal sqrt(2) v and sqrt(2) a; an end speed of infinity leaves the end
+// free (cruising over it: D / V + V / (2 A)).
+TEST(MinimumTimeAlongPath, PerAxisLimitsAlongTheTangent) {
+  PathTimeLimits limits;
+  limits.per_axis = true;
+  const double v = 3.0, a = 6.0, d = 20.0;
+  EXPECT_NEAR(MinimumTimeAlongPath(Line(d, 0.01), limits), d / v + v / a, 2e-3);
+  std::vector<Eigen::Vector3d> diagonal;
+  for (const Eigen::Vector3d& p : Line(d, 0.01)) {
+    diagonal.emplace_back(p.x() / std::sqrt(2.0), p.x() / std::sqrt(2.0), 1.0);
+  }
+  const double vd = std::sqrt(2.0) * v, ad = std::sqrt(2.0) * a;
+  EXPECT_NEAR(MinimumTimeAlongPath(diagonal, limits), d / vd + vd / ad, 2e-3);
+  limits.end_speed_mps = HUGE_VAL;
+  EXPECT_NEAR(MinimumTimeAlongPath(Line(d, 0.01), limits), d / v + v / (2.0 * a), 2e-3);
+}
+
 TEST(MinimumTimeAlongPath, CircularArcUnderTheAccelerationNorm) {
   const double radius = 2.0, kappa = 1.0 / radius, a = 6.0;
   const double arc_m = 3.0 * M_PI * radius / 2.0;  // Three quarters of a turn.

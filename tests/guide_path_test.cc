@@ -99,6 +99,22 @@ TEST(GuidePathTest, StraightLineInFreeSpaceIsOneSegment) {
   EXPECT_NEAR(guide.points[10].x(), 1.5, 1e-12);
 }
 
+// The released code's guide points: every vertex after the start twice.
+TEST(GuidePathTest, TheReleasedCodesGuideRepeatsEveryVertex) {
+  const Esdf esdf = DoorMap();
+  AStarOptions astar;
+  std::vector<Eigen::Vector3i> cells;
+  const Eigen::Vector3d start(0.5, 3.5, 0.5), goal(5.5, 3.5, 0.5);
+  ASSERT_TRUE(FindPath(esdf, start, goal, astar, &cells).ok());
+  GuidePathOptions options;
+  options.repeat_vertices = true;
+  const GuidePath guide = MakeGuidePath(esdf, cells, start, goal, astar, options);
+  ASSERT_EQ(guide.points.size(), 52u);  // 51 and the goal again.
+  EXPECT_EQ(guide.points[50], goal);
+  EXPECT_EQ(guide.points[51], goal);
+  EXPECT_NEAR(guide.points[10].x(), 1.5, 1e-12);
+}
+
 TEST(GuidePathTest, StartEqualToGoalGivesOnePointAndBadSpacingIsRefused) {
   const Esdf esdf = DoorMap();
   AStarOptions astar;

@@ -32,7 +32,7 @@ class PillarFlight : public ::testing::Test {
 
   struct Flown {
     std::vector<MpccKnotSample> knots;  // The first knot of every plan.
-    std::vector<HighLevelMpccSummary> solves;
+    std::vector<LocalPlanSummary> solves;
   };
   // Receding horizon with an ideal vehicle: every dt the vehicle reaches the
   // plan's first knot and the MPCC is solved again from there.
@@ -108,24 +108,77 @@ TEST_F(PillarFlight, SummaryReportsTheTermsAndInvalidOptionsAreRefused) {
   s.velocity_mps = {3.0, 0.0, 0.0};
   s.theta_s = 4.0;
   s.theta_rate = 1.5;
-  const HighLevelMpccSummary first = mpcc.Solve(s);
+  const LocalPlanSummary first = mpcc.Solve(s);
   EXPECT_FALSE(first.warm_started);
-  EXPECT_GT(first.easa_cost, 0.0);  // Flying at the pillar within 2 m.
-  EXPECT_NEAR(first.final_cost,
-              first.tracking_cost + first.progress_cost + first.easa_cost + first.collision_cost +
-                  first.feasibility_cost,
-              1e-9);
+  EXPECT_GT(first.Cost("easa"), 0.0);  // Flying at the pillar within 2 m.
+  double sum = 0.0;
+  std::vector<std::string> names;
+  for (const TermCost& c : first.costs) {
+    sum += c.cost;
+    names.push_back(c.name);
+  }
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"tracking", "progress", "easa", "collision", "feasibility"}));
+  EXPECT_NEAR(first.final_cost, sum, 1e-9);
   EXPECT_EQ(mpcc.Horizon().size(), 41u);
   EXPECT_TRUE(mpcc.Solve(mpcc.StateAtKnot(1)).warm_started);
   o.use_easa = false;
   HighLevelMpcc plain(field_, reference_, o);
-  EXPECT_EQ(plain.Solve(s).easa_cost, 0.0);
+  EXPECT_EQ(plain.Solve(s).Cost("easa"), 0.0);
   o = HighLevelMpccOptions();
   o.max_speed_mps = 0.0;
   EXPECT_THROW(HighLevelMpcc(field_, reference_, o), Error);
   o = HighLevelMpccOptions();
   o.horizon = 1;
   EXPECT_THROW(HighLevelMpcc(field_, reference_, o), Error);
+}
+
+// The released code's progress: every solve restarts theta at the nearest
+// reference sample plus 0.4 s, with zero rate and acceleration, whatever the
+// state's theta; and its warm start reuses the previous jerks unshifted
+// (reset to 0, 0, 0 and 20 on a cold start), at most 200 evaluations.
+TEST_F(PillarFlight, TheOriginalProfileRestartsThetaAtTheNearestSample) {
+  HighLevelMpccOptions o;
+  o.restart_theta_at_nearest_sample = true;
+  o.theta_lead_s = 0.4;
+  o.theta_range_weight = 100.0;
+  o.progress_term = MpccProgressTerm::kLinearReward;
+  o.progress_weight = 0.001;
+  o.max_progress_rate = HUGE_VAL;
+  o.warm_start = MpccWarmStart::kUnshiftedJerks;
+  o.max_evaluations = 200;
+  HighLevelMpcc mpcc(field_, reference_, o);
+  MpccState s;
+  s.position_m = {5.02, 0.3, 1.0};  // Nearest sample: 40 (x = 5.0), theta 2.0 s.
+  s.velocity_mps = {2.0, 0.0, 0.0};
+  s.theta_s = 7.0;  // Ignored.
+  s.theta_rate = 1.0;
+  // Cold start: the reset jerks, before any solve.
+  const LocalPlanSummary first = mpcc.Solve(s);
+  EXPECT_FALSE(first.warm_started);
+  EXPECT_LE(first.evaluations, 201);
+  const std::vector<MpccKnotSample> h = mpcc.Horizon();
+  EXPECT_NEAR(h[0].theta_s, 40 * 0.05 + 0.4, 1e-12);
+  EXPECT_NEAR(h[0].theta_rate, 0.0, 1e-12);
+  EXPECT_NEAR(h[0].theta_acceleration, 0.0, 1e-12);
+  // The range hinge keeps theta at or after its restart.
+  for (const MpccKnotSample& k : h) EXPECT_GE(k.theta_s, 2.4 - 0.02);
+  // Warm start: the jerks of the previous solve, unshifted, from the new
+  // state (here the same state: the guess is the previous plan itself).
+  const std::vector<Eigen::Vector4d> jerks = mpcc.Jerks();
+  o.max_evaluations = 1;  // Only the guess is evaluated.
+  HighLevelMpcc once(field_, reference_, o);
+  once.Solve(s);
+  const LocalPlanSummary again = mpcc.Solve(s);
+  EXPECT_TRUE(again.warm_started);
+  EXPECT_LE(again.final_cost, first.final_cost + 1e-9);
+  // With a single evaluation the plan is the reset guess: zero jerks in x,
+  // y, z and 20 on theta.
+  for (const Eigen::Vector4d& j : once.Jerks()) {
+    EXPECT_NEAR(j.head<3>().norm(), 0.0, 1e-9);
+    EXPECT_NEAR(j[3], 20.0, 1e-9);
+  }
+  EXPECT_EQ(jerks.size(), 40u);
 }
 
 }  // namespace

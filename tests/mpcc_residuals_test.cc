@@ -147,5 +147,54 @@ TEST_F(MpccResidualsTest, SafeAndDifferentiableAtTheSingularPoints) {
   }
 }
 
+// The released code's limits: per-axis quadratic hinges, r = sqrt(w)
+// (x - max) above the box and sqrt(w) (-max - x) below, each axis on its
+// own; v_theta >= 0 only (no upper limit); the theta range and the linear
+// progress reward of the original profile.
+TEST_F(MpccResidualsTest, TheReleasedCodesHingesAndProgressTerms) {
+  MpccLimits limits;
+  limits.per_axis = true;
+  limits.quadratic = true;
+  limits.min_progress_rate = 0.0;
+  limits.max_progress_rate = HUGE_VAL;
+  const MpccKnotLimitResidual block(limits, 100.0, dt_);
+  MpccKnot knot;
+  knot.p = Eigen::Vector4d(0, 0, 1, 2);
+  knot.v = Eigen::Vector4d(3.5, -2.0, -3.25, -0.5);  // x and z beyond +-3, v_theta < 0.
+  knot.a = Eigen::Vector4d(-7.0, 6.0, 0.0, 0.0);
+  double r[7];
+  ASSERT_TRUE(block.EvaluateAt(knot, r, nullptr));
+  EXPECT_NEAR(r[0], 10.0 * 0.5, 1e-12);
+  EXPECT_EQ(r[1], 0.0);
+  EXPECT_NEAR(r[2], 10.0 * 0.25, 1e-12);
+  EXPECT_NEAR(r[3], 10.0 * 1.0, 1e-12);
+  EXPECT_EQ(r[4], 0.0);  // At the bound.
+  EXPECT_NEAR(r[6], 10.0 * 0.5, 1e-12);
+  knot.v[3] = 1e6;
+  ASSERT_TRUE(block.EvaluateAt(knot, r, nullptr));
+  EXPECT_EQ(r[6], 0.0);
+
+  ProgressRange range{1.5, 3.0};
+  const MpccProgressRangeResidual theta(&range, 100.0, dt_);
+  knot.p[3] = 1.2;
+  ASSERT_TRUE(theta.EvaluateAt(knot, r, nullptr));
+  EXPECT_NEAR(r[0], 10.0 * 0.3, 1e-12);
+  knot.p[3] = 2.0;
+  ASSERT_TRUE(theta.EvaluateAt(knot, r, nullptr));
+  EXPECT_EQ(r[0], 0.0);
+  range.hi = 1.9;  // Read at every evaluation.
+  ASSERT_TRUE(theta.EvaluateAt(knot, r, nullptr));
+  EXPECT_NEAR(r[0], 10.0 * 0.1, 1e-12);
+
+  const MpccProgressResidual reward(2.0, 0.001, dt_, /*linear=*/true);
+  EXPECT_TRUE(reward.linear());
+  knot.v[3] = 1.5;
+  MpccProgressResidual::StateJacobian d;
+  ASSERT_TRUE(reward.EvaluateAt(knot, r, &d));
+  EXPECT_NEAR(r[0], -0.001 * dt_ * 1.5, 1e-15);  // -w dt v_theta: a reward.
+  EXPECT_NEAR(d(0, 7), -0.001 * dt_, 1e-15);
+  EXPECT_FALSE(MpccProgressResidual(2.0, 1.0, dt_).linear());
+}
+
 }  // namespace
 }  // namespace eva::internal

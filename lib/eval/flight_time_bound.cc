@@ -32,15 +32,30 @@ double MinimumTimeAlongPath(const std::vector<Eigen::Vector3d>& path_m,
     throw Error("minimum time: limits must be positive");
   }
   const size_t n = path_m.size();
+  // Per point: the speed and tangential acceleration limits along the
+  // tangent, and the bound on the acceleration's norm.
+  std::vector<double> speed_cap(n, v), tangential_cap(n, HUGE_VAL);
+  const double total = limits.per_axis ? std::sqrt(3.0) * a : a;
+  if (limits.per_axis) {
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d t =
+          (path_m[std::min(i + 1, n - 1)] - path_m[i > 0 ? i - 1 : 0]).normalized();
+      if (!t.allFinite() || t.norm() == 0.0) continue;
+      speed_cap[i] = v / t.lpNorm<Eigen::Infinity>();
+      tangential_cap[i] = a * t.lpNorm<1>();
+    }
+  }
   std::vector<double> kappa(n), ds(n - 1), x(n);  // x = speed^2.
   for (size_t i = 0; i < n; ++i) {
     kappa[i] = CurvatureAt(path_m, i, limits.span_points);
-    x[i] = kappa[i] > 0.0 ? std::min(v * v, a / kappa[i]) : v * v;
+    const double vi = speed_cap[i];
+    x[i] = kappa[i] > 0.0 ? std::min(vi * vi, total / kappa[i]) : vi * vi;
   }
   for (size_t i = 0; i + 1 < n; ++i) ds[i] = (path_m[i + 1] - path_m[i]).norm();
   // The tangential acceleration left at point i with speed^2 xi.
   const auto tangential = [&](size_t i, double xi) {
-    return std::sqrt(std::max(0.0, a * a - kappa[i] * kappa[i] * xi * xi));
+    return std::min(tangential_cap[i],
+                    std::sqrt(std::max(0.0, total * total - kappa[i] * kappa[i] * xi * xi)));
   };
   x[0] = 0.0;
   for (size_t i = 0; i + 1 < n; ++i) {
@@ -83,10 +98,9 @@ MissionTimeBound ComputeMissionTimeBound(const OccupancyGrid& true_map,
   }
   for (size_t i = 1; i < path.size(); ++i) bound.path_length_m += (path[i] - path[i - 1]).norm();
   PathTimeLimits limits;
-  // Per-axis limits allow sqrt(3) times the magnitude along a diagonal.
-  const double per_axis = options.mpcc.per_axis_limits ? std::sqrt(3.0) : 1.0;
-  limits.max_speed_mps = per_axis * options.mpcc.max_speed_mps;
-  limits.max_acceleration_mps2 = per_axis * options.mpcc.max_acceleration_mps2;
+  limits.max_speed_mps = options.mpcc.max_speed_mps;
+  limits.max_acceleration_mps2 = options.mpcc.max_acceleration_mps2;
+  limits.per_axis = options.mpcc.per_axis_limits;
   limits.end_speed_mps = options.goal_max_speed_mps;
   bound.time_s = MinimumTimeAlongPath(path, limits);
   bound.ok = std::isfinite(bound.time_s);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "eva/common/enum_names.h"
 #include "eva/common/error.h"
 
 namespace eva {
@@ -79,10 +80,19 @@ TricubicStencil Stencil(const GridSpec& spec, const Eigen::Vector3d& u) {
 
 }  // namespace
 
+namespace {
+constexpr EnumName<Interpolation> kInterpolationNames[] = {
+    {Interpolation::kTricubic, "tricubic"},
+    {Interpolation::kTrilinear, "trilinear"},
+    {Interpolation::kTrilinearDiagonalHessian, "trilinear-fd"}};
+}  // namespace
+
 Interpolation ParseInterpolation(const std::string& name) {
-  if (name == "tricubic") return Interpolation::kTricubic;
-  if (name == "trilinear") return Interpolation::kTrilinear;
-  throw Error("unknown interpolation '" + name + "' (expected tricubic or trilinear)");
+  return ParseEnum(kInterpolationNames, name, "interpolation");
+}
+
+std::string InterpolationName(Interpolation interpolation) {
+  return NameOf(kInterpolationNames, interpolation);
 }
 
 Eigen::Vector3d EsdfInterpolator::Project(const Eigen::Vector3d& p_m, bool clamped[3],
@@ -241,6 +251,33 @@ DistanceSample EsdfInterpolator::EvaluateTrilinear(const Eigen::Vector3d& u) con
   s.distance_m = v;
   s.gradient = Eigen::Vector3d(gx, gy, gz) * inv;
   s.hessian << 0.0, hxy, hxz, hxy, 0.0, hyz, hxz, hyz, 0.0;
+  if (interpolation_ == Interpolation::kTrilinearDiagonalHessian) {
+    // Second differences at the cell's + corners along each axis (indices
+    // i, i + 1, i + 2, clamped to the grid), bilinear across the other two.
+    const int64_t x2 = std::min(cx.index + 2, nx - 1);
+    const int64_t y2 = static_cast<int64_t>(std::min(cy.index + 2, ny - 1)) * nx;
+    const int64_t z2 = static_cast<int64_t>(std::min(cz.index + 2, nz - 1)) * nx * ny;
+    const int64_t xs3[3] = {x0, x1, x2}, ys3[3] = {y0, y1, y2}, zs3[3] = {z0, z1, z2};
+    const auto second = [&](int axis, int a, int b) {
+      // a, b: the corner along the other two axes in x, y, z order.
+      double d[3];
+      for (int m = 0; m < 3; ++m) {
+        const int64_t ix = axis == 0 ? xs3[m] : xs[a];
+        const int64_t iy = axis == 1 ? ys3[m] : (axis == 0 ? ys[a] : ys[b]);
+        const int64_t iz = axis == 2 ? zs3[m] : zs[b];
+        d[m] = f[iz + iy + ix];
+      }
+      return d[2] - 2.0 * d[1] + d[0];
+    };
+    const auto bilinear = [&](int axis, double t0, double t1) {
+      return lerp(lerp(second(axis, 0, 0), second(axis, 1, 0), t0),
+                  lerp(second(axis, 0, 1), second(axis, 1, 1), t0), t1);
+    };
+    s.hessian.setZero();
+    s.hessian(0, 0) = bilinear(0, ty, tz);
+    s.hessian(1, 1) = bilinear(1, tx, tz);
+    s.hessian(2, 2) = bilinear(2, tx, ty);
+  }
   s.hessian *= inv * inv;
   return s;
 }

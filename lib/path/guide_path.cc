@@ -69,9 +69,21 @@ GuidePath MakeGuidePath(const Esdf& esdf, const std::vector<Eigen::Vector3i>& ce
     guide.vertices.pop_back();
   }
 
-  guide.points = ResamplePolyline(guide.vertices, options.spacing_m);
   for (size_t i = 1; i < guide.vertices.size(); ++i) {
     guide.length_m += (guide.vertices[i] - guide.vertices[i - 1]).norm();
+  }
+  if (!options.repeat_vertices) {
+    guide.points = ResamplePolyline(guide.vertices, options.spacing_m);
+    return guide;
+  }
+  guide.points = {guide.vertices.front()};
+  for (size_t i = 1; i < guide.vertices.size(); ++i) {
+    const Eigen::Vector3d& a = guide.vertices[i - 1];
+    const Eigen::Vector3d& b = guide.vertices[i];
+    const int steps =
+        std::max(1, static_cast<int>(std::lround((b - a).norm() / options.spacing_m)));
+    for (int k = 1; k <= steps; ++k) guide.points.push_back(a + (b - a) * (double(k) / steps));
+    guide.points.push_back(b);
   }
   return guide;
 }

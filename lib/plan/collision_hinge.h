@@ -13,8 +13,14 @@ struct HingeValue {
   double derivative;  // d residual / d c.
 };
 
-inline HingeValue CollisionHinge(double distance_m, double threshold_m) {
-  if (distance_m < threshold_m) return {threshold_m - distance_m, -1.0};
+// With `absolute_gate` (the original planner's |c| < c_thr, notes on the
+// released code 0.7), no penalty either deeper than -c_thr inside an
+// obstacle.
+inline HingeValue CollisionHinge(double distance_m, double threshold_m,
+                                 bool absolute_gate = false) {
+  if (distance_m < threshold_m && !(absolute_gate && distance_m <= -threshold_m)) {
+    return {threshold_m - distance_m, -1.0};
+  }
   return {0.0, 0.0};
 }
 

@@ -20,6 +20,13 @@
 // the medial axis of a corridor (g = 0) beta tends smoothly to 0 (eta = 1, no
 // preferred direction) with finite derivatives. Far from obstacles (c >=
 // threshold) the residual and its derivatives are exactly 0. Never NaN.
+//
+// The original planner's form (degenerate_below > 0; notes on the released
+// code, 1.3 and 10.2): the norms are not regularized, and where |v| or |grad
+// c| is below degenerate_below, eta is taken as 1 (and its derivative as 0).
+// The released code divides by |v| there and gives NaN at hover; eva takes
+// d |v| / d v = 0 at v = 0 instead. With absolute_gate, as the released code,
+// no cost deeper than -threshold inside an obstacle (|c| < d1).
 #pragma once
 
 #include <Eigen/Core>
@@ -34,6 +41,10 @@ struct EasaParameters {
   double distance_threshold_m = 2.0;  // F_c's threshold for EASA (the original's d1).
   double velocity_epsilon_mps = 0.05;
   double gradient_epsilon = 0.05;
+  // Above 0: the original planner's form (see above) instead of the
+  // regularized norms.
+  double degenerate_below = 0.0;
+  bool absolute_gate = false;
 };
 
 // eta(beta) and d eta / d beta.

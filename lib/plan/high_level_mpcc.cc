@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "eva/common/enum_names.h"
 #include "eva/common/error.h"
 #include "eva/plan/jerk_bspline.h"
 #include "plan/easa.h"
@@ -27,6 +28,25 @@ KnotState Channel(const MpccState& s, int c) {
 
 }  // namespace
 
+namespace {
+constexpr EnumName<MpccProgressTerm> kProgressTermNames[] = {
+    {MpccProgressTerm::kTargetRate, "target_rate"},
+    {MpccProgressTerm::kLinearReward, "linear_reward"}};
+constexpr EnumName<MpccWarmStart> kWarmStartNames[] = {
+    {MpccWarmStart::kShifted, "shifted"}, {MpccWarmStart::kUnshiftedJerks, "unshifted_jerks"}};
+}  // namespace
+
+MpccProgressTerm ParseMpccProgressTerm(const std::string& name) {
+  return ParseEnum(kProgressTermNames, name, "progress term");
+}
+std::string MpccProgressTermName(MpccProgressTerm term) { return NameOf(kProgressTermNames, term); }
+MpccWarmStart ParseMpccWarmStart(const std::string& name) {
+  return ParseEnum(kWarmStartNames, name, "warm start");
+}
+std::string MpccWarmStartName(MpccWarmStart warm_start) {
+  return NameOf(kWarmStartNames, warm_start);
+}
+
 bool HighLevelMpccOptions::IsValid(std::string* error) const {
   std::string e;
   const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
@@ -37,31 +57,26 @@ bool HighLevelMpccOptions::IsValid(std::string* error) const {
     e = "dt must be positive";
   else if (!non_negative(tracking_weight) || !non_negative(progress_weight) ||
            !non_negative(easa_weight) || !non_negative(collision_weight) ||
-           !non_negative(feasibility_weight))
+           !non_negative(feasibility_weight) || !non_negative(theta_range_weight))
     e = "weights must be zero or positive";
   else if (!positive(max_speed_mps) || !positive(max_acceleration_mps2) ||
-           !positive(max_jerk_mps3) || !positive(max_progress_rate))
+           !positive(max_jerk_mps3) || !(max_progress_rate > 0.0))
     e = "limits must be positive";
+  else if (progress_term == MpccProgressTerm::kTargetRate && !std::isfinite(max_progress_rate))
+    e = "max_progress_rate is the progress target and must be finite";
   else if (!std::isfinite(easa_alpha) || !std::isfinite(speed_threshold_mps) ||
            !std::isfinite(easa_distance_m) || !std::isfinite(collision_threshold_m))
     e = "EASA and collision parameters must be finite";
-  else if (max_iterations <= 0 || !positive(max_time_s))
+  else if (!non_negative(easa_degenerate_below) || !non_negative(theta_lead_s) ||
+           !non_negative(theta_end_margin_s) || !std::isfinite(reset_theta_jerk))
+    e = "theta_lead_s, theta_end_margin_s and easa_degenerate_below must be zero or positive";
+  else if (max_iterations <= 0 || max_evaluations < 0 || !positive(max_time_s))
     e = "iterations and time limit must be positive";
   else if (!non_negative(stall_speed_mps))
     e = "stall_speed_mps must be zero or positive";
   if (e.empty()) return true;
   if (error != nullptr) *error = "High-level MPCC: " + e;
   return false;
-}
-
-std::string HighLevelMpccSummary::BriefReport() const {
-  std::ostringstream s;
-  s.precision(4);
-  s << "High-level MPCC: " << iterations << " iterations" << (warm_started ? " (warm)" : " (cold)")
-    << ", cost " << initial_cost << " -> " << final_cost << " (tracking " << tracking_cost
-    << ", progress " << progress_cost << ", EASA " << easa_cost << ", collision " << collision_cost
-    << ", limits " << feasibility_cost << "), " << solve_ms << " ms, " << termination;
-  return s.str();
 }
 
 namespace {
@@ -128,28 +143,67 @@ void HighLevelMpcc::ColdStart(const MpccState& initial) {
   }
 }
 
-HighLevelMpccSummary HighLevelMpcc::Solve(const MpccState& initial) {
+void HighLevelMpcc::SetControlPointsFromJerks(const MpccState& initial,
+                                              const std::vector<Eigen::Vector4d>& jerks) {
+  const int n = options_.horizon;
+  const double dt = options_.dt_s;
+  control_points_.assign(n + 3, Eigen::Vector4d::Zero());
+  for (int c = 0; c < 4; ++c) {
+    const auto init = InitialControlPoints(Channel(initial, c), dt);
+    for (int k = 0; k < 3; ++k) control_points_[k][c] = init[k];
+    for (int k = 3; k < n + 3; ++k) {
+      control_points_[k][c] = NextControlPoint(control_points_[k - 3][c], control_points_[k - 2][c],
+                                               control_points_[k - 1][c], jerks[k - 3][c], dt);
+    }
+  }
+}
+
+LocalPlanSummary HighLevelMpcc::Solve(const MpccState& given) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = options_.horizon;
-  const std::vector<Eigen::Vector4d> previous = control_points_;
-  // Warm start: shift the previous control points by one step, the new last
-  // interval repeating the last jerk.
-  const bool warm = static_cast<int>(previous.size()) == n + 3;
-  if (warm) {
+  MpccState initial = given;
+  if (options_.restart_theta_at_nearest_sample) {
+    // The released code's carrot: theta restarts every solve at the nearest
+    // reference sample plus a lead, with zero rate and acceleration.
+    const auto& knots = reference_->knots();
+    size_t nearest = 0;
+    for (size_t k = 1; k < knots.size(); ++k) {
+      if ((knots[k] - initial.position_m).squaredNorm() <
+          (knots[nearest] - initial.position_m).squaredNorm()) {
+        nearest = k;
+      }
+    }
+    initial.theta_s = reference_->dt_s() * static_cast<double>(nearest) + options_.theta_lead_s;
+    initial.theta_rate = initial.theta_acceleration = 0.0;
+  }
+  objective_->SetProgressRange(initial.theta_s,
+                               reference_->duration_s() + options_.theta_end_margin_s);
+  const bool warm = static_cast<int>(control_points_.size()) == n + 3;
+  if (options_.warm_start == MpccWarmStart::kUnshiftedJerks) {
+    // The previous jerks as they are, from the new initial state; reset
+    // values on a cold start.
+    const std::vector<Eigen::Vector4d> jerks =
+        warm ? Jerks()
+             : std::vector<Eigen::Vector4d>(n, Eigen::Vector4d(0, 0, 0, options_.reset_theta_jerk));
+    SetControlPointsFromJerks(initial, jerks);
+  } else if (warm) {
+    // Shift the previous control points by one step, the new last interval
+    // repeating the last jerk.
+    const std::vector<Eigen::Vector4d> previous = control_points_;
     for (int k = 0; k + 1 < n + 3; ++k) control_points_[k] = previous[k + 1];
     control_points_[n + 2] =
         4.0 * previous[n + 2] - 6.0 * previous[n + 1] + 4.0 * previous[n] - previous[n - 1];
   } else {
     ColdStart(initial);
   }
-  HighLevelMpccSummary summary = Minimize(initial);
+  LocalPlanSummary summary = Minimize(initial);
   summary.warm_started = warm;
   if (warm && Stalled(initial)) {
     // A warm start can settle in a stall that a fresh start escapes: solve
     // again from the reference and keep the cheaper plan.
     const std::vector<Eigen::Vector4d> warm_solution = control_points_;
     ColdStart(initial);
-    HighLevelMpccSummary cold = Minimize(initial);
+    LocalPlanSummary cold = Minimize(initial);
     cold.warm_started = false;
     cold.cold_restart = true;
     cold.iterations += summary.iterations;
@@ -179,8 +233,8 @@ bool HighLevelMpcc::Stalled(const MpccState& initial) const {
   return barely_moves && (ahead - end.position_m).norm() > threshold * horizon_s;
 }
 
-HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
-  HighLevelMpccSummary summary;
+LocalPlanSummary HighLevelMpcc::Minimize(const MpccState& initial) {
+  LocalPlanSummary summary;
   const int n = options_.horizon;
   const double dt = options_.dt_s;
   for (int c = 0; c < 4; ++c) {
@@ -243,6 +297,7 @@ HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
   preconditioner_->MultiplyTransposed(z.data());
   internal::LbfgsOptions solver;
   solver.max_iterations = options_.max_iterations;
+  solver.max_evaluations = options_.max_evaluations;
   solver.max_time_s = options_.max_time_s;
   solver.function_tolerance = options_.function_tolerance;
   const internal::LbfgsSummary result = internal::MinimizeLbfgs(scaled, solver, z.data());
@@ -252,25 +307,36 @@ HighLevelMpccSummary HighLevelMpcc::Minimize(const MpccState& initial) {
   for (const auto& cp : control_points_) finite = finite && cp.allFinite();
   std::array<double, internal::kNumTerms> terms = scaled.last_terms;
   bool have_terms = scaled.last_z == z;
-  if (!finite || result.termination == internal::LbfgsTermination::kFailure) {
+  summary.message = result.message;
+  switch (result.termination) {
+    case internal::LbfgsTermination::kConverged:
+      summary.status = LocalPlanStatus::kConverged;
+      break;
+    case internal::LbfgsTermination::kNoConvergence:
+      summary.status = LocalPlanStatus::kIterationLimit;
+      break;
+    case internal::LbfgsTermination::kLineSearchFailed:
+      summary.status = LocalPlanStatus::kNoDescent;
+      break;
+    case internal::LbfgsTermination::kFailure:
+      summary.status = LocalPlanStatus::kFailure;
+      break;
+  }
+  if (!finite || summary.status == LocalPlanStatus::kFailure) {
     control_points_ = start_guess;  // The best plan there is: the guess.
-    summary.termination = "FAILURE: kept the initial guess (" + result.message + ")";
+    summary.status = LocalPlanStatus::kFailure;
+    summary.message = "kept the initial guess (" + result.message + ")";
     have_terms = false;
-  } else {
-    summary.termination = internal::ToString(result.termination) + " (" + result.message + ")";
   }
   if (!have_terms) objective_->Evaluate(control_points_, nullptr, terms.data());
-  summary.converged = finite && result.termination == internal::LbfgsTermination::kConverged;
   summary.iterations = result.iterations;
   summary.evaluations = result.evaluations;
   summary.initial_cost = result.initial_cost;
-  summary.tracking_cost = terms[internal::kTracking];
-  summary.progress_cost = terms[internal::kProgress];
-  summary.easa_cost = terms[internal::kEasa];
-  summary.collision_cost = terms[internal::kCollision];
-  summary.feasibility_cost = terms[internal::kFeasibility];
-  summary.final_cost = summary.tracking_cost + summary.progress_cost + summary.easa_cost +
-                       summary.collision_cost + summary.feasibility_cost;
+  summary.final_cost = 0.0;
+  for (int t = 0; t < internal::kNumTerms; ++t) {
+    summary.costs.push_back({internal::MpccTermName(static_cast<internal::MpccTerm>(t)), terms[t]});
+    summary.final_cost += terms[t];
+  }
   return summary;
 }
 

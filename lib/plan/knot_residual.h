@@ -42,6 +42,9 @@ class KnotTerm {
  public:
   virtual ~KnotTerm() = default;
   virtual int knot_residuals() const = 0;
+  // A linear term adds its one residual itself to the objective, not its
+  // square (the progress reward of the original planner's form).
+  virtual bool linear() const { return false; }
   // Residuals at the knot and, when `d_state` is not null, their derivatives
   // with respect to (p, v, a): knot_residuals() x 12, row-major.
   virtual bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const = 0;

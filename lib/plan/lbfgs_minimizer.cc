@@ -87,14 +87,16 @@ double CubicStep(const Trial& a, const Trial& b, double lo, double hi) {
 // the function was last evaluated there.
 class WolfeLineSearch {
  public:
+  // At most max_evaluations trials.
   WolfeLineSearch(const ceres::FirstOrderFunction& f, const LbfgsOptions& options,
                   const Eigen::VectorXd& x, double cost, const Eigen::VectorXd& d, double slope,
-                  int* evaluations)
+                  int max_evaluations, int* evaluations)
       : f_(f),
         o_(options),
         x_(x),
         d_(d),
         start_{0.0, cost, slope, true},
+        max_evaluations_(max_evaluations),
         evaluations_(evaluations) {}
 
   bool Search(double first_step, Eigen::VectorXd* x_new, Eigen::VectorXd* g_new, double* cost_new) {
@@ -103,7 +105,7 @@ class WolfeLineSearch {
     cost_new_ = cost_new;
     Trial previous = start_;
     double step = first_step;
-    while (used_ < o_.max_line_search_evaluations) {
+    while (used_ < max_evaluations_) {
       const Trial t = Try(step);
       if (!SufficientDecrease(t) || (previous.step > 0.0 && t.cost >= previous.cost))
         return Zoom(previous, t);
@@ -139,7 +141,7 @@ class WolfeLineSearch {
   // lo: the best step so far satisfying sufficient decrease; the bracket
   // [lo, hi] (either order) holds a step satisfying both conditions.
   bool Zoom(Trial lo, Trial hi) {
-    while (used_ < o_.max_line_search_evaluations) {
+    while (used_ < max_evaluations_) {
       const double width = std::abs(hi.step - lo.step);
       if (width <= 1e-12 * std::max(1.0, lo.step)) break;
       const double a = std::min(lo.step, hi.step) + 0.1 * width;
@@ -153,7 +155,8 @@ class WolfeLineSearch {
       if (t.slope * (hi.step - lo.step) >= 0.0) hi = lo;
       lo = t;
     }
-    // Out of evaluations: the best decrease found will do.
+    // Out of evaluations: the best decrease found will do (one more, to
+    // leave the function evaluated there).
     return lo.step > 0.0 && Try(lo.step).ok;
   }
 
@@ -162,6 +165,7 @@ class WolfeLineSearch {
   const Eigen::VectorXd& x_;
   const Eigen::VectorXd& d_;
   const Trial start_;
+  const int max_evaluations_;
   int* evaluations_;
   int used_ = 0;
   Eigen::VectorXd *x_new_ = nullptr, *g_new_ = nullptr;
@@ -197,6 +201,13 @@ LbfgsSummary MinimizeLbfgs(const ceres::FirstOrderFunction& f, const LbfgsOption
       summary.message = "iteration limit reached";
       break;
     }
+    const int evaluations_left = o.max_evaluations > 0 ? o.max_evaluations - summary.evaluations
+                                                       : o.max_line_search_evaluations;
+    if (evaluations_left <= 0) {
+      summary.termination = LbfgsTermination::kNoConvergence;
+      summary.message = "evaluation limit reached";
+      break;
+    }
     const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
     if (elapsed.count() >= o.max_time_s) {
       summary.termination = LbfgsTermination::kNoConvergence;
@@ -211,7 +222,9 @@ LbfgsSummary MinimizeLbfgs(const ceres::FirstOrderFunction& f, const LbfgsOption
       slope = -g.squaredNorm();
     }
     double new_cost = 0.0;
-    WolfeLineSearch line_search(f, o, x, cost, d, slope, &summary.evaluations);
+    WolfeLineSearch line_search(f, o, x, cost, d, slope,
+                                std::min(o.max_line_search_evaluations, evaluations_left),
+                                &summary.evaluations);
     // The first trial step, as Ceres': at most 1; without curvature pairs
     // 1 / max|g|, otherwise the step at which the last decrease would repeat
     // along a quadratic model (Nocedal & Wright eq. 3.60).

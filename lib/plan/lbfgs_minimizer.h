@@ -58,6 +58,9 @@ class LbfgsMemory {
 struct LbfgsOptions {
   int rank = 16;  // Curvature pairs kept.
   int max_iterations = 200;
+  // Evaluations of the function, line searches included (0: no limit): a
+  // deterministic bound on the work, as NLopt's maxeval.
+  int max_evaluations = 0;
   double max_time_s = 0.1;
   double function_tolerance = 1e-4;   // |f_k - f_{k+1}| <= tol |f_k| ends the solve.
   double gradient_tolerance = 1e-10;  // max_i |g_i| <= tol ends it.
@@ -70,7 +73,7 @@ struct LbfgsOptions {
 
 enum class LbfgsTermination {
   kConverged,         // One of the three tolerances.
-  kNoConvergence,     // The iteration or time limit.
+  kNoConvergence,     // The iteration, evaluation or time limit.
   kLineSearchFailed,  // No acceptable step, even along the steepest descent.
   kFailure,           // The function failed (or was not finite) at the start.
 };

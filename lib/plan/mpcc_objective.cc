@@ -9,7 +9,15 @@ EasaParameters EasaParametersOf(const HighLevelMpccOptions& o) {
   easa.alpha = o.easa_alpha;
   easa.speed_threshold_mps = o.speed_threshold_mps;
   easa.distance_threshold_m = o.easa_distance_m;
+  easa.degenerate_below = o.easa_degenerate_below;
+  easa.absolute_gate = o.absolute_distance_gates;
   return easa;
+}
+
+const char* MpccTermName(MpccTerm term) {
+  static constexpr const char* kNames[kNumTerms] = {"tracking", "progress", "easa", "collision",
+                                                    "feasibility"};
+  return term >= 0 && term < kNumTerms ? kNames[term] : "unknown";
 }
 
 MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTrajectory* reference,
@@ -22,6 +30,7 @@ MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTraje
   limits.max_jerk_mps3 = o.max_jerk_mps3;
   limits.max_progress_rate = o.max_progress_rate;
   limits.per_axis = o.per_axis_limits;
+  limits.quadratic = o.quadratic_limits;
   const EasaParameters easa = EasaParametersOf(o);
   const auto add = [&](ceres::CostFunction* cost, int first, MpccTerm term) {
     blocks_.push_back({std::unique_ptr<ceres::CostFunction>(cost), first, term});
@@ -36,11 +45,17 @@ MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTraje
     fields_.push_back(std::make_unique<MemoizedField>(field, derivatives_below_m));
     const MemoizedField* knot_field = fields_.back().get();
     add(new MpccTrackingResidual(reference, o.tracking_weight, dt), i, kTracking);
-    add(new MpccProgressResidual(o.max_progress_rate, o.progress_weight, dt), i, kProgress);
-    add(new MpccCollisionResidual(knot_field, o.collision_threshold_m, o.collision_weight, dt), i,
-        kCollision);
+    add(new MpccProgressResidual(o.max_progress_rate, o.progress_weight, dt,
+                                 o.progress_term == MpccProgressTerm::kLinearReward),
+        i, kProgress);
+    add(new MpccCollisionResidual(knot_field, o.collision_threshold_m, o.collision_weight, dt,
+                                  o.absolute_distance_gates),
+        i, kCollision);
     if (o.use_easa) add(new MpccEasaResidual(knot_field, easa, o.easa_weight, dt), i, kEasa);
     add(new MpccKnotLimitResidual(limits, o.feasibility_weight, dt), i, kFeasibility);
+    if (o.theta_range_weight > 0.0) {
+      add(new MpccProgressRangeResidual(&range_, o.theta_range_weight, dt), i, kFeasibility);
+    }
   }
   // Interval i (0..N-1) is control points c_{i-1} .. c_{i+2}, from index i.
   for (int i = 0; i < o.horizon; ++i) {
@@ -84,6 +99,14 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
       const bool probe = gradient != nullptr && block.kind == kFeasibility;
       const bool want_jacobian = gradient != nullptr && !probe;
       if (!block.term->EvaluateAtKnot(knot, r, want_jacobian ? jac : nullptr)) return false;
+      if (block.term->linear()) {  // Adds its residual itself: r and J.
+        if (!std::isfinite(r[0])) return false;
+        if (terms != nullptr) terms[block.kind] += r[0];
+        if (gradient != nullptr) {
+          d_state.noalias() += Eigen::Map<const Eigen::Matrix<double, 12, 1>>(jac);
+        }
+        continue;
+      }
       double sum = 0.0;
       for (int k = 0; k < m; ++k) sum += r[k] * r[k];
       if (!std::isfinite(sum)) return false;

@@ -22,7 +22,11 @@ namespace eva::internal {
 // The EASA parameters of the options.
 EasaParameters EasaParametersOf(const HighLevelMpccOptions& options);
 
+// The objective's terms, in the paper's order (the limits, and the released
+// code's theta range, are all f_d: feasibility).
 enum MpccTerm { kTracking = 0, kProgress, kEasa, kCollision, kFeasibility, kNumTerms };
+// "tracking", "progress", "easa", "collision", "feasibility".
+const char* MpccTermName(MpccTerm term);
 
 class MpccObjective {
  public:
@@ -41,6 +45,9 @@ class MpccObjective {
   // be called before a solve, since the field may have changed in place
   // (sensing updates it between solves).
   void ForgetField();
+  // The interval of the theta range term (options.theta_range_weight), for
+  // the next solves.
+  void SetProgressRange(double lo, double hi) { range_ = {lo, hi}; }
 
  private:
   struct Block {
@@ -66,6 +73,7 @@ class MpccObjective {
   std::vector<JerkBlock> jerk_blocks_;
   KnotWeights weights_;
   std::array<double, 4> jerk_weights_;  // JerkWeights(dt).
+  ProgressRange range_;                 // Read by the theta range blocks.
   int max_residuals_ = 0;
   // Scratch of Evaluate, kept to avoid allocating in the line search's loop
   // (so, like MemoizedField, one objective serves one thread).

@@ -36,7 +36,10 @@ Eigen::MatrixXd MpccPreconditioner::ChannelMatrix(const HighLevelMpccOptions& o,
   for (int i = 1; i <= n; ++i) {
     AddOuterProduct(weights.p.data(), 3, i, 2.0 * o.tracking_weight * sensitivity * sensitivity,
                     &h);
-    if (channel == 3) AddOuterProduct(weights.v.data(), 3, i, 2.0 * o.progress_weight, &h);
+    // The progress term's curvature on theta (the linear reward has none).
+    if (channel == 3 && o.progress_term == MpccProgressTerm::kTargetRate) {
+      AddOuterProduct(weights.v.data(), 3, i, 2.0 * o.progress_weight, &h);
+    }
   }
   // Interval i (0 .. N-1) is stored control points i .. i + 3.
   for (int i = 0; i < n; ++i) AddOuterProduct(jerk.data(), 4, i, kNominalJerkCurvature, &h);

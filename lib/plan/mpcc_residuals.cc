@@ -21,27 +21,44 @@ bool MpccTrackingResidual::EvaluateKnot(const MpccKnot& knot, double* r,
   return true;
 }
 
-MpccProgressResidual::MpccProgressResidual(double target_rate, double weight, double dt_s)
-    : KnotResidual<1>(dt_s), target_rate_(target_rate), sqrt_weight_(std::sqrt(weight)) {}
+MpccProgressResidual::MpccProgressResidual(double target_rate, double weight, double dt_s,
+                                           bool linear)
+    : KnotResidual<1>(dt_s),
+      target_rate_(linear ? 0.0 : target_rate),
+      factor_(linear ? -weight * dt_s : std::sqrt(weight)),
+      linear_(linear) {}
 
 bool MpccProgressResidual::EvaluateKnot(const MpccKnot& knot, double* r,
                                         StateJacobianMap* d) const {
-  r[0] = sqrt_weight_ * (knot.v[3] - target_rate_);
-  if (d != nullptr) (*d)(0, 7) = sqrt_weight_;
+  r[0] = factor_ * (knot.v[3] - target_rate_);
+  if (d != nullptr) (*d)(0, 7) = factor_;
+  return true;
+}
+
+MpccProgressRangeResidual::MpccProgressRangeResidual(const ProgressRange* range, double weight,
+                                                     double dt_s)
+    : KnotResidual<1>(dt_s), range_(range), sqrt_weight_(std::sqrt(weight)) {}
+
+bool MpccProgressRangeResidual::EvaluateKnot(const MpccKnot& knot, double* r,
+                                             StateJacobianMap* d) const {
+  const LimitValue l = QuadraticLimit(knot.p[3], range_->lo, range_->hi, sqrt_weight_);
+  r[0] = l.residual;
+  if (d != nullptr) (*d)(0, 3) = l.derivative;
   return true;
 }
 
 MpccCollisionResidual::MpccCollisionResidual(const MemoizedField* esdf, double threshold_m,
-                                             double weight, double dt_s)
+                                             double weight, double dt_s, bool absolute_gate)
     : KnotResidual<1>(dt_s),
       esdf_(esdf),
       threshold_m_(threshold_m),
-      sqrt_weight_(std::sqrt(weight)) {}
+      sqrt_weight_(std::sqrt(weight)),
+      absolute_gate_(absolute_gate) {}
 
 bool MpccCollisionResidual::EvaluateKnot(const MpccKnot& knot, double* r,
                                          StateJacobianMap* d) const {
   const DistanceSample& s = esdf_->At(knot.p.head<3>());
-  const HingeValue h = CollisionHinge(s.distance_m, threshold_m_);
+  const HingeValue h = CollisionHinge(s.distance_m, threshold_m_, absolute_gate_);
   r[0] = sqrt_weight_ * h.residual;
   if (d != nullptr) d->block<1, 3>(0, 0) = sqrt_weight_ * h.derivative * s.gradient.transpose();
   return true;
@@ -83,17 +100,27 @@ LimitValue CubicLimit(double d, double lo, double hi, double sqrt_weight) {
   return {0.0, 0.0};
 }
 
+LimitValue QuadraticLimit(double d, double lo, double hi, double sqrt_weight) {
+  if (d > hi) return {sqrt_weight * (d - hi), sqrt_weight};
+  if (d < lo) return {sqrt_weight * (lo - d), -sqrt_weight};
+  return {0.0, 0.0};
+}
+
 namespace {
+
+LimitValue Limit(bool quadratic, double d, double lo, double hi, double sqrt_weight) {
+  return quadratic ? QuadraticLimit(d, lo, hi, sqrt_weight) : CubicLimit(d, lo, hi, sqrt_weight);
+}
 
 // The limit on a 3-vector x, into residual rows [row, row + 3) and the
 // Jacobian columns [column, column + 3): per axis against [-max, max], or on
 // |x| <= max in the first row (the other two stay zero).
 template <typename Jacobian>
-void LimitVector(const Eigen::Vector3d& x, double max, bool per_axis, double sqrt_weight, int row,
-                 int column, double* r, Jacobian* d) {
-  if (per_axis) {
+void LimitVector(const Eigen::Vector3d& x, double max, const MpccLimits& limits, double sqrt_weight,
+                 int row, int column, double* r, Jacobian* d) {
+  if (limits.per_axis) {
     for (int k = 0; k < 3; ++k) {
-      const LimitValue l = CubicLimit(x[k], -max, max, sqrt_weight);
+      const LimitValue l = Limit(limits.quadratic, x[k], -max, max, sqrt_weight);
       r[row + k] = l.residual;
       if (d != nullptr) (*d)(row + k, column + k) = l.derivative;
     }
@@ -106,7 +133,7 @@ void LimitVector(const Eigen::Vector3d& x, double max, bool per_axis, double sqr
     return;
   }
   const double norm = std::sqrt(squared_norm);
-  const LimitValue l = CubicLimit(norm, -1.0, max, sqrt_weight);
+  const LimitValue l = Limit(limits.quadratic, norm, -1.0, max, sqrt_weight);
   r[row] = l.residual;
   if (d != nullptr && norm > 0.0)
     d->template block<1, 3>(row, column) = l.derivative * x.transpose() / norm;
@@ -119,11 +146,10 @@ MpccKnotLimitResidual::MpccKnotLimitResidual(const MpccLimits& limits, double we
 
 bool MpccKnotLimitResidual::EvaluateKnot(const MpccKnot& knot, double* r,
                                          StateJacobianMap* d) const {
-  LimitVector(knot.v.head<3>(), limits_.max_speed_mps, limits_.per_axis, sqrt_weight_, 0, 4, r, d);
-  LimitVector(knot.a.head<3>(), limits_.max_acceleration_mps2, limits_.per_axis, sqrt_weight_, 3, 8,
-              r, d);
-  const LimitValue l =
-      CubicLimit(knot.v[3], limits_.min_progress_rate, limits_.max_progress_rate, sqrt_weight_);
+  LimitVector(knot.v.head<3>(), limits_.max_speed_mps, limits_, sqrt_weight_, 0, 4, r, d);
+  LimitVector(knot.a.head<3>(), limits_.max_acceleration_mps2, limits_, sqrt_weight_, 3, 8, r, d);
+  const LimitValue l = Limit(limits_.quadratic, knot.v[3], limits_.min_progress_rate,
+                             limits_.max_progress_rate, sqrt_weight_);
   r[6] = l.residual;
   if (d != nullptr) (*d)(6, 7) = l.derivative;
   return true;
@@ -153,7 +179,7 @@ bool MpccJerkLimitResidual::Evaluate(double const* const* parameters, double* re
 void MpccJerkLimitResidual::EvaluateAtJerk(const Eigen::Vector3d& jerk, double* residuals,
                                            JerkJacobian* d_jerk) const {
   if (d_jerk != nullptr) d_jerk->setZero();
-  LimitVector(jerk, limits_.max_jerk_mps3, limits_.per_axis, sqrt_weight_, 0, 0, residuals, d_jerk);
+  LimitVector(jerk, limits_.max_jerk_mps3, limits_, sqrt_weight_, 0, 0, residuals, d_jerk);
 }
 
 }  // namespace eva::internal

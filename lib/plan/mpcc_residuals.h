@@ -4,12 +4,13 @@
 // sqrt(weight) so that the sum of squared residuals is the paper's weighted
 // objective.
 //
-//   MpccTrackingResidual     f_s: sqrt(w) (p_i - rho(theta_i))              (3)
-//   MpccProgressResidual     f_p: sqrt(w) (v_theta,i - target)              (1)
-//   MpccCollisionResidual    f_c: sqrt(w) max(0, c_thr - c(p_i))            (1)
-//   MpccEasaResidual         f_e: sqrt(w) sqrt(eta) h(c) (|v_i| - v_thr)    (1)
-//   MpccKnotLimitResidual    f_d on v_i, a_i and v_theta,i                  (7)
-//   MpccJerkLimitResidual    f_d on the jerk of one interval (4 blocks)     (3)
+//   MpccTrackingResidual       f_s: sqrt(w) (p_i - rho(theta_i))            (3)
+//   MpccProgressResidual       f_p: sqrt(w) (v_theta,i - target), or linear (1)
+//   MpccCollisionResidual      f_c: sqrt(w) max(0, c_thr - c(p_i))          (1)
+//   MpccEasaResidual           f_e: sqrt(w) sqrt(eta) h(c) (|v_i| - v_thr)  (1)
+//   MpccKnotLimitResidual      f_d on v_i, a_i and v_theta,i                (7)
+//   MpccJerkLimitResidual      f_d on the jerk of one interval (4 blocks)   (3)
+//   MpccProgressRangeResidual  f_d on theta_i in [lo, hi] (original form)   (1)
 //
 // Progress: the paper rewards progress linearly, f_p = -dt sum v_theta, which
 // a least-squares solver cannot express. eva uses (v_theta - target)^2 with
@@ -18,10 +19,20 @@
 // 2 w target) and fades to zero at the limit, where the paper's linear reward
 // is stopped by the feasibility penalty instead.
 //
+// The original planner's progress (notes on the released code, 0.1 and 1.3):
+// no progress target, a reward -w dt sum v_theta with w = 0.001, which is
+// linear: MpccProgressResidual with `linear` returns r = -w dt v_theta, and
+// the objective adds r itself. The released code's value is +w sum v_theta
+// while its gradient is that of -w Ts sum v_theta; eva takes the gradient's
+// convention (a reward) for both. Progress then comes from theta restarted
+// every solve 0.4 s ahead of the nearest reference sample, kept there by
+// MpccProgressRangeResidual (theta in [theta_0, T_ref + 1], weight 100).
+//
 // Limits: f_d(d) = (d - d_max)^3 above d_max, (d_min - d)^3 below d_min
 // (paper eq. f_d), as r = sqrt(w) e^(3/2) so that r^2 = w e^3 (C1, zero
 // derivative at the bound). On the magnitudes |v|, |a|, |j| by default (what
-// "3 m/s" means to a user); per axis, as the paper writes it, as an option.
+// "3 m/s" means to a user); per axis, as the paper writes it, as an option;
+// quadratic hinges r = sqrt(w) e, as the released code, as another.
 #pragma once
 
 #include <Eigen/Core>
@@ -79,19 +90,43 @@ class MpccTrackingResidual : public KnotResidual<3> {
 
 class MpccProgressResidual : public KnotResidual<1> {
  public:
-  MpccProgressResidual(double target_rate, double weight, double dt_s);
+  // `linear`: r = -weight dt v_theta (a linear reward, see above); else r =
+  // sqrt(weight) (v_theta - target_rate).
+  MpccProgressResidual(double target_rate, double weight, double dt_s, bool linear = false);
+  bool linear() const override { return linear_; }
 
  protected:
   bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
 
  private:
   double target_rate_;
+  double factor_;  // sqrt(weight), or -weight dt when linear.
+  bool linear_;
+};
+
+// The interval theta must stay in, set before every solve.
+struct ProgressRange {
+  double lo = -HUGE_VAL, hi = HUGE_VAL;
+};
+
+class MpccProgressRangeResidual : public KnotResidual<1> {
+ public:
+  // Reads *range at every evaluation (it outlives the block).
+  MpccProgressRangeResidual(const ProgressRange* range, double weight, double dt_s);
+
+ protected:
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
+
+ private:
+  const ProgressRange* range_;
   double sqrt_weight_;
 };
 
 class MpccCollisionResidual : public KnotResidual<1> {
  public:
-  MpccCollisionResidual(const MemoizedField* esdf, double threshold_m, double weight, double dt_s);
+  // `absolute_gate`: collision_hinge.h.
+  MpccCollisionResidual(const MemoizedField* esdf, double threshold_m, double weight, double dt_s,
+                        bool absolute_gate = false);
 
  protected:
   bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
@@ -100,6 +135,7 @@ class MpccCollisionResidual : public KnotResidual<1> {
   const MemoizedField* esdf_;
   double threshold_m_;
   double sqrt_weight_;
+  bool absolute_gate_;
 };
 
 class MpccEasaResidual : public KnotResidual<1> {
@@ -122,15 +158,18 @@ struct MpccLimits {
   double max_jerk_mps3 = 8.0;
   double min_progress_rate = 0.0;  // v_theta (reference seconds per second).
   double max_progress_rate = 2.0;
-  bool per_axis = false;  // Limits per axis (the paper) instead of on magnitudes.
+  bool per_axis = false;   // Limits per axis (the paper) instead of on magnitudes.
+  bool quadratic = false;  // Quadratic hinges (the released code) instead of cubic.
 };
 
-// sqrt(weight) e^(3/2) for the excess e of d over [lo, hi], and its derivative.
+// sqrt(weight) e^(3/2) (cubic) or sqrt(weight) e (quadratic) for the excess e
+// of d over [lo, hi], and its derivative.
 struct LimitValue {
   double residual;
   double derivative;
 };
 LimitValue CubicLimit(double d, double lo, double hi, double sqrt_weight);
+LimitValue QuadraticLimit(double d, double lo, double hi, double sqrt_weight);
 
 class MpccKnotLimitResidual : public KnotResidual<7> {
  public:

@@ -51,6 +51,7 @@ ReferencePlan ReferencePlanner::Plan(const Eigen::Vector3d& start_m,
   if (plan.astar.ok()) {
     GuidePathOptions guide_options;
     guide_options.spacing_m = options_.reference_speed_mps * options_.mpc.dt_s;
+    guide_options.repeat_vertices = options_.repeat_guide_vertices;
     plan.guide = MakeGuidePath(*esdf_, plan.cells, start_m, goal_m, options_.astar, guide_options);
     if (options_.local_range_m > 0.0) {
       auto& points = plan.guide.points;

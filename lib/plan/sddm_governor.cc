@@ -110,7 +110,7 @@ double SddmGovernor::AdvanceGovernor(double theta_s, const SddmStep& step) const
   return s;
 }
 
-HighLevelMpccSummary SddmGovernor::Solve(const MpccState& initial) {
+LocalPlanSummary SddmGovernor::Solve(const MpccState& initial) {
   const auto started = std::chrono::steady_clock::now();
   const double kp = options_.kp(), kd = options_.kd(), dt = options_.dt_s;
   const DampedErrorTransition transition = TransitionAt(kp, kd, dt);
@@ -150,11 +150,11 @@ HighLevelMpccSummary SddmGovernor::Solve(const MpccState& initial) {
   }
   horizon_.back().jerk_mps3 = horizon_[horizon_.size() - 2].jerk_mps3;
   horizon_.back().theta_rate = horizon_[horizon_.size() - 2].theta_rate;
-  HighLevelMpccSummary summary;
+  LocalPlanSummary summary;
   summary.iterations = options_.horizon;
   summary.evaluations = points;
-  summary.termination = steps_.front().halted ? "GOVERNOR_HALTED" : "GOVERNOR_MOVING";
-  summary.converged = true;
+  summary.status = LocalPlanStatus::kConverged;
+  summary.message = steps_.front().halted ? "governor halted" : "governor moving";
   summary.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   return summary;

@@ -5,50 +5,34 @@
 #include <cmath>
 #include <memory>
 
+#include "eva/common/enum_names.h"
 #include "eva/common/error.h"
 #include "eva/eval/statistics.h"
 #include "eva/eval/trajectory_metrics.h"
 #include "eva/map/esdf_interpolator.h"
 #include "eva/path/astar.h"
 #include "eva/sim/ideal_vehicle.h"
+#include "eva/sim/planner_registry.h"
 
 namespace eva {
 
+namespace {
+constexpr EnumName<VehicleKind> kVehicleNames[] = {{VehicleKind::kIdeal, "ideal"},
+                                                   {VehicleKind::kQuadrotor, "quadrotor"}};
+constexpr EnumName<FlightOutcome> kOutcomeNames[] = {{FlightOutcome::kGoal, "goal"},
+                                                     {FlightOutcome::kCollision, "collision"},
+                                                     {FlightOutcome::kStuck, "stuck"},
+                                                     {FlightOutcome::kTimeout, "timeout"},
+                                                     {FlightOutcome::kFailure, "failure"}};
+}  // namespace
+
 VehicleKind ParseVehicleKind(const std::string& name) {
-  if (name == "ideal") return VehicleKind::kIdeal;
-  if (name == "quadrotor") return VehicleKind::kQuadrotor;
-  throw Error("unknown vehicle '" + name + "' (ideal, quadrotor)");
+  return ParseEnum(kVehicleNames, name, "vehicle");
 }
 
-std::string VehicleKindName(VehicleKind kind) {
-  return kind == VehicleKind::kIdeal ? "ideal" : "quadrotor";
-}
+std::string VehicleKindName(VehicleKind kind) { return NameOf(kVehicleNames, kind); }
 
-PlannerKind ParsePlannerKind(const std::string& name) {
-  if (name == "mpcc") return PlannerKind::kMpcc;
-  if (name == "sddm") return PlannerKind::kSddm;
-  throw Error("unknown planner '" + name + "' (mpcc, sddm)");
-}
-
-std::string PlannerKindName(PlannerKind kind) {
-  return kind == PlannerKind::kMpcc ? "mpcc" : "sddm";
-}
-
-std::string FlightOutcomeName(FlightOutcome outcome) {
-  switch (outcome) {
-    case FlightOutcome::kGoal:
-      return "goal";
-    case FlightOutcome::kCollision:
-      return "collision";
-    case FlightOutcome::kStuck:
-      return "stuck";
-    case FlightOutcome::kTimeout:
-      return "timeout";
-    case FlightOutcome::kFailure:
-      return "failure";
-  }
-  return "failure";
-}
+std::string FlightOutcomeName(FlightOutcome outcome) { return NameOf(kOutcomeNames, outcome); }
 
 FlightMission FlightMission::ToGoal(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m) {
   FlightMission m;
@@ -89,11 +73,6 @@ bool FlightOptions::IsValid(std::string* error) const {
   if (!reference.IsValid(&e) || !mpcc.IsValid(&e) || !sensing.IsValid(&e) ||
       (vehicle == VehicleKind::kQuadrotor && !quadrotor.IsValid(&e)) || !sddm.IsValid(&e)) {
     // e is set.
-  } else if (planner == PlannerKind::kSddm && std::abs(sddm.dt_s - mpcc.dt_s) > 1e-12) {
-    e = "flight: sddm.dt_s must equal mpcc.dt_s (the loop's planning period)";
-  } else if (planner == PlannerKind::kSddm && sensing.unknown_is_occupied) {
-    // SDDM's distance index is over every occupied voxel: all unseen space.
-    e = "flight: sensing.unknown_is_occupied is for the MPCC planner, not SDDM";
   } else if (!positive(control_period_s) || std::abs(ratio - std::round(ratio)) > 1e-9 ||
              std::round(ratio) < 1) {
     e = "flight: the MPCC step must be a whole number of control periods";
@@ -102,7 +81,7 @@ bool FlightOptions::IsValid(std::string* error) const {
              !non_negative(plan_replan_interval_s)) {
     e = "flight: periods and time limits must be positive";
   } else if (!non_negative(body_radius_m) || !positive(goal_tolerance_m) ||
-             !positive(goal_max_speed_mps) || !non_negative(stuck_progress_m) ||
+             !(goal_max_speed_mps > 0.0) || !non_negative(stuck_progress_m) ||
              !positive(plan_reset_error_m) || !non_negative(start_search_radius_m)) {
     e = "flight: radii, tolerances and thresholds must be positive";
   } else if (max_reference_failures < 1) {
@@ -156,32 +135,13 @@ bool ReferenceCollides(const ReferenceTrajectory& reference, double theta_s,
   return false;
 }
 
-// The High-level MPCC as the loop's local planner: each new reference starts
-// at the vehicle, so progress restarts at 0 on it.
-class MpccPlanner : public LocalPlanner {
- public:
-  MpccPlanner(const EsdfInterpolator& esdf, const ReferenceTrajectory& reference,
-              const HighLevelMpccOptions& options)
-      : mpcc_(esdf, reference, options) {}
-  HighLevelMpccSummary Solve(const MpccState& initial) override { return mpcc_.Solve(initial); }
-  std::vector<MpccKnotSample> Horizon() const override { return mpcc_.Horizon(); }
-  double SetReference(const ReferenceTrajectory& reference, double theta_reached_s,
-                      const Eigen::Vector3d& /*progress_point_m*/) override {
-    mpcc_.SetReference(reference, theta_reached_s);  // Keeps the warm start.
-    return 0.0;
-  }
-  void ResetWarmStart() override { mpcc_.ResetWarmStart(); }
-
- private:
-  HighLevelMpcc mpcc_;
-};
-
 // The state of one flight; Run() is the loop described in flight.h.
 class FlightSimulation {
  public:
   FlightSimulation(const OccupancyGrid& true_map, const FlightMission& mission,
-                   const FlightOptions& options)
+                   const FlightOptions& options, const PlannerEntry& planner)
       : options_(options),
+        planner_entry_(planner),
         spec_(true_map.spec()),
         goal_(mission.goal_m),
         route_(mission.route),
@@ -253,6 +213,7 @@ class FlightSimulation {
   }
 
   const FlightOptions& options_;
+  const PlannerEntry& planner_entry_;
   const GridSpec spec_;
   const Eigen::Vector3d goal_;
   const std::optional<Route> route_;
@@ -346,10 +307,8 @@ void FlightSimulation::PlanReference(const std::string& reason) {
   state.theta_s = 0.0;
   if (local_) {
     state.theta_s = local_->SetReference(*reference_, theta_reached, progress_point);
-  } else if (options_.planner == PlannerKind::kMpcc) {
-    local_ = std::make_unique<MpccPlanner>(local_field_, *reference_, options_.mpcc);
   } else {
-    local_ = std::make_unique<SddmGovernor>(sensor_.known_map(), *reference_, options_.sddm);
+    local_ = planner_entry_.make({local_field_, sensor_.known_map(), *reference_, options_});
   }
   SolvePlan(state);
 }
@@ -390,7 +349,7 @@ void FlightSimulation::SolvePlan(const MpccState& initial) {
   record.summary = local_->Solve(initial);
   record.knots = local_->Horizon();
   ++summary.mpcc_solves;
-  if (record.summary.termination.rfind("FAILURE", 0) == 0) ++summary.mpcc_failures;
+  if (!record.summary.usable()) ++summary.mpcc_failures;
   solve_ms_.push_back(record.summary.solve_ms);
   plan_ = record.knots;
   plan_t_ = Now();
@@ -531,9 +490,12 @@ FlightLog FlightSimulation::Run() {
 }  // namespace
 
 FlightLog Fly(const OccupancyGrid& true_map, const FlightMission& mission,
-              const FlightOptions& options) {
+              const FlightOptions& options, const PlannerRegistry* planners) {
+  std::optional<PlannerRegistry> built_in;
+  if (planners == nullptr) built_in = PlannerRegistry::BuiltIn();
+  const PlannerRegistry& registry = planners != nullptr ? *planners : *built_in;
   std::string error;
-  if (!options.IsValid(&error)) throw Error(error);
+  if (!options.IsValid(&error) || !registry.Check(options, &error)) throw Error(error);
   const GridSpec& spec = true_map.spec();
   if (!mission.start_m.allFinite() || !spec.Contains(mission.start_m)) {
     throw Error("flight: the start lies outside the map");
@@ -550,7 +512,7 @@ FlightLog Fly(const OccupancyGrid& true_map, const FlightMission& mission,
     }
   }
   const auto wall_start = Clock::now();
-  FlightSimulation simulation(true_map, mission, options);
+  FlightSimulation simulation(true_map, mission, options, registry.Planner(options.planner));
   FlightLog log = simulation.Run();
   log.summary.sim_wall_s = MsSince(wall_start) / 1000.0;  // With the set-up (true ESDF).
   return log;

@@ -10,6 +10,8 @@
 
 namespace eva::internal {
 
-void ApplyFlightConfigNode(const YAML::Node& root, const std::string& path, FlightOptions* options);
+// `apply_profile`: as ApplyFlightConfigFile's.
+void ApplyFlightConfigNode(const YAML::Node& root, const std::string& path, FlightOptions* options,
+                           bool apply_profile = true);
 
 }  // namespace eva::internal

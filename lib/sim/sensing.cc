@@ -4,19 +4,21 @@
 #include <chrono>
 #include <cmath>
 
+#include "eva/common/enum_names.h"
 #include "eva/common/error.h"
 
 namespace eva {
 
+namespace {
+constexpr EnumName<SensingMode> kSensingModeNames[] = {{SensingMode::kFull, "full"},
+                                                       {SensingMode::kRange, "range"}};
+}  // namespace
+
 SensingMode ParseSensingMode(const std::string& name) {
-  if (name == "full") return SensingMode::kFull;
-  if (name == "range") return SensingMode::kRange;
-  throw Error("unknown sensing mode '" + name + "' (full, range)");
+  return ParseEnum(kSensingModeNames, name, "sensing mode");
 }
 
-std::string SensingModeName(SensingMode mode) {
-  return mode == SensingMode::kFull ? "full" : "range";
-}
+std::string SensingModeName(SensingMode mode) { return NameOf(kSensingModeNames, mode); }
 
 bool SensingOptions::IsValid(std::string* error) const {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };

@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       Times ours;
       int steps = 0;
       for (; steps < 1200 && (s.position_m - map.scenario.goal_m).norm() > 0.3; ++steps) {
-        const eva::HighLevelMpccSummary summary = mpcc.Solve(s);
+        const eva::LocalPlanSummary summary = mpcc.Solve(s);
         ours.Add(summary.solve_ms, summary.final_cost, summary.evaluations);
         paper.Solve(s);
         paper_tight.Solve(s);

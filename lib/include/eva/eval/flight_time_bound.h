@@ -34,8 +34,13 @@ namespace eva {
 struct PathTimeLimits {
   double max_speed_mps = 3.0;
   double max_acceleration_mps2 = 6.0;
-  double end_speed_mps = 0.0;
+  double end_speed_mps = 0.0;  // Infinity: no end condition.
   int span_points = 3;
+  // The limits per axis (|v_k| <= v_max, |a_k| <= a_max) instead of on the
+  // norms: along the unit tangent t the speed is at most v_max / |t|_inf and
+  // the tangential acceleration at most a_max |t|_1, the acceleration's norm
+  // at most sqrt(3) a_max (each a bound the per-axis box implies).
+  bool per_axis = false;
 };
 
 // `path_m`: at least two points. Returns +inf when the path cannot be flown

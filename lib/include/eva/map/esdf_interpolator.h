@@ -14,6 +14,16 @@
 // diagonal is zero, only the mixed terms are non-zero (the original code's
 // "diagonal Hessian" is a finite difference of gradients, not a derivative).
 //
+// kTrilinearDiagonalHessian: the original planner's field as its MPCC sees it
+// (notes on the released code, section 4.4): the trilinear distance and
+// gradient, and a diagonal "Hessian" from the trilinear gradients at the
+// cell's eight voxel centres, differenced across the cell: H_xx is the
+// second difference f(i+2) - 2 f(i+1) + f(i) over res^2 at the cell's +x
+// corners, bilinearly weighted in y and z (likewise for y and z); the mixed
+// terms are zero. (The released code picks its stencil by the rounding of
+// floor() at each voxel centre, so some of its second differences are
+// shifted by a voxel or zero; eva always takes this one.)
+//
 // Outside the grid (and in the half-voxel border beyond the outermost centres)
 // the query is projected onto the box of voxel centres: the field is extended
 // constant along each axis on which the point lies outside, and the gradient
@@ -31,10 +41,12 @@
 
 namespace eva {
 
-enum class Interpolation { kTricubic, kTrilinear };
+enum class Interpolation { kTricubic, kTrilinear, kTrilinearDiagonalHessian };
 
-// Parses "tricubic" or "trilinear"; throws eva::Error otherwise.
+// Parses "tricubic", "trilinear" or "trilinear-fd"; throws eva::Error
+// otherwise.
 Interpolation ParseInterpolation(const std::string& name);
+std::string InterpolationName(Interpolation interpolation);
 
 struct DistanceSample {
   double distance_m = 0.0;

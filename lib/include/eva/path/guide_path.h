@@ -23,6 +23,11 @@ namespace eva {
 
 struct GuidePathOptions {
   double spacing_m = 0.1;  // Default: 2 m/s x 0.05 s, the original's spacing.
+  // The released code's guide points instead (notes on it, 5 step 3): each
+  // segment of the shortened polyline resampled on its own, in
+  // round(length / spacing) equal steps, and every vertex after the start
+  // emitted twice (the reference pauses for a step there).
+  bool repeat_vertices = false;
 };
 
 struct GuidePath {

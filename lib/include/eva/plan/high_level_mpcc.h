@@ -44,18 +44,25 @@
 #include <vector>
 
 #include "eva/map/esdf_interpolator.h"
+#include "eva/plan/local_planner.h"
 #include "eva/plan/reference_trajectory.h"
 
 namespace eva {
 
-struct MpccState {
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acceleration_mps2 = Eigen::Vector3d::Zero();
-  double theta_s = 0.0;     // Progress along the reference (reference seconds).
-  double theta_rate = 0.0;  // d theta / dt.
-  double theta_acceleration = 0.0;
-};
+// How the progress is rewarded: eva's least-squares form, or the released
+// code's linear reward (mpcc_residuals.h).
+enum class MpccProgressTerm { kTargetRate, kLinearReward };
+// How a solve starts from the previous one: eva's shift by one step (the
+// receding horizon), or the released code's jerks reused as they are, reset
+// to zero jerks (theta: reset_theta_jerk) on a cold start (notes on the
+// released code, 1.6).
+enum class MpccWarmStart { kShifted, kUnshiftedJerks };
+// "target_rate", "linear_reward"; "shifted", "unshifted_jerks" (eva::Error
+// for other names).
+MpccProgressTerm ParseMpccProgressTerm(const std::string& name);
+std::string MpccProgressTermName(MpccProgressTerm term);
+MpccWarmStart ParseMpccWarmStart(const std::string& name);
+std::string MpccWarmStartName(MpccWarmStart warm_start);
 
 struct HighLevelMpccOptions {
   int horizon = 40;  // N.
@@ -73,9 +80,34 @@ struct HighLevelMpccOptions {
   double max_speed_mps = 3.0;
   double max_acceleration_mps2 = 6.0;
   double max_jerk_mps3 = 8.0;
-  double max_progress_rate = 2.0;  // v_theta limit, and the progress target.
-  bool per_axis_limits = false;    // The paper's per-axis limits instead of magnitudes.
+  // v_theta limit, and the progress target of kTargetRate; infinity: no
+  // upper limit (the released code has v_theta >= 0 only).
+  double max_progress_rate = 2.0;
+  bool per_axis_limits = false;   // The paper's per-axis limits instead of magnitudes.
+  bool quadratic_limits = false;  // Quadratic hinges (the released code) instead of cubic.
+  MpccProgressTerm progress_term = MpccProgressTerm::kTargetRate;
+  // Every solve restarts theta at the reference sample nearest to the
+  // initial position plus theta_lead_s, with zero rate and acceleration
+  // (the released code: 0.4 s), instead of continuing from the state given.
+  bool restart_theta_at_nearest_sample = false;
+  double theta_lead_s = 0.4;
+  // Above 0: theta kept in [theta at the solve's start, reference end +
+  // theta_end_margin_s] by a quadratic hinge of this weight (the released
+  // code's alpha_5 = 100, margin 1 s).
+  double theta_range_weight = 0.0;
+  double theta_end_margin_s = 1.0;
+  // EASA in the released code's form above this speed and gradient norm
+  // (easa.h; 1e-3), with regularized norms at 0. With absolute_distance_gates
+  // the EASA and collision terms vanish deeper than their thresholds inside
+  // an obstacle (|c| < threshold, as the released code).
+  double easa_degenerate_below = 0.0;
+  bool absolute_distance_gates = false;
+  MpccWarmStart warm_start = MpccWarmStart::kShifted;
+  double reset_theta_jerk = 20.0;  // kUnshiftedJerks' cold start (the released code's).
   int max_iterations = 200;
+  // Objective evaluations, line searches included (0: no limit); the
+  // released code's NLopt maxeval is 200.
+  int max_evaluations = 0;
   double max_time_s = 0.1;
   double function_tolerance = 1e-4;  // Relative, as the original planner's ftol_rel.
   // A warm-started plan that barely moves (starting slower than this and
@@ -86,31 +118,6 @@ struct HighLevelMpccOptions {
   double stall_speed_mps = 0.3;
 
   bool IsValid(std::string* error) const;
-};
-
-struct HighLevelMpccSummary {
-  int iterations = 0;
-  int evaluations = 0;  // Of the objective (each with its gradient), line searches included.
-  // Costs in the paper's units (weighted sums), per term at the solution.
-  double initial_cost = 0.0, final_cost = 0.0;
-  double tracking_cost = 0.0, progress_cost = 0.0, easa_cost = 0.0, collision_cost = 0.0,
-         feasibility_cost = 0.0;
-  std::string termination;
-  bool converged = false;
-  bool warm_started = false;
-  bool cold_restart = false;  // A stalled warm start was solved again (stall_speed_mps).
-  double solve_ms = 0.0;
-
-  std::string BriefReport() const;
-};
-
-struct MpccKnotSample {
-  double t_s = 0.0;
-  Eigen::Vector3d position_m, velocity_mps, acceleration_mps2;
-  Eigen::Vector3d jerk_mps3;  // On [t, t + dt) (the last knot repeats the last interval's).
-  double theta_s = 0.0, theta_rate = 0.0, theta_acceleration = 0.0;
-  double eta = 1.0;         // EASA risk weight at the knot.
-  double distance_m = 0.0;  // ESDF at the knot.
 };
 
 namespace internal {
@@ -128,7 +135,8 @@ class HighLevelMpcc {
   HighLevelMpcc(const HighLevelMpcc&) = delete;
   HighLevelMpcc& operator=(const HighLevelMpcc&) = delete;
 
-  HighLevelMpccSummary Solve(const MpccState& initial);
+  // Costs are named tracking, progress, easa, collision and feasibility.
+  LocalPlanSummary Solve(const MpccState& initial);
   // The plan's knots 0 .. N (empty before the first solve).
   std::vector<MpccKnotSample> Horizon() const;
   // The full state at knot i of the plan (knot 1: where the vehicle is after dt).
@@ -148,7 +156,11 @@ class HighLevelMpcc {
  private:
   void ColdStart(const MpccState& initial);
   // The LBFGS solve from the current control points (the guess).
-  HighLevelMpccSummary Minimize(const MpccState& initial);
+  LocalPlanSummary Minimize(const MpccState& initial);
+  // The control points of `jerks` (x, y, z, theta per interval) from the
+  // initial state.
+  void SetControlPointsFromJerks(const MpccState& initial,
+                                 const std::vector<Eigen::Vector4d>& jerks);
   bool Stalled(const MpccState& initial) const;
 
   const EsdfInterpolator* esdf_;

@@ -33,6 +33,8 @@ struct ReferencePlannerOptions {
   AStarOptions astar;
   LowLevelMpcOptions mpc;
   double reference_speed_mps = 2.0;  // Guide spacing = speed x mpc.dt_s (0.1 m by default).
+  // The released code's guide points (GuidePathOptions::repeat_vertices).
+  bool repeat_guide_vertices = false;
   // Local reference: above 0, the guide ends at its first point outside the
   // box start +- local_range_m in x and y, as in the original planner (10 m),
   // which replans it every 2 s. 0 (default): the whole way to the goal.

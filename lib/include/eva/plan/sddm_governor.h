@@ -79,7 +79,8 @@ class SddmGovernor : public LocalPlanner {
   SddmGovernor(const OccupancyGrid& known_map, const ReferenceTrajectory& reference,
                const SddmOptions& options);
 
-  HighLevelMpccSummary Solve(const MpccState& initial) override;
+  // Status converged; the message says whether the governor halted.
+  LocalPlanSummary Solve(const MpccState& initial) override;
   std::vector<MpccKnotSample> Horizon() const override { return horizon_; }
   // The new reference starts where the old governor projects onto it (its
   // nearest knot), so the governor is not pulled back to the vehicle.

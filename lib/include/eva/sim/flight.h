@@ -26,7 +26,8 @@
 //      (eva's addition, replan_when_plan_enters_obstacle) when the local
 //      plan's first half enters a known obstacle;
 //   3. the local planner, the High-level MPCC (high_level_mpcc.h) or, for
-//      the baseline, the SDDM governor (sddm_governor.h), is solved every
+//      the baseline, the SDDM governor (sddm_governor.h), or any planner of
+//      the registry (planner_registry.h), is solved every
 //      mpcc.dt_s (50 ms) and after every new reference, warm-started. As the authors'
 //      planner, each solve starts from the previous plan's state at that time
 //      (the plan feeds the plan; the vehicle's own state enters at the start,
@@ -65,11 +66,6 @@ enum class VehicleKind { kIdeal, kQuadrotor };
 VehicleKind ParseVehicleKind(const std::string& name);  // "ideal" or "quadrotor".
 std::string VehicleKindName(VehicleKind kind);
 
-// The local planner: the paper's High-level MPCC, or the SDDM baseline.
-enum class PlannerKind { kMpcc, kSddm };
-PlannerKind ParsePlannerKind(const std::string& name);  // "mpcc" or "sddm".
-std::string PlannerKindName(PlannerKind kind);
-
 enum class FlightOutcome { kGoal, kCollision, kStuck, kTimeout, kFailure };
 std::string FlightOutcomeName(FlightOutcome outcome);  // goal|collision|stuck|timeout|failure
 
@@ -91,11 +87,17 @@ struct FlightProgress {
   int references = 0;
 };
 
+class PlannerRegistry;
+
 struct FlightOptions {
   ReferencePlannerOptions reference = DefaultReferenceOptions();
-  PlannerKind planner = PlannerKind::kMpcc;
+  // The local planner and the profile its options came from, by their names
+  // in the planner registry (planner_registry.h): mpcc or sddm; default or
+  // original. Setting `profile` records it; ProfileOptions() applies one.
+  std::string planner = "mpcc";
+  std::string profile = "default";
   HighLevelMpccOptions mpcc = DefaultMpccOptions();  // Its dt_s is the loop's planning period.
-  SddmOptions sddm;  // With planner kSddm; its dt_s must equal mpcc.dt_s.
+  SddmOptions sddm;  // With planner sddm; its dt_s must equal mpcc.dt_s.
   SensingOptions sensing;
   VehicleKind vehicle = VehicleKind::kIdeal;
   QuadrotorOptions quadrotor;
@@ -162,7 +164,7 @@ struct FlightReference {
 struct FlightPlan {
   double t_s = 0.0;         // When it was solved (its knot 0).
   int reference_index = 0;  // Into FlightLog::references.
-  HighLevelMpccSummary summary;
+  LocalPlanSummary summary;
   std::vector<MpccKnotSample> knots;  // t_s relative to the plan's start.
 };
 
@@ -179,8 +181,8 @@ struct FlightSummary {
   double tracking_rms_m = 0.0;  // Vehicle vs plan position.
   double tracking_max_m = 0.0;
   double mpcc_solve_ms_median = 0.0, mpcc_solve_ms_p99 = 0.0, mpcc_solve_ms_max = 0.0;
-  int mpcc_solves = 0;
-  int mpcc_failures = 0;
+  int mpcc_solves = 0;        // Local plans (MPCC or not).
+  int mpcc_failures = 0;      // Of which their status was failure.
   int replans = 0;            // References after the first.
   int collision_replans = 0;  // Of which triggered by the reference or plan check.
   int reference_failures = 0;
@@ -204,10 +206,11 @@ struct FlightLog {
 };
 
 // `true_map`: obstacles, not inflated (the planner inflates what it senses).
-// Throws eva::Error for invalid options, or a start, goal or route point
-// outside the map.
+// The local planner is options.planner of `planners` (the built-in ones when
+// null). Throws eva::Error for invalid options, an unknown planner, or a
+// start, goal or route point outside the map.
 FlightLog Fly(const OccupancyGrid& true_map, const FlightMission& mission,
-              const FlightOptions& options);
+              const FlightOptions& options, const PlannerRegistry* planners = nullptr);
 // From start_m to goal_m.
 FlightLog Fly(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,
               const Eigen::Vector3d& goal_m, const FlightOptions& options);

@@ -1,0 +1,7 @@
+# The free fidelity scene (README.md).
+name: free
+map: free.pcd
+bounds: {min: [-12, -4, 0], max: [12, 4, 3]}
+resolution: 0.1
+start: [-10, 0, 1]
+goal: [10, 0, 1]
