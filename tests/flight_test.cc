@@ -357,5 +357,31 @@ TEST(FlightTest, ARouteIsFlownWholeInOrderEvenWhenItEndsWhereItBegan) {
   EXPECT_LT(direct.summary.flight_time_s, 0.1);
 }
 
+// The paper benchmark's EVA grazes (range sensing, quadrotor): after a
+// reference change the warm-started plan lay across a pillar and tracking
+// pulled it through, the collision term being soft. A plan that enters an
+// obstacle is now solved again from the reference (cold) and the one that
+// stays clear kept: the four flights that collided reach the goal.
+TEST(FlightTest, APlanAcrossAnObstacleIsSolvedAgainFromTheReference) {
+  for (const auto& [density, seed] :
+       std::vector<std::pair<double, uint32_t>>{{0.16, 11}, {0.28, 11}, {0.40, 13}, {0.40, 16}}) {
+    SCOPED_TRACE("density " + std::to_string(density) + " seed " + std::to_string(seed));
+    const World w = Forest(density, seed);
+    FlightOptions o;
+    o.vehicle = VehicleKind::kQuadrotor;
+    o.sensing.mode = SensingMode::kRange;
+    o.quadrotor.seed = seed;
+    const FlightLog log = Fly(w.grid, w.start, w.goal, o);
+    EXPECT_EQ(log.summary.outcome, FlightOutcome::kGoal) << log.summary.message;
+    EXPECT_GT(log.summary.min_clearance_m, o.body_radius_m + 0.05);
+    int restarts = 0;
+    for (const FlightPlan& p : log.plans) restarts += p.summary.cold_restart;
+    EXPECT_GT(restarts, 0);
+    // Without the restart: the graze.
+    o.mpcc.restart_when_plan_enters_obstacle = false;
+    EXPECT_EQ(Fly(w.grid, w.start, w.goal, o).summary.outcome, FlightOutcome::kCollision);
+  }
+}
+
 }  // namespace
 }  // namespace eva

@@ -3,7 +3,8 @@
 # 0.28 and 0.40 pillars per m^2 and on a narrow gate map. Each seed draws
 # another forest (the gate map is fixed; there the seed draws the vehicle's
 # state-estimation noise). Range sensing (5 m, front half-space) and the
-# quadrotor vehicle, as the authors' simulator. The paper's flight times are
+# quadrotor vehicle, as the authors' simulator. Variants: EVA (eva's default
+# profile), EVA without EASA, SDDM, and the `original` profile. The paper's flight times are
 # given per variant for the table; its maps are not published (eva's
 # assumptions: docs/results/README.md).
 #   eva ablate datasets/paper/benchmark.yaml --jobs 2 --keep-flights --plot --out out/paper
@@ -40,3 +41,5 @@ variants:
   - {name: eva}
   - {name: no-easa, config: {mpcc: {use_easa: false}}}
   - {name: sddm, config: {planner: {kind: sddm}}}
+  # The authors' released planner's rules (docs/original-planner.md).
+  - {name: original, config: {planner: {profile: original}}}

@@ -198,9 +198,15 @@ LocalPlanSummary HighLevelMpcc::Solve(const MpccState& given) {
   }
   LocalPlanSummary summary = Minimize(initial);
   summary.warm_started = warm;
-  if (warm && Stalled(initial)) {
-    // A warm start can settle in a stall that a fresh start escapes: solve
-    // again from the reference and keep the cheaper plan.
+  // A warm start can settle in a stall, or across an obstacle after the
+  // reference changed, that a fresh start from the reference escapes: solve
+  // again from there and keep the cheaper plan, or the one farther from the
+  // obstacles.
+  const bool stalled = warm && Stalled(initial);
+  const double warm_clearance =
+      warm && options_.restart_when_plan_enters_obstacle ? MinKnotDistance() : 0.0;
+  const bool blocked = warm && options_.restart_when_plan_enters_obstacle && warm_clearance < 0.0;
+  if (stalled || blocked) {
     const std::vector<Eigen::Vector4d> warm_solution = control_points_;
     ColdStart(initial);
     LocalPlanSummary cold = Minimize(initial);
@@ -208,7 +214,9 @@ LocalPlanSummary HighLevelMpcc::Solve(const MpccState& given) {
     cold.cold_restart = true;
     cold.iterations += summary.iterations;
     cold.evaluations += summary.evaluations;
-    if (cold.final_cost < summary.final_cost) {
+    const bool take_cold = blocked ? MinKnotDistance() > warm_clearance
+                                   : cold.final_cost < summary.final_cost;
+    if (take_cold) {
       summary = cold;
     } else {
       control_points_ = warm_solution;
@@ -220,6 +228,14 @@ LocalPlanSummary HighLevelMpcc::Solve(const MpccState& given) {
   summary.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return summary;
+}
+
+double HighLevelMpcc::MinKnotDistance() const {
+  double least = HUGE_VAL;
+  for (int i = 1; i <= options_.horizon; ++i) {
+    least = std::min(least, esdf_->Distance(StateAtKnot(i).position_m));
+  }
+  return least;
 }
 
 bool HighLevelMpcc::Stalled(const MpccState& initial) const {

@@ -22,6 +22,7 @@ void ApplyOriginalProfile(FlightOptions* o) {
   m.max_evaluations = 200;
   m.max_iterations = 200;
   m.stall_speed_mps = 0.0;
+  m.restart_when_plan_enters_obstacle = false;
   o->reference.interpolation = Interpolation::kTrilinearDiagonalHessian;
   o->reference.astar.heuristic_weight = 1.0;
   o->reference.repeat_guide_vertices = true;

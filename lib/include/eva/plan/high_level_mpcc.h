@@ -116,6 +116,14 @@ struct HighLevelMpccOptions {
   // the shifted warm start can settle in a stall (measured: a flight stopped
   // in open forest at cost 150 where a cold start reached 50). 0: never.
   double stall_speed_mps = 0.3;
+  // A warm-started plan with a knot inside an obstacle of the field (a
+  // negative distance) is solved again from a cold start, which follows the
+  // reference, and the plan that stays farther from the obstacles kept. The
+  // collision term is soft: after the reference changes to pass an obstacle
+  // on the other side, the shifted plan lies across it and tracking pulls it
+  // through (eva's correction: on the paper benchmark, docs/results, it
+  // took EVA's collisions from 4 of 100 flights to none).
+  bool restart_when_plan_enters_obstacle = true;
 
   bool IsValid(std::string* error) const;
 };
@@ -162,6 +170,8 @@ class HighLevelMpcc {
   void SetControlPointsFromJerks(const MpccState& initial,
                                  const std::vector<Eigen::Vector4d>& jerks);
   bool Stalled(const MpccState& initial) const;
+  // The least field distance over the plan's knots 1 .. N.
+  double MinKnotDistance() const;
 
   const EsdfInterpolator* esdf_;
   const ReferenceTrajectory* reference_;
