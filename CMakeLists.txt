@@ -56,6 +56,10 @@ find_package(Threads REQUIRED)
 pkg_check_modules(PCL_IO REQUIRED IMPORTED_TARGET pcl_io)
 pkg_check_modules(OCTOMAP REQUIRED IMPORTED_TARGET octomap)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+# MCAP chunks (lz4 frames, zstd) and CRCs (zlib).
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+find_package(ZLIB REQUIRED)
 # ROS1 bags through Debian's rosbag_storage. Its pkg-config file requires
 # pluginlib, which has none, so the library is assembled by hand: the headers
 # of rosbag_storage include those of pluginlib, class_loader, rcpputils,

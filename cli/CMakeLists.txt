@@ -18,6 +18,7 @@ add_executable(eva_cli
   replan.cc
   route_file.cc
   log_reading.cc
+  log_command.cc
 )
 set_target_properties(eva_cli PROPERTIES OUTPUT_NAME eva)
 target_compile_options(eva_cli PRIVATE ${EVA_WARNINGS})

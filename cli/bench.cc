@@ -60,7 +60,7 @@ int Run(const BenchArguments& args) {
   AddFlightMetrics(RunSuite(suite, runs, options), &current);
   for (const SuiteLog& log : suite.logs) {
     TrajectoryReadOptions o;
-    o.format = ParseTrajectoryFormat(log.format);
+    o.format = log.format;
     o.topic = log.topic;
     AddLogMetrics(log.name, ReadTrajectory(log.path, o), &current);
   }

@@ -20,5 +20,6 @@ void AddCompare(CLI::App* parent);
 void AddAblate(CLI::App* parent);  // ablate and merge
 void AddBench(CLI::App* parent, int* exit_code);
 void AddReplan(CLI::App* parent, int* exit_code);
+void AddLog(CLI::App* parent);  // log info, log convert, log formats
 
 }  // namespace eva::cli

@@ -25,6 +25,7 @@ struct CompareArguments {
   std::string ref, est;
   std::string format, ref_format, est_format;
   std::string ref_topic, est_topic;
+  std::string frame = "enu";
   std::string align = "none";
   CompareOptions options;
   bool skip_bad_rows = false;
@@ -39,10 +40,11 @@ nlohmann::json StatsJson(const SampleStatistics& s) {
 }
 
 Trajectory Read(const std::string& path, const std::string& format, const std::string& topic,
-                bool skip, nlohmann::json* info) {
+                const std::string& frame, bool skip, nlohmann::json* info) {
   TrajectoryReadOptions o;
-  o.format = ParseTrajectoryFormat(format.empty() ? "auto" : format);
+  o.format = format.empty() ? "auto" : format;
   o.topic = topic;
+  o.frame = frame;
   o.skip_bad_rows = skip;
   return ReadLogReporting(path, o, info);
 }
@@ -55,9 +57,9 @@ int Run(CompareArguments args) {
   CheckOutputDirectory(args.out, files, args.force);
   nlohmann::json j;
   const Trajectory ref = Read(args.ref, args.ref_format.empty() ? args.format : args.ref_format,
-                              args.ref_topic, args.skip_bad_rows, &j["ref"]);
+                              args.ref_topic, args.frame, args.skip_bad_rows, &j["ref"]);
   const Trajectory est = Read(args.est, args.est_format.empty() ? args.format : args.est_format,
-                              args.est_topic, args.skip_bad_rows, &j["est"]);
+                              args.est_topic, args.frame, args.skip_bad_rows, &j["est"]);
   const TrajectoryComparison c = CompareTrajectories(ref, est, args.options);
   std::cerr << "eva compare: " << c.association.Describe() << "\n";
   j["association"] = {{"mode", args.options.association.interpolate ? "interpolate" : "nearest"},
@@ -94,8 +96,7 @@ int Run(CompareArguments args) {
   CreateOutputDirectory(args.out);
   const std::string dir = args.out + "/";
   WriteFileAtomically(dir + "errors.csv", args.force, csv);
-  WriteTrajectory(dir + "estimate_aligned.tum", c.aligned_estimate, TrajectoryFormat::kTum,
-                  args.force);
+  WriteTrajectory(dir + "estimate_aligned.tum", c.aligned_estimate, "tum", args.force);
   WriteFileAtomically(dir + "compare.json", args.force, j.dump(2) + "\n");
   if (args.json) {
     std::cout << j.dump(2) << "\n";
@@ -121,13 +122,16 @@ int Run(CompareArguments args) {
 void AddCompare(CLI::App* parent) {
   auto args = std::make_shared<CompareArguments>();
   auto* cmd = parent->add_subcommand("compare", "Error of a trajectory against a reference");
-  cmd->add_option("ref", args->ref, "Reference log (csv, tum, euroc, bag)")->required();
+  cmd->add_option("ref", args->ref, "Reference log (see eva log formats)")->required();
   cmd->add_option("est", args->est, "Estimated / flown / planned log")->required();
-  cmd->add_option("--format", args->format, "Format of both logs (auto, csv, tum, euroc, bag)");
+  cmd->add_option("--format", args->format, "Format of both logs (auto, " + FormatNames() + ")");
   cmd->add_option("--ref-format", args->ref_format, "Format of REF");
   cmd->add_option("--est-format", args->est_format, "Format of EST");
-  cmd->add_option("--ref-topic", args->ref_topic, "Bag topic of REF");
-  cmd->add_option("--est-topic", args->est_topic, "Bag topic of EST");
+  cmd->add_option("--ref-topic", args->ref_topic,
+                  "Topic of REF (bags, MCAP: a topic or /tf:PARENT.CHILD; ULog: NAME[:INSTANCE])");
+  cmd->add_option("--est-topic", args->est_topic, "Topic of EST");
+  cmd->add_option("--frame", args->frame, "ULog logs: enu (default, converted from NED) or ned")
+      ->capture_default_str();
   cmd->add_option("--align", args->align, "none, origin, se3 (Umeyama) or posyaw (4 DoF)")
       ->capture_default_str();
   cmd->add_option("--max-dt", args->options.association.max_dt_s,

@@ -8,9 +8,10 @@
 
 namespace eva::cli {
 
-std::vector<std::string> FlightFileNames(bool bag) {
+std::vector<std::string> FlightFileNames(const FlightFiles& files) {
   std::vector<std::string> names = {"flight.csv", "plans.csv", "reference.csv", "summary.json"};
-  if (bag) names.push_back("flight.bag");
+  if (files.bag) names.push_back("flight.bag");
+  if (files.mcap) names.push_back("flight.mcap");
   return names;
 }
 
@@ -104,13 +105,26 @@ std::string ReferenceCsv(const FlightLog& log) {
 
 }  // namespace
 
-void WriteFlightDirectory(const std::string& dir, const FlightLog& log, bool bag, bool overwrite,
-                          const nlohmann::json& extra_summary) {
+void WriteFlightDirectory(const std::string& dir, const FlightLog& log, const FlightFiles& files,
+                          bool overwrite, const nlohmann::json& extra_summary) {
   const std::string d = dir + "/";
-  WriteTrajectory(d + "flight.csv", log.flown, TrajectoryFormat::kEvaCsv, overwrite);
+  WriteTrajectory(d + "flight.csv", log.flown, "csv", overwrite);
   WriteFileAtomically(d + "plans.csv", overwrite, PlansCsv(log));
   WriteFileAtomically(d + "reference.csv", overwrite, ReferenceCsv(log));
-  if (bag) WriteTrajectory(d + "flight.bag", log.flown, TrajectoryFormat::kBag, overwrite);
+  if (files.bag) WriteTrajectory(d + "flight.bag", log.flown, "bag", overwrite);
+  if (files.mcap) {
+    std::vector<TimedPath> plans;
+    for (const FlightPlan& p : log.plans) {
+      TimedPath path;
+      path.t_s = p.t_s;
+      for (const MpccKnotSample& k : p.knots) {
+        path.positions_m.push_back(k.position_m);
+        path.times_s.push_back(p.t_s + k.t_s);
+      }
+      plans.push_back(std::move(path));
+    }
+    WriteFlightMcap(d + "flight.mcap", log.flown, plans, overwrite);
+  }
   nlohmann::json j = extra_summary;
   j.update(FlightSummaryJson(log.summary));
   WriteFileAtomically(d + "summary.json", overwrite, j.dump(2) + "\n");

@@ -6,6 +6,8 @@
 //   reference.csv every reference, one row per knot
 //   summary.json  FlightSummaryJson
 //   flight.bag    optional: the flight as nav_msgs/Odometry
+//   flight.mcap   optional: the flight (nav_msgs/msg/Odometry, /eva/odometry)
+//                 and every plan (nav_msgs/msg/Path, /eva/plan), ROS 2 MCAP
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -16,11 +18,17 @@
 
 namespace eva::cli {
 
-std::vector<std::string> FlightFileNames(bool bag);
+// The optional files of a flight directory.
+struct FlightFiles {
+  bool bag = false;
+  bool mcap = false;
+};
+
+std::vector<std::string> FlightFileNames(const FlightFiles& files);
 nlohmann::json FlightSummaryJson(const FlightSummary& summary);
 // Writes the files into `dir` (which must exist).
-void WriteFlightDirectory(const std::string& dir, const FlightLog& log, bool bag, bool overwrite,
-                          const nlohmann::json& extra_summary);
+void WriteFlightDirectory(const std::string& dir, const FlightLog& log, const FlightFiles& files,
+                          bool overwrite, const nlohmann::json& extra_summary);
 // One line for stderr: outcome, time, length, speeds, clearance, solve time.
 std::string FlightOneLine(const FlightSummary& summary);
 

@@ -1,7 +1,7 @@
 // eva fly: the planner flown in closed loop on a map, offline.
 //   eva fly (SCENARIO.yaml | --map MAP (--start X Y Z --goal X Y Z | --route FILE))
 //       [--no-easa] [--sensing full|range] [--vehicle ideal|quadrotor] [--seed S]
-//       [--config P.yaml] [--margin M] [--bag] --out DIR
+//       [--config P.yaml] [--margin M] [--bag] [--mcap] --out DIR
 // With --route, the references follow the route (a log or waypoints,
 // route_file.h) from its first point to its last.
 // Writes the flight directory (flight_output.h). Exit 0 when the goal was
@@ -16,6 +16,7 @@
 #include "eva/sim/flight_config.h"
 #include "flight_arguments.h"
 #include "flight_output.h"
+#include "log_reading.h"
 #include "map_options.h"
 #include "plots.h"
 #include "route_file.h"
@@ -29,7 +30,7 @@ struct FlyArguments {
   std::vector<double> start, goal;
   std::string route, route_format = "auto", route_topic;
   FlightArguments flight;
-  bool bag = false;
+  FlightFiles files;
   bool quiet = false;
   bool plot = false;
   std::string plot_mode = "auto";
@@ -60,7 +61,7 @@ int Run(const FlyArguments& args) {
           "--start and --goal");
     }
     TrajectoryReadOptions read;
-    read.format = ParseTrajectoryFormat(args.route_format);
+    read.format = args.route_format;
     read.topic = args.route_topic;
     const RouteFile route = ReadRouteFile(args.route, read);
     route_kind = route.kind;
@@ -71,7 +72,7 @@ int Run(const FlyArguments& args) {
   if (!mission.start_m.allFinite()) throw Error("--start must be three finite numbers");
   if (!mission.goal_m.allFinite()) throw Error("--goal must be three finite numbers");
   FlightOptions options = args.flight.ToOptions(map_args.inflation_radius_m);
-  CheckOutputDirectory(args.out, FlightFileNames(args.bag), args.force);
+  CheckOutputDirectory(args.out, FlightFileNames(args.files), args.force);
 
   MapLoadOptions load = map_args.ToOptions();
   load.inflation_radius_m = 0.0;  // The true map; the planner inflates what it senses.
@@ -122,7 +123,7 @@ int Run(const FlyArguments& args) {
   extra["vehicle"] = VehicleKindName(options.vehicle);
   extra["seed"] = options.quadrotor.seed;
   CreateOutputDirectory(args.out);
-  WriteFlightDirectory(args.out, log, args.bag, args.force, extra);
+  WriteFlightDirectory(args.out, log, args.files, args.force, extra);
   std::cerr << "eva fly: " << FlightOneLine(log.summary) << "\n";
   if (args.plot) {
     RunPlotScript("plot_flight.py", {args.out, map.summary.path, "--plot-mode", args.plot_mode});
@@ -147,11 +148,13 @@ void AddFly(CLI::App* parent, int* exit_code) {
                   "Fly along a route: a flight log (any format eva reads) or a CSV of waypoints "
                   "x,y,z; its first point is the start, its last the goal");
   cmd->add_option("--route-format", args->route_format,
-                  "Format of a --route log (default: from the file)");
+                  "Format of a --route log (default: from the file; " + FormatNames() + ")");
   cmd->add_option("--route-topic", args->route_topic, "Topic of a --route bag");
   args->map.RegisterMargin(cmd);
   args->flight.Register(cmd);
-  cmd->add_flag("--bag", args->bag, "Also write DIR/flight.bag (nav_msgs/Odometry)");
+  cmd->add_flag("--bag", args->files.bag, "Also write DIR/flight.bag (nav_msgs/Odometry)");
+  cmd->add_flag("--mcap", args->files.mcap,
+                "Also write DIR/flight.mcap (ROS 2: /eva/odometry and every plan on /eva/plan)");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->add_flag("--plot", args->plot, "Write DIR/plots/ (matplotlib)");
   AddPlotModeOption(cmd, &args->plot_mode);

@@ -4,6 +4,12 @@
 
 namespace eva::cli {
 
+std::string FormatNames() {
+  std::string names;
+  for (const std::string& n : LogFormatNames()) names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
+
 Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions& options,
                             nlohmann::json* info, TrajectoryReadSummary* summary_out) {
   TrajectoryReadSummary s;
@@ -11,6 +17,10 @@ Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions
   if (s.duplicate_stamps > 0) {
     std::cerr << "eva: warning: " << path << ": " << s.duplicate_stamps
               << " rows repeat the time stamp of the row before; the first of each is kept\n";
+  }
+  if (s.unset_samples > 0) {
+    std::cerr << "eva: warning: " << path << ": " << s.unset_samples << " samples of '" << s.topic
+              << "' have no position (NaN: not set by PX4) and are left out\n";
   }
   if (s.bad_rows > 0) {
     std::cerr << "eva: warning: " << path << ": " << s.bad_rows
@@ -22,8 +32,10 @@ Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions
            {"duration_s", t.duration_s()},
            {"bad_rows", s.bad_rows},
            {"duplicate_stamps", s.duplicate_stamps},
+           {"unset_samples", s.unset_samples},
            {"velocity", t.velocity_source}};
   if (!s.topic.empty()) (*info)["topic"] = s.topic;
+  if (!s.frame.empty()) (*info)["frame"] = s.frame;
   if (summary_out != nullptr) *summary_out = s;
   return t;
 }

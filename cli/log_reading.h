@@ -10,8 +10,11 @@
 
 namespace eva::cli {
 
+// "csv, tum, ..." (LogFormatNames()), for help strings.
+std::string FormatNames();
+
 // `info` receives {path, format, samples, duration_s, bad_rows,
-// duplicate_stamps, velocity[, topic]}.
+// duplicate_stamps, unset_samples, velocity[, topic, frame]}.
 Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions& options,
                             nlohmann::json* info, TrajectoryReadSummary* summary = nullptr);
 

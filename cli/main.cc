@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   eva::cli::AddAblate(&app);
   eva::cli::AddBench(&app, &exit_code);
   eva::cli::AddReplan(&app, &exit_code);
+  eva::cli::AddLog(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -40,7 +40,7 @@ namespace {
 
 struct ReplanArguments {
   MapArguments map;
-  std::string log, format = "auto", topic;
+  std::string log, format = "auto", topic, frame = "enu";
   std::string route = "log";
   bool skip_bad_rows = false;
   int every = 20;
@@ -93,8 +93,9 @@ int Run(const ReplanArguments& args) {
                                     "log.csv"};
   CheckOutputDirectory(args.out, files, args.force);
   TrajectoryReadOptions read;
-  read.format = ParseTrajectoryFormat(args.format);
+  read.format = args.format;
   read.topic = args.topic;
+  read.frame = args.frame;
   read.skip_bad_rows = args.skip_bad_rows;
   nlohmann::json j;
   const Trajectory log = ReadLogReporting(args.log, read, &j["log"]);
@@ -151,7 +152,7 @@ int Run(const ReplanArguments& args) {
   const std::string dir = args.out + "/";
   WriteFileAtomically(dir + "open_loop.csv", args.force, OpenLoopCsv(samples));
   WriteFileAtomically(dir + "open_loop_plans.csv", args.force, OpenLoopPlansCsv(samples));
-  WriteTrajectory(dir + "log.csv", log, TrajectoryFormat::kEvaCsv, args.force);
+  WriteTrajectory(dir + "log.csv", log, "csv", args.force);
   std::printf(
       "open loop: %d of %zu instants planned (references %s); planned vs logged over each "
       "horizon: position RMS mean %.3f m (max %.3f), speed error mean %.3f m/s\n",
@@ -164,7 +165,7 @@ int Run(const ReplanArguments& args) {
                                                                 log.samples.back().position_m);
     const FlightLog flight = Fly(map.grid, mission, options);
     CreateOutputDirectory(dir + "refly");
-    WriteFlightDirectory(dir + "refly", flight, false, args.force,
+    WriteFlightDirectory(dir + "refly", flight, {}, args.force,
                          {{"map", map.summary.path},
                           {"log", args.log},
                           {"route", args.route},
@@ -232,10 +233,13 @@ void AddReplan(CLI::App* parent, int* exit_code) {
   auto* cmd = parent->add_subcommand("replan", "Replan on a logged flight and compare");
   args->map.Register(cmd, /*positional=*/false);
   args->map.RegisterMargin(cmd);
-  cmd->add_option("--log", args->log, "Logged flight (csv, tum, euroc, bag)")->required();
-  cmd->add_option("--format", args->format, "Log format (auto, csv, tum, euroc, bag)")
+  cmd->add_option("--log", args->log, "Logged flight (see eva log formats)")->required();
+  cmd->add_option("--format", args->format, "Log format (auto, " + FormatNames() + ")")
       ->capture_default_str();
-  cmd->add_option("--topic", args->topic, "Bag topic");
+  cmd->add_option("--topic", args->topic,
+                  "Topic (bags, MCAP: a topic or /tf:PARENT.CHILD; ULog: NAME[:INSTANCE])");
+  cmd->add_option("--frame", args->frame, "ULog logs: enu (default, converted from NED) or ned")
+      ->capture_default_str();
   cmd->add_option("--route", args->route,
                   "References along the logged path (log) or by A* to its last point (goal)")
       ->capture_default_str();

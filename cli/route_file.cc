@@ -39,7 +39,7 @@ RouteFile ReadRouteFile(const std::string& path, const TrajectoryReadOptions& re
   if (!std::filesystem::is_regular_file(path)) throw Error(path + ": no such route file");
   std::vector<Eigen::Vector3d> points;
   std::string kind;
-  if (read.format == TrajectoryFormat::kAuto && IsWaypointsCsv(path)) {
+  if (read.format == "auto" && IsWaypointsCsv(path)) {
     points = ReadPointsCsv(path);
     kind = "waypoints";
   } else {

@@ -47,6 +47,14 @@ add_library(eva
   log/euroc_format.cc
   log/eva_csv_format.cc
   log/rosbag_format.cc
+  log/pose_messages.cc
+  log/cdr.cc
+  log/mcap.cc
+  log/mcap_format.cc
+  log/ros2_bag.cc
+  log/ulog.cc
+  log/ulog_format.cc
+  log/log_format_table.cc
   log/trajectory_io.cc
   eval/statistics.cc
   eval/flight_time_bound.cc
@@ -75,4 +83,5 @@ target_include_directories(eva PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_compile_options(eva PRIVATE ${EVA_WARNINGS})
 target_link_libraries(eva
   PUBLIC Eigen3::Eigen
-  PRIVATE Ceres::ceres yaml-cpp PNG::PNG PkgConfig::PCL_IO PkgConfig::OCTOMAP PkgConfig::ASSIMP eva_rosbag SQLite::SQLite3 Threads::Threads)
+  PRIVATE Ceres::ceres yaml-cpp PNG::PNG PkgConfig::PCL_IO PkgConfig::OCTOMAP PkgConfig::ASSIMP eva_rosbag SQLite::SQLite3 Threads::Threads
+          PkgConfig::LZ4 PkgConfig::ZSTD ZLIB::ZLIB)

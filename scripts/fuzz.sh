@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer target on eva's parsers for a number of seconds:
 #   scripts/fuzz.sh TARGET SECONDS [libFuzzer flags...]
-# TARGET: pcd, octomap, mesh, eva_csv, tum, euroc, rosbag, yaml (tests/fuzz).
+# TARGET: pcd, octomap, mesh, yaml, cdr, or a log format's: eva_csv, tum, euroc,
+# rosbag, ulog, mcap, sqlite_bag (tests/fuzz/CMakeLists.txt).
 # Builds build-fuzz with clang (-DEVA_FUZZ=ON: coverage, AddressSanitizer and
 # UndefinedBehaviorSanitizer) when needed. The growing corpus is kept in
 # out/fuzz/TARGET/corpus (seeded from tests/fuzz/corpus/TARGET), crashing
@@ -10,7 +11,7 @@
 # tests/fuzz/regressions/TARGET/ (ctest replays those).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-targets="pcd octomap mesh eva_csv tum euroc rosbag yaml"
+targets="pcd octomap mesh yaml cdr eva_csv tum euroc rosbag ulog mcap sqlite_bag"
 if [ $# -lt 2 ] || ! [[ " $targets " == *" $1 "* ]] || ! [[ "$2" =~ ^[0-9]+$ ]]; then
   echo "usage: scripts/fuzz.sh TARGET SECONDS [libFuzzer flags...]" >&2
   echo "  TARGET: $targets" >&2

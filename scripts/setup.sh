@@ -9,13 +9,15 @@ packages=(
   libpcl-dev liboctomap-dev libdynamicedt3d-dev libassimp-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev
   libpng-dev zlib1g-dev libsqlite3-dev sqlite3
+  # MCAP chunks (ROS 2 bags); the tests' independent MCAP decoder
+  liblz4-dev libzstd-dev python3-lz4 python3-zstandard
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev
   # ROS1 bags (C++ rosbag_storage and the headers its own headers include;
   # python3-rosbag writes the bags the tests read)
   librosbag-storage-dev libroscpp-core-dev libconsole-bridge-dev
   pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
-  libnav-msgs-dev libgeometry-msgs-dev libstd-msgs-dev
-  python3-rosbag python3-nav-msgs python3-geometry-msgs python3-std-msgs
+  libnav-msgs-dev libgeometry-msgs-dev libstd-msgs-dev libtf2-msgs-dev
+  python3-rosbag python3-nav-msgs python3-geometry-msgs python3-std-msgs python3-tf2-msgs
   # plots
   python3-matplotlib python3-numpy python3-yaml
   # libFuzzer and the sanitizers' runtime (scripts/fuzz.sh)

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "cli_test_util.h"
+#include "corrupt_logs.h"
 #include "test_util.h"
 
 namespace eva {
@@ -77,7 +78,7 @@ TEST_F(CliBadInputTest, EveryCaseExitsTwoNamesTheProblemAndWritesNothing) {
   const std::string lab = test::SourcePath("maps/kr_indoor_lab.pcd");
   const std::string forest70 = test::SourcePath("maps/kr_forest_70.pcd");
   const std::string bag = test::SourcePath("datasets/logs/rotors_waypoint_example.bag");
-  const std::vector<BadInput> cases = {
+  std::vector<BadInput> cases = {
       // Maps.
       {"empty PCD", "map info empty.pcd", "empty.pcd: empty file"},
       {"PCD non-number", "map info badnum.pcd", "badnum.pcd:11: 'x' is not a number"},
@@ -153,6 +154,18 @@ TEST_F(CliBadInputTest, EveryCaseExitsTwoNamesTheProblemAndWritesNothing) {
        "far.tum: the log leaves the map's bounds: sample 1 at (100.00, 0.00, 1.00)"},
   };
   ASSERT_GE(cases.size(), 30u);
+  // Logs from PX4 and ROS 2 with the defects real files have (corrupt_logs.h).
+  const std::vector<test::CorruptLog> logs = test::WriteCorruptLogs(dir_);
+  ASSERT_EQ(logs.size(), 10u);
+  for (const test::CorruptLog& log : logs) {
+    cases.push_back({log.name,
+                     "compare '" + log.path + "' '" + log.path + "' --ref-topic '" + log.topic +
+                         "' --est-topic '" + log.topic + "' --out x",
+                     log.expected});
+    if (log.whole_file) {
+      cases.push_back({log.name + " (log info)", "log info '" + log.path + "'", log.expected});
+    }
+  }
   for (const BadInput& c : cases) {
     SCOPED_TRACE(c.name + ": eva " + c.args);
     const auto r = test::RunEva(dir_, c.args);

@@ -26,7 +26,7 @@ TEST(CliCompareTest, RecoversAMovedEurocTrajectoryAndExportsTum) {
     s.position_m = r * s.position_m + Eigen::Vector3d(1, 2, 3);
     s.t_s += 0.002;  // Within --max-dt.
   }
-  WriteTrajectory(dir + "/moved.tum", moved, TrajectoryFormat::kTum, false);
+  WriteTrajectory(dir + "/moved.tum", moved, "tum", false);
   const auto res =
       test::RunEva(dir, "compare '" + gt + "' moved.tum --align posyaw --out c --json");
   ASSERT_EQ(res.exit_code, 0) << res.err;
@@ -55,7 +55,7 @@ TEST(CliCompareTest, ReadsALogWithRepeatedStamps) {
   const std::string gt = test::SourcePath("datasets/logs/euroc_V102_groundtruth.csv");
   Trajectory log = ReadTrajectory(gt);
   log.samples.resize(2000);
-  WriteTrajectory(dir + "/clean.tum", log, TrajectoryFormat::kTum, false);
+  WriteTrajectory(dir + "/clean.tum", log, "tum", false);
   // Samples 100 and 1000 repeated, the copies 1 m off: had a copy been read
   // instead of dropped, the comparison would show a 1 m error.
   std::ofstream out(dir + "/dup.tum");

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
+#include "eva/log/log_info.h"
 #include "eva/log/trajectory_io.h"
 #include "test_util.h"
 
@@ -22,8 +23,8 @@ int CountLines(const std::string& text) {
 TEST(CliFlyTest, FliesAGeneratedForestAndWritesTheFlightDirectory) {
   const std::string dir = test::ScratchDir("cli_fly");
   ASSERT_EQ(test::RunEva(dir, "map gen forest --density 0.16 --seed 2 --out f.pcd").exit_code, 0);
-  const auto r =
-      test::RunEva(dir, "fly f.yaml --vehicle quadrotor --sensing range --seed 3 --bag --out run");
+  const auto r = test::RunEva(
+      dir, "fly f.yaml --vehicle quadrotor --sensing range --seed 3 --bag --mcap --out run");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("eva fly: t "), std::string::npos);  // Progress lines.
   EXPECT_NE(r.err.find("goal: "), std::string::npos);
@@ -49,8 +50,27 @@ TEST(CliFlyTest, FliesAGeneratedForestAndWritesTheFlightDirectory) {
     EXPECT_LT((csv.samples[i].position_m - bag.samples[i].position_m).norm(), 1e-6);
     EXPECT_LT((csv.samples[i].velocity_mps - bag.samples[i].velocity_mps).norm(), 1e-6);
   }
+  // flight.mcap: the flight on /eva/odometry, read back as flight.csv to
+  // float precision, and one nav_msgs/Path per solve on /eva/plan.
+  const Trajectory mcap = ReadTrajectory(dir + "/run/flight.mcap");
+  ASSERT_EQ(mcap.size(), csv.size());
+  EXPECT_EQ(mcap.velocity_source, "logged");
+  for (size_t i = 0; i < csv.size(); ++i) {
+    EXPECT_NEAR(mcap.samples[i].t_s, csv.samples[i].t_s, 1e-9);
+    EXPECT_LT((csv.samples[i].position_m - mcap.samples[i].position_m).norm(), 1e-6);
+    EXPECT_LT((csv.samples[i].velocity_mps - mcap.samples[i].velocity_mps).norm(), 1e-6);
+    EXPECT_LT(csv.samples[i].orientation.angularDistance(mcap.samples[i].orientation), 1e-6);
+  }
+  const LogInfo mcap_info = ReadLogInfo(dir + "/run/flight.mcap");
+  ASSERT_EQ(mcap_info.topics.size(), 2u);
+  EXPECT_EQ(mcap_info.topics[0].name, "/eva/odometry");
+  EXPECT_EQ(mcap_info.topics[0].count, static_cast<int64_t>(csv.size()));
+  EXPECT_EQ(mcap_info.topics[1].name, "/eva/plan");
+  EXPECT_EQ(mcap_info.topics[1].type, "nav_msgs/Path");
+
   // One row per knot of every plan.
   const int solves = j["mpcc_solves"].get<int>();
+  EXPECT_EQ(mcap_info.topics[1].count, solves);
   EXPECT_EQ(CountLines(test::Slurp(dir + "/run/plans.csv")), 1 + solves * 41);
   EXPECT_GT(CountLines(test::Slurp(dir + "/run/reference.csv")), 1 + 5 * 50);
 

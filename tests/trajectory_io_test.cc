@@ -15,28 +15,12 @@
 namespace eva {
 namespace {
 
+using test::Helix;
 using test::ScratchDir;
 using test::SourcePath;
 
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
-}
-
-// A helix with velocity, acceleration and yaw along it.
-Trajectory Helix(int n) {
-  Trajectory t;
-  t.has_velocity = t.has_acceleration = t.has_orientation = true;
-  for (int i = 0; i < n; ++i) {
-    TrajectorySample s;
-    s.t_s = 1.5 + 0.01 * i;
-    const double w = 1.3;
-    s.position_m = {std::cos(w * s.t_s), std::sin(w * s.t_s), 0.2 * s.t_s};
-    s.velocity_mps = {-w * std::sin(w * s.t_s), w * std::cos(w * s.t_s), 0.2};
-    s.acceleration_mps2 = {-w * w * std::cos(w * s.t_s), -w * w * std::sin(w * s.t_s), 0.0};
-    s.orientation = OrientationFromYaw(w * s.t_s + M_PI / 2);
-    t.samples.push_back(s);
-  }
-  return t;
 }
 
 void ExpectSame(const Trajectory& a, const Trajectory& b, bool velocity, bool acceleration,
@@ -60,20 +44,19 @@ TEST(TrajectoryIo, RoundTripsEveryFormat) {
   const Trajectory helix = Helix(200);
   struct Case {
     std::string file;
-    TrajectoryFormat format;
+    std::string format;
     bool velocity, acceleration;
   };
-  for (const Case& c : {Case{"a.csv", TrajectoryFormat::kEvaCsv, true, true},
-                        Case{"a.tum", TrajectoryFormat::kTum, false, false},
-                        Case{"a_euroc.csv", TrajectoryFormat::kEuroc, true, false},
-                        Case{"a.bag", TrajectoryFormat::kBag, true, false}}) {
+  for (const Case& c : {Case{"a.csv", "csv", true, true}, Case{"a.tum", "tum", false, false},
+                        Case{"a_euroc.csv", "euroc", true, false},
+                        Case{"a.bag", "bag", true, false}, Case{"a.mcap", "mcap", true, false}}) {
     SCOPED_TRACE(c.file);
     const std::string path = dir + "/" + c.file;
     WriteTrajectory(path, helix, c.format, false);
     TrajectoryReadSummary summary;
     TrajectoryReadOptions options;  // Format detected from the file.
     const Trajectory back = ReadTrajectory(path, options, &summary);
-    EXPECT_EQ(summary.format, TrajectoryFormatName(c.format));
+    EXPECT_EQ(summary.format, c.format);
     EXPECT_EQ(summary.rows, 200);
     ExpectSame(helix, back, c.velocity, c.acceleration, 1e-6);
     EXPECT_EQ(back.velocity_source, c.velocity ? "logged" : "derived");
@@ -193,7 +176,7 @@ TEST(TrajectoryIo, ReadsABagWrittenByPythonRosbag) {
 
 TEST(TrajectoryIo, BagsWrittenByEvaReadWithPythonRosbag) {
   const std::string dir = ScratchDir("trajectory_eva_bag");
-  WriteTrajectory(dir + "/eva.bag", Helix(30), TrajectoryFormat::kBag, false, "/eva/odometry");
+  WriteTrajectory(dir + "/eva.bag", Helix(30), "bag", false, "/eva/odometry");
   const std::string script =
       "import rosbag; b = rosbag.Bag('" + dir +
       "/eva.bag'); m = [x for x in b.read_messages(topics=['/eva/odometry'])]; "

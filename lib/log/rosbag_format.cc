@@ -1,11 +1,14 @@
 // ROS1 bags through Debian's rosbag_storage (no ROS master, no roscpp).
 #include <bzlib.h>
 #include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <roslz4/lz4s.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +17,7 @@
 
 #include "eva/common/error.h"
 #include "log/log_formats.h"
+#include "log/pose_messages.h"
 #include "log/topic_name.h"
 
 namespace eva::internal {
@@ -21,6 +25,7 @@ namespace {
 
 constexpr char kOdometry[] = "nav_msgs/Odometry";
 constexpr char kPose[] = "geometry_msgs/PoseStamped";
+constexpr char kPoseWithCovariance[] = "geometry_msgs/PoseWithCovarianceStamped";
 constexpr char kTwist[] = "geometry_msgs/TwistStamped";
 
 std::string Namespace(const std::string& topic) {
@@ -252,64 +257,159 @@ class BagChecker {
 
 }  // namespace
 
-Trajectory ReadBag(const std::string& path, const std::string& topic, RowValidator* validator,
-                   TrajectoryReadSummary* summary) {
-  BagChecker(path).Check();
-  rosbag::Bag bag;
-  try {
-    bag.open(path, rosbag::bagmode::Read);
-  } catch (const std::exception& e) {
-    throw Error(path + ": not a readable ROS1 bag (" + e.what() + ")");
-  }
-  try {
-    std::map<std::string, std::string> types;  // Topic -> message type.
-    {
-      rosbag::View all(bag);
-      for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = c->datatype;
-    }
-    const auto list = [&]() {
-      std::string s;
-      for (const auto& [name, type] : types)
-        s += (s.empty() ? "" : ", ") + name + " (" + type + ")";
-      return s.empty() ? std::string("no topics") : s;
-    };
-    std::string chosen = topic;
-    if (chosen.empty()) {
-      for (const char* wanted : {kOdometry, kPose}) {
-        std::vector<std::string> found;
-        for (const auto& [name, type] : types) {
-          if (type == wanted) found.push_back(name);
-        }
-        if (found.size() > 1) {
-          std::string names;
-          for (const auto& n : found) names += (names.empty() ? "" : ", ") + n;
-          throw Error(path + ": several " + wanted + " topics (" + names +
-                      "); choose one with --topic");
-        }
-        if (found.size() == 1) {
-          chosen = found[0];
-          break;
-        }
-      }
-      if (chosen.empty()) {
-        throw Error(path + ": no nav_msgs/Odometry or geometry_msgs/PoseStamped topic; it has " +
-                    list());
-      }
-    }
-    const auto it = FindTopic(types, chosen);
-    if (it == types.end()) throw Error(path + ": no topic '" + chosen + "'; it has " + list());
-    chosen = it->first;  // As the bag names it.
-    if (it->second != kOdometry && it->second != kPose) {
-      throw Error(path + ": topic '" + chosen + "' holds " + it->second +
-                  ", not nav_msgs/Odometry or geometry_msgs/PoseStamped");
-    }
-    summary->topic = chosen;
-    summary->message_type = it->second;
+namespace {
 
+// Opens a bag after checking it (BagChecker); throws eva::Error naming it.
+void Open(const std::string& path, rosbag::Bag* bag) {
+  BagChecker(path).Check();
+  try {
+    bag->open(path, rosbag::bagmode::Read);
+  } catch (const std::exception& e) {
+    throw Error(path + ": not a readable ROS1 bag (" + std::string(e.what()) + ")");
+  }
+}
+
+// Runs `read` on an open bag, turning rosbag's exceptions into eva::Error.
+template <typename Read>
+auto Guard(const std::string& path, Read&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const rosbag::BagException& e) {
+    throw Error(path + ": corrupt or truncated ROS1 bag (" + std::string(e.what()) + ")");
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    // A message that does not deserialize (ros::serialization's stream
+    // overrun, found by fuzz_rosbag).
+    throw Error(path + ": corrupt ROS1 bag message (" + std::string(e.what()) + ")");
+  }
+}
+
+template <typename Pose>
+void SetPose(const Pose& pose, PoseMessage* m) {
+  m->position_m = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  m->orientation = Eigen::Quaterniond(pose.orientation.w, pose.orientation.x, pose.orientation.y,
+                                      pose.orientation.z);
+}
+
+// The message as a pose, or false when it does not decode as `type`.
+bool Decode(const rosbag::MessageInstance& instance, const std::string& type, PoseMessage* m) {
+  if (type == kOdometry) {
+    const auto msg = instance.instantiate<nav_msgs::Odometry>();
+    if (!msg) return false;
+    m->stamp_s = msg->header.stamp.toSec();
+    SetPose(msg->pose.pose, m);
+    const auto& l = msg->twist.twist.linear;
+    m->velocity_mps = Eigen::Vector3d(l.x, l.y, l.z);  // The child (body) frame.
+    m->has_velocity = true;
+  } else if (type == kPose) {
+    const auto msg = instance.instantiate<geometry_msgs::PoseStamped>();
+    if (!msg) return false;
+    m->stamp_s = msg->header.stamp.toSec();
+    SetPose(msg->pose, m);
+  } else if (type == kPoseWithCovariance) {
+    const auto msg = instance.instantiate<geometry_msgs::PoseWithCovarianceStamped>();
+    if (!msg) return false;
+    m->stamp_s = msg->header.stamp.toSec();
+    SetPose(msg->pose.pose, m);
+  } else {
+    const auto msg = instance.instantiate<geometry_msgs::TransformStamped>();
+    if (!msg) return false;
+    m->stamp_s = msg->header.stamp.toSec();
+    const auto& t = msg->transform;
+    m->position_m = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
+    m->orientation = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z);
+  }
+  return true;
+}
+
+std::map<std::string, std::string> Topics(rosbag::Bag& bag) {
+  std::map<std::string, std::string> types;  // Topic -> message type.
+  rosbag::View all(bag);
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = c->datatype;
+  return types;
+}
+
+// The transforms of /tf and /tf_static (either name with or without its
+// slash); none: an empty recording, or with `required` an error.
+TfRecording ReadTfRecording(const std::string& path, rosbag::Bag& bag,
+                            const std::map<std::string, std::string>& types, bool required) {
+  TfRecording tf;
+  const std::vector<std::string> topics = TfTopics(path, types, required);
+  if (topics.empty()) return tf;
+  rosbag::View view(bag, rosbag::TopicQuery(topics));
+  for (const rosbag::MessageInstance& m : view) {
+    const auto msg = m.instantiate<tf2_msgs::TFMessage>();
+    if (!msg) continue;
+    const bool fixed = GlobalTopicName(m.getTopic()) == "/tf_static";
+    for (const geometry_msgs::TransformStamped& t : msg->transforms) {
+      FrameTransform f;
+      f.stamp_s = t.header.stamp.toSec();
+      f.parent = t.header.frame_id;
+      f.child = t.child_frame_id;
+      const auto& x = t.transform;
+      f.translation = Eigen::Vector3d(x.translation.x, x.translation.y, x.translation.z);
+      f.rotation = Eigen::Quaterniond(x.rotation.w, x.rotation.x, x.rotation.y, x.rotation.z);
+      (fixed ? tf.fixed : tf.dynamic).push_back(f);
+    }
+  }
+  return tf;
+}
+
+// PoseStamped: the velocity of a TwistStamped topic in the same namespace,
+// when it has one at every pose's stamp (within 1 ms).
+void AddTwistTopic(rosbag::Bag& bag, const std::map<std::string, std::string>& types,
+                   const std::string& chosen, Trajectory* trajectory,
+                   TrajectoryReadSummary* summary) {
+  std::vector<std::string> twists;
+  for (const auto& [name, type] : types) {
+    if (type == kTwist && Namespace(name) == Namespace(chosen)) twists.push_back(name);
+  }
+  if (twists.size() != 1 || trajectory->samples.empty()) return;
+  std::vector<std::pair<double, Eigen::Vector3d>> v;
+  rosbag::View twist_view(bag, rosbag::TopicQuery(twists[0]));
+  for (const rosbag::MessageInstance& m : twist_view) {
+    const auto msg = m.instantiate<geometry_msgs::TwistStamped>();
+    if (!msg) continue;
+    const auto& l = msg->twist.linear;
+    const Eigen::Vector3d vel(l.x, l.y, l.z);
+    if (Finite(vel)) v.emplace_back(StampOf(msg->header.stamp, m.getTime()), vel);
+  }
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Eigen::Vector3d> matched;
+  for (const TrajectorySample& s : trajectory->samples) {
+    const auto lo = std::lower_bound(v.begin(), v.end(), s.t_s - 1e-3,
+                                     [](const auto& a, double t) { return a.first < t; });
+    if (lo == v.end() || lo->first > s.t_s + 1e-3) return;
+    matched.push_back(lo->second);
+  }
+  for (size_t k = 0; k < matched.size(); ++k) trajectory->samples[k].velocity_mps = matched[k];
+  trajectory->has_velocity = true;
+  trajectory->velocity_source = "logged";
+  summary->velocity_topic = twists[0];
+}
+
+}  // namespace
+
+Trajectory ReadBag(const std::string& path, const TrajectoryReadOptions& options,
+                   RowValidator* validator, TrajectoryReadSummary* summary) {
+  rosbag::Bag bag;
+  Open(path, &bag);
+  return Guard(path, [&] {
+    const std::map<std::string, std::string> types = Topics(bag);
+    std::string parent, child;
+    if (ParseTfTopic(options.topic, &parent, &child)) {
+      summary->topic = options.topic;
+      summary->message_type = "tf2_msgs/TFMessage";
+      return ComposeTfChain(path, ReadTfRecording(path, bag, types, true), parent, child);
+    }
+    const std::string chosen = ChooseTrajectoryTopic(path, types, options.topic);
+    const std::string& type = types.at(chosen);
+    summary->topic = chosen;
+    summary->message_type = type;
     Trajectory trajectory;
     trajectory.has_orientation = true;
-    const bool odometry = it->second == kOdometry;
-    if (odometry) {
+    if (type == kOdometry) {
       trajectory.has_velocity = true;
       trajectory.velocity_source = "logged";
     }
@@ -317,96 +417,43 @@ Trajectory ReadBag(const std::string& path, const std::string& topic, RowValidat
     int64_t index = 0;
     for (const rosbag::MessageInstance& m : view) {
       ++index;
-      TrajectorySample s;
-      geometry_msgs::Pose pose;
-      double t = 0.0;
-      if (odometry) {
-        const auto msg = m.instantiate<nav_msgs::Odometry>();
-        if (!msg) {
-          validator->Reject(index, "cannot decode the message");
-          continue;
-        }
-        pose = msg->pose.pose;
-        t = StampOf(msg->header.stamp, m.getTime());
-        const auto& l = msg->twist.twist.linear;
-        s.velocity_mps = Eigen::Vector3d(l.x, l.y, l.z);  // Child (body) frame for now.
-      } else {
-        const auto msg = m.instantiate<geometry_msgs::PoseStamped>();
-        if (!msg) {
-          validator->Reject(index, "cannot decode the message");
-          continue;
-        }
-        pose = msg->pose;
-        t = StampOf(msg->header.stamp, m.getTime());
-      }
-      s.t_s = t;
-      s.position_m = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-      const Eigen::Quaterniond q(pose.orientation.w, pose.orientation.x, pose.orientation.y,
-                                 pose.orientation.z);
-      if (!Finite(s.position_m) || !std::isfinite(q.norm()) || !Finite(s.velocity_mps)) {
-        validator->Reject(index, "NaN or infinite value");
+      PoseMessage pose;
+      if (!Decode(m, type, &pose)) {
+        validator->Reject(index, "cannot decode the message");
         continue;
       }
-      if (q.norm() < 1e-6) {
-        validator->Reject(index, "the orientation quaternion is zero");
-        continue;
-      }
-      s.orientation = q.normalized();
-      if (odometry) s.velocity_mps = s.orientation * s.velocity_mps;
-      if (!validator->AcceptStamp(index, t, t)) continue;
-      trajectory.samples.push_back(s);
+      AddPose(pose, m.getTime().toSec(), index, validator, &trajectory);
     }
-    // PoseStamped: a TwistStamped topic in the same namespace gives the velocity.
-    if (!odometry) {
-      std::vector<std::string> twists;
-      for (const auto& [name, type] : types) {
-        if (type == kTwist && Namespace(name) == Namespace(chosen)) twists.push_back(name);
-      }
-      if (twists.size() == 1 && !trajectory.samples.empty()) {
-        std::vector<std::pair<double, Eigen::Vector3d>> v;
-        rosbag::View twist_view(bag, rosbag::TopicQuery(twists[0]));
-        for (const rosbag::MessageInstance& m : twist_view) {
-          const auto msg = m.instantiate<geometry_msgs::TwistStamped>();
-          if (!msg) continue;
-          const auto& l = msg->twist.linear;
-          const Eigen::Vector3d vel(l.x, l.y, l.z);
-          if (Finite(vel)) v.emplace_back(StampOf(msg->header.stamp, m.getTime()), vel);
-        }
-        std::sort(v.begin(), v.end(),
-                  [](const auto& a, const auto& b) { return a.first < b.first; });
-        // Each pose takes the twist of the same stamp (within 1 ms); all must match.
-        bool all = !v.empty();
-        std::vector<Eigen::Vector3d> matched;
-        for (const TrajectorySample& s : trajectory.samples) {
-          const auto lo = std::lower_bound(v.begin(), v.end(), s.t_s - 1e-3,
-                                           [](const auto& a, double t) { return a.first < t; });
-          if (lo == v.end() || lo->first > s.t_s + 1e-3) {
-            all = false;
-            break;
-          }
-          matched.push_back(lo->second);
-        }
-        if (all) {
-          for (size_t k = 0; k < matched.size(); ++k) {
-            trajectory.samples[k].velocity_mps = matched[k];
-          }
-          trajectory.has_velocity = true;
-          trajectory.velocity_source = "logged";
-          summary->velocity_topic = twists[0];
-        }
-      }
-    }
+    if (type == kPose) AddTwistTopic(bag, types, chosen, &trajectory, summary);
     bag.close();
     return trajectory;
-  } catch (const rosbag::BagException& e) {
-    throw Error(path + ": corrupt or truncated ROS1 bag (" + e.what() + ")");
-  } catch (const Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    // A message that does not deserialize (ros::serialization's stream
-    // overrun, found by fuzz_rosbag).
-    throw Error(path + ": corrupt ROS1 bag message (" + e.what() + ")");
-  }
+  });
+}
+
+LogInfo BagInfo(const std::string& path) {
+  rosbag::Bag bag;
+  Open(path, &bag);
+  return Guard(path, [&] {
+    LogInfo info;
+    bool first = true;
+    for (const auto& [name, type] : Topics(bag)) {
+      rosbag::View view(bag, rosbag::TopicQuery(name));
+      LogTopicInfo t;
+      t.name = name;
+      t.type = type;
+      t.count = static_cast<int64_t>(view.size());
+      if (t.count > 0) {
+        t.first_s = view.getBeginTime().toSec();
+        t.last_s = view.getEndTime().toSec();
+        info.start_s = first ? t.first_s : std::min(info.start_s, t.first_s);
+        info.end_s = first ? t.last_s : std::max(info.end_s, t.last_s);
+        first = false;
+      }
+      info.topics.push_back(t);
+    }
+    info.tf_edges = TfEdges(ReadTfRecording(path, bag, Topics(bag), false));
+    return info;
+  });
 }
 
 void WriteBag(const std::string& path, const Trajectory& trajectory, const std::string& topic) {

@@ -1,109 +1,74 @@
 #include "eva/log/trajectory_io.h"
 
+#include <algorithm>
 #include <filesystem>
-#include <fstream>
 
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
-#include "eva/common/text_fields.h"
+#include "eva/log/log_info.h"
 #include "log/log_formats.h"
 
 namespace eva {
+
+std::vector<std::string> LogFormatNames(bool writable) {
+  std::vector<std::string> names;
+  for (const internal::LogFormat& f : internal::LogFormatTable()) {
+    if (!writable || f.write != nullptr) names.push_back(f.name);
+  }
+  return names;
+}
+
+std::string LogFormatHelp() {
+  std::string help;
+  for (const internal::LogFormat& f : internal::LogFormatTable()) {
+    std::string ext;
+    for (const auto& e : f.extensions) ext += (ext.empty() ? "" : " ") + e;
+    if (f.directory) ext += " or a folder";
+    help += std::string(f.name) + " (" + ext + "): " + f.description +
+            (f.write != nullptr ? "; written" : "") + "\n";
+  }
+  return help;
+}
+
+std::string LogFormatExtension(const std::string& name) {
+  for (const internal::LogFormat& f : internal::LogFormatTable()) {
+    if (name == f.name) return f.extensions.front();
+  }
+  return "";
+}
+
 namespace {
 
-std::string Extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
-// .csv: EuRoC when the header says so or when the first field of the first
-// row is a nanosecond time stamp; eva's CSV otherwise.
-TrajectoryFormat DetectCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open the log file");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.find("p_RS_R_x") != std::string::npos || line.rfind("#timestamp", 0) == 0) {
-      return TrajectoryFormat::kEuroc;
-    }
-    const std::vector<std::string> f = SplitFields(line);
-    if (f.empty()) continue;
-    int64_t stamp = 0;
-    if (f.size() >= 8 && ParseInteger(f[0], &stamp) && stamp > 100'000'000'000'000'000LL) {
-      return TrajectoryFormat::kEuroc;
-    }
-    return TrajectoryFormat::kEvaCsv;
-  }
-  throw Error(path + ": the file is empty");
-}
-
-TrajectoryFormat Resolve(const std::string& path, TrajectoryFormat format) {
-  if (format != TrajectoryFormat::kAuto) return format;
-  const std::string ext = Extension(path);
-  if (ext == ".bag") return TrajectoryFormat::kBag;
-  if (ext == ".tum" || ext == ".txt") return TrajectoryFormat::kTum;
-  if (ext == ".csv") return DetectCsv(path);
-  throw Error(path + ": cannot tell the log format from the extension '" + ext +
-              "' (.csv, .tum, .txt, .bag); give --format csv|tum|euroc|bag");
+const internal::LogFormat& FormatOf(const std::string& path, const std::string& name) {
+  return name == "auto" ? internal::DetectLogFormat(path) : internal::FindLogFormat(name);
 }
 
 }  // namespace
-
-TrajectoryFormat ParseTrajectoryFormat(const std::string& name) {
-  if (name == "auto") return TrajectoryFormat::kAuto;
-  if (name == "csv") return TrajectoryFormat::kEvaCsv;
-  if (name == "tum") return TrajectoryFormat::kTum;
-  if (name == "euroc") return TrajectoryFormat::kEuroc;
-  if (name == "bag") return TrajectoryFormat::kBag;
-  throw Error("unknown log format '" + name + "' (auto, csv, tum, euroc, bag)");
-}
-
-std::string TrajectoryFormatName(TrajectoryFormat format) {
-  switch (format) {
-    case TrajectoryFormat::kAuto:
-      return "auto";
-    case TrajectoryFormat::kEvaCsv:
-      return "csv";
-    case TrajectoryFormat::kTum:
-      return "tum";
-    case TrajectoryFormat::kEuroc:
-      return "euroc";
-    case TrajectoryFormat::kBag:
-      return "bag";
-  }
-  return "auto";
-}
 
 Trajectory ReadTrajectory(const std::string& path, const TrajectoryReadOptions& options,
                           TrajectoryReadSummary* summary_out) {
   TrajectoryReadSummary summary;
   summary.path = path;
-  if (!std::filesystem::is_regular_file(path)) throw Error(path + ": no such log file");
-  const TrajectoryFormat format = Resolve(path, options.format);
-  summary.format = TrajectoryFormatName(format);
-  if (format != TrajectoryFormat::kBag && !options.topic.empty()) {
-    throw Error(path + ": --topic applies to bags only, this is read as " + summary.format);
+  namespace fs = std::filesystem;
+  if (!fs::is_regular_file(path) && !fs::is_directory(path)) {
+    throw Error(path + ": no such log file");
   }
-  internal::RowValidator validator(path, format == TrajectoryFormat::kBag ? "message" : "line",
+  const internal::LogFormat& format = FormatOf(path, options.format);
+  summary.format = format.name;
+  if (fs::is_directory(path) && !format.directory) {
+    throw Error(path + ": a folder, not a " + std::string(format.name) + " log");
+  }
+  if (!format.has_topics && !options.topic.empty()) {
+    throw Error(path + ": --topic applies to bags, MCAP and ULog files; this is read as " +
+                summary.format);
+  }
+  if (options.frame != "enu" && summary.format != "ulog") {
+    throw Error(path + ": --frame applies to ULog files (PX4's NED); this is read as " +
+                summary.format);
+  }
+  internal::RowValidator validator(path, format.has_topics ? "message" : "line",
                                    options.skip_bad_rows, &summary);
-  Trajectory trajectory;
-  switch (format) {
-    case TrajectoryFormat::kEvaCsv:
-      trajectory = internal::ReadEvaCsv(path, &validator);
-      break;
-    case TrajectoryFormat::kTum:
-      trajectory = internal::ReadTum(path, &validator);
-      break;
-    case TrajectoryFormat::kEuroc:
-      trajectory = internal::ReadEuroc(path, &validator);
-      break;
-    case TrajectoryFormat::kBag:
-      trajectory = internal::ReadBag(path, options.topic, &validator, &summary);
-      break;
-    case TrajectoryFormat::kAuto:
-      break;
-  }
+  Trajectory trajectory = format.read(path, options, &validator, &summary);
   if (trajectory.size() < 2) {
     throw Error(path + ": " + std::to_string(trajectory.size()) +
                 " valid samples; a trajectory needs at least two" +
@@ -122,38 +87,75 @@ Trajectory ReadTrajectory(const std::string& path, const TrajectoryReadOptions& 
   return trajectory;
 }
 
-void WriteTrajectory(const std::string& path, const Trajectory& trajectory, TrajectoryFormat format,
-                     bool overwrite, const std::string& topic) {
-  if (format == TrajectoryFormat::kAuto) {
-    const std::string ext = Extension(path);
-    if (ext == ".bag") {
-      format = TrajectoryFormat::kBag;
-    } else if (ext == ".tum" || ext == ".txt") {
-      format = TrajectoryFormat::kTum;
-    } else if (ext == ".csv") {
-      format = TrajectoryFormat::kEvaCsv;
-    } else {
-      throw Error(path + ": cannot tell the log format from the extension '" + ext + "'");
+void WriteTrajectory(const std::string& path, const Trajectory& trajectory,
+                     const std::string& format_name, bool overwrite, const std::string& topic) {
+  const internal::LogFormat* format = nullptr;
+  if (format_name == "auto") {
+    const std::string ext = std::filesystem::path(path).extension().string();
+    for (const internal::LogFormat& f : internal::LogFormatTable()) {
+      const bool by_extension =
+          std::find(f.extensions.begin(), f.extensions.end(), ext) != f.extensions.end();
+      // .csv: eva's own CSV, not EuRoC's (whose claim reads the file).
+      if (by_extension && f.write != nullptr && f.claims == nullptr) {
+        format = &f;
+        break;
+      }
     }
+    if (format == nullptr) {
+      throw Error(path + ": cannot tell the log format to write from the extension '" + ext + "'");
+    }
+  } else {
+    format = &internal::FindLogFormat(format_name);
   }
+  if (format->write == nullptr) {
+    std::string names;
+    for (const auto& n : LogFormatNames(true)) names += (names.empty() ? "" : ", ") + n;
+    throw Error(path + ": eva does not write " + std::string(format->name) + " files (" + names +
+                ")");
+  }
+  WriteFileAtomically(path, overwrite,
+                      [&](const std::string& tmp) { format->write(tmp, trajectory, topic); });
+}
+
+void WriteFlightMcap(const std::string& path, const Trajectory& flown,
+                     const std::vector<TimedPath>& plans, bool overwrite) {
   WriteFileAtomically(path, overwrite, [&](const std::string& tmp) {
-    switch (format) {
-      case TrajectoryFormat::kEvaCsv:
-        internal::WriteEvaCsv(tmp, trajectory);
-        break;
-      case TrajectoryFormat::kTum:
-        internal::WriteTum(tmp, trajectory);
-        break;
-      case TrajectoryFormat::kEuroc:
-        internal::WriteEuroc(tmp, trajectory);
-        break;
-      case TrajectoryFormat::kBag:
-        internal::WriteBag(tmp, trajectory, topic);
-        break;
-      case TrajectoryFormat::kAuto:
-        break;
-    }
+    internal::WriteMcap(tmp, flown, "/eva/odometry", plans);
   });
+}
+
+LogInfo ReadLogInfo(const std::string& path, const std::string& format_name) {
+  namespace fs = std::filesystem;
+  if (!fs::is_regular_file(path) && !fs::is_directory(path)) {
+    throw Error(path + ": no such log file");
+  }
+  const internal::LogFormat& format = FormatOf(path, format_name);
+  if (format.info != nullptr) {
+    LogInfo info = format.info(path);
+    info.path = path;
+    info.format = format.name;
+    return info;
+  }
+  TrajectoryReadOptions options;
+  options.format = format.name;
+  options.derive_missing = false;
+  TrajectoryReadSummary summary;
+  const Trajectory t = ReadTrajectory(path, options, &summary);
+  LogInfo info;
+  info.path = path;
+  info.format = format.name;
+  info.start_s = t.samples.front().t_s;
+  info.end_s = t.samples.back().t_s;
+  LogTopicInfo rows;
+  rows.name = "rows";
+  rows.count = static_cast<int64_t>(t.size());
+  rows.first_s = info.start_s;
+  rows.last_s = info.end_s;
+  info.topics.push_back(rows);
+  if (summary.duplicate_stamps > 0) {
+    info.info.emplace_back("duplicate_stamps", std::to_string(summary.duplicate_stamps));
+  }
+  return info;
 }
 
 }  // namespace eva

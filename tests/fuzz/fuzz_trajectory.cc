@@ -1,15 +1,21 @@
-// Flight logs, with the bad-row policy on (skip and count):
-// eva/log/trajectory_io.h. Built once per format (CMakeLists.txt):
-// EVA_FUZZ_FORMAT is eva's CSV, TUM, EuRoC or a ROS1 bag, EVA_FUZZ_SUFFIX
-// the file's extension.
+// Flight logs, with the bad-row policy on (skip and count), and what `eva log
+// info` reads of them: eva/log/trajectory_io.h, eva/log/log_info.h. Built
+// once per format of the log-format table (CMakeLists.txt): EVA_FUZZ_FORMAT
+// is its name; the input is written with the format's extension.
+#include "eva/log/log_info.h"
 #include "eva/log/trajectory_io.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  return eva::fuzz::ParseFile(data, size, EVA_FUZZ_SUFFIX, [](const std::string& path) {
+  static const std::string suffix = eva::LogFormatExtension(EVA_FUZZ_FORMAT);
+  return eva::fuzz::ParseFile(data, size, suffix, [](const std::string& path) {
     eva::TrajectoryReadOptions options;
-    options.format = eva::TrajectoryFormat::EVA_FUZZ_FORMAT;
+    options.format = EVA_FUZZ_FORMAT;
     options.skip_bad_rows = true;
-    eva::ReadTrajectory(path, options);
+    try {
+      eva::ReadTrajectory(path, options);
+    } catch (const eva::Error&) {
+    }
+    eva::ReadLogInfo(path, EVA_FUZZ_FORMAT);
   });
 }

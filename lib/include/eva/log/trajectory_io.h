@@ -1,27 +1,37 @@
 // Reading and writing flight logs.
 //
-// Formats:
+// Formats (LogFormatNames(); `eva log formats` and the README's table list
+// them with their extensions):
 //   csv    eva's CSV: a header row names the columns; t (or t_s, time), x, y,
 //          z are required; vx vy vz, ax ay az, qx qy qz qw and yaw are read
 //          when present; other columns are ignored.
 //   tum    TUM RGB-D: "t x y z qx qy qz qw" per row, '#' comments.
 //   euroc  EuRoC MAV ground truth CSV: ns timestamp, p, q (w first), and
 //          v when the row has it (the 17-column state estimate).
-//   bag    ROS1 bag: nav_msgs/Odometry (twist in the child frame, rotated
-//          into the world by the pose's orientation, as ROS defines it) or
-//          geometry_msgs/PoseStamped, with the velocity of a TwistStamped topic
-//          in the same namespace (taken as world-frame) when there is one.
-//          The topic is chosen by name or is the only odometry topic (else
-//          the only PoseStamped topic).
-//   auto   by extension (.bag, .tum, .txt = TUM, .csv: EuRoC when its header
-//          or its first time stamp says so, else eva's CSV).
+//   bag    ROS1 bag (Debian's rosbag_storage).
+//   bag2   ROS 2 bag: a folder (metadata.yaml with its .db3 or .mcap files)
+//          or a single sqlite3 .db3 file.
+//   mcap   MCAP file of ROS 2 messages (CDR).
+//   ulog   PX4 ULog (.ulg).
+// Bags and MCAP: nav_msgs/Odometry (twist in the child frame, rotated into
+// the world), geometry_msgs/PoseStamped (with a ROS1 TwistStamped topic of
+// the same namespace for the velocity), PoseWithCovarianceStamped,
+// TransformStamped, or TF with the topic "/tf:PARENT.CHILD"; the topic
+// chosen by name (with or without its leading slash) or the only odometry,
+// else pose, topic. ULog: the topic NAME[:INSTANCE] (default
+// vehicle_local_position), in ENU unless frame is "ned" (ulog_format.cc);
+// samples whose position is NaN (PX4's "not set") are dropped and counted.
+// auto detects the format by extension (.csv: EuRoC when its header or
+// first time stamp says so, else eva's CSV), else by the file's first bytes.
+//
 // Bad rows (wrong number of fields, non-numbers, NaN or infinity,
-// timestamps that go backwards) stop the read with an eva::Error that names
-// the file and line (or bag message), or with skip_bad_rows are skipped and
-// counted. A row with the same stamp as the previous one is dropped (the
-// first stands) and counted in duplicate_stamps, as evo reads such files. Missing velocities and
-// accelerations are derived by the smoothing differentiator when derive_missing is set (the summary
-// says so).
+// timestamps that go backwards, undecodable messages) stop the read with an
+// eva::Error that names the file and line (or message), or with
+// skip_bad_rows are skipped and counted. A row with the same stamp as the
+// previous one is dropped (the first stands) and counted in
+// duplicate_stamps, as evo reads such files. Missing velocities and
+// accelerations are derived by the smoothing differentiator when
+// derive_missing is set (the summary says so).
 #pragma once
 
 #include <string>
@@ -32,15 +42,18 @@
 
 namespace eva {
 
-enum class TrajectoryFormat { kAuto, kEvaCsv, kTum, kEuroc, kBag };
-
-// "auto", "csv", "tum", "euroc" or "bag"; throws eva::Error otherwise.
-TrajectoryFormat ParseTrajectoryFormat(const std::string& name);
-std::string TrajectoryFormatName(TrajectoryFormat format);
+// The formats' names, in the table's order; with `writable`, only those eva
+// writes.
+std::vector<std::string> LogFormatNames(bool writable = false);
+// One line per format: name, extensions, what it is.
+std::string LogFormatHelp();
+// The first extension of a format (".csv"); "" for an unknown name.
+std::string LogFormatExtension(const std::string& name);
 
 struct TrajectoryReadOptions {
-  TrajectoryFormat format = TrajectoryFormat::kAuto;
-  std::string topic;  // Bags: the topic to read (empty: the only odometry topic).
+  std::string format = "auto";  // A name of LogFormatNames(), or auto.
+  std::string topic;            // Formats with topics (bag, bag2, mcap, ulog); empty: default.
+  std::string frame = "enu";    // ULog: enu (converted from PX4's NED) or ned.
   bool skip_bad_rows = false;
   bool derive_missing = true;  // Velocity and acceleration by DifferentiateTrajectory.
   DifferentiatorOptions differentiator;
@@ -48,25 +61,43 @@ struct TrajectoryReadOptions {
 
 struct TrajectoryReadSummary {
   std::string path;
-  std::string format;                         // The format actually read.
-  std::string topic;                          // Bags: the topic read.
-  std::string message_type;                   // Bags: its type.
-  std::string velocity_topic;                 // Bags: the TwistStamped topic used, if any.
-  int64_t rows = 0;                           // Rows or messages accepted.
-  int64_t bad_rows = 0;                       // Skipped with skip_bad_rows.
-  int64_t duplicate_stamps = 0;               // Rows dropped for repeating a stamp.
+  std::string format;            // The format actually read.
+  std::string topic;             // Bags, MCAP, ULog: the topic read.
+  std::string message_type;      // Its type.
+  std::string velocity_topic;    // ROS1 bags: the TwistStamped topic used, if any.
+  std::string frame;             // ULog: enu or ned.
+  int64_t rows = 0;              // Rows or messages accepted.
+  int64_t bad_rows = 0;          // Skipped with skip_bad_rows.
+  int64_t duplicate_stamps = 0;  // Rows dropped for repeating a stamp.
+  int64_t unset_samples = 0;     // ULog: samples with a NaN position (PX4's "not set"), dropped.
   std::vector<std::string> bad_row_messages;  // The first 10, "file:line: why".
 };
 
 // Throws eva::Error for a missing, unreadable or malformed file, with the
-// file and line; for a bag without the topic asked for (listing those it
-// has); and for a log with fewer than two samples.
+// file and line; for a topic it does not have (listing those it has); for a
+// --topic given to a format without topics, or a frame other than enu to a
+// format other than ULog; and for a log with fewer than
+// two samples.
 Trajectory ReadTrajectory(const std::string& path, const TrajectoryReadOptions& options = {},
                           TrajectoryReadSummary* summary = nullptr);
 
-// Writes atomically (atomic_file.h); kAuto picks the format by extension.
-// Bags hold nav_msgs/Odometry on `topic`.
-void WriteTrajectory(const std::string& path, const Trajectory& trajectory, TrajectoryFormat format,
-                     bool overwrite, const std::string& topic = "/eva/odometry");
+// Writes atomically (atomic_file.h); "auto" picks the format by extension.
+// Bags and MCAP hold nav_msgs/Odometry on `topic`.
+void WriteTrajectory(const std::string& path, const Trajectory& trajectory,
+                     const std::string& format = "auto", bool overwrite = false,
+                     const std::string& topic = "/eva/odometry");
+
+// A planned path at a time: a local plan's positions and their times (s).
+struct TimedPath {
+  double t_s = 0.0;
+  std::vector<Eigen::Vector3d> positions_m;
+  std::vector<double> times_s;
+};
+
+// A flight as a ROS 2 MCAP file (Foxglove opens it): the trajectory as
+// nav_msgs/msg/Odometry on /eva/odometry and every plan as
+// nav_msgs/msg/Path on /eva/plan, in the frame "world". Atomic.
+void WriteFlightMcap(const std::string& path, const Trajectory& flown,
+                     const std::vector<TimedPath>& plans, bool overwrite);
 
 }  // namespace eva

@@ -1,0 +1,161 @@
+// The table of log formats (log_formats.h): one entry per format.
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "eva/common/error.h"
+#include "eva/common/text_fields.h"
+#include "log/log_formats.h"
+#include "log/ros2_bag.h"
+
+namespace eva::internal {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The readers of the text formats, which have no topic.
+template <Trajectory (*Read)(const std::string&, RowValidator*)>
+Trajectory Text(const std::string& path, const TrajectoryReadOptions&, RowValidator* validator,
+                TrajectoryReadSummary*) {
+  return Read(path, validator);
+}
+
+template <void (*Write)(const std::string&, const Trajectory&)>
+void TextWriter(const std::string& path, const Trajectory& trajectory, const std::string&) {
+  Write(path, trajectory);
+}
+
+void OdometryMcap(const std::string& path, const Trajectory& trajectory, const std::string& topic) {
+  WriteMcap(path, trajectory, topic, {});
+}
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+}  // namespace
+
+bool IsEurocCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find("p_RS_R_x") != std::string::npos || line.rfind("#timestamp", 0) == 0) {
+      return true;
+    }
+    const std::vector<std::string> f = SplitFields(line);
+    if (f.empty()) continue;
+    int64_t stamp = 0;
+    return f.size() >= 8 && ParseInteger(f[0], &stamp) && stamp > 100'000'000'000'000'000LL;
+  }
+  return false;
+}
+
+const std::vector<LogFormat>& LogFormatTable() {
+  static const std::vector<LogFormat> table = {
+      {"euroc",
+       "EuRoC MAV ground truth CSV (ns time stamps, p, q w first, v)",
+       {".csv"},
+       "",
+       false,
+       false,
+       Text<ReadEuroc>,
+       TextWriter<WriteEuroc>,
+       nullptr,
+       IsEurocCsv},
+      {"csv",
+       "eva's CSV (a header naming t, x, y, z, and vx.., ax.., qx.. or yaw)",
+       {".csv"},
+       "",
+       false,
+       false,
+       Text<ReadEvaCsv>,
+       TextWriter<WriteEvaCsv>,
+       nullptr,
+       nullptr},
+      {"tum",
+       "TUM RGB-D (t x y z qx qy qz qw)",
+       {".tum", ".txt"},
+       "",
+       false,
+       false,
+       Text<ReadTum>,
+       TextWriter<WriteTum>,
+       nullptr,
+       nullptr},
+      {"bag", "ROS1 bag", {".bag"}, "#ROSBAG", false, true, ReadBag, WriteBag, BagInfo, nullptr},
+      {"bag2",
+       "ROS 2 bag: a folder with metadata.yaml, or a sqlite3 .db3 file",
+       {".db3"},
+       std::string("SQLite format 3\0", 16),
+       true,
+       true,
+       ReadRos2Bag,
+       nullptr,
+       Ros2BagInfo,
+       nullptr},
+      {"mcap",
+       "MCAP of ROS 2 messages (CDR)",
+       {".mcap"},
+       std::string("\x89MCAP0\r\n", 8),
+       false,
+       true,
+       ReadRos2Bag,
+       OdometryMcap,
+       Ros2BagInfo,
+       nullptr},
+      {"ulog",
+       "PX4 ULog",
+       {".ulg"},
+       std::string("ULog\x01\x12\x35", 7),
+       false,
+       true,
+       ReadUlogTrajectory,
+       nullptr,
+       UlogInfo,
+       nullptr},
+  };
+  return table;
+}
+
+const LogFormat& FindLogFormat(const std::string& name) {
+  for (const LogFormat& f : LogFormatTable()) {
+    if (name == f.name) return f;
+  }
+  std::string names;
+  for (const auto& n : LogFormatNames()) names += (names.empty() ? "" : ", ") + n;
+  throw Error("unknown log format '" + name + "' (auto, " + names + ")");
+}
+
+const LogFormat& DetectLogFormat(const std::string& path) {
+  const auto& table = LogFormatTable();
+  if (fs::is_directory(path)) {
+    for (const LogFormat& f : table) {
+      if (f.directory) return f;
+    }
+  }
+  const std::string ext = Lower(fs::path(path).extension().string());
+  for (const LogFormat& f : table) {
+    if (std::find(f.extensions.begin(), f.extensions.end(), ext) != f.extensions.end() &&
+        (f.claims == nullptr || f.claims(path))) {
+      return f;
+    }
+  }
+  std::ifstream in(path, std::ios::binary);
+  char head[16] = {};
+  in.read(head, sizeof(head));
+  const size_t got = static_cast<size_t>(in.gcount());
+  for (const LogFormat& f : table) {
+    if (!f.magic.empty() && f.magic.size() <= got &&
+        std::memcmp(head, f.magic.data(), f.magic.size()) == 0) {
+      return f;
+    }
+  }
+  std::string names;
+  for (const auto& n : LogFormatNames()) names += (names.empty() ? "" : ", ") + n;
+  throw Error(path + ": cannot tell the log format from its extension '" + ext +
+              "' or its first bytes; give --format " + names);
+}
+
+}  // namespace eva::internal

@@ -1,0 +1,103 @@
+// What the bag readers (ROS1 bags, ROS 2 bags in sqlite3 or MCAP) share,
+// internal to the log layer: the message types a trajectory comes from, the
+// rules that choose the topic, the poses decoded from the messages, the
+// trajectory they make, and TF chains.
+//
+// Types (ROS 2 names without "/msg/", as ROS1 spells them):
+//   nav_msgs/Odometry                        pose, and the twist in the child
+//                                            frame (rotated into the world)
+//   geometry_msgs/PoseStamped                pose (a TwistStamped topic in the
+//                                            same namespace gives the velocity)
+//   geometry_msgs/PoseWithCovarianceStamped  pose
+//   geometry_msgs/TransformStamped           translation and rotation
+//   tf2_msgs/TFMessage                       through "/tf:PARENT.CHILD"
+// Topic rules: the topic asked for, with or without its leading slash (ROS
+// resolves both to the same global name); else the only Odometry topic, else
+// the only PoseStamped, else the only PoseWithCovarianceStamped; several, or
+// none, is an error listing what the bag has.
+//
+// TF (evo's syntax "/tf:PARENT.CHILD"): the transforms of /tf and /tf_static
+// form a tree; the chain from PARENT to CHILD goes up from each to their
+// common ancestor. It is evaluated at every stamp of the chain's last dynamic
+// transform (the one nearest CHILD), the other dynamic ones interpolated
+// there (linear, slerp; clamped to their first and last stamps), the static
+// ones as they are. A chain that does not connect is an error listing the
+// frames the bag has.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "eva/log/log_info.h"
+#include "eva/log/trajectory_io.h"
+#include "log/row_validator.h"
+
+namespace eva::internal {
+
+// "pkg/msg/Type" -> "pkg/Type".
+std::string Ros1TypeName(const std::string& type);
+
+// A type a trajectory can be read from (not TFMessage).
+bool IsPoseType(const std::string& type);
+
+// A requested topic of the form "/tf:PARENT.CHILD" (or "tf:..."): the two
+// frames. False for other topics.
+bool ParseTfTopic(const std::string& topic, std::string* parent, std::string* child);
+
+// The topic to read from `topics` (name -> type, ROS1 names) as the rules
+// above choose it; the name as the bag spells it. Throws eva::Error naming
+// `path`.
+std::string ChooseTrajectoryTopic(const std::string& path,
+                                  const std::map<std::string, std::string>& topics,
+                                  const std::string& requested);
+
+// "name (type), ..." for messages.
+std::string TopicList(const std::map<std::string, std::string>& topics);
+
+// One decoded message of a trajectory topic.
+struct PoseMessage {
+  double stamp_s = 0.0;  // The header's stamp; 0: none (the log time is used).
+  std::string frame_id, child_frame_id;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  bool has_velocity = false;  // Odometry: twist.linear in the child frame.
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
+};
+
+// Appends `m` (received at log_time_s) to the trajectory being built, under
+// the bad-row policy: non-finite values and zero quaternions are rejected,
+// stamps must not go back. Odometry's twist is rotated into the world.
+void AddPose(const PoseMessage& m, double log_time_s, int64_t index, RowValidator* validator,
+             Trajectory* trajectory);
+
+// A stamped transform between two frames (TransformStamped).
+struct FrameTransform {
+  double stamp_s = 0.0;
+  std::string parent, child;
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+};
+
+// The TF transforms of a bag: dynamic (/tf) and static (/tf_static).
+struct TfRecording {
+  std::vector<FrameTransform> dynamic, fixed;
+};
+
+// The names `topics` (name -> type) spells /tf and /tf_static with (with or
+// without their slash). None: empty, or with `required` an eva::Error naming
+// `path`.
+std::vector<std::string> TfTopics(const std::string& path,
+                                  const std::map<std::string, std::string>& topics, bool required);
+
+// One edge per (parent, child) pair of `tf`, sorted, with its count.
+std::vector<LogTfEdge> TfEdges(const TfRecording& tf);
+
+// The trajectory of `child` in `parent` (see above). Throws eva::Error
+// naming `path`.
+Trajectory ComposeTfChain(const std::string& path, const TfRecording& tf, const std::string& parent,
+                          const std::string& child);
+
+}  // namespace eva::internal

@@ -1,0 +1,303 @@
+#include "log/ros2_bag.h"
+
+#include <sqlite3.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "eva/common/error.h"
+#include "log/cdr.h"
+#include "log/mcap.h"
+#include "log/pose_messages.h"
+#include "log/topic_name.h"
+
+namespace eva::internal {
+
+struct Ros2Bag::Storage {
+  virtual ~Storage() = default;
+  virtual std::vector<Ros2Topic> Topics() = 0;
+  // In order of log time.
+  virtual void ForEach(
+      const std::set<std::string>& topics,
+      const std::function<void(const std::string&, int64_t, std::string_view)>& visit) = 0;
+};
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class SqliteStorage : public Ros2Bag::Storage {
+ public:
+  explicit SqliteStorage(const std::string& path) : path_(path), db_(nullptr, sqlite3_close) {
+    sqlite3* db = nullptr;
+    const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+    db_.reset(db);
+    if (rc != SQLITE_OK) {
+      throw Error(path + ": not a readable sqlite3 file (" +
+                  (db != nullptr ? sqlite3_errmsg(db) : "cannot open") + ")");
+    }
+    bool has_topics = false, has_messages = false;
+    Query("SELECT name FROM sqlite_master WHERE type = 'table'", [&](sqlite3_stmt* s) {
+      const std::string name = Text(s, 0);
+      has_topics = has_topics || name == "topics";
+      has_messages = has_messages || name == "messages";
+    });
+    if (!has_topics || !has_messages) {
+      throw Error(path + ": not a ROS 2 bag: the sqlite3 file has no '" +
+                  std::string(has_messages ? "topics" : "messages") + "' table");
+    }
+    Query("SELECT id, name, type, serialization_format FROM topics", [&](sqlite3_stmt* s) {
+      Ros2Topic t{Text(s, 1), Ros1TypeName(Text(s, 2)), Text(s, 3)};
+      ids_[sqlite3_column_int64(s, 0)] = t.name;
+      topics_.push_back(t);
+    });
+  }
+  std::vector<Ros2Topic> Topics() override { return topics_; }
+
+  void ForEach(
+      const std::set<std::string>& topics,
+      const std::function<void(const std::string&, int64_t, std::string_view)>& visit) override {
+    Query("SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id",
+          [&](sqlite3_stmt* s) {
+            const auto it = ids_.find(sqlite3_column_int64(s, 0));
+            if (it == ids_.end()) {
+              throw Error(path_ + ": a message of topic id " +
+                          std::to_string(sqlite3_column_int64(s, 0)) + ", which no topic has");
+            }
+            if (!topics.empty() && topics.count(it->second) == 0) return;
+            const void* blob = sqlite3_column_blob(s, 2);
+            const int size = sqlite3_column_bytes(s, 2);
+            visit(it->second, sqlite3_column_int64(s, 1),
+                  std::string_view(static_cast<const char*>(blob), blob ? size : 0));
+          });
+  }
+
+ private:
+  static std::string Text(sqlite3_stmt* s, int column) {
+    const unsigned char* t = sqlite3_column_text(s, column);
+    return t != nullptr ? reinterpret_cast<const char*>(t) : "";
+  }
+  void Query(const std::string& sql, const std::function<void(sqlite3_stmt*)>& row) {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db_.get(), sql.c_str(), -1, &s, nullptr) != SQLITE_OK) {
+      const std::string why = sqlite3_errmsg(db_.get());
+      sqlite3_finalize(s);
+      throw Error(path_ + ": not a readable ROS 2 bag (" + why + ")");
+    }
+    int rc;
+    try {
+      while ((rc = sqlite3_step(s)) == SQLITE_ROW) row(s);
+    } catch (...) {
+      sqlite3_finalize(s);
+      throw;
+    }
+    const std::string why = sqlite3_errmsg(db_.get());
+    sqlite3_finalize(s);
+    if (rc != SQLITE_DONE) throw Error(path_ + ": a corrupt sqlite3 file (" + why + ")");
+  }
+
+  std::string path_;
+  std::unique_ptr<sqlite3, decltype(&sqlite3_close)> db_;
+  std::map<int64_t, std::string> ids_;
+  std::vector<Ros2Topic> topics_;
+};
+
+class McapStorage : public Ros2Bag::Storage {
+ public:
+  explicit McapStorage(const std::string& path) : mcap_(path) {}
+
+  std::vector<Ros2Topic> Topics() override {
+    std::vector<Ros2Topic> topics;
+    for (const auto& [id, c] : mcap_.channels()) {
+      topics.push_back({c.topic, Ros1TypeName(c.schema_name), c.message_encoding});
+    }
+    return topics;
+  }
+
+  void ForEach(
+      const std::set<std::string>& topics,
+      const std::function<void(const std::string&, int64_t, std::string_view)>& visit) override {
+    std::set<uint16_t> ids;
+    for (const auto& [id, c] : mcap_.channels()) {
+      if (topics.empty() || topics.count(c.topic) != 0) ids.insert(id);
+    }
+    if (ids.empty()) return;
+    struct Copy {
+      uint16_t channel;
+      int64_t t;
+      std::string data;
+    };
+    std::vector<Copy> messages;
+    mcap_.ForEachMessage(ids, [&](const McapMessage& m) {
+      messages.push_back({m.channel_id, static_cast<int64_t>(m.log_time_ns), std::string(m.data)});
+    });
+    std::stable_sort(messages.begin(), messages.end(),
+                     [](const Copy& a, const Copy& b) { return a.t < b.t; });
+    for (const Copy& m : messages) visit(mcap_.channels().at(m.channel).topic, m.t, m.data);
+  }
+
+ private:
+  McapReader mcap_;
+};
+
+// MCAP by its magic bytes, else sqlite3.
+std::unique_ptr<Ros2Bag::Storage> Open(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[5] = {};
+  in.read(head, sizeof(head));
+  if (std::string(head, 5) == "\x89MCAP") return std::make_unique<McapStorage>(path);
+  return std::make_unique<SqliteStorage>(path);
+}
+
+}  // namespace
+
+Ros2Bag::Ros2Bag(const std::string& path) : path_(path) {
+  if (fs::is_directory(path)) {
+    const std::string metadata = (fs::path(path) / "metadata.yaml").string();
+    if (!fs::is_regular_file(metadata)) {
+      throw Error(path + ": a folder without metadata.yaml is not a ROS 2 bag");
+    }
+    YAML::Node info;
+    try {
+      info = YAML::LoadFile(metadata)["rosbag2_bagfile_information"];
+    } catch (const YAML::Exception& e) {
+      throw Error(metadata + ": not valid YAML (" + std::string(e.what()) + ")");
+    }
+    if (!info || !info.IsMap() || !info["relative_file_paths"] ||
+        !info["relative_file_paths"].IsSequence()) {
+      throw Error(metadata + ": no rosbag2_bagfile_information.relative_file_paths");
+    }
+    for (const YAML::Node& file : info["relative_file_paths"]) {
+      const std::string name = file.IsScalar() ? file.as<std::string>() : std::string();
+      const std::string full = (fs::path(path) / name).string();
+      if (name.empty() || !fs::is_regular_file(full)) {
+        throw Error(metadata + ": names the file '" + name + "', which is missing");
+      }
+      files_.push_back(Open(full));
+    }
+    if (files_.empty()) throw Error(metadata + ": names no file");
+  } else {
+    files_.push_back(Open(path));
+  }
+  for (const auto& f : files_) {
+    for (const Ros2Topic& t : f->Topics()) topics_[t.name] = t;
+  }
+}
+
+Ros2Bag::~Ros2Bag() = default;
+
+void Ros2Bag::ForEachMessage(
+    const std::set<std::string>& topics,
+    const std::function<void(const std::string&, int64_t, std::string_view)>& visit) {
+  for (const auto& f : files_) f->ForEach(topics, visit);
+}
+
+std::vector<LogTopicInfo> Ros2Bag::TopicInfo() {
+  std::map<std::string, LogTopicInfo> info;
+  for (const auto& [name, t] : topics_) info[name] = {name, t.type, -1, 0, 0, 0.0, 0.0};
+  ForEachMessage({}, [&](const std::string& topic, int64_t t_ns, std::string_view) {
+    LogTopicInfo& i = info[topic];
+    const double t = 1e-9 * static_cast<double>(t_ns);
+    if (i.count == 0 || t < i.first_s) i.first_s = t;
+    if (i.count == 0 || t > i.last_s) i.last_s = t;
+    ++i.count;
+  });
+  std::vector<LogTopicInfo> out;
+  for (auto& [name, i] : info) out.push_back(i);
+  return out;
+}
+
+namespace {
+
+// The transforms of /tf and /tf_static (with or without their slash); none:
+// an empty recording, or with `required` an error.
+TfRecording ReadTfRecording(const std::string& path, Ros2Bag& bag,
+                            const std::map<std::string, std::string>& types, bool required) {
+  TfRecording tf;
+  const std::vector<std::string> names = TfTopics(path, types, required);
+  const std::set<std::string> tf_topics(names.begin(), names.end());
+  if (tf_topics.empty()) return tf;
+  int64_t index = 0;
+  bag.ForEachMessage(tf_topics, [&](const std::string& topic, int64_t, std::string_view data) {
+    ++index;
+    const bool fixed = GlobalTopicName(topic) == "/tf_static";
+    for (const FrameTransform& t :
+         DecodeCdrTfMessage(data, path + ": " + topic + " message " + std::to_string(index))) {
+      (fixed ? tf.fixed : tf.dynamic).push_back(t);
+    }
+  });
+  return tf;
+}
+
+std::map<std::string, std::string> TopicTypes(const Ros2Bag& bag) {
+  std::map<std::string, std::string> types;
+  for (const auto& [name, t] : bag.topics()) types[name] = t.type;
+  return types;
+}
+
+}  // namespace
+
+LogInfo Ros2BagInfo(const std::string& path) {
+  Ros2Bag bag(path);
+  LogInfo info;
+  info.topics = bag.TopicInfo();
+  bool first = true;
+  for (const LogTopicInfo& t : info.topics) {
+    if (t.count == 0) continue;
+    info.start_s = first ? t.first_s : std::min(info.start_s, t.first_s);
+    info.end_s = first ? t.last_s : std::max(info.end_s, t.last_s);
+    first = false;
+  }
+  info.tf_edges = TfEdges(ReadTfRecording(path, bag, TopicTypes(bag), false));
+  return info;
+}
+
+Trajectory ReadRos2Bag(const std::string& path, const TrajectoryReadOptions& options,
+                       RowValidator* validator, TrajectoryReadSummary* summary) {
+  Ros2Bag bag(path);
+  const std::map<std::string, std::string> types = TopicTypes(bag);
+  std::string parent, child;
+  if (ParseTfTopic(options.topic, &parent, &child)) {
+    summary->topic = options.topic;
+    summary->message_type = "tf2_msgs/TFMessage";
+    return ComposeTfChain(path, ReadTfRecording(path, bag, types, true), parent, child);
+  }
+  const std::string chosen = ChooseTrajectoryTopic(path, types, options.topic);
+  const std::string& type = types.at(chosen);
+  summary->topic = chosen;
+  summary->message_type = type;
+  struct Decoded {
+    PoseMessage pose;
+    double log_time_s;
+    int64_t index;
+  };
+  std::vector<Decoded> decoded;
+  int64_t index = 0;
+  bag.ForEachMessage({chosen}, [&](const std::string&, int64_t t_ns, std::string_view data) {
+    ++index;
+    try {
+      decoded.push_back({DecodeCdrPose(data, type, path + ": message " + std::to_string(index)),
+                         1e-9 * static_cast<double>(t_ns), index});
+    } catch (const Error& e) {
+      validator->Reject(index, e.what());
+    }
+  });
+  // Stamps as the messages' headers give them, in order.
+  std::stable_sort(decoded.begin(), decoded.end(), [](const Decoded& a, const Decoded& b) {
+    const double ta = a.pose.stamp_s != 0.0 ? a.pose.stamp_s : a.log_time_s;
+    const double tb = b.pose.stamp_s != 0.0 ? b.pose.stamp_s : b.log_time_s;
+    return ta < tb;
+  });
+  Trajectory trajectory;
+  trajectory.has_orientation = true;
+  if (type == "nav_msgs/Odometry") {
+    trajectory.has_velocity = true;
+    trajectory.velocity_source = "logged";
+  }
+  for (const Decoded& d : decoded) AddPose(d.pose, d.log_time_s, d.index, validator, &trajectory);
+  return trajectory;
+}
+
+}  // namespace eva::internal

@@ -1,0 +1,153 @@
+// `eva log` and the new formats from the command line: info against
+// pyulog's own output, conversions that round-trip byte for byte, Debian's
+// python3 rosbag reading eva's ROS1 bag, and compare and replan on ULog logs.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "cli_test_util.h"
+#include "eva/log/trajectory_io.h"
+#include "test_util.h"
+
+namespace eva {
+namespace {
+
+using test::RunEva;
+using test::SourcePath;
+
+const std::string kUlog = "tests/data/logs/px4_sample.ulg";
+
+TEST(CliLogTest, InfoOfAPx4LogPrintsWhatPyulogPrints) {
+  const std::string dir = test::ScratchDir("cli_log_info");
+  const auto r = RunEva(dir, "log info '" + SourcePath(kUlog) + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // ulog_info's output, then ulog_messages' under a heading.
+  EXPECT_EQ(r.out, test::Slurp(SourcePath("tests/data/logs/px4_sample_info.txt")) +
+                       "\nLogged messages:\n" +
+                       test::Slurp(SourcePath("tests/data/logs/px4_sample_messages.txt")));
+  const auto j = RunEva(dir, "log info '" + SourcePath(kUlog) + "' --json");
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  const auto info = nlohmann::json::parse(j.out);
+  EXPECT_EQ(info["format"], "ulog");
+  EXPECT_EQ(info["dropouts"]["count"], 4);
+  EXPECT_EQ(info["info"]["ver_hw"], "AUAV_X21");
+}
+
+TEST(CliLogTest, InfoOfABagListsTopicsAndTfTransforms) {
+  const std::string dir = test::ScratchDir("cli_log_info_bag");
+  const auto r = RunEva(
+      dir, "log info '" + SourcePath("tests/data/logs/evo_nav2_turtlebot.mcap") + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["format"], "mcap");
+  std::map<std::string, int64_t> counts;
+  for (const auto& t : j["topics"]) counts[t["name"]] = t["count"];
+  EXPECT_EQ(counts["/odom"], 2639);
+  EXPECT_EQ(counts["/amcl_pose"], 135);
+  std::set<std::string> chains;
+  for (const auto& e : j["tf"]) chains.insert(e["topic"]);
+  EXPECT_TRUE(chains.count("/tf:odom.base_link"));
+  EXPECT_TRUE(chains.count("/tf:map.odom"));
+  const auto text =
+      RunEva(dir, "log info '" + SourcePath("tests/data/logs/evo_tf_example.bag") + "'");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_TRUE(std::regex_search(text.out, std::regex("\nodom +base_footprint +517\n"))) << text.out;
+  const auto formats = RunEva(dir, "log formats");
+  for (const char* f : {"ulog (.ulg)", "mcap (.mcap)", "bag2 (.db3 or a folder)"}) {
+    EXPECT_NE(formats.out.find(f), std::string::npos) << formats.out;
+  }
+}
+
+TEST(CliLogTest, ConversionsRoundTripByteForByte) {
+  const std::string dir = test::ScratchDir("cli_log_convert");
+  // A flight eva flew, as TUM.
+  ASSERT_EQ(
+      RunEva(dir, "log convert '" + SourcePath("datasets/flights/forest-0.16-seed1/flight.csv") +
+                      "' flight.tum")
+          .exit_code,
+      0);
+  // TUM -> MCAP -> TUM and TUM -> ROS1 bag -> TUM.
+  for (const std::string via : {"mcap", "bag"}) {
+    SCOPED_TRACE(via);
+    const auto a = RunEva(dir, "log convert flight.tum flight." + via);
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    const auto b = RunEva(dir, "log convert flight." + via + " back_" + via + ".tum");
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    EXPECT_EQ(test::Slurp(dir + "/back_" + via + ".tum"), test::Slurp(dir + "/flight.tum"));
+  }
+  // Debian's python3 rosbag reads the bag eva wrote.
+  const Trajectory tum = ReadTrajectory(dir + "/flight.tum");
+  const std::string script =
+      "import rosbag; m = [x.message for x in rosbag.Bag('" + dir +
+      "/flight.bag').read_messages(topics=['/eva/odometry'])]; print(len(m), "
+      "m[7].header.stamp.to_sec(), m[7].pose.pose.position.x)";
+  FILE* p = popen(("/usr/bin/python3 -c \"" + script + "\"").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  size_t count = 0;
+  double t = 0, x = 0;
+  ASSERT_EQ(fscanf(p, "%zu %lf %lf", &count, &t, &x), 3);
+  pclose(p);
+  EXPECT_EQ(count, tum.size());
+  EXPECT_NEAR(t, tum.samples[7].t_s, 1e-9);
+  EXPECT_NEAR(x, tum.samples[7].position_m.x(), 1e-9);
+  // Not overwritten without --force; an unwritable format is a clear error.
+  const auto again = RunEva(dir, "log convert flight.tum flight.mcap");
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("flight.mcap: already exists"), std::string::npos) << again.err;
+  EXPECT_EQ(RunEva(dir, "log convert flight.tum flight.mcap --force").exit_code, 0);
+  const auto ulog = RunEva(dir, "log convert flight.tum out.ulg");
+  EXPECT_EQ(ulog.exit_code, 2);
+  EXPECT_NE(ulog.err.find("cannot tell the log format to write"), std::string::npos) << ulog.err;
+}
+
+TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
+  const std::string dir = test::ScratchDir("cli_log_ulog");
+  // The real log's local position: 678 samples, in ENU.
+  const auto c = RunEva(
+      dir, "compare '" + SourcePath(kUlog) + "' '" + SourcePath(kUlog) + "' --out same --json");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const auto j = nlohmann::json::parse(c.out);
+  EXPECT_EQ(j["ref"]["samples"], 678);
+  EXPECT_EQ(j["ref"]["frame"], "enu");
+  EXPECT_EQ(j["ref"]["topic"], "vehicle_local_position:0");
+  EXPECT_EQ(j["association"]["matched"], 678);
+  // It was recorded on the bench: replan reads it and says it does not move.
+  const auto bench = RunEva(dir, "replan --map '" + SourcePath("maps/kr_indoor_lab.pcd") +
+                                     "' --log '" + SourcePath(kUlog) + "' --out bench");
+  EXPECT_EQ(bench.exit_code, 2);
+  EXPECT_NE(bench.err.find("needs a log that moves"), std::string::npos) << bench.err;
+  EXPECT_NE(bench.err.find("678 given"), std::string::npos) << bench.err;
+
+  // A flight written from the format (tests/data/write_test_ulog.py): the
+  // setpoints against what was flown (the writer makes them equal where set).
+  ASSERT_EQ(std::system(("/usr/bin/python3 '" + SourcePath("tests/data/write_test_ulog.py") +
+                         "' '" + dir + "/flight.ulg' '" + dir + "/expected'")
+                            .c_str()),
+            0);
+  const auto sp =
+      RunEva(dir,
+             "compare flight.ulg flight.ulg --ref-topic vehicle_local_position_setpoint "
+             "--est-topic vehicle_local_position --out sp --json");
+  ASSERT_EQ(sp.exit_code, 0) << sp.err;
+  const auto s = nlohmann::json::parse(sp.out);
+  EXPECT_EQ(s["ref"]["unset_samples"], 3);
+  EXPECT_EQ(s["association"]["matched"], 22);
+  EXPECT_LT(s["position_error_m"]["max"].get<double>(), 1e-6);
+  EXPECT_NE(sp.err.find("have no position (NaN: not set by PX4)"), std::string::npos) << sp.err;
+  // Replanned on a map; --frame ned is refused for other formats.
+  const auto replan = RunEva(dir, "replan --map '" + SourcePath("maps/kr_indoor_lab.pcd") +
+                                      "' --log flight.ulg --every 10 --out replan");
+  ASSERT_EQ(replan.exit_code, 0) << replan.err;
+  const auto rj = nlohmann::json::parse(test::Slurp(dir + "/replan/replan.json"));
+  EXPECT_EQ(rj["log"]["samples"], 51);
+  EXPECT_EQ(rj["log"]["format"], "ulog");
+  const auto ned =
+      RunEva(dir, "compare '" + SourcePath("datasets/flights/forest-0.16-seed1/flight.csv") +
+                      "' flight.ulg --frame ned --out ned");
+  EXPECT_EQ(ned.exit_code, 2);
+  EXPECT_NE(ned.err.find("--frame applies to ULog files"), std::string::npos) << ned.err;
+}
+
+}  // namespace
+}  // namespace eva

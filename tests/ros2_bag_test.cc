@@ -1,0 +1,240 @@
+// ROS 2 bags (sqlite3 and MCAP) and TF, on the files rosbag2 wrote for evo's
+// tests (tests/data/logs): odometry and poses against an independent
+// decoder (tests/data/ros2_reference.py, Python), TF chains against the same
+// recording as a ROS1 bag (read by Debian's rosbag_storage), MCAP chunks
+// recompressed with lz4 and without a summary by tests/data/recompress_mcap.py,
+// eva's own MCAP read back by the Python decoder, and malformed files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cli_test_util.h"
+#include "corrupt_logs.h"
+#include "eva/common/error.h"
+#include "eva/log/log_info.h"
+#include "eva/log/trajectory_io.h"
+#include "log/cdr.h"
+#include "test_util.h"
+
+namespace eva {
+namespace {
+
+namespace fs = std::filesystem;
+using test::ScratchDir;
+using test::SourcePath;
+
+const std::string kMcap = "tests/data/logs/evo_nav2_turtlebot.mcap";
+const std::string kTfFolder = "tests/data/logs/evo_tf_example";
+const std::string kTfBag = "tests/data/logs/evo_tf_example.bag";
+
+Trajectory Read(const std::string& path, const std::string& topic,
+                TrajectoryReadSummary* summary = nullptr) {
+  TrajectoryReadOptions options;
+  options.topic = topic;
+  options.derive_missing = false;
+  return ReadTrajectory(path, options, summary);
+}
+
+// The Python decoder's CSV of `topic` (read with eva's CSV reader).
+Trajectory Reference(const std::string& bag, const std::string& topic, const std::string& kind,
+                     const std::string& dir) {
+  const std::string csv =
+      dir + "/reference" + std::to_string(std::hash<std::string>()(topic)) + ".csv";
+  EXPECT_EQ(test::RunPython("ros2_reference.py",
+                            "'" + bag + "' '" + topic + "' " + kind + " '" + csv + "'"),
+            0);
+  return Read(csv, "");
+}
+
+void ExpectSame(const Trajectory& a, const Trajectory& b, bool velocity, double tol) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_NEAR(a.samples[i].t_s, b.samples[i].t_s, 1e-9);
+    EXPECT_LE((a.samples[i].position_m - b.samples[i].position_m).norm(), tol);
+    EXPECT_LE(a.samples[i].orientation.angularDistance(b.samples[i].orientation), tol);
+    if (velocity) {
+      EXPECT_LE((a.samples[i].velocity_mps - b.samples[i].velocity_mps).norm(), tol);
+    }
+  }
+}
+
+TEST(Ros2Bag, OdometryAndPosesAreWhatAnIndependentDecoderReads) {
+  const std::string dir = ScratchDir("ros2_reference");
+  struct Case {
+    std::string topic, kind, type;
+    size_t count;
+  };
+  for (const Case& c :
+       {Case{"/odom", "odometry", "nav_msgs/Odometry", 2639},
+        Case{"/amcl_pose", "pose", "geometry_msgs/PoseWithCovarianceStamped", 135}}) {
+    SCOPED_TRACE(c.topic);
+    TrajectoryReadSummary summary;
+    const Trajectory ours = Read(SourcePath(kMcap), c.topic, &summary);
+    EXPECT_EQ(summary.format, "mcap");
+    EXPECT_EQ(summary.message_type, c.type);
+    EXPECT_EQ(ours.size(), c.count);
+    ExpectSame(ours, Reference(SourcePath(kMcap), c.topic, c.kind, dir), c.kind == "odometry",
+               1e-9);
+    EXPECT_EQ(ours.has_velocity, c.kind == "odometry");
+  }
+  // Without the slash, as ROS resolves it.
+  EXPECT_EQ(Read(SourcePath(kMcap), "odom").size(), 2639u);
+}
+
+TEST(Ros2Bag, LinearScansAndLz4OrUncompressedChunksReadTheSame) {
+  const std::string dir = ScratchDir("ros2_recompressed");
+  const Trajectory original = Read(SourcePath(kMcap), "/odom");
+  for (const char* compression : {"lz4", "zstd", "none"}) {
+    SCOPED_TRACE(compression);
+    const std::string path = dir + "/" + std::string(compression) + ".mcap";
+    ASSERT_EQ(test::RunPython("recompress_mcap.py",
+                              "'" + SourcePath(kMcap) + "' '" + path + "' " + compression),
+              0);
+    ExpectSame(Read(path, "/odom"), original, true, 0.0);
+    EXPECT_EQ(ReadLogInfo(path).topics.size(), 4u);
+  }
+}
+
+TEST(Ros2Bag, TfFromTheSqliteBagIsTheTfOfTheRos1Bag) {
+  const Trajectory ros1 = Read(SourcePath(kTfBag), "/tf:odom.base_link");
+  EXPECT_EQ(ros1.size(), 517u);
+  // The folder, the .db3 alone, and the topic without its slash.
+  for (const std::string& path :
+       {SourcePath(kTfFolder), SourcePath(kTfFolder + "/tf_example.db3")}) {
+    SCOPED_TRACE(path);
+    TrajectoryReadSummary summary;
+    const Trajectory ros2 = Read(path, "tf:odom.base_link", &summary);
+    EXPECT_EQ(summary.format, "bag2");
+    ExpectSame(ros2, ros1, false, 1e-9);
+  }
+  // odom -> base_link goes through base_footprint and the static
+  // base_footprint -> base_link: a constant transform from the one to the other.
+  const Trajectory footprint = Read(SourcePath(kTfBag), "/tf:odom.base_footprint");
+  ASSERT_EQ(footprint.size(), ros1.size());
+  const auto pose = [](const TrajectorySample& s) {
+    Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+    x.linear() = s.orientation.toRotationMatrix();
+    x.translation() = s.position_m;
+    return x;
+  };
+  const Eigen::Isometry3d offset = pose(footprint.samples[0]).inverse() * pose(ros1.samples[0]);
+  double worst = 0.0;
+  for (size_t i = 0; i < ros1.size(); ++i) {
+    const Eigen::Isometry3d x = pose(footprint.samples[i]).inverse() * pose(ros1.samples[i]);
+    worst = std::max(worst, (x.matrix() - offset.matrix()).norm());
+  }
+  EXPECT_LT(worst, 1e-12);
+  // The reverse chain is the inverse.
+  const Trajectory reverse = Read(SourcePath(kTfBag), "/tf:base_link.odom");
+  ASSERT_EQ(reverse.size(), ros1.size());
+  for (size_t i = 0; i < ros1.size(); i += 50) {
+    EXPECT_TRUE((pose(reverse.samples[i]) * pose(ros1.samples[i])).matrix().isIdentity(1e-12));
+  }
+  // log info lists the transforms.
+  const LogInfo info = ReadLogInfo(SourcePath(kTfFolder));
+  ASSERT_EQ(info.tf_edges.size(), 2u);
+  EXPECT_EQ(info.tf_edges[1].parent, "odom");
+  EXPECT_EQ(info.tf_edges[1].child, "base_footprint");
+  EXPECT_EQ(info.tf_edges[1].count, 517);
+  EXPECT_TRUE(info.tf_edges[0].fixed);
+}
+
+// map -> base_link: the dynamic map -> odom (AMCL, about 10 Hz) interpolated
+// at the stamps of the dynamic odom -> base_link (about 27 Hz).
+TEST(Ros2Bag, ATfChainOfTwoDynamicTransformsInterpolatesTheFirst) {
+  const Trajectory chain = Read(SourcePath(kMcap), "/tf:map.base_link");
+  const Trajectory map_odom = Read(SourcePath(kMcap), "/tf:map.odom");
+  const Trajectory odom_base = Read(SourcePath(kMcap), "/tf:odom.base_link");
+  ASSERT_EQ(chain.size(), odom_base.size());
+  int checked = 0;
+  for (size_t i = 0; i < chain.size(); i += 37) {
+    const double t = chain.samples[i].t_s;
+    EXPECT_EQ(t, odom_base.samples[i].t_s);
+    const auto hi =
+        std::lower_bound(map_odom.samples.begin(), map_odom.samples.end(), t,
+                         [](const TrajectorySample& s, double time) { return s.t_s < time; });
+    if (hi == map_odom.samples.begin() || hi == map_odom.samples.end()) continue;
+    const TrajectorySample& a = *(hi - 1);
+    const TrajectorySample& b = *hi;
+    const double u = (t - a.t_s) / (b.t_s - a.t_s);
+    const Eigen::Vector3d p = a.position_m + u * (b.position_m - a.position_m);
+    const Eigen::Quaterniond q = a.orientation.slerp(u, b.orientation);
+    const Eigen::Vector3d expected = p + q * odom_base.samples[i].position_m;
+    EXPECT_LT((chain.samples[i].position_m - expected).norm(), 1e-9);
+    EXPECT_LT(chain.samples[i].orientation.angularDistance(q * odom_base.samples[i].orientation),
+              1e-9);
+    ++checked;
+  }
+  EXPECT_GT(checked, 60);
+}
+
+TEST(Ros2Bag, EvasMcapReadsBackAndWithTheIndependentDecoder) {
+  const std::string dir = ScratchDir("ros2_eva_mcap");
+  const Trajectory helix = test::Helix(120);
+  WriteTrajectory(dir + "/helix.mcap", helix, "mcap", false, "/eva/odometry");
+  TrajectoryReadSummary summary;
+  const Trajectory back = Read(dir + "/helix.mcap", "", &summary);
+  EXPECT_EQ(summary.topic, "/eva/odometry");
+  ExpectSame(back, helix, true, 1e-12);
+  ExpectSame(Reference(dir + "/helix.mcap", "/eva/odometry", "odometry", dir), helix, true, 1e-9);
+  // Detected by its first bytes under another name.
+  fs::copy_file(dir + "/helix.mcap", dir + "/helix.data");
+  EXPECT_EQ(ReadLogInfo(dir + "/helix.data").format, "mcap");
+}
+
+void ExpectError(const std::string& path, const std::string& topic, const std::string& expected) {
+  try {
+    Read(path, topic);
+    FAIL() << "no error for " << path;
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(fs::path(path).filename().string()), std::string::npos) << what;
+    EXPECT_NE(what.find(expected), std::string::npos) << what;
+  }
+}
+
+TEST(Ros2Bag, MalformedBagsAreErrorsNamingTheFileAndTheProblem) {
+  const std::string dir = ScratchDir("ros2_malformed");
+  int bags = 0;
+  for (const test::CorruptLog& log : test::WriteCorruptLogs(dir)) {
+    if (fs::path(log.path).extension() == ".ulg") continue;  // ulog_test.cc
+    SCOPED_TRACE(log.name);
+    ExpectError(log.path, log.topic, log.expected);
+    ++bags;
+  }
+  EXPECT_EQ(bags, 7);
+  const std::string cut = dir + "/cut.mcap";
+  std::ofstream(cut, std::ios::binary)
+      << test::Slurp(SourcePath(kMcap)).substr(0, fs::file_size(SourcePath(kMcap)) / 2);
+  ExpectError(cut, "/odom", "cut.mcap");
+  ExpectError(SourcePath(kTfBag), "/tf:odom.nowhere", "no TF frame 'nowhere'");
+  ExpectError(SourcePath(kTfBag), "/tf:base_footprint.base_link", "holds no dynamic transform");
+  ExpectError(SourcePath(kMcap), "/cmd_vel", "no topic '/cmd_vel'");
+}
+
+TEST(Ros2Bag, CdrMessagesShorterThanTheirTypeAreErrors) {
+  // A real odometry message, as eva encodes it, cut at every length.
+  internal::StampedPose pose;
+  pose.stamp_s = 12.5;
+  pose.position_m = {1, 2, 3};
+  const std::string message =
+      internal::EncodeCdrOdometry(pose, Eigen::Vector3d(0.5, 0, 0), "map", "base_link");
+  const internal::PoseMessage decoded =
+      internal::DecodeCdrPose(message, "nav_msgs/Odometry", "test");
+  EXPECT_EQ(decoded.stamp_s, 12.5);
+  EXPECT_EQ(decoded.child_frame_id, "base_link");
+  EXPECT_EQ(decoded.position_m, pose.position_m);
+  EXPECT_EQ(decoded.velocity_mps, Eigen::Vector3d(0.5, 0, 0));
+  for (size_t n = 0; n < message.size(); ++n) {
+    EXPECT_THROW(internal::DecodeCdrPose(message.substr(0, n), "nav_msgs/Odometry", "test"), Error)
+        << n;
+  }
+  std::string big_endian = message;
+  big_endian[1] = 0;
+  EXPECT_THROW(internal::DecodeCdrPose(big_endian, "nav_msgs/Odometry", "test"), Error);
+}
+
+}  // namespace
+}  // namespace eva
