@@ -24,13 +24,6 @@
 namespace eva::cli {
 namespace {
 
-std::string Clock(double t_s) {
-  const int total = static_cast<int>(t_s);
-  char s[32];
-  std::snprintf(s, sizeof(s), "%d:%02d:%02d", total / 3600, total / 60 % 60, total % 60);
-  return s;
-}
-
 nlohmann::json InfoJson(const LogInfo& info) {
   nlohmann::json j;
   j["path"] = info.path;
@@ -78,8 +71,8 @@ nlohmann::json InfoJson(const LogInfo& info) {
 // pyulog's ulog_info layout for ULog files; a table of topics otherwise.
 void PrintInfo(const LogInfo& info) {
   if (info.format == "ulog") {
-    std::printf("Logging start time: %s, duration: %s\n", Clock(info.start_s).c_str(),
-                Clock(info.end_s - info.start_s).c_str());
+    std::printf("Logging start time: %s, duration: %s\n", ClockText(info.start_s).c_str(),
+                ClockText(info.end_s - info.start_s).c_str());
     const auto& d = info.dropouts_ms;
     if (d.empty()) {
       std::printf("No Dropouts\n");

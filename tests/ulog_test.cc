@@ -234,6 +234,18 @@ TEST_F(UlogTest, InfoOfTheWrittenLogHoldsEveryMessageKind) {
   EXPECT_EQ(info.corrupt_messages, 0);
 }
 
+// Found by fuzz_ulog (tests/fuzz/regressions/ulog/huge_timestamp.ulg): a
+// logged string stamped 2.7e12 s; its clock text overflowed an int.
+TEST_F(UlogTest, TimesPrintAtAnyMagnitude) {
+  EXPECT_EQ(ClockText(112.9), "0:01:52");
+  EXPECT_EQ(ClockText(-61.0), "-0:01:01");
+  EXPECT_EQ(ClockText(2.66613e12), "740591666:40:00");
+  EXPECT_EQ(ClockText(1e300), "2500000000000000:00:00");
+  EXPECT_EQ(ClockText(std::nan("")), "?");
+  const LogInfo info = ReadLogInfo(SourcePath("tests/fuzz/regressions/ulog/huge_timestamp.ulg"));
+  EXPECT_FALSE(info.messages.empty());
+}
+
 // Byte offsets of the written log's messages (size u16, type u8 after the
 // 16-byte header).
 std::vector<std::pair<size_t, char>> Messages(const std::string& bytes) {

@@ -97,25 +97,40 @@ std::string ChooseTrajectoryTopic(const std::string& path,
               TopicList(topics) + " (TF: --topic /tf:PARENT.CHILD)");
 }
 
-void AddPose(const PoseMessage& m, double log_time_s, int64_t index, RowValidator* validator,
-             Trajectory* trajectory) {
-  TrajectorySample s;
-  s.t_s = m.stamp_s != 0.0 ? m.stamp_s : log_time_s;
-  s.position_m = m.position_m;
-  const Eigen::Quaterniond& q = m.orientation;
-  if (!Finite(s.position_m) || !std::isfinite(q.norm()) || !Finite(m.velocity_mps) ||
-      !std::isfinite(s.t_s)) {
-    validator->Reject(index, "NaN or infinite value");
-    return;
+Trajectory PoseTrajectory(std::vector<LoggedPose> poses, const std::string& type,
+                          RowValidator* validator) {
+  const auto stamp = [](const LoggedPose& p) {
+    return p.pose.stamp_s != 0.0 ? p.pose.stamp_s : p.log_time_s;
+  };
+  std::stable_sort(poses.begin(), poses.end(),
+                   [&](const LoggedPose& a, const LoggedPose& b) { return stamp(a) < stamp(b); });
+  Trajectory trajectory;
+  trajectory.has_orientation = true;
+  if (type == "nav_msgs/Odometry") {
+    trajectory.has_velocity = true;
+    trajectory.velocity_source = "logged";
   }
-  if (q.norm() < 1e-6) {
-    validator->Reject(index, "the orientation quaternion is zero");
-    return;
+  for (const LoggedPose& p : poses) {
+    const PoseMessage& m = p.pose;
+    TrajectorySample s;
+    s.t_s = stamp(p);
+    s.position_m = m.position_m;
+    const Eigen::Quaterniond& q = m.orientation;
+    if (!Finite(s.position_m) || !std::isfinite(q.norm()) || !Finite(m.velocity_mps) ||
+        !std::isfinite(s.t_s)) {
+      validator->Reject(p.index, "NaN or infinite value");
+      continue;
+    }
+    if (q.norm() < 1e-6) {
+      validator->Reject(p.index, "the orientation quaternion is zero");
+      continue;
+    }
+    s.orientation = q.normalized();
+    if (m.has_velocity) s.velocity_mps = s.orientation * m.velocity_mps;
+    if (!validator->AcceptStamp(p.index, s.t_s, s.t_s)) continue;
+    trajectory.samples.push_back(s);
   }
-  s.orientation = q.normalized();
-  if (m.has_velocity) s.velocity_mps = s.orientation * m.velocity_mps;
-  if (!validator->AcceptStamp(index, s.t_s, s.t_s)) return;
-  trajectory->samples.push_back(s);
+  return trajectory;
 }
 
 std::vector<std::string> TfTopics(const std::string& path,
@@ -247,6 +262,23 @@ Trajectory ComposeTfChain(const std::string& path, const TfRecording& tf, const 
     trajectory.samples.push_back(s);
   }
   return trajectory;
+}
+
+Trajectory ReadBagTrajectory(
+    const std::string& path, const std::map<std::string, std::string>& topics,
+    const std::string& requested, TrajectoryReadSummary* summary,
+    const std::function<TfRecording()>& read_tf,
+    const std::function<Trajectory(const std::string&, const std::string&)>& read_topic) {
+  std::string parent, child;
+  if (ParseTfTopic(requested, &parent, &child)) {
+    summary->topic = requested;
+    summary->message_type = "tf2_msgs/TFMessage";
+    return ComposeTfChain(path, read_tf(), parent, child);
+  }
+  const std::string chosen = ChooseTrajectoryTopic(path, topics, requested);
+  summary->topic = chosen;
+  summary->message_type = topics.at(chosen);
+  return read_topic(chosen, summary->message_type);
 }
 
 }  // namespace eva::internal

@@ -27,6 +27,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -67,11 +68,20 @@ struct PoseMessage {
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
 };
 
-// Appends `m` (received at log_time_s) to the trajectory being built, under
-// the bad-row policy: non-finite values and zero quaternions are rejected,
-// stamps must not go back. Odometry's twist is rotated into the world.
-void AddPose(const PoseMessage& m, double log_time_s, int64_t index, RowValidator* validator,
-             Trajectory* trajectory);
+// A decoded message of a trajectory topic, with the log time it was
+// received at and its number in the topic (from 1, for messages).
+struct LoggedPose {
+  PoseMessage pose;
+  double log_time_s = 0.0;
+  int64_t index = 0;
+};
+
+// The trajectory of a topic's messages of `type`, ordered by their stamps
+// (the header's, else the log time; stable), under the bad-row policy:
+// non-finite values and zero quaternions are rejected, repeated stamps
+// dropped. Odometry's twist is rotated into the world.
+Trajectory PoseTrajectory(std::vector<LoggedPose> poses, const std::string& type,
+                          RowValidator* validator);
 
 // A stamped transform between two frames (TransformStamped).
 struct FrameTransform {
@@ -99,5 +109,15 @@ std::vector<LogTfEdge> TfEdges(const TfRecording& tf);
 // naming `path`.
 Trajectory ComposeTfChain(const std::string& path, const TfRecording& tf, const std::string& parent,
                           const std::string& child);
+
+// What every bag reader does with the topic asked for: "/tf:PARENT.CHILD"
+// composes the chain in the recording `read_tf()` returns; any other topic is
+// chosen by the rules above among `topics` (name -> type) and read by
+// `read_topic(name, type)`. Fills the summary's topic and message type.
+Trajectory ReadBagTrajectory(
+    const std::string& path, const std::map<std::string, std::string>& topics,
+    const std::string& requested, TrajectoryReadSummary* summary,
+    const std::function<TfRecording()>& read_tf,
+    const std::function<Trajectory(const std::string&, const std::string&)>& read_topic);
 
 }  // namespace eva::internal

@@ -258,46 +258,22 @@ Trajectory ReadRos2Bag(const std::string& path, const TrajectoryReadOptions& opt
                        RowValidator* validator, TrajectoryReadSummary* summary) {
   Ros2Bag bag(path);
   const std::map<std::string, std::string> types = TopicTypes(bag);
-  std::string parent, child;
-  if (ParseTfTopic(options.topic, &parent, &child)) {
-    summary->topic = options.topic;
-    summary->message_type = "tf2_msgs/TFMessage";
-    return ComposeTfChain(path, ReadTfRecording(path, bag, types, true), parent, child);
-  }
-  const std::string chosen = ChooseTrajectoryTopic(path, types, options.topic);
-  const std::string& type = types.at(chosen);
-  summary->topic = chosen;
-  summary->message_type = type;
-  struct Decoded {
-    PoseMessage pose;
-    double log_time_s;
-    int64_t index;
-  };
-  std::vector<Decoded> decoded;
-  int64_t index = 0;
-  bag.ForEachMessage({chosen}, [&](const std::string&, int64_t t_ns, std::string_view data) {
-    ++index;
-    try {
-      decoded.push_back({DecodeCdrPose(data, type, path + ": message " + std::to_string(index)),
-                         1e-9 * static_cast<double>(t_ns), index});
-    } catch (const Error& e) {
-      validator->Reject(index, e.what());
-    }
-  });
-  // Stamps as the messages' headers give them, in order.
-  std::stable_sort(decoded.begin(), decoded.end(), [](const Decoded& a, const Decoded& b) {
-    const double ta = a.pose.stamp_s != 0.0 ? a.pose.stamp_s : a.log_time_s;
-    const double tb = b.pose.stamp_s != 0.0 ? b.pose.stamp_s : b.log_time_s;
-    return ta < tb;
-  });
-  Trajectory trajectory;
-  trajectory.has_orientation = true;
-  if (type == "nav_msgs/Odometry") {
-    trajectory.has_velocity = true;
-    trajectory.velocity_source = "logged";
-  }
-  for (const Decoded& d : decoded) AddPose(d.pose, d.log_time_s, d.index, validator, &trajectory);
-  return trajectory;
+  return ReadBagTrajectory(
+      path, types, options.topic, summary, [&] { return ReadTfRecording(path, bag, types, true); },
+      [&](const std::string& topic, const std::string& type) {
+        std::vector<LoggedPose> poses;
+        int64_t index = 0;
+        bag.ForEachMessage({topic}, [&](const std::string&, int64_t t_ns, std::string_view data) {
+          ++index;
+          try {
+            poses.push_back({DecodeCdrPose(data, type, path + ": message " + std::to_string(index)),
+                             1e-9 * static_cast<double>(t_ns), index});
+          } catch (const Error& e) {
+            validator->Reject(index, e.what());
+          }
+        });
+        return PoseTrajectory(std::move(poses), type, validator);
+      });
 }
 
 }  // namespace eva::internal

@@ -397,34 +397,26 @@ Trajectory ReadBag(const std::string& path, const TrajectoryReadOptions& options
   Open(path, &bag);
   return Guard(path, [&] {
     const std::map<std::string, std::string> types = Topics(bag);
-    std::string parent, child;
-    if (ParseTfTopic(options.topic, &parent, &child)) {
-      summary->topic = options.topic;
-      summary->message_type = "tf2_msgs/TFMessage";
-      return ComposeTfChain(path, ReadTfRecording(path, bag, types, true), parent, child);
-    }
-    const std::string chosen = ChooseTrajectoryTopic(path, types, options.topic);
-    const std::string& type = types.at(chosen);
-    summary->topic = chosen;
-    summary->message_type = type;
-    Trajectory trajectory;
-    trajectory.has_orientation = true;
-    if (type == kOdometry) {
-      trajectory.has_velocity = true;
-      trajectory.velocity_source = "logged";
-    }
-    rosbag::View view(bag, rosbag::TopicQuery(chosen));
-    int64_t index = 0;
-    for (const rosbag::MessageInstance& m : view) {
-      ++index;
-      PoseMessage pose;
-      if (!Decode(m, type, &pose)) {
-        validator->Reject(index, "cannot decode the message");
-        continue;
-      }
-      AddPose(pose, m.getTime().toSec(), index, validator, &trajectory);
-    }
-    if (type == kPose) AddTwistTopic(bag, types, chosen, &trajectory, summary);
+    Trajectory trajectory = ReadBagTrajectory(
+        path, types, options.topic, summary,
+        [&] { return ReadTfRecording(path, bag, types, true); },
+        [&](const std::string& topic, const std::string& type) {
+          std::vector<LoggedPose> poses;
+          rosbag::View view(bag, rosbag::TopicQuery(topic));
+          int64_t index = 0;
+          for (const rosbag::MessageInstance& m : view) {
+            ++index;
+            PoseMessage pose;
+            if (Decode(m, type, &pose)) {
+              poses.push_back({pose, m.getTime().toSec(), index});
+            } else {
+              validator->Reject(index, "cannot decode the message");
+            }
+          }
+          Trajectory t = PoseTrajectory(std::move(poses), type, validator);
+          if (type == kPose) AddTwistTopic(bag, types, topic, &t, summary);
+          return t;
+        });
     bag.close();
     return trajectory;
   });

@@ -84,13 +84,6 @@ std::string SeriesList(const UlogFile& f) {
   return s;
 }
 
-std::string Clock(double t_s) {
-  const int total = static_cast<int>(t_s);
-  char s[32];
-  std::snprintf(s, sizeof(s), "%d:%02d:%02d", total / 3600, total / 60 % 60, total % 60);
-  return s;
-}
-
 }  // namespace
 
 Trajectory ReadUlogTrajectory(const std::string& path, const TrajectoryReadOptions& options,
@@ -226,7 +219,7 @@ LogInfo UlogInfo(const std::string& path) {
   for (const auto& [key, value] : file.info) info.info.emplace_back(key, value);
   for (const UlogDropout& d : file.dropouts) info.dropouts_ms.push_back(d.duration_ms);
   for (const UlogLoggedString& m : file.logged) {
-    info.messages.push_back(Clock(1e-6 * static_cast<double>(m.timestamp_us)) + " " +
+    info.messages.push_back(ClockText(1e-6 * static_cast<double>(m.timestamp_us)) + " " +
                             UlogLevelName(m.level) + ": " + m.text);
   }
   info.parameters = static_cast<int64_t>(file.parameters.size());
@@ -236,3 +229,18 @@ LogInfo UlogInfo(const std::string& path) {
 }
 
 }  // namespace eva::internal
+
+namespace eva {
+
+std::string ClockText(double t_s) {
+  if (std::isnan(t_s)) return "?";
+  // A ULog's times are at most 2^64 us (1.8e13 s): whole seconds fit in int64.
+  const double magnitude = std::min(std::abs(t_s), 9.0e18);
+  const auto total = static_cast<long long>(magnitude);
+  char s[48];
+  std::snprintf(s, sizeof(s), "%s%lld:%02lld:%02lld", t_s < 0 ? "-" : "", total / 3600,
+                total / 60 % 60, total % 60);
+  return s;
+}
+
+}  // namespace eva

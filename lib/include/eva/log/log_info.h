@@ -46,6 +46,10 @@ struct LogInfo {
   int64_t corrupt_messages = 0;     // ULog: data of a size its format does not allow.
 };
 
+// "h:mm:ss" of a time in seconds, as pyulog prints times (truncated to
+// whole seconds; negative times with a '-'; any double, NaN as "?").
+std::string ClockText(double t_s);
+
 // Reads `path` in `format` (a name of LogFormatNames(), or "auto"). Throws
 // eva::Error naming the file.
 LogInfo ReadLogInfo(const std::string& path, const std::string& format = "auto");

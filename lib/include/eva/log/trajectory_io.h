@@ -18,7 +18,8 @@
 // the same namespace for the velocity), PoseWithCovarianceStamped,
 // TransformStamped, or TF with the topic "/tf:PARENT.CHILD"; the topic
 // chosen by name (with or without its leading slash) or the only odometry,
-// else pose, topic. ULog: the topic NAME[:INSTANCE] (default
+// else pose, topic; samples in the order of the messages' header stamps (the
+// log time where a message has none). ULog: the topic NAME[:INSTANCE] (default
 // vehicle_local_position), in ENU unless frame is "ned" (ulog_format.cc);
 // samples whose position is NaN (PX4's "not set") are dropped and counted.
 // auto detects the format by extension (.csv: EuRoC when its header or
