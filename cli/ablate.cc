@@ -145,11 +145,10 @@ void RunAblate(const AblateArguments& args) {
   for (const SuiteRun& run : runs) {
     const std::string f = run_file(run.index);
     if (!fs::exists(f)) continue;
-    std::ifstream in(f);
-    std::string header, row;
-    std::getline(in, header);
-    std::getline(in, row);
-    done.push_back(ParseRunCsvRow(row, f + ":2"));
+    const std::vector<RunRecord> records = ReadRunsCsv(f);
+    if (records.size() != 1)
+      throw Error(f + ": expected one run, found " + std::to_string(records.size()));
+    done.push_back(records.front());
     finished.insert(run.index);
   }
   std::vector<SuiteRun> todo;

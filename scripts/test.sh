@@ -3,10 +3,12 @@
 #   scripts/test.sh              the Release build in ./build, then, when time
 #                                allows, the sanitizer suite below (what
 #                                .ci/run runs)
-#   scripts/test.sh --quick      the Release build only
+#   scripts/test.sh --quick      the Release build's unit and integration tiers
+#                                (ctest labels; not the slow tier): the
+#                                edit-compile-test loop, about 3 minutes here
 #   scripts/test.sh --sanitize   the same suite built with AddressSanitizer and
 #                                UndefinedBehaviorSanitizer in ./build-sanitize
-# The time budget (EVA_TEST_BUDGET_MIN, default 40 minutes) bounds the whole
+# The time budget (EVA_TEST_BUDGET_MIN, default 35 minutes) bounds the whole
 # run: the sanitizer suite starts only when at least 20 minutes of it are
 # left, and is stopped (and reported as not run to the end, without failing)
 # when the budget runs out. A failure in either suite fails the script.
@@ -34,10 +36,12 @@ else
   bash scripts/build.sh
 fi
 BUILD_DIR=${EVA_BUILD_DIR:-build}
-ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)"
+tiers=()
+[ "$mode" = "--quick" ] && tiers=(-L 'unit|integration')
+ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" "${tiers[@]}"
 [ "$mode" = "all" ] || exit 0
 
-budget_s=$((${EVA_TEST_BUDGET_MIN:-40} * 60))
+budget_s=$((${EVA_TEST_BUDGET_MIN:-35} * 60))
 left_s=$((budget_s - ($(date +%s) - start_s)))
 if [ "$left_s" -lt 1200 ]; then
   echo "test.sh: the normal suite passed; $((left_s / 60)) min of the budget left," \

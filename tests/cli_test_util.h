@@ -22,12 +22,11 @@ inline std::string Slurp(const std::string& path) {
   return s.str();
 }
 
-// Runs `eva ARGS` in `dir` (shell syntax allowed in args).
-inline CommandResult RunEva(const std::string& dir, const std::string& args) {
+// Runs the shell command `command` in `dir`, capturing its output.
+inline CommandResult RunCommand(const std::string& dir, const std::string& command) {
   const std::string out = dir + "/.stdout", err = dir + "/.stderr";
-  const std::string command = "cd '" + dir + "' && '" + std::string(EVA_BINARY) + "' " + args +
-                              " > '" + out + "' 2> '" + err + "'";
-  const int status = std::system(command.c_str());
+  const std::string line = "cd '" + dir + "' && " + command + " > '" + out + "' 2> '" + err + "'";
+  const int status = std::system(line.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = Slurp(out);
@@ -35,6 +34,11 @@ inline CommandResult RunEva(const std::string& dir, const std::string& args) {
   std::remove(out.c_str());
   std::remove(err.c_str());
   return r;
+}
+
+// Runs `eva ARGS` in `dir` (shell syntax allowed in args).
+inline CommandResult RunEva(const std::string& dir, const std::string& args) {
+  return RunCommand(dir, "'" + std::string(EVA_BINARY) + "' " + args);
 }
 
 }  // namespace eva::test

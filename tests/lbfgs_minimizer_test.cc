@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -103,6 +104,47 @@ TEST(LbfgsMinimizerTest, ReachesRosenbrocksMinimumWithWolfeSteps) {
   for (const auto& c : f.calls) smallest = std::min(smallest, c[2]);
   EXPECT_DOUBLE_EQ(s.final_cost, smallest);
   EXPECT_DOUBLE_EQ(s.initial_cost, f.calls.front()[2]);
+}
+
+// Ceres' GradientProblemSolver under the same options, the oracle: the same
+// minimizers, and about the same work (within a third of the iterations) on
+// the quadratics and Rosenbrock's valley.
+TEST(LbfgsMinimizerTest, CeresFindsTheSameMinimizerWithAboutTheSameWork) {
+  LbfgsOptions o;
+  o.function_tolerance = 0.0;
+  o.gradient_tolerance = 1e-7;
+  o.parameter_tolerance = 0.0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Quadratic f = RandomQuadratic(12, 100.0, seed);
+    const Eigen::VectorXd expected = f.a.ldlt().solve(f.b);
+    Eigen::VectorXd ours = Eigen::VectorXd::Zero(12), oracle = ours;
+    const LbfgsSummary a = MinimizeLbfgs(f, o, ours.data());
+    const LbfgsSummary b = MinimizeWithCeres(f, o, oracle.data());
+    EXPECT_EQ(b.termination, LbfgsTermination::kConverged) << b.message;
+    EXPECT_LT((oracle - expected).norm(), std::sqrt(12.0) * 1e-7) << "seed " << seed;
+    EXPECT_LT((ours - oracle).norm(), 2 * std::sqrt(12.0) * 1e-7) << "seed " << seed;
+    EXPECT_NEAR(a.iterations, b.iterations, b.iterations / 3.0 + 1) << "seed " << seed;
+  }
+  Rosenbrock f, g;
+  o.function_tolerance = 1e-20;
+  o.gradient_tolerance = 1e-9;
+  o.rank = 6;
+  double ours[2] = {-1.2, 1.0}, oracle[2] = {-1.2, 1.0};
+  const LbfgsSummary a = MinimizeLbfgs(f, o, ours);
+  const LbfgsSummary b = MinimizeWithCeres(g, o, oracle);
+  EXPECT_EQ(b.termination, LbfgsTermination::kConverged) << b.message;
+  EXPECT_NEAR(oracle[0], 1.0, 1e-6);
+  EXPECT_NEAR(oracle[1], 1.0, 1e-6);
+  EXPECT_NEAR(a.iterations, b.iterations, b.iterations / 3.0 + 1);
+  std::printf("Rosenbrock: eva %d iterations, %d evaluations; Ceres %d, %d\n", a.iterations,
+              a.evaluations, b.iterations, b.evaluations);
+  // A function failing at the start is a failure for both.
+  struct Failing : public ceres::FirstOrderFunction {
+    bool Evaluate(const double*, double*, double*) const override { return false; }
+    int NumParameters() const override { return 2; }
+  } failing;
+  double x[2] = {0.0, 0.0};
+  EXPECT_EQ(MinimizeWithCeres(failing, o, x).termination, LbfgsTermination::kFailure);
 }
 
 // A quadratic plus a quartic, so that the first trial step is not always

@@ -1,4 +1,4 @@
-#include "common/yaml_fields.h"
+#include "eva/common/yaml_fields.h"
 
 #include <cmath>
 #include <filesystem>

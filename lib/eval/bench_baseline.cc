@@ -6,7 +6,7 @@
 
 #include "eva/common/error.h"
 #include "eva/common/text_fields.h"
-#include "eva/eval/trajectory_metrics.h"
+#include "eva/sim/trajectory_metrics.h"
 
 namespace eva {
 namespace {

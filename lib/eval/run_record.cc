@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <map>
 
 #include "eva/common/error.h"
 #include "eva/common/text_fields.h"
@@ -9,100 +10,149 @@
 namespace eva {
 namespace {
 
-constexpr const char* kHeader =
-    "run_index,scenario,variant,seed,outcome,flight_time_s,path_length_m,mean_speed_mps,"
-    "max_speed_mps,min_clearance_m,max_acc_mps2,jerk_integral,tracking_rms_m,tracking_max_m,"
-    "mpcc_solve_ms_median,mpcc_solve_ms_p99,mpcc_solve_ms_max,mpcc_solves,replans,"
-    "collision_replans,sim_wall_s,lower_bound_s";
+// One column of runs.csv: its name, how a record writes it and how a record
+// reads it back (`where`: the file and line, for messages). Numeric columns
+// also give their value (RunMetric).
+struct Column {
+  const char* name;
+  std::string (*write)(const RunRecord&);
+  void (*read)(const std::string& text, const std::string& where, RunRecord*);
+  double (*value)(const RunRecord&);  // nullptr for text columns.
+};
+
+std::string Format(const char* format, double value) {
+  char text[64];
+  std::snprintf(text, sizeof(text), format, value);
+  return text;
+}
+
+double ReadNumber(const std::string& text, const std::string& where, const char* column) {
+  double value = 0.0;
+  if (!ParseFiniteNumber(text, &value)) {
+    throw Error(where + ": column '" + column + "': '" + text + "' is not a number");
+  }
+  return value;
+}
+
+// A numeric column `name` held at `field` of a record, written with `format`
+// (an integer field is written with "%.0f" and read back rounded to its type).
+#define EVA_NUMBER_COLUMN(column_name, format, field)                                       \
+  Column {                                                                                  \
+    column_name, [](const RunRecord& r) { return Format(format, r.field); },                \
+        [](const std::string& text, const std::string& where, RunRecord* r) {               \
+          r->field = static_cast<decltype(r->field)>(ReadNumber(text, where, column_name)); \
+        },                                                                                  \
+        [](const RunRecord& r) { return static_cast<double>(r.field); }                     \
+  }
+#define EVA_TEXT_COLUMN(column_name, field)                                                 \
+  Column {                                                                                  \
+    column_name, [](const RunRecord& r) { return r.field; },                                \
+        [](const std::string& text, const std::string&, RunRecord* r) { r->field = text; }, \
+        nullptr                                                                             \
+  }
 
 FlightOutcome ParseOutcome(const std::string& s, const std::string& where) {
   for (FlightOutcome o : {FlightOutcome::kGoal, FlightOutcome::kCollision, FlightOutcome::kStuck,
                           FlightOutcome::kTimeout, FlightOutcome::kFailure}) {
     if (FlightOutcomeName(o) == s) return o;
   }
-  throw Error(where + ": unknown outcome '" + s + "'");
+  throw Error(where + ": column 'outcome': unknown outcome '" + s + "'");
+}
+
+// The columns in the order eva writes them.
+const std::vector<Column>& Columns() {
+  static const std::vector<Column> columns = {
+      EVA_NUMBER_COLUMN("run_index", "%.0f", run_index),
+      EVA_TEXT_COLUMN("scenario", scenario),
+      EVA_TEXT_COLUMN("variant", variant),
+      EVA_NUMBER_COLUMN("seed", "%.0f", seed),
+      Column{"outcome", [](const RunRecord& r) { return FlightOutcomeName(r.summary.outcome); },
+             [](const std::string& text, const std::string& where, RunRecord* r) {
+               r->summary.outcome = ParseOutcome(text, where);
+             },
+             nullptr},
+      EVA_NUMBER_COLUMN("flight_time_s", "%.3f", summary.flight_time_s),
+      EVA_NUMBER_COLUMN("path_length_m", "%.6g", summary.path_length_m),
+      EVA_NUMBER_COLUMN("mean_speed_mps", "%.6g", summary.mean_speed_mps),
+      EVA_NUMBER_COLUMN("max_speed_mps", "%.6g", summary.max_speed_mps),
+      EVA_NUMBER_COLUMN("min_clearance_m", "%.6g", summary.min_clearance_m),
+      EVA_NUMBER_COLUMN("max_acc_mps2", "%.6g", summary.max_acc_mps2),
+      EVA_NUMBER_COLUMN("jerk_integral", "%.6g", summary.jerk_integral),
+      EVA_NUMBER_COLUMN("tracking_rms_m", "%.6g", summary.tracking_rms_m),
+      EVA_NUMBER_COLUMN("tracking_max_m", "%.6g", summary.tracking_max_m),
+      EVA_NUMBER_COLUMN("mpcc_solve_ms_median", "%.6g", summary.mpcc_solve_ms_median),
+      EVA_NUMBER_COLUMN("mpcc_solve_ms_p99", "%.6g", summary.mpcc_solve_ms_p99),
+      EVA_NUMBER_COLUMN("mpcc_solve_ms_max", "%.6g", summary.mpcc_solve_ms_max),
+      EVA_NUMBER_COLUMN("mpcc_solves", "%.0f", summary.mpcc_solves),
+      EVA_NUMBER_COLUMN("replans", "%.0f", summary.replans),
+      EVA_NUMBER_COLUMN("collision_replans", "%.0f", summary.collision_replans),
+      EVA_NUMBER_COLUMN("sim_wall_s", "%.6g", summary.sim_wall_s),
+      EVA_NUMBER_COLUMN("lower_bound_s", "%.4f", lower_bound_s),
+  };
+  return columns;
+}
+#undef EVA_NUMBER_COLUMN
+#undef EVA_TEXT_COLUMN
+
+// Fields separated by commas only (names may hold spaces); empty fields kept.
+std::vector<std::string> SplitCommas(const std::string& line) {
+  std::vector<std::string> fields(1);
+  for (char c : line) {
+    if (c == ',') {
+      fields.emplace_back();
+    } else if (c != '\r') {
+      fields.back() += c;
+    }
+  }
+  return fields;
 }
 
 }  // namespace
 
-std::string RunCsvHeader() { return kHeader; }
-
-std::string RunCsvRow(const RunRecord& r) {
-  const FlightSummary& s = r.summary;
-  char row[1024];
-  std::snprintf(
-      row, sizeof(row),
-      "%d,%s,%s,%u,%s,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%d,"
-      "%.6g,%.4f",
-      r.run_index, r.scenario.c_str(), r.variant.c_str(), r.seed,
-      FlightOutcomeName(s.outcome).c_str(), s.flight_time_s, s.path_length_m, s.mean_speed_mps,
-      s.max_speed_mps, s.min_clearance_m, s.max_acc_mps2, s.jerk_integral, s.tracking_rms_m,
-      s.tracking_max_m, s.mpcc_solve_ms_median, s.mpcc_solve_ms_p99, s.mpcc_solve_ms_max,
-      s.mpcc_solves, s.replans, s.collision_replans, s.sim_wall_s, r.lower_bound_s);
-  return row;
+std::string RunCsvHeader() {
+  std::string header;
+  for (const Column& c : Columns()) header += (header.empty() ? "" : ",") + std::string(c.name);
+  return header;
 }
 
-RunRecord ParseRunCsvRow(const std::string& line, const std::string& where) {
-  std::vector<std::string> f;
-  {
-    std::string field;
-    for (char c : line) {
-      if (c == ',') {
-        f.push_back(field);
-        field.clear();
-      } else if (c != '\r') {
-        field += c;
-      }
-    }
-    f.push_back(field);
-  }
-  if (f.size() != 22) {
-    throw Error(where + ": expected 22 fields, found " + std::to_string(f.size()));
-  }
-  double v[22];
-  for (int k : {0, 3, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21}) {
-    if (!ParseFiniteNumber(f[k], &v[k])) {
-      throw Error(where + ": field " + std::to_string(k + 1) + " '" + f[k] + "' is not a number");
-    }
-  }
-  RunRecord r;
-  r.run_index = static_cast<int>(v[0]);
-  r.scenario = f[1];
-  r.variant = f[2];
-  r.seed = static_cast<uint32_t>(v[3]);
-  FlightSummary& s = r.summary;
-  s.outcome = ParseOutcome(f[4], where);
-  s.flight_time_s = v[5];
-  s.path_length_m = v[6];
-  s.mean_speed_mps = v[7];
-  s.max_speed_mps = v[8];
-  s.min_clearance_m = v[9];
-  s.max_acc_mps2 = v[10];
-  s.jerk_integral = v[11];
-  s.tracking_rms_m = v[12];
-  s.tracking_max_m = v[13];
-  s.mpcc_solve_ms_median = v[14];
-  s.mpcc_solve_ms_p99 = v[15];
-  s.mpcc_solve_ms_max = v[16];
-  s.mpcc_solves = static_cast<int>(v[17]);
-  s.replans = static_cast<int>(v[18]);
-  s.collision_replans = static_cast<int>(v[19]);
-  s.sim_wall_s = v[20];
-  r.lower_bound_s = v[21];
-  return r;
+std::string RunCsvRow(const RunRecord& r) {
+  std::string row;
+  for (const Column& c : Columns()) row += (row.empty() ? "" : ",") + c.write(r);
+  return row;
 }
 
 std::vector<RunRecord> ReadRunsCsv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error(path + ": cannot open");
   std::string line;
-  if (!std::getline(in, line) || line != kHeader) {
-    throw Error(path + ":1: not an eva runs.csv (unexpected header)");
+  if (!std::getline(in, line)) throw Error(path + ":1: empty, not an eva runs.csv");
+  // Where each of eva's columns is in this file (other columns are ignored).
+  const std::vector<std::string> header = SplitCommas(line);
+  std::map<std::string, size_t> index_of;
+  for (size_t i = 0; i < header.size(); ++i) index_of.emplace(header[i], i);
+  std::vector<size_t> position;
+  for (const Column& c : Columns()) {
+    const auto found = index_of.find(c.name);
+    if (found == index_of.end()) {
+      throw Error(path + ":1: not an eva runs.csv: no column '" + c.name +
+                  "' (columns: " + RunCsvHeader() + ")");
+    }
+    position.push_back(found->second);
   }
   std::vector<RunRecord> records;
   for (int number = 2; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    records.push_back(ParseRunCsvRow(line, path + ":" + std::to_string(number)));
+    if (line.empty() || line == "\r") continue;
+    const std::string where = path + ":" + std::to_string(number);
+    const std::vector<std::string> fields = SplitCommas(line);
+    if (fields.size() != header.size()) {
+      throw Error(where + ": expected " + std::to_string(header.size()) +
+                  " fields (as the header), found " + std::to_string(fields.size()));
+    }
+    RunRecord record;
+    for (size_t k = 0; k < Columns().size(); ++k) {
+      Columns()[k].read(fields[position[k]], where, &record);
+    }
+    records.push_back(record);
   }
   return records;
 }
@@ -123,20 +173,11 @@ const std::vector<std::string>& RunMetricNames() {
 }
 
 double RunMetric(const RunRecord& r, const std::string& name) {
-  const FlightSummary& s = r.summary;
-  if (name == "goal") return s.outcome == FlightOutcome::kGoal ? 1.0 : 0.0;
-  if (name == "collision") return s.outcome == FlightOutcome::kCollision ? 1.0 : 0.0;
-  if (name == "flight_time_s") return s.flight_time_s;
-  if (name == "path_length_m") return s.path_length_m;
-  if (name == "mean_speed_mps") return s.mean_speed_mps;
-  if (name == "max_speed_mps") return s.max_speed_mps;
-  if (name == "min_clearance_m") return s.min_clearance_m;
-  if (name == "max_acc_mps2") return s.max_acc_mps2;
-  if (name == "jerk_integral") return s.jerk_integral;
-  if (name == "tracking_rms_m") return s.tracking_rms_m;
-  if (name == "replans") return s.replans;
-  if (name == "mpcc_solve_ms_median") return s.mpcc_solve_ms_median;
-  if (name == "sim_wall_s") return s.sim_wall_s;
+  if (name == "goal") return r.summary.outcome == FlightOutcome::kGoal ? 1.0 : 0.0;
+  if (name == "collision") return r.summary.outcome == FlightOutcome::kCollision ? 1.0 : 0.0;
+  for (const Column& c : Columns()) {
+    if (c.value != nullptr && name == c.name) return c.value(r);
+  }
   throw Error("unknown metric '" + name + "'");
 }
 

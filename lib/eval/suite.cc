@@ -5,11 +5,11 @@
 #include <set>
 #include <sstream>
 
-#include "common/yaml_fields.h"
 #include "eva/common/error.h"
+#include "eva/common/yaml_fields.h"
 #include "eva/map/map_loader.h"
 #include "eva/sim/flight_config.h"
-#include "sim/flight_config_yaml.h"
+#include "eva/sim/flight_config_yaml.h"
 
 namespace eva {
 namespace {

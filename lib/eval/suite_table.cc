@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "eva/eval/statistics.h"
+#include "eva/common/statistics.h"
 
 namespace eva {
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "common/yaml_fields.h"
 #include "eva/common/error.h"
+#include "eva/common/yaml_fields.h"
 
 namespace eva {
 namespace {

@@ -34,6 +34,8 @@ constexpr EnumName<MpccProgressTerm> kProgressTermNames[] = {
     {MpccProgressTerm::kLinearReward, "linear_reward"}};
 constexpr EnumName<MpccWarmStart> kWarmStartNames[] = {
     {MpccWarmStart::kShifted, "shifted"}, {MpccWarmStart::kUnshiftedJerks, "unshifted_jerks"}};
+constexpr EnumName<MpccMinimizer> kMinimizerNames[] = {{MpccMinimizer::kEva, "eva"},
+                                                       {MpccMinimizer::kCeres, "ceres"}};
 }  // namespace
 
 MpccProgressTerm ParseMpccProgressTerm(const std::string& name) {
@@ -45,6 +47,12 @@ MpccWarmStart ParseMpccWarmStart(const std::string& name) {
 }
 std::string MpccWarmStartName(MpccWarmStart warm_start) {
   return NameOf(kWarmStartNames, warm_start);
+}
+MpccMinimizer ParseMpccMinimizer(const std::string& name) {
+  return ParseEnum(kMinimizerNames, name, "minimizer");
+}
+std::string MpccMinimizerName(MpccMinimizer minimizer) {
+  return NameOf(kMinimizerNames, minimizer);
 }
 
 bool HighLevelMpccOptions::IsValid(std::string* error) const {
@@ -62,6 +70,8 @@ bool HighLevelMpccOptions::IsValid(std::string* error) const {
   else if (!positive(max_speed_mps) || !positive(max_acceleration_mps2) ||
            !positive(max_jerk_mps3) || !(max_progress_rate > 0.0))
     e = "limits must be positive";
+  else if (minimizer == MpccMinimizer::kCeres && max_evaluations != 0)
+    e = "minimizer ceres has no evaluation limit: max_evaluations must be 0";
   else if (progress_term == MpccProgressTerm::kTargetRate && !std::isfinite(max_progress_rate))
     e = "max_progress_rate is the progress target and must be finite";
   else if (!std::isfinite(easa_alpha) || !std::isfinite(speed_threshold_mps) ||
@@ -214,8 +224,8 @@ LocalPlanSummary HighLevelMpcc::Solve(const MpccState& given) {
     cold.cold_restart = true;
     cold.iterations += summary.iterations;
     cold.evaluations += summary.evaluations;
-    const bool take_cold = blocked ? MinKnotDistance() > warm_clearance
-                                   : cold.final_cost < summary.final_cost;
+    const bool take_cold =
+        blocked ? MinKnotDistance() > warm_clearance : cold.final_cost < summary.final_cost;
     if (take_cold) {
       summary = cold;
     } else {
@@ -316,7 +326,9 @@ LocalPlanSummary HighLevelMpcc::Minimize(const MpccState& initial) {
   solver.max_evaluations = options_.max_evaluations;
   solver.max_time_s = options_.max_time_s;
   solver.function_tolerance = options_.function_tolerance;
-  const internal::LbfgsSummary result = internal::MinimizeLbfgs(scaled, solver, z.data());
+  const internal::LbfgsSummary result = options_.minimizer == MpccMinimizer::kEva
+                                            ? internal::MinimizeLbfgs(scaled, solver, z.data())
+                                            : internal::MinimizeWithCeres(scaled, solver, z.data());
   scaled.SetControlPoints(z.data());
 
   bool finite = true;

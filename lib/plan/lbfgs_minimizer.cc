@@ -1,5 +1,8 @@
 #include "plan/lbfgs_minimizer.h"
 
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -261,6 +264,69 @@ LbfgsSummary MinimizeLbfgs(const ceres::FirstOrderFunction& f, const LbfgsOption
   }
   x_out = x;
   summary.final_cost = cost;
+  return summary;
+}
+
+namespace {
+
+// Ceres' GradientProblem owns its function: this one forwards, and counts
+// the evaluations (Ceres' summary does not).
+class ForwardedFunction : public ceres::FirstOrderFunction {
+ public:
+  ForwardedFunction(const ceres::FirstOrderFunction& f, int* evaluations)
+      : f_(f), evaluations_(evaluations) {}
+  bool Evaluate(const double* x, double* cost, double* gradient) const override {
+    ++*evaluations_;
+    return f_.Evaluate(x, cost, gradient);
+  }
+  int NumParameters() const override { return f_.NumParameters(); }
+
+ private:
+  const ceres::FirstOrderFunction& f_;
+  int* evaluations_;
+};
+
+}  // namespace
+
+LbfgsSummary MinimizeWithCeres(const ceres::FirstOrderFunction& f, const LbfgsOptions& o,
+                               double* x) {
+  ceres::GradientProblemSolver::Options solver;
+  solver.line_search_direction_type = ceres::LBFGS;
+  solver.line_search_type = ceres::WOLFE;
+  solver.line_search_interpolation_type = ceres::CUBIC;
+  solver.max_lbfgs_rank = o.rank;
+  solver.use_approximate_eigenvalue_bfgs_scaling = true;  // H0 = s^T y / y^T y.
+  solver.max_num_iterations = o.max_iterations;
+  solver.max_solver_time_in_seconds = o.max_time_s;
+  solver.function_tolerance = o.function_tolerance;
+  solver.gradient_tolerance = o.gradient_tolerance;
+  solver.parameter_tolerance = o.parameter_tolerance;
+  solver.line_search_sufficient_function_decrease = o.sufficient_decrease;
+  solver.line_search_sufficient_curvature_decrease = o.curvature;
+  solver.max_line_search_step_expansion = o.max_step_expansion;
+  solver.max_num_line_search_step_size_iterations = o.max_line_search_evaluations;
+  solver.logging_type = ceres::SILENT;
+  LbfgsSummary summary;
+  ceres::GradientProblem problem(new ForwardedFunction(f, &summary.evaluations));
+  ceres::GradientProblemSolver::Summary result;
+  ceres::Solve(solver, problem, x, &result);
+  summary.message = result.message;
+  summary.iterations = std::max(static_cast<int>(result.iterations.size()) - 1, 0);
+  summary.initial_cost = result.initial_cost;
+  summary.final_cost = result.final_cost;
+  switch (result.termination_type) {
+    case ceres::CONVERGENCE:
+      summary.termination = LbfgsTermination::kConverged;
+      break;
+    case ceres::NO_CONVERGENCE:
+      summary.termination = LbfgsTermination::kNoConvergence;
+      break;
+    default:  // FAILURE, USER_FAILURE: at the start, or no acceptable step.
+      summary.termination = result.iterations.empty() || !std::isfinite(result.initial_cost)
+                                ? LbfgsTermination::kFailure
+                                : LbfgsTermination::kLineSearchFailed;
+      break;
+  }
   return summary;
 }
 

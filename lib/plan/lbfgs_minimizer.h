@@ -95,6 +95,16 @@ struct LbfgsSummary {
 LbfgsSummary MinimizeLbfgs(const ceres::FirstOrderFunction& f, const LbfgsOptions& options,
                            double* x);
 
+// The same minimization by Ceres' GradientProblemSolver (LBFGS with the
+// approximate eigenvalue scaling, a Wolfe line search with cubic
+// interpolation, the rank, constants and tolerances of `options`): the
+// oracle MinimizeLbfgs follows. options.max_evaluations must be 0 (Ceres
+// has no such limit). Its termination maps to eva's: convergence,
+// no convergence (iterations or time), a failed line search (kLineSearchFailed)
+// or a failure at the start (kFailure).
+LbfgsSummary MinimizeWithCeres(const ceres::FirstOrderFunction& f, const LbfgsOptions& options,
+                               double* x);
+
 template <class S, class Y>
 bool LbfgsMemory::Add(const Eigen::MatrixBase<S>& s, const Eigen::MatrixBase<Y>& y) {
   const int column = Column(count_);  // The free one.

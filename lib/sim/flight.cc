@@ -7,12 +7,12 @@
 
 #include "eva/common/enum_names.h"
 #include "eva/common/error.h"
-#include "eva/eval/statistics.h"
-#include "eva/eval/trajectory_metrics.h"
+#include "eva/common/statistics.h"
 #include "eva/map/esdf_interpolator.h"
 #include "eva/path/astar.h"
 #include "eva/sim/ideal_vehicle.h"
 #include "eva/sim/planner_registry.h"
+#include "eva/sim/trajectory_metrics.h"
 
 namespace eva {
 
@@ -359,13 +359,7 @@ void FlightSimulation::SolvePlan(const MpccState& initial) {
 
 void FlightSimulation::Record() {
   const VehicleState& s = vehicle_->state();
-  TrajectorySample sample;
-  sample.t_s = s.t_s;
-  sample.position_m = s.position_m;
-  sample.velocity_mps = s.velocity_mps;
-  sample.acceleration_mps2 = s.acceleration_mps2;
-  sample.orientation = s.orientation;
-  log_.flown.samples.push_back(sample);
+  log_.flown.samples.push_back(s);
   const Eigen::Vector3d planned = SamplePlan(plan_, dt_, Now() - plan_t_).position_m;
   log_.planned_positions.push_back(planned);
   const double error = (planned - s.position_m).norm();

@@ -5,10 +5,10 @@
 #include <map>
 #include <optional>
 
-#include "common/yaml_fields.h"
 #include "eva/common/error.h"
+#include "eva/common/yaml_fields.h"
+#include "eva/sim/flight_config_yaml.h"
 #include "eva/sim/planner_registry.h"
-#include "sim/flight_config_yaml.h"
 
 namespace eva {
 namespace {
@@ -101,6 +101,7 @@ const std::map<std::string, std::map<std::string, Option>>& Options() {
         {"warm_start", EVA_NAMED(mpcc.warm_start, ParseMpccWarmStart, MpccWarmStartName)},
         {"reset_theta_jerk", EVA_NUMBER(mpcc.reset_theta_jerk)},
         {"max_iterations", EVA_INTEGER(mpcc.max_iterations)},
+        {"minimizer", EVA_NAMED(mpcc.minimizer, ParseMpccMinimizer, MpccMinimizerName)},
         {"max_evaluations", EVA_INTEGER(mpcc.max_evaluations)},
         {"max_time_s", EVA_NUMBER(mpcc.max_time_s)},
         {"function_tolerance", EVA_NUMBER(mpcc.function_tolerance)},

@@ -2,9 +2,11 @@
 // 40 x 5 m forests (seed 1; reference from eva's A* + Low-level MPC; ideal
 // vehicle: every 0.05 s the vehicle reaches the plan's first knot and the
 // MPCC is solved again, warm-started), with and without EASA, one thread.
-// On every problem of the flight, three solvers, each warm-started from its
+// On every problem of the flight, four solvers, each warm-started from its
 // own previous solution:
 //   eva    the library's solver at its defaults;
+//   Ceres  the same problem minimized by ceres::GradientProblemSolver
+//          (mpcc.minimizer: ceres), the oracle eva's minimizer follows;
 //   NLopt  the paper's own formulation (condensed jerk inputs, dense eq. (A),
 //          NLopt LD_LBFGS; tests/condensed_mpcc_reference.h) at the paper's
 //          tolerance (ftol_rel 1e-4, the same as eva's default);
@@ -20,10 +22,7 @@
 #include <vector>
 
 #include "condensed_mpcc_reference.h"
-#include "eva/map/esdf.h"
-#include "eva/map/map_generators.h"
-#include "eva/plan/high_level_mpcc.h"
-#include "eva/plan/reference_planner.h"
+#include "mpcc_bench_problems.h"
 
 namespace {
 
@@ -74,49 +73,45 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: mpcc_bench [TIGHT_TOLERANCE > 0]\n");
     return 2;
   }
-  std::printf(
-      "%-8s %-5s %6s | %-38s | %-38s | %-38s | %s | %s | %s\n", "density", "EASA", "solves",
-      "eva: median / p99 / max ms, cost, evals", "NLopt: median / p99 / max ms, cost, evals",
-      "NLopt tight: median / p99 / max, cost, evals", "NLopt/eva", "NLopt tight/eva", "flight s");
-  for (double density : {0.04, 0.16, 0.28, 0.40}) {
-    eva::MapGeneratorOptions g;
-    g.density_per_m2 = density;
-    const eva::GeneratedMap map = eva::GenerateMap(eva::MapKind::kForest, g, "forest.pcd");
-    const eva::Esdf esdf = eva::Esdf::Compute(eva::GeneratedMapGrid(map));
-    const eva::ReferencePlan plan =
-        eva::PlanReference(esdf, map.scenario.start_m, map.scenario.goal_m, {});
-    if (!plan.ok()) {
-      std::printf("%-8.2f no reference: %s\n", density, plan.astar.message.c_str());
-      continue;
-    }
-    const eva::EsdfInterpolator field(esdf);
-    for (bool use_easa : {true, false}) {
-      eva::HighLevelMpccOptions o;
-      o.use_easa = use_easa;
-      eva::HighLevelMpcc mpcc(field, plan.reference, o);
-      eva::HighLevelMpccOptions tight_options = o;
-      tight_options.function_tolerance = tight_tolerance;
-      PaperSolver paper(field, plan.reference, o),
-          paper_tight(field, plan.reference, tight_options);
-      eva::MpccState s;
-      s.position_m = map.scenario.start_m;
-      Times ours;
-      int steps = 0;
-      for (; steps < 1200 && (s.position_m - map.scenario.goal_m).norm() > 0.3; ++steps) {
-        const eva::LocalPlanSummary summary = mpcc.Solve(s);
-        ours.Add(summary.solve_ms, summary.final_cost, summary.evaluations);
-        paper.Solve(s);
-        paper_tight.Solve(s);
-        s = mpcc.StateAtKnot(1);
-      }
-      std::printf("%-8.2f %-5s %6zu", density, use_easa ? "on" : "off", ours.ms.size());
-      ours.Print();
-      paper.times.Print();
-      paper_tight.times.Print();
-      const double ours_median = ours.Median();
-      std::printf(" | %9.2f | %15.2f | %6.2f\n", paper.times.Median() / ours_median,
-                  paper_tight.times.Median() / ours_median, steps * o.dt_s);
-    }
-  }
+  std::printf("%-8s %-5s %6s | %-38s | %-38s | %-38s | %-38s | %s | %s | %s | %s\n", "density",
+              "EASA", "solves", "eva: median / p99 / max ms, cost, evals",
+              "Ceres: median / p99 / max ms, cost, evals",
+              "NLopt: median / p99 / max ms, cost, evals",
+              "NLopt tight: median / p99 / max, cost, evals", "Ceres/eva", "NLopt/eva",
+              "NLopt tight/eva", "flight s");
+  eva::test::ForEachMpccBenchRow(
+      [&](const eva::test::MpccBenchRow& row) {
+        const eva::HighLevelMpccOptions& o = row.options;
+        eva::HighLevelMpcc mpcc(*row.field, *row.reference, o);
+        eva::HighLevelMpccOptions ceres_options = o;
+        ceres_options.minimizer = eva::MpccMinimizer::kCeres;
+        eva::HighLevelMpcc ceres(*row.field, *row.reference, ceres_options);
+        eva::HighLevelMpccOptions tight_options = o;
+        tight_options.function_tolerance = tight_tolerance;
+        PaperSolver paper(*row.field, *row.reference, o),
+            paper_tight(*row.field, *row.reference, tight_options);
+        Times ours, oracle;
+        const int steps = eva::test::FlyMpccBenchRow(row, &mpcc, [&](const eva::MpccState& s) {
+          const eva::LocalPlanSummary summary = mpcc.Solve(s);
+          ours.Add(summary.solve_ms, summary.final_cost, summary.evaluations);
+          const eva::LocalPlanSummary c = ceres.Solve(s);
+          oracle.Add(c.solve_ms, c.final_cost, c.evaluations);
+          paper.Solve(s);
+          paper_tight.Solve(s);
+        });
+        std::printf("%-8.2f %-5s %6zu", row.density_per_m2, o.use_easa ? "on" : "off",
+                    ours.ms.size());
+        ours.Print();
+        oracle.Print();
+        paper.times.Print();
+        paper_tight.times.Print();
+        const double ours_median = ours.Median();
+        std::printf(" | %9.2f | %9.2f | %15.2f | %6.2f\n", oracle.Median() / ours_median,
+                    paper.times.Median() / ours_median, paper_tight.times.Median() / ours_median,
+                    steps * o.dt_s);
+      },
+      [](double density, const std::string& message) {
+        std::printf("%-8.2f no reference: %s\n", density, message.c_str());
+      });
   return 0;
 }

@@ -31,6 +31,7 @@ foreach(target ${EVA_FUZZ_TARGETS})
     add_executable(${exe} ${EVA_FUZZ_SOURCE_${target}} replay_main.cc)
     add_test(NAME ${exe} COMMAND ${exe} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}
                                         ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})
+    set_tests_properties(${exe} PROPERTIES LABELS unit)
   endif()
   target_compile_definitions(${exe} PRIVATE ${EVA_FUZZ_DEFINES_${target}})
   target_compile_options(${exe} PRIVATE ${EVA_WARNINGS})

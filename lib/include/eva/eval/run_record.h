@@ -2,8 +2,10 @@
 //   run_index, scenario, variant, seed, then the summary fields of eva fly
 //   (outcome, flight_time_s, path_length_m, ..., sim_wall_s), then
 //   lower_bound_s (flight_time_bound.h; 0 when none could be computed).
-// The same row format is written per run (for resuming) and read back by
-// eva merge and eva bench.
+// The same format is written per run (a header and one row, for resuming) and
+// read back by eva ablate, eva merge and eva bench. Columns are read by name
+// (one table of columns, lib/eval/run_record.cc, writes and reads them): a
+// file may hold them in any order, and columns of its own besides.
 #pragma once
 
 #include <string>
@@ -23,14 +25,13 @@ struct RunRecord {
 
 std::string RunCsvHeader();
 std::string RunCsvRow(const RunRecord& record);
-// Throws eva::Error naming `where` for a malformed row.
-RunRecord ParseRunCsvRow(const std::string& line, const std::string& where);
-// A whole runs.csv (header checked); rows in file order.
+// A whole runs.csv, rows in file order. Throws eva::Error naming the file,
+// the line and the column for a missing column or a malformed value.
 std::vector<RunRecord> ReadRunsCsv(const std::string& path);
 std::string RunsCsv(const std::vector<RunRecord>& records);
 
 // The numeric metrics of a row by name (for tables and regression checks):
-// flight_time_s, path_length_m, ... as in the header; "goal" and
+// a numeric column's (flight_time_s, path_length_m, ...); "goal" and
 // "collision" are 1 or 0. Throws eva::Error for an unknown name.
 double RunMetric(const RunRecord& record, const std::string& name);
 const std::vector<std::string>& RunMetricNames();

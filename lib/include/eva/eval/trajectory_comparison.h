@@ -10,7 +10,7 @@
 
 #include <vector>
 
-#include "eva/eval/statistics.h"
+#include "eva/common/statistics.h"
 #include "eva/eval/trajectory_alignment.h"
 #include "eva/eval/trajectory_association.h"
 #include "eva/log/trajectory.h"

@@ -63,6 +63,13 @@ MpccProgressTerm ParseMpccProgressTerm(const std::string& name);
 std::string MpccProgressTermName(MpccProgressTerm term);
 MpccWarmStart ParseMpccWarmStart(const std::string& name);
 std::string MpccWarmStartName(MpccWarmStart warm_start);
+// What minimizes the preconditioned problem: eva's L-BFGS
+// (lbfgs_minimizer.h), or Ceres' GradientProblemSolver with LBFGS and a
+// Wolfe line search under the same options, the oracle whose rules eva's
+// follows. "eva", "ceres".
+enum class MpccMinimizer { kEva, kCeres };
+MpccMinimizer ParseMpccMinimizer(const std::string& name);
+std::string MpccMinimizerName(MpccMinimizer minimizer);
 
 struct HighLevelMpccOptions {
   int horizon = 40;  // N.
@@ -104,9 +111,11 @@ struct HighLevelMpccOptions {
   bool absolute_distance_gates = false;
   MpccWarmStart warm_start = MpccWarmStart::kShifted;
   double reset_theta_jerk = 20.0;  // kUnshiftedJerks' cold start (the released code's).
+  MpccMinimizer minimizer = MpccMinimizer::kEva;
   int max_iterations = 200;
   // Objective evaluations, line searches included (0: no limit); the
-  // released code's NLopt maxeval is 200.
+  // released code's NLopt maxeval is 200. Ceres' solver has no such limit
+  // (kCeres needs 0).
   int max_evaluations = 0;
   double max_time_s = 0.1;
   double function_tolerance = 1e-4;  // Relative, as the original planner's ftol_rel.

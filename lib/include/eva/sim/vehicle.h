@@ -10,15 +10,14 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "eva/log/trajectory.h"
+
 namespace eva {
 
-struct VehicleState {
-  double t_s = 0.0;
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acceleration_mps2 = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // Body to world.
-};
+// The vehicle's true state is a trajectory sample (time, position,
+// velocity, acceleration, body-to-world orientation): one type, so the
+// flown trajectory is the states themselves.
+using VehicleState = TrajectorySample;
 
 struct VehicleCommand {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();

@@ -1,4 +1,4 @@
-#include "eva/eval/trajectory_metrics.h"
+#include "eva/sim/trajectory_metrics.h"
 
 #include <algorithm>
 

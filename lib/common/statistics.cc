@@ -1,4 +1,4 @@
-#include "eva/eval/statistics.h"
+#include "eva/common/statistics.h"
 
 #include <algorithm>
 #include <cmath>
