@@ -13,12 +13,8 @@
 // function_tolerance times the cost, the gradient's max norm at most
 // gradient_tolerance, or a step at most parameter_tolerance relative to x).
 //
-// Why eva has its own: a High-level MPCC solve is about 15 iterations on 160
-// variables, and in Ceres' solver the bookkeeping around the function
-// (timers, a summary per iteration, state copies, allocations per line
-// search) took 24 % of the solve in a profile of mpcc_bench; here the
-// minimizer's own share is 10 % (the two-loop recursion most of it), and it
-// allocates only at the start.
+// Why eva has its own, and how it compares with Ceres' (MinimizeWithCeres
+// below, mpcc.minimizer: ceres): docs/design.md. Allocates only at the start.
 #pragma once
 
 #include <ceres/first_order_function.h>

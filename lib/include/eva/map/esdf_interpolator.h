@@ -30,9 +30,14 @@
 // and Hessian components along those axes are zero. `in_bounds` reports
 // whether the point lies inside the grid's box. Never returns NaN.
 //
-// Cost: about 105 ns per tricubic query with Hessian along a path, 130 ns at
-// scattered points, 30 ns trilinear, on one core of the 2-core VM
-// (tests/bench/esdf_bench). Holds a reference: the Esdf must outlive it.
+// Units: positions m in the grid's world frame; distance m, gradient
+// unitless, Hessian 1/m. Ownership: holds a reference to the Esdf, which must
+// outlive it. The field may change between queries (sensing updates the
+// Esdf in place; the interpolator keeps no copy, so it always reads the
+// current values). Thread-safety: Evaluate and Distance are const and keep
+// no state, so any number of threads may query one interpolator while no
+// thread updates the Esdf. Cost (measured, docs/design.md): about 0.1 us a
+// tricubic query.
 #pragma once
 
 #include <Eigen/Core>

@@ -23,19 +23,22 @@
 //
 // Solve() warm-starts from the previous solution shifted by one step, its new
 // last interval repeating the last jerk (the receding horizon: call it every
-// dt with the state reached) or, on the first
-// call and after ResetWarmStart(), starts from the reference. The minimizer
-// is limited-memory BFGS with a Wolfe line search, as the paper's NLopt
-// LD_LBFGS (eva's own, with Ceres' rules and settings: lbfgs_minimizer.h),
-// but preconditioned: it works on z = L^T x, x the free control points and
-// L L^T a fixed banded approximation of the Hessian (mpcc_preconditioner.h),
-// where the problem is nearly isotropic (on the jerks, as the paper, or on
-// the control points it is not, and L-BFGS stops early: 1-4 % above NLopt's
-// cost at the same tolerance before this). The residual blocks give the
-// gradient in x, L^-1 maps it to z. (Levenberg-Marquardt on the control
-// points was tried: the cubic limit penalties are flat at their bounds, so
-// its Gauss-Newton steps overshoot into them and it stalls.) A solve that
-// fails keeps the best plan it found and says so; the plan never holds NaN.
+// dt with the state reached) or, on the first call and after
+// ResetWarmStart(), starts from the reference. The minimizer is
+// limited-memory BFGS with a Wolfe line search, as the paper's NLopt
+// LD_LBFGS, on z = L^T x, x the free control points and L L^T a fixed banded
+// approximation of the Hessian (mpcc_preconditioner.h); options.minimizer
+// chooses eva's L-BFGS or Ceres' GradientProblemSolver. A solve that fails
+// keeps the best plan it found and says so; the plan never holds NaN. Why
+// it is built so, with the measurements: docs/design.md.
+//
+// Units: positions m, velocities m/s, time and progress theta s (theta is
+// the reference's time), in the world frame of the field (ENU, z up).
+// Ownership: holds references to the field and the reference, which must
+// outlive it. The field may change between solves (sensing updates it in
+// place): each Solve() forgets what it remembered of it. Not thread-safe:
+// one solver serves one thread (its objective keeps scratch space); solvers
+// on the same const field may run in parallel.
 #pragma once
 
 #include <Eigen/Core>
@@ -121,17 +124,14 @@ struct HighLevelMpccOptions {
   double function_tolerance = 1e-4;  // Relative, as the original planner's ftol_rel.
   // A warm-started plan that barely moves (starting slower than this and
   // covering less than this speed times the horizon, with the reference going
-  // on farther) is solved again from a cold start and the cheaper plan kept:
-  // the shifted warm start can settle in a stall (measured: a flight stopped
-  // in open forest at cost 150 where a cold start reached 50). 0: never.
+  // on farther) is solved again from a cold start and the cheaper plan kept
+  // (docs/design.md, "The stall restart"). 0: never.
   double stall_speed_mps = 0.3;
   // A warm-started plan with a knot inside an obstacle of the field (a
   // negative distance) is solved again from a cold start, which follows the
-  // reference, and the plan that stays farther from the obstacles kept. The
-  // collision term is soft: after the reference changes to pass an obstacle
-  // on the other side, the shifted plan lies across it and tracking pulls it
-  // through (eva's correction: on the paper benchmark, docs/results, it
-  // took EVA's collisions from 4 of 100 flights to none).
+  // reference, and the plan that stays farther from the obstacles kept:
+  // eva's correction of the soft collision term (docs/design.md, "The
+  // obstacle restart").
   bool restart_when_plan_enters_obstacle = true;
 
   bool IsValid(std::string* error) const;

@@ -44,9 +44,8 @@ struct ReferencePlannerOptions {
   // that the flight follows the turns of a logged flight instead of cutting
   // them. The MPCC's progress target is twice the reference's speed
   // (max_progress_rate 2), so the flight turns at about 4 a = 3 m/s^2, half
-  // its acceleration limit (measured on EuRoC V1_02 in a room: the re-flown
-  // path 8.6 % shorter than the log's with 0.75, 16 % with 3, 31 % with
-  // none). 0: the reference speed everywhere.
+  // its acceleration limit (docs/design.md, "Routes"). 0: the reference speed
+  // everywhere.
   double route_lateral_acceleration_mps2 = 0.75;
   // Required ESDF along the reference. A* keeps 0.3 m at voxel centres; in a
   // passage just wide enough for that, no path keeps more than about 0.3 m

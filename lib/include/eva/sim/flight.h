@@ -116,11 +116,8 @@ struct FlightOptions {
   double plan_reset_error_m = 1.0;
   // eva's addition to the paper's triggers: replan the reference when a knot
   // of the local plan's first half (1 s) lies inside a known (inflated)
-  // obstacle, at most every plan_replan_interval_s. The MPCC's collision
-  // term is soft: when a replanned reference passes an obstacle on the other
-  // side than the plan, tracking pulls the plan into it (measured with range
-  // sensing and the quadrotor on 20 seeds: collisions at 0.28 and 0.40
-  // pillars/m^2 from 15 % and 25 % to 0 % and 10 %). Off: the paper's loop.
+  // obstacle, at most every plan_replan_interval_s (the MPCC's collision
+  // term is soft; docs/design.md). Off: the paper's loop.
   bool replan_when_plan_enters_obstacle = true;
   double plan_replan_interval_s = 0.2;
   int max_reference_failures = 5;
@@ -132,19 +129,12 @@ struct FlightOptions {
   double progress_period_s = 5.0;
 
   // The loop's reference: the original planner's 10 m local guide, with
-  // weighted A* (weight 2: paths within 2x the shortest, typically 0-4 %
-  // longer, found 5-30x faster on the forests), and one clearance re-solve
-  // instead of three (the reference is replanned every 2 s and the MPCC's
-  // collision term keeps the vehicle clear; with range sensing, where
-  // obstacles are half known, three re-solves often did not reach the 0.2 m
-  // either and cost 2.7x the reference time, measured on the 0.16 and 0.40
-  // forests).
+  // weighted A* (weight 2) and one clearance re-solve instead of three
+  // (docs/design.md, "The loop's reference").
   static ReferencePlannerOptions DefaultReferenceOptions();
   // Offline, the solves are bounded by their iteration limits; their wall-clock
-  // limits are raised (MPCC 5 s, Low-level MPC 10 s, A* 60 s) so that they do
-  // not cut a solve short on a loaded machine: a flight must not depend on
-  // how busy the machine was (measured: two runs of one suite differed while
-  // the other core built the project).
+  // limits are raised (MPCC 5 s, Low-level MPC 10 s, A* 60 s) so that a
+  // flight does not depend on how busy the machine was.
   static HighLevelMpccOptions DefaultMpccOptions();
   bool IsValid(std::string* error) const;
 };
