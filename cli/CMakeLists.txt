@@ -14,6 +14,7 @@ add_executable(eva_cli
   plots.cc
   compare.cc
   ablate.cc
+  ablate_slurm.cc
   bench.cc
   replan.cc
   route_file.cc

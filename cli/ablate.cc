@@ -1,6 +1,8 @@
 // eva ablate SUITE.yaml: every scenario x variant x seed of a suite, flown.
 //   eva ablate SUITE.yaml [--variants eva,no-easa] [--seeds N] [--jobs J]
 //       [--shard K/N] [--plot] --out DIR [--force]
+//   eva ablate SUITE.yaml --slurm N [--partition P] [--time T] [--dry-run] ...
+//       (a Slurm array job and a merge job: ablate_slurm.h)
 //   eva merge DIR... --out DIR [--force]
 // DIR holds suite.yaml and job.json (what was asked), runs/ (one row per
 // finished flight, written as it finishes), flights/ with --keep-flights
@@ -19,6 +21,7 @@
 #include <set>
 #include <sstream>
 
+#include "ablate_slurm.h"
 #include "commands.h"
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
@@ -93,9 +96,35 @@ struct AblateArguments {
   bool keep_flights = false;
   std::string out;
   bool force = false;
+  // --slurm N: the sweep as a Slurm array job (ablate_slurm.h).
+  bool slurm = false;
+  int slurm_tasks = 0;
+  std::string partition, time_limit;
+  bool dry_run = false;
 };
 
 void RunAblate(const AblateArguments& args) {
+  if (args.slurm) {
+    if (args.shard != "1/1") throw Error("--shard and --slurm exclude each other (--slurm shards)");
+    if (args.plot) throw Error("--plot and --slurm exclude each other (plot the merged folder)");
+    SlurmAblateRequest r;
+    r.suite = args.suite;
+    r.tasks = args.slurm_tasks;
+    r.seeds = args.seeds;
+    r.variants = args.variants;
+    r.cpus_per_task = args.jobs;
+    r.keep_flights = args.keep_flights;
+    r.partition = args.partition;
+    r.time_limit = args.time_limit;
+    r.out = args.out;
+    r.force = args.force;
+    r.dry_run = args.dry_run;
+    SubmitAblateToSlurm(r);
+    return;
+  }
+  if (args.dry_run || !args.partition.empty() || !args.time_limit.empty()) {
+    throw Error("--dry-run, --partition and --time go with --slurm N");
+  }
   const Suite suite = ReadSuite(args.suite);
   int k = 1, n = 1;
   {
@@ -263,7 +292,17 @@ void AddAblate(CLI::App* parent) {
                 "Keep each flown trajectory (DIR/flights/, t x y z speed clearance)");
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_flag("--force", args->force, "Replace eva's results in DIR");
-  cmd->callback([args]() { RunAblate(*args); });
+  cmd->add_option("--slurm", args->slurm_tasks,
+                  "Submit the sweep as a Slurm array of N tasks and a merge job (DIR/slurm/, "
+                  "DIR/shard-K/, DIR/merged/); --jobs is each task's CPUs");
+  cmd->add_option("--partition", args->partition, "With --slurm: the partition");
+  cmd->add_option("--time", args->time_limit,
+                  "With --slurm: each job's time limit (e.g. 02:00:00)");
+  cmd->add_flag("--dry-run", args->dry_run, "With --slurm: write the job scripts, submit nothing");
+  cmd->callback([args, cmd]() {
+    args->slurm = cmd->count("--slurm") > 0;
+    RunAblate(*args);
+  });
 
   auto margs = std::make_shared<MergeArguments>();
   auto* merge = parent->add_subcommand("merge", "Combine the folders of sharded eva ablate runs");

@@ -22,6 +22,8 @@ packages=(
   python3-matplotlib python3-numpy python3-yaml
   # libFuzzer and the sanitizers' runtime (scripts/fuzz.sh)
   clang libclang-rt-14-dev
+  # a one-node Slurm cluster for sweeps and the cluster test (scripts/slurm/local_cluster.sh)
+  slurm-wlm munge
 )
 
 missing=()

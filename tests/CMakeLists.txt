@@ -138,3 +138,15 @@ add_test(NAME layers.upward_call_links_with_its_layer
          COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target upward_call_sim)
 set_tests_properties(layers.upward_call_fails_to_link layers.upward_call_links_with_its_layer
                      PROPERTIES LABELS unit)
+
+# Sweeps on a real one-node Slurm cluster (scripts/slurm/local_cluster.sh;
+# needs root and Debian's slurm-wlm and munge). One process, so that one
+# cluster serves all its tests.
+add_executable(cluster_test cluster_test.cc)
+target_compile_options(cluster_test PRIVATE ${EVA_WARNINGS})
+target_compile_definitions(cluster_test PRIVATE ${EVA_TEST_DEFINITIONS})
+target_include_directories(cluster_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cluster_test PRIVATE eva GTest::gtest)
+add_dependencies(cluster_test eva_cli)
+add_test(NAME cluster_test COMMAND cluster_test)
+set_tests_properties(cluster_test PROPERTIES LABELS cluster TIMEOUT 900)

@@ -1,0 +1,270 @@
+// eva ablate --slurm on a real Slurm cluster of one node, started for this
+// test by scripts/slurm/local_cluster.sh (Debian's slurm-wlm and munge, from
+// scripts/setup.sh; needs root): the array job and its merge against a
+// single-process run of the same suite, a task cancelled mid-run and
+// resubmitted, a failing task that keeps the merge from running, and no
+// daemon left afterwards. Where the cluster cannot start, the test fails
+// with the daemons' logs. ctest label: cluster.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "cli_test_util.h"
+#include "eva/eval/run_record.h"
+#include "test_util.h"
+
+namespace eva {
+namespace {
+
+namespace fs = std::filesystem;
+using test::CommandResult;
+using test::RunCommand;
+using test::RunEva;
+using test::Slurp;
+using test::SourcePath;
+
+// 2 scenarios x 2 variants x 2 seeds.
+constexpr char kSuite[] = R"(name: cluster
+seeds: 2
+scenarios:
+  - name: small-forest
+    generator: {kind: forest, density: 0.3, size: [12, 5, 3]}
+    sensing: range
+    vehicle: quadrotor
+  - name: gap
+    generator: {kind: gap, gap_width: 1.2, block_distance: 0.8, size: [16, 6, 3]}
+    sensing: range
+    vehicle: quadrotor
+variants:
+  - {name: eva}
+  - {name: no-easa, config: {mpcc: {use_easa: false}}}
+)";
+
+constexpr char kMissingMapSuite[] = R"(name: broken
+seeds: 1
+scenarios:
+  - {name: lost, map: missing.pcd, start: [-5, 0, 1], goal: [5, 0, 1]}
+variants:
+  - {name: eva}
+  - {name: no-easa, config: {mpcc: {use_easa: false}}}
+)";
+
+std::string g_dir;        // The test's folder.
+std::string g_slurm_env;  // "SLURM_CONF=... " for the clients.
+
+std::string ClusterScript(const std::string& verb) {
+  return "EVA_SLURM_STATE='" + g_dir +
+         "/state' EVA_SLURM_PORT=" + std::to_string(20000 + getpid() % 20000) + " '" +
+         SourcePath("scripts/slurm/local_cluster.sh") + "' " + verb;
+}
+
+// A Slurm client command in the test's folder.
+CommandResult Slurm(const std::string& command) { return RunCommand(g_dir, g_slurm_env + command); }
+
+class LocalCluster : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    g_dir = test::ScratchDir("cluster");
+    const CommandResult r = RunCommand(g_dir, ClusterScript("start"));
+    ASSERT_EQ(r.exit_code, 0) << "the local Slurm cluster did not start:\n" << r.err;
+    g_slurm_env = "SLURM_CONF='" + g_dir + "/state/slurm.conf' ";
+    std::ofstream(g_dir + "/suite.yaml") << kSuite;
+    std::ofstream(g_dir + "/broken.yaml") << kMissingMapSuite;
+  }
+  void TearDown() override {
+    // The daemons' PIDs, then stop: none of them may be left.
+    std::vector<int> pids;
+    for (const char* d : {"munged", "slurmctld", "slurmd"}) {
+      std::ifstream in(g_dir + "/state/" + d + ".pid");
+      int pid = 0;
+      if (in >> pid) pids.push_back(pid);
+    }
+    const CommandResult r = RunCommand(g_dir, ClusterScript("stop"));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(pids.size(), 3u);
+    for (int pid : pids) EXPECT_NE(kill(pid, 0), 0) << "daemon " << pid << " still runs";
+    EXPECT_NE(RunCommand(g_dir, ClusterScript("status")).exit_code, 0);
+  }
+};
+
+// Waits until none of `jobs` (array or plain job ids) is queued or running.
+void WaitForJobs(const std::vector<std::string>& jobs, double timeout_s = 300) {
+  const auto start = std::chrono::steady_clock::now();
+  while (true) {
+    const CommandResult q = Slurm("squeue -h -o %F");
+    ASSERT_EQ(q.exit_code, 0) << q.err;
+    bool pending = false;
+    std::istringstream lines(q.out);
+    for (std::string id; lines >> id;) {
+      for (const std::string& j : jobs) pending = pending || id == j;
+    }
+    if (!pending) return;
+    const double waited =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_LT(waited, timeout_s) << "jobs still queued:\n" << Slurm("squeue").out;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+}
+
+// The array and merge job ids that eva ablate --slurm printed.
+std::pair<std::string, std::string> JobIds(const std::string& out) {
+  std::smatch m;
+  EXPECT_TRUE(std::regex_search(out, m, std::regex("array job (\\d+)[^]*merge job (\\d+)"))) << out;
+  return {m[1], m[2]};
+}
+
+// runs.csv without the timing columns (measurements, different every run).
+std::string Deterministic(const std::string& path) {
+  std::ostringstream out;
+  for (RunRecord r : ReadRunsCsv(path)) {
+    r.summary.mpcc_solve_ms_median = r.summary.mpcc_solve_ms_p99 = r.summary.mpcc_solve_ms_max = 0;
+    r.summary.sim_wall_s = 0;
+    out << RunCsvRow(r) << "\n";
+  }
+  return out.str();
+}
+
+// The single-process run of the suite, once.
+const std::string& Reference() {
+  static const std::string runs = [] {
+    const CommandResult r = RunEva(g_dir, "ablate suite.yaml --jobs 2 --out reference");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return Deterministic(g_dir + "/reference/runs.csv");
+  }();
+  return runs;
+}
+
+// One field of `scontrol -o show job ID` (first line).
+std::string JobField(const std::string& id, const std::string& field) {
+  const std::string out = Slurm("scontrol -o show job " + id).out;
+  std::smatch m;
+  return std::regex_search(out, m, std::regex(" " + field + "=(\\S+)")) ? m[1].str() : "";
+}
+
+TEST(ClusterTest, TheArrayAndItsMergeEqualOneProcess) {
+  ASSERT_FALSE(g_slurm_env.empty());
+  const CommandResult submitted =
+      Slurm("'" + std::string(EVA_BINARY) + "' ablate suite.yaml --slurm 4 --out swept");
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
+  const auto [array, merge] = JobIds(submitted.out);
+  EXPECT_NE(submitted.out.find("watch: squeue -j " + array + "," + merge), std::string::npos);
+  WaitForJobs({array, merge});
+  EXPECT_EQ(JobField(merge, "JobState"), "COMPLETED") << Slurp(g_dir + "/swept/slurm/merge.log");
+  for (int k = 1; k <= 4; ++k) {
+    const std::string shard = g_dir + "/swept/shard-" + std::to_string(k);
+    EXPECT_EQ(ReadRunsCsv(shard + "/runs.csv").size(), 2u) << shard;
+  }
+  EXPECT_EQ(Deterministic(g_dir + "/swept/merged/runs.csv"), Reference());
+}
+
+TEST(ClusterTest, ACancelledTaskResumesWithoutFlyingItsFinishedFlightsAgain) {
+  // Two tasks of four flights each; task 1 is cancelled after its first.
+  const CommandResult submitted =
+      Slurm("'" + std::string(EVA_BINARY) + "' ablate suite.yaml --slurm 2 --out resumed");
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
+  const auto [array, merge] = JobIds(submitted.out);
+  const std::string runs = g_dir + "/resumed/shard-1/runs";
+  const auto count = [&] {
+    return fs::exists(runs) ? std::distance(fs::directory_iterator(runs), fs::directory_iterator())
+                            : 0;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  while (count() == 0) {
+    ASSERT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 120)
+        << Slurm("squeue").out;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(Slurm("scancel " + array + "_1").exit_code, 0);
+  WaitForJobs({array, merge});
+  const long done = count();
+  ASSERT_GE(done, 1);
+  ASSERT_LT(done, 4) << "task 1 finished before it was cancelled: no resume to show";
+  EXPECT_FALSE(fs::exists(g_dir + "/resumed/shard-1/runs.csv"));
+  // A cancelled task fails the dependency: the merge did not run.
+  EXPECT_EQ(JobField(merge, "JobState"), "CANCELLED");
+  EXPECT_FALSE(fs::exists(g_dir + "/resumed/merged/runs.csv"));
+  std::map<std::string, fs::file_time_type> finished;
+  for (const auto& e : fs::directory_iterator(runs)) finished[e.path()] = e.last_write_time();
+
+  // Resubmit task 1 and the merge, as the script's header says.
+  const std::string script = g_dir + "/resumed/slurm/array.sbatch";
+  const CommandResult again = Slurm("sbatch --parsable --array=1 '" + script + "'");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const std::string task = again.out.substr(0, again.out.find_first_of(";\n"));
+  const CommandResult merge_again = Slurm("sbatch --parsable --dependency=afterok:" + task + " '" +
+                                          g_dir + "/resumed/slurm/merge.sbatch'");
+  ASSERT_EQ(merge_again.exit_code, 0) << merge_again.err;
+  const std::string merge2 = merge_again.out.substr(0, merge_again.out.find_first_of(";\n"));
+  WaitForJobs({task, merge2});
+  const std::string log = Slurp(g_dir + "/resumed/slurm/task-1.log");
+  EXPECT_NE(log.find("resuming: " + std::to_string(done) + " already done"), std::string::npos)
+      << log;
+  for (const auto& [path, time] : finished) {
+    EXPECT_EQ(fs::last_write_time(path), time) << path << " was flown again";
+  }
+  EXPECT_EQ(JobField(merge2, "JobState"), "COMPLETED") << Slurp(g_dir + "/resumed/slurm/merge.log");
+  EXPECT_EQ(Deterministic(g_dir + "/resumed/merged/runs.csv"), Reference());
+}
+
+TEST(ClusterTest, AFailingTaskKeepsTheMergeFromRunningAndSlurmSaysWhy) {
+  const CommandResult submitted =
+      Slurm("'" + std::string(EVA_BINARY) + "' ablate broken.yaml --slurm 2 --out broken");
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
+  const auto [array, merge] = JobIds(submitted.out);
+  WaitForJobs({array, merge});
+  // The tasks failed with eva's exit code for bad input, and said why.
+  const std::string tasks = Slurm("scontrol -o show job " + array).out;
+  EXPECT_NE(tasks.find("JobState=FAILED"), std::string::npos) << tasks;
+  EXPECT_NE(tasks.find("ExitCode=2:0"), std::string::npos) << tasks;
+  EXPECT_NE(Slurp(g_dir + "/broken/slurm/task-1.log").find("missing.pcd: no such file"),
+            std::string::npos);
+  // The merge never ran: Slurm cancelled it for its dependency.
+  EXPECT_EQ(JobField(merge, "JobState"), "CANCELLED");
+  EXPECT_EQ(JobField(merge, "Reason"), "DependencyNeverSatisfied");
+  EXPECT_FALSE(fs::exists(g_dir + "/broken/merged"));
+  // sacct, from the job completion log, says the same.
+  const CommandResult sacct = Slurm("sacct -c -n -P -o JobID,JobName,State,ExitCode 2>/dev/null");
+  EXPECT_NE(sacct.out.find(merge + "|eva-merge|CANCELLED"), std::string::npos) << sacct.out;
+  const std::string first_task = JobField(array, "JobId");
+  EXPECT_NE(sacct.out.find(first_task + "|eva-ablate|FAILED|2:0"), std::string::npos) << sacct.out;
+}
+
+TEST(ClusterTest, BadRequestsExitTwo) {
+  CommandResult r = Slurm("'" + std::string(EVA_BINARY) + "' ablate suite.yaml --slurm 0 --out x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--slurm must be at least 1"), std::string::npos) << r.err;
+  r = Slurm("'" + std::string(EVA_BINARY) +
+            "' ablate suite.yaml --slurm 2 --partition nowhere --out x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("invalid partition specified: nowhere"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(g_dir + "/x"));
+  r = RunCommand(g_dir, "env PATH=/nonexistent '" + std::string(EVA_BINARY) +
+                            "' ablate suite.yaml --slurm 2 --out x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("sbatch is not installed"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(g_dir + "/x"));
+  // --dry-run writes the scripts, submits nothing, and says how to.
+  r = RunCommand(g_dir, "env PATH=/nonexistent '" + std::string(EVA_BINARY) +
+                            "' ablate suite.yaml --slurm 3 --dry-run --out dry");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(g_dir + "/dry/slurm/array.sbatch"));
+  EXPECT_NE(Slurp(g_dir + "/dry/slurm/array.sbatch").find("#SBATCH --array=1-3"),
+            std::string::npos);
+  EXPECT_NE(r.out.find("sbatch --dependency=afterok:$jid"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace eva
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ::testing::AddGlobalTestEnvironment(new eva::LocalCluster);
+  return RUN_ALL_TESTS();
+}
