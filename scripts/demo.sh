@@ -64,6 +64,9 @@ echo "## Replanning a real flight along its route ($EUROC, in an 8 x 10 x 3.2 m 
 "$EVA" map gen room --size 8 10 3.2 --out "$OUT/room.pcd" --force
 "$EVA" replan --map "$OUT/room.yaml" --log "$EUROC" --every 100 --plot \
   --out "$OUT/replan_euroc" --force
+echo
+echo "## From Python: the logged flight replanned along its route (scripts/examples/replan_log.py)"
+PYTHONPATH="${EVA_BUILD_DIR:-build}/python" /usr/bin/python3 scripts/examples/replan_log.py --out "$OUT/python"
 
 echo "eva demo: the EASA ablation (forest and gap suites, $JOBS jobs)" >&2
 for suite in forest gap; do
@@ -73,4 +76,4 @@ for suite in forest gap; do
     --out "$OUT/ablation_$suite" --force
 done
 echo "eva demo: results in $OUT (maps.jsonl, slice_*.png, reference_*/, fly/, replan/, replan_euroc/," \
-     "ablation_forest/ and ablation_gap/ with runs.csv, table.md, results.db and plots/)" >&2
+     "python/, ablation_forest/ and ablation_gap/ with runs.csv, table.md, results.db and plots/)" >&2

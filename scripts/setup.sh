@@ -24,6 +24,8 @@ packages=(
   clang libclang-rt-14-dev
   # a one-node Slurm cluster for sweeps and the cluster test (scripts/slurm/local_cluster.sh)
   slurm-wlm munge
+  # the Python module (python/)
+  pybind11-dev python3-dev
 )
 
 missing=()

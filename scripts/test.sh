@@ -8,6 +8,7 @@
 #                                edit-compile-test loop, about 3 minutes here
 #   scripts/test.sh --sanitize   the same suite built with AddressSanitizer and
 #                                UndefinedBehaviorSanitizer in ./build-sanitize
+#                                (without the Python module and the cluster test)
 # The time budget (EVA_TEST_BUDGET_MIN, default 35 minutes) bounds the whole
 # run: the sanitizer suite starts only when at least 20 minutes of it are
 # left, and is stopped (and reported as not run to the end, without failing)
@@ -30,14 +31,18 @@ if [ "$mode" = "--sanitize" ]; then
   # yaml-cpp) keep allocations for the process lifetime.
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+  # Without the Python module (an instrumented module cannot load into
+  # Debian's uninstrumented interpreter).
   bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEVA_SANITIZE=address,undefined \
-    -DEVA_BUILD_BENCHMARKS=OFF
+    -DEVA_BUILD_BENCHMARKS=OFF -DEVA_BUILD_PYTHON=OFF
 else
   bash scripts/build.sh
 fi
 BUILD_DIR=${EVA_BUILD_DIR:-build}
 tiers=()
 [ "$mode" = "--quick" ] && tiers=(-L 'unit|integration')
+# The cluster test starts Slurm's daemons: once, in the normal suite.
+[ "$mode" = "--sanitize" ] && tiers=(-LE cluster)
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$(nproc)" "${tiers[@]}"
 [ "$mode" = "all" ] || exit 0
 

@@ -273,7 +273,9 @@ Trajectory ReadBagTrajectory(
   if (ParseTfTopic(requested, &parent, &child)) {
     summary->topic = requested;
     summary->message_type = "tf2_msgs/TFMessage";
-    return ComposeTfChain(path, read_tf(), parent, child);
+    Trajectory chain = ComposeTfChain(path, read_tf(), parent, child);
+    summary->rows = static_cast<int64_t>(chain.size());  // The chain's poses.
+    return chain;
   }
   const std::string chosen = ChooseTrajectoryTopic(path, topics, requested);
   summary->topic = chosen;

@@ -67,7 +67,7 @@ struct TrajectoryReadSummary {
   std::string message_type;      // Its type.
   std::string velocity_topic;    // ROS1 bags: the TwistStamped topic used, if any.
   std::string frame;             // ULog: enu or ned.
-  int64_t rows = 0;              // Rows or messages accepted.
+  int64_t rows = 0;              // Rows or messages accepted (TF: the chain's poses).
   int64_t bad_rows = 0;          // Skipped with skip_bad_rows.
   int64_t duplicate_stamps = 0;  // Rows dropped for repeating a stamp.
   int64_t unset_samples = 0;     // ULog: samples with a NaN position (PX4's "not set"), dropped.

@@ -1,0 +1,218 @@
+"""The Python module against the eva command line on the same inputs.
+
+Run by ctest (label python) with PYTHONPATH=build/python, EVA_BINARY (the
+eva executable) and EVA_SOURCE_DIR set.
+"""
+import csv
+import json
+import os
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+
+import eva
+
+SOURCE = os.environ.get("EVA_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+EVA = os.environ.get("EVA_BINARY", os.path.join(SOURCE, "build", "cli", "eva"))
+
+
+def data(*parts):
+    return os.path.join(SOURCE, *parts)
+
+
+def run_eva(*args, cwd=None):
+    result = subprocess.run([EVA, *args], cwd=cwd, capture_output=True, text=True)
+    if result.returncode != 0:
+        raise AssertionError(f"eva {' '.join(args)}: exit {result.returncode}\n{result.stderr}")
+    return result.stdout
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array([[float(v) for v in row] for row in rows[1:]])
+
+
+class MapTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_query_matches_eva_map_query(self):
+        path = data("maps", "kr_forest_70.pcd")
+        m = eva.load_map(path)
+        rng = np.random.default_rng(7)
+        spec = m.spec
+        hi = spec["origin"] + spec["resolution"] * np.array(spec["dims"])
+        points = rng.uniform(spec["origin"], hi, (200, 3))
+        points_csv = os.path.join(self.tmp.name, "points.csv")
+        np.savetxt(points_csv, points, delimiter=",", header="x,y,z", comments="", fmt="%.17g")
+        for interp in ("tricubic", "trilinear"):
+            out = run_eva("map", "query", path, "--points", points_csv, "--hessian",
+                          "--interp", interp)
+            rows = np.array([[float(v) for v in line.split(",")]
+                             for line in out.strip().splitlines()[1:]])
+            distance, gradient, hessian = m.query(points, hessian=True, interp=interp)
+            # The CLI prints 9 significant digits; the field is float32.
+            np.testing.assert_allclose(distance, rows[:, 3], rtol=1e-6, atol=1e-7)
+            np.testing.assert_allclose(gradient, rows[:, 4:7], rtol=1e-6, atol=1e-7)
+            upper = hessian[:, [0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]]
+            np.testing.assert_allclose(upper, rows[:, 7:13], rtol=1e-6, atol=1e-6)
+            np.testing.assert_allclose(hessian, np.transpose(hessian, (0, 2, 1)), atol=1e-9)
+
+    def test_views_are_the_field_without_a_copy(self):
+        world, scenario = eva.generate_world("forest", seed=3, density=0.16)
+        esdf, occupancy = world.esdf, world.occupancy
+        self.assertEqual(esdf.shape, tuple(world.spec["dims"]))
+        self.assertEqual(esdf.dtype, np.float32)
+        self.assertFalse(esdf.flags.writeable)
+        self.assertFalse(esdf.flags.owndata)  # A view of the library's field.
+        with self.assertRaises(ValueError):
+            esdf[0, 0, 0] = 1.0
+        # At a voxel centre the tricubic field is the voxel's value.
+        i, j, k = 123, 17, 9
+        centre = world.spec["origin"] + (np.array([i, j, k]) + 0.5) * world.spec["resolution"]
+        d, _ = world.query(centre[None, :])
+        self.assertAlmostEqual(d[0], float(esdf[i, j, k]), places=5)
+        # Occupied voxels are those of negative distance.
+        self.assertTrue(np.array_equal(occupancy == 1, esdf < 0))
+        self.assertEqual(scenario["start"].tolist(), [-19.0, 0.0, 1.0])
+
+    def test_bad_input_raises(self):
+        world, _ = eva.generate_world("gap")
+        with self.assertRaisesRegex(eva.Error, r"\(N, 3\) array, got shape \(4, 2\)"):
+            world.query(np.zeros((4, 2)))
+        with self.assertRaisesRegex(eva.Error, "must hold numbers"):
+            world.query(np.array([["a", "b", "c"]]))
+        with self.assertRaisesRegex(eva.Error, "row 1 is not finite"):
+            world.query(np.array([[0, 0, 1], [np.nan, 0, 1]]))
+        with self.assertRaisesRegex(eva.Error, "unknown interpolation"):
+            world.query(np.zeros((1, 3)), interp="cubic")
+        with self.assertRaisesRegex(eva.Error, "no_such_map.pcd"):
+            eva.load_map("no_such_map.pcd")
+        with self.assertRaisesRegex(eva.Error, "memory"):
+            eva.load_map(data("maps", "kr_forest_70.pcd"), resolution=0.01, max_memory_gb=0.01)
+        self.assertTrue(issubclass(eva.Error, ValueError))
+
+
+class FlyTest(unittest.TestCase):
+    def test_fly_equals_eva_fly(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            run_eva("map", "gen", "forest", "--density", "0.16", "--seed", "2", "--out",
+                    os.path.join(tmp, "forest.pcd"))
+            scenario = os.path.join(tmp, "forest.yaml")
+            out = os.path.join(tmp, "flight")
+            subprocess.run([EVA, "fly", scenario, "--vehicle", "quadrotor", "--sensing", "range",
+                            "--no-easa", "--out", out, "--quiet"], capture_output=True)
+            flight = eva.fly(scenario, vehicle={"kind": "quadrotor"}, sensing={"mode": "range"},
+                             mpcc={"use_easa": False})
+            with open(os.path.join(out, "summary.json")) as f:
+                summary = json.load(f)
+            for key, value in flight.summary.items():
+                if key in ("sim_wall_s", "message") or key not in summary:
+                    continue
+                self.assertEqual(value, summary[key], key)
+            header, rows = read_csv(os.path.join(out, "flight.csv"))
+            t = flight.trajectory
+            self.assertEqual(len(t), len(rows))
+            columns = {name: i for i, name in enumerate(header)}
+            np.testing.assert_allclose(t["t"], rows[:, columns["t"]], atol=1e-9)
+            for field, names in (("p", "xyz"), ("v", ("vx", "vy", "vz")), ("q", ("qx", "qy", "qz", "qw"))):
+                cols = [columns[n] for n in names]
+                # flight.csv's precision: 6 significant digits or more.
+                np.testing.assert_allclose(t[field], rows[:, cols], rtol=2e-6, atol=2e-6)
+            self.assertEqual(len(flight.plans), summary["mpcc_solves"])
+            self.assertGreater(len(flight.references), 0)
+
+    def test_unknown_option_lists_the_known_ones(self):
+        world, scenario = eva.generate_world("gap")
+        with self.assertRaisesRegex(eva.Error, "mpcc.use_eas.*unknown option"):
+            eva.fly(world, start=scenario["start"], goal=scenario["goal"], mpcc={"use_eas": False})
+        with self.assertRaisesRegex(eva.Error, "start must be finite"):
+            eva.fly(world, start=[np.nan, 0, 1], goal=scenario["goal"])
+        with self.assertRaisesRegex(eva.Error, "give a scenario file"):
+            eva.fly(world)
+
+    def test_plan_reference_reaches_the_goal(self):
+        world, scenario = eva.generate_world("forest", density=0.16)
+        reference = eva.plan_reference(world, scenario["start"], scenario["goal"])
+        np.testing.assert_allclose(reference["guide"][0], scenario["start"], atol=0.1)
+        np.testing.assert_allclose(reference["knots"][-1], scenario["goal"], atol=0.3)
+        d, _ = world.query(reference["knots"])
+        self.assertGreater(d.min(), 0.1)
+
+
+class LogTest(unittest.TestCase):
+    LOGS = [
+        ("datasets/logs/euroc_V102_groundtruth.csv", ""),
+        ("datasets/logs/rotors_waypoint_example.bag", ""),
+        ("tests/data/logs/px4_sample.ulg", ""),
+        ("tests/data/logs/evo_nav2_turtlebot.mcap", ""),
+        ("tests/data/logs/evo_tf_example.bag", "/tf:odom.base_link"),
+    ]
+
+    def test_read_log_matches_eva_log_convert(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            for path, topic in self.LOGS:
+                with self.subTest(path=path):
+                    converted = os.path.join(tmp, os.path.basename(path) + ".csv")
+                    args = ["log", "convert", data(path), converted]
+                    if topic:
+                        args += ["--topic", topic]
+                    run_eva(*args)
+                    trajectory, meta = eva.read_log(data(path), topic=topic)
+                    header, rows = read_csv(converted)
+                    columns = {name: i for i, name in enumerate(header)}
+                    self.assertEqual(len(trajectory), len(rows))
+                    np.testing.assert_allclose(trajectory["t"], rows[:, columns["t"]], atol=1e-6)
+                    np.testing.assert_allclose(trajectory["p"], rows[:, [columns[c] for c in "xyz"]],
+                                               rtol=1e-6, atol=1e-6)
+                    self.assertEqual(meta["rows"] - meta["duplicate_stamps"], len(trajectory))
+
+    def test_write_then_read_and_compare_against_eva_compare(self):
+        euroc = data("datasets/logs/euroc_V102_groundtruth.csv")
+        ref, _ = eva.read_log(euroc)
+        est = ref.copy()
+        angle = 0.3
+        rotation = np.array([[np.cos(angle), -np.sin(angle), 0], [np.sin(angle), np.cos(angle), 0],
+                             [0, 0, 1]])
+        est["p"] = est["p"] @ rotation.T + np.array([1.0, -2.0, 0.5])
+        est["p"] += np.random.default_rng(3).normal(0, 0.01, est["p"].shape)
+        with tempfile.TemporaryDirectory() as tmp:
+            est_path = os.path.join(tmp, "est.tum")
+            eva.write_log(est, est_path)
+            with self.assertRaisesRegex(eva.Error, "exists"):
+                eva.write_log(est, est_path)
+            est_back, meta = eva.read_log(est_path)
+            self.assertEqual(meta["format"], "tum")
+            result = eva.compare(ref, est_back, align="se3")
+            out = os.path.join(tmp, "cmp")
+            run_eva("compare", euroc, est_path, "--align", "se3", "--out", out)
+            with open(os.path.join(out, "compare.json")) as f:
+                expected = json.load(f)
+            self.assertEqual(result["matched"], expected["association"]["matched"])
+            for key in ("rmse", "mean", "median", "std", "min", "max"):
+                self.assertAlmostEqual(result["position_error_m"][key],
+                                       expected["position_error_m"][key], places=9, msg=key)
+            np.testing.assert_allclose(result["rotation"], expected["alignment"]["rotation"],
+                                       atol=1e-12)
+            # The per-pair errors are the statistics' sample, and the noise's size.
+            self.assertAlmostEqual(np.sqrt(np.mean(result["errors"] ** 2)),
+                                   result["position_error_m"]["rmse"], places=12)
+            self.assertLess(result["position_error_m"]["rmse"], 0.03)
+
+    def test_bad_trajectories_raise(self):
+        with self.assertRaisesRegex(eva.Error, "times must increase"):
+            eva.compare(np.array([[0, 0, 0, 0], [0, 1, 0, 0]]), np.array([[0, 0, 0, 0], [1, 1, 0, 0]]))
+        with self.assertRaisesRegex(eva.Error, "structured array or an \\(N, 4\\)"):
+            eva.compare(np.zeros((3, 3)), np.zeros((3, 3)))
+        with self.assertRaisesRegex(eva.Error, "no_such.ulg"):
+            eva.read_log("no_such.ulg")
+
+
+if __name__ == "__main__":
+    unittest.main()
