@@ -19,6 +19,7 @@
 #include "eva/map/map_loader.h"
 #include "eva/map/scenario.h"
 #include "eva/path/route.h"
+#include "eva/plan/high_level_mpcc.h"
 #include "eva/plan/reference_planner.h"
 #include "eva/sim/flight.h"
 #include "eva/sim/flight_config.h"
@@ -489,6 +490,103 @@ py::dict PlanReferencePy(const Map& map, const py::object& start, const py::obje
   return d;
 }
 
+// The knots of a reference: plan_reference's dict, or an (K, 3) array.
+ReferenceTrajectory ReferenceFrom(const py::object& reference, double dt_s) {
+  if (py::isinstance<py::dict>(reference)) {
+    const py::dict d = py::cast<py::dict>(reference);
+    if (!d.contains("knots") || !d.contains("dt_s")) {
+      throw Error("a reference dict needs 'knots' and 'dt_s' (as plan_reference returns)");
+    }
+    return ReferenceTrajectory(Points(py::cast<py::array>(d["knots"]), "reference knots"),
+                               py::cast<double>(d["dt_s"]));
+  }
+  return ReferenceTrajectory(Points(py::cast<py::array>(reference), "reference"), dt_s);
+}
+
+py::dict PlanLocalPy(const Map& map, const py::object& reference_in, const py::object& state_in,
+                     std::optional<double> theta, std::optional<double> theta_rate,
+                     double reference_dt, const py::kwargs& kwargs) {
+  std::vector<double> v;
+  try {
+    v = py::cast<std::vector<double>>(state_in);
+  } catch (const py::cast_error&) {
+    throw Error("state must be 3 or 9 numbers: p (m), then v (m/s) and a (m/s^2)");
+  }
+  if (v.size() != 3 && v.size() != 9) {
+    throw Error("state must be 3 or 9 numbers: p (m), then v (m/s) and a (m/s^2)");
+  }
+  v.resize(9, 0.0);
+  for (double x : v) {
+    if (!std::isfinite(x)) throw Error("state must be finite (a NaN or infinity was given)");
+  }
+  if (!std::isfinite(theta.value_or(0.0)) || !std::isfinite(theta_rate.value_or(0.0))) {
+    throw Error("theta and theta_rate must be finite");
+  }
+  const FlightOptions options = FlightOptionsFrom(std::nullopt, kwargs, 0.1);
+  const HighLevelMpccOptions& mpcc = options.mpcc;
+  const ReferenceTrajectory reference = ReferenceFrom(reference_in, reference_dt);
+  MpccState initial;
+  initial.position_m = {v[0], v[1], v[2]};
+  initial.velocity_mps = {v[3], v[4], v[5]};
+  initial.acceleration_mps2 = {v[6], v[7], v[8]};
+  if (!map.grid.spec().Contains(initial.position_m)) {
+    throw Error("the state's position lies outside the map");
+  }
+  // As eva plan local: the projection on the reference, and the rate the
+  // velocity moves along it there.
+  initial.theta_s = theta.value_or(reference.Project(initial.position_m));
+  initial.theta_rate = theta_rate.value_or(std::min(
+      reference.ProgressRate(initial.theta_s, initial.velocity_mps), mpcc.max_progress_rate));
+  const EsdfInterpolator field(*map.esdf, options.reference.interpolation);
+  HighLevelMpcc planner(field, reference, mpcc);
+  LocalPlanSummary s;
+  std::vector<MpccKnotSample> horizon;
+  {
+    py::gil_scoped_release release;
+    s = planner.Solve(initial);
+    horizon = planner.Horizon();
+  }
+  const py::ssize_t n = static_cast<py::ssize_t>(horizon.size());
+  py::array_t<double> t(n), theta_out(n), rate(n), eta(n), distance(n);
+  std::vector<Eigen::Vector3d> p, vel, acc, jerk;
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const MpccKnotSample& k = horizon[i];
+    t.mutable_at(i) = k.t_s;
+    theta_out.mutable_at(i) = k.theta_s;
+    rate.mutable_at(i) = k.theta_rate;
+    eta.mutable_at(i) = k.eta;
+    distance.mutable_at(i) = k.distance_m;
+    p.push_back(k.position_m);
+    vel.push_back(k.velocity_mps);
+    acc.push_back(k.acceleration_mps2);
+    jerk.push_back(k.jerk_mps3);
+  }
+  py::dict plan;
+  plan["t"] = t;
+  plan["p"] = PointsArray(p);
+  plan["v"] = PointsArray(vel);
+  plan["a"] = PointsArray(acc);
+  plan["j"] = PointsArray(jerk);
+  plan["theta"] = theta_out;
+  plan["theta_rate"] = rate;
+  plan["eta"] = eta;
+  plan["distance"] = distance;
+  py::dict summary;
+  summary["status"] = LocalPlanStatusName(s.status);
+  summary["message"] = s.message;
+  summary["iterations"] = s.iterations;
+  summary["evaluations"] = s.evaluations;
+  summary["initial_cost"] = s.initial_cost;
+  summary["final_cost"] = s.final_cost;
+  py::dict costs;
+  for (const TermCost& c : s.costs) costs[py::str(c.name)] = c.cost;
+  summary["costs"] = costs;
+  summary["solve_ms"] = s.solve_ms;
+  summary["theta_initial"] = initial.theta_s;
+  summary["theta_rate_initial"] = initial.theta_rate;
+  plan["summary"] = summary;
+  return plan;
+}
 }  // namespace
 }  // namespace eva::python
 
@@ -589,6 +687,17 @@ PYBIND11_MODULE(eva, m) {
         "plan_reference(map, start, goal) -> dict\n\n"
         "The guide path (A*) and the reference trajectory (Low-level MPC) from start to goal,\n"
         "as `eva plan reference`: guide (M, 3), knots (K, 3) every dt_s, duration_s.");
+
+  m.def("plan_local", &PlanLocalPy, py::arg("map"), py::arg("reference"), py::arg("state"),
+        py::arg("theta") = py::none(), py::arg("theta_rate") = py::none(),
+        py::arg("reference_dt") = 0.05,
+        "plan_local(map, reference, state, theta=None, theta_rate=None, reference_dt=0.05,\n"
+        "           **sections) -> dict\n\n"
+        "One High-level MPCC solve, as `eva plan local`: from state (p, or p v a: 3 or 9\n"
+        "numbers) on reference (plan_reference's dict, or (K, 3) knots every reference_dt s).\n"
+        "Without theta the progress starts at the state's projection on the reference. Keyword\n"
+        "arguments as fly's (mpcc={...}, planner={'profile': 'original'}). Returns the horizon\n"
+        "(t, p, v, a, j, theta, theta_rate, eta, distance) and its summary (status, costs...).");
 
   py::class_<Flight>(m, "Flight", "A simulated flight.")
       .def_readonly("trajectory", &Flight::trajectory,

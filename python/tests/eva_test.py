@@ -146,6 +146,57 @@ class FlyTest(unittest.TestCase):
         self.assertGreater(d.min(), 0.1)
 
 
+class PlanLocalTest(unittest.TestCase):
+    def test_plan_local_equals_eva_plan_local(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            run_eva("map", "gen", "forest", "--density", "0.28", "--seed", "4", "--out",
+                    os.path.join(tmp, "forest.pcd"))
+            scenario = os.path.join(tmp, "forest.yaml")
+            world = eva.load_map(scenario)
+            reference = eva.plan_reference(world, [-19, 0, 1], [19, 0, 1])
+            ref_csv = os.path.join(tmp, "reference.csv")
+            np.savetxt(ref_csv, reference["knots"], delimiter=",", header="x,y,z", comments="",
+                       fmt="%.17g")
+            state = [-17.0, 0.1, 1.0, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0]
+            for easa in (True, False):
+                with self.subTest(easa=easa):
+                    out = os.path.join(tmp, f"plan_{easa}")
+                    args = ["plan", "local", "--map", scenario, "--reference", ref_csv, "--state",
+                            " ".join(str(x) for x in state), "--out", out]
+                    if not easa:
+                        args.append("--no-easa")
+                    subprocess.run([EVA, *args], capture_output=True)
+                    with open(os.path.join(out, "summary.json")) as f:
+                        expected = json.load(f)
+                    plan = eva.plan_local(world, reference["knots"], state,
+                                          mpcc={"use_easa": easa})
+                    s = plan["summary"]
+                    self.assertEqual(s["status"], expected["status"])
+                    self.assertEqual(s["iterations"], expected["iterations"])
+                    self.assertAlmostEqual(s["final_cost"], expected["final_cost"], places=9)
+                    for name, cost in expected["costs"].items():
+                        self.assertAlmostEqual(s["costs"][name], cost, places=9, msg=name)
+                    header, rows = read_csv(os.path.join(out, "horizon.csv"))
+                    columns = {name: i for i, name in enumerate(header)}
+                    np.testing.assert_allclose(plan["p"], rows[:, [columns[c] for c in "xyz"]],
+                                               rtol=1e-7, atol=1e-7)
+                    np.testing.assert_allclose(plan["theta"], rows[:, columns["theta"]],
+                                               rtol=1e-7, atol=1e-7)
+            self.assertGreater(plan["p"][-1, 0], state[0] + 2.0)  # It flies forwards.
+
+    def test_bad_states_raise(self):
+        world, scenario = eva.generate_world("gap")
+        reference = eva.plan_reference(world, scenario["start"], scenario["goal"])
+        with self.assertRaisesRegex(eva.Error, "state must be finite"):
+            eva.plan_local(world, reference, [np.nan, 0, 1])
+        with self.assertRaisesRegex(eva.Error, "3 or 9 numbers"):
+            eva.plan_local(world, reference, [0, 0])
+        with self.assertRaisesRegex(eva.Error, "outside the map"):
+            eva.plan_local(world, reference, [100, 0, 1])
+        with self.assertRaisesRegex(eva.Error, "unknown option"):
+            eva.plan_local(world, reference, scenario["start"], mpcc={"horizn": 20})
+
+
 class LogTest(unittest.TestCase):
     LOGS = [
         ("datasets/logs/euroc_V102_groundtruth.csv", ""),
