@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "eva/common/error.h"
+#include "eva/eval/open_loop_replan.h"
 #include "eva/eval/trajectory_comparison.h"
 #include "eva/log/trajectory_io.h"
 #include "eva/map/esdf.h"
@@ -389,6 +390,34 @@ struct Flight {
   py::list plans, references;
 };
 
+// A flight's arrays and summary.
+Flight FlightOf(const FlightLog& log) {
+  Flight f;
+  f.trajectory = TrajectoryArray(log.flown);
+  f.summary = FlightSummaryDict(log.summary);
+  for (const FlightReference& r : log.references) {
+    std::vector<Eigen::Vector3d> knots;
+    for (double t = 0.0; t <= r.reference.duration_s() + 1e-9; t += r.reference.dt_s()) {
+      knots.push_back(r.reference.Position(t));
+    }
+    py::dict d;
+    d["t"] = r.t_s;
+    d["knots"] = PointsArray(knots);
+    f.references.append(d);
+  }
+  for (const FlightPlan& p : log.plans) {
+    std::vector<Eigen::Vector3d> knots;
+    for (const MpccKnotSample& k : p.knots) knots.push_back(k.position_m);
+    py::dict d;
+    d["t"] = p.t_s;
+    d["knots"] = PointsArray(knots);
+    d["solve_ms"] = p.summary.solve_ms;
+    d["status"] = LocalPlanStatusName(p.summary.status);
+    f.plans.append(d);
+  }
+  return f;
+}
+
 Flight FlyPy(const py::object& where, const py::object& start, const py::object& goal,
              const py::object& route, const std::optional<std::string>& config, double inflate,
              const py::kwargs& kwargs) {
@@ -444,30 +473,7 @@ Flight FlyPy(const py::object& where, const py::object& start, const py::object&
       log = eva::Fly(map->grid, mission, options);
     }
   }
-  Flight f;
-  f.trajectory = TrajectoryArray(log.flown);
-  f.summary = FlightSummaryDict(log.summary);
-  for (const FlightReference& r : log.references) {
-    std::vector<Eigen::Vector3d> knots;
-    for (double t = 0.0; t <= r.reference.duration_s() + 1e-9; t += r.reference.dt_s()) {
-      knots.push_back(r.reference.Position(t));
-    }
-    py::dict d;
-    d["t"] = r.t_s;
-    d["knots"] = PointsArray(knots);
-    f.references.append(d);
-  }
-  for (const FlightPlan& p : log.plans) {
-    std::vector<Eigen::Vector3d> knots;
-    for (const MpccKnotSample& k : p.knots) knots.push_back(k.position_m);
-    py::dict d;
-    d["t"] = p.t_s;
-    d["knots"] = PointsArray(knots);
-    d["solve_ms"] = p.summary.solve_ms;
-    d["status"] = LocalPlanStatusName(p.summary.status);
-    f.plans.append(d);
-  }
-  return f;
+  return FlightOf(log);
 }
 
 py::dict PlanReferencePy(const Map& map, const py::object& start, const py::object& goal) {
@@ -587,6 +593,65 @@ py::dict PlanLocalPy(const Map& map, const py::object& reference_in, const py::o
   plan["summary"] = summary;
   return plan;
 }
+
+py::dict ReplanPy(const std::string& map_path, const py::object& log_in, const std::string& route,
+                  int every, bool closed_loop, double inflate, const py::kwargs& kwargs) {
+  if (route != "log" && route != "goal") throw Error("route must be 'log' or 'goal'");
+  const Trajectory log = py::isinstance<py::str>(log_in)
+                             ? ReadTrajectory(py::cast<std::string>(log_in), {})
+                             : TrajectoryFromArray(py::cast<py::array>(log_in));
+  const bool along_route = route == "log";
+  FlightOptions options = FlightOptionsFrom(std::nullopt, kwargs, inflate);
+  std::optional<Route> logged_route;
+  if (along_route) logged_route.emplace(LoggedRoute(log));
+  MapLoadOptions load;
+  load.inflation_radius_m = 0.0;  // The true map, as eva replan.
+  for (const TrajectorySample& sample : log.samples)
+    load.contain_points.push_back(sample.position_m);
+  std::vector<OpenLoopSample> samples;
+  FlightLog flight;
+  {
+    py::gil_scoped_release release;
+    const LoadedMap map = LoadMap(map_path, load);
+    OpenLoopOptions open;
+    open.every = every;
+    open.planner = options;
+    open.along_route = along_route;
+    samples = ReplanOpenLoop(map.grid, log, open);
+    if (closed_loop) {
+      const FlightMission mission = logged_route
+                                        ? FlightMission::AlongRoute(*logged_route)
+                                        : FlightMission::ToGoal(log.samples.front().position_m,
+                                                                log.samples.back().position_m);
+      flight = eva::Fly(map.grid, mission, options);
+    }
+  }
+  py::list open_loop;
+  for (const OpenLoopSample& o : samples) {
+    py::dict d;
+    d["t"] = o.t_s;
+    d["log_index"] = o.log_index;
+    d["ok"] = o.ok;
+    d["message"] = o.message;
+    d["knots"] = o.compared_knots;
+    d["position_rms_m"] = o.position_rms_m;
+    d["position_max_m"] = o.position_max_m;
+    d["speed_error_mps"] = o.speed_error_mps;
+    d["planned_speed_mps"] = o.planned_mean_speed_mps;
+    d["logged_speed_mps"] = o.logged_mean_speed_mps;
+    d["planned_min_clearance_m"] = o.planned_min_clearance_m;
+    d["logged_min_clearance_m"] = o.logged_min_clearance_m;
+    d["solve_ms"] = o.solve_ms;
+    std::vector<Eigen::Vector3d> p;
+    for (const MpccKnotSample& k : o.horizon) p.push_back(k.position_m);
+    d["horizon"] = PointsArray(p);
+    open_loop.append(d);
+  }
+  py::dict result;
+  result["open_loop"] = open_loop;
+  result["closed_loop"] = closed_loop ? py::cast(FlightOf(flight)) : py::none();
+  return result;
+}
 }  // namespace
 }  // namespace eva::python
 
@@ -698,6 +763,16 @@ PYBIND11_MODULE(eva, m) {
         "Without theta the progress starts at the state's projection on the reference. Keyword\n"
         "arguments as fly's (mpcc={...}, planner={'profile': 'original'}). Returns the horizon\n"
         "(t, p, v, a, j, theta, theta_rate, eta, distance) and its summary (status, costs...).");
+
+  m.def("replan", &ReplanPy, py::arg("map"), py::arg("log"), py::arg("route") = "log",
+        py::arg("every") = 20, py::arg("closed_loop") = true, py::arg("inflate") = 0.1,
+        "replan(map, log, route='log', every=20, closed_loop=True, inflate=0.1, **sections)\n"
+        "    -> dict\n\n"
+        "What EVA would have planned on a logged flight, as `eva replan`: open_loop, one dict\n"
+        "per every-th logged sample (the plan from the logged state, its horizon and its error\n"
+        "against the log), and closed_loop, the Flight re-flown along the logged route (route=\n"
+        "'log') or to the log's end (route='goal'). map: a map file or scenario; log: a log\n"
+        "file or a trajectory array. Keyword arguments as fly's.");
 
   py::class_<Flight>(m, "Flight", "A simulated flight.")
       .def_readonly("trajectory", &Flight::trajectory,

@@ -197,6 +197,40 @@ class PlanLocalTest(unittest.TestCase):
             eva.plan_local(world, reference, scenario["start"], mpcc={"horizn": 20})
 
 
+class ReplanTest(unittest.TestCase):
+    def test_replan_equals_eva_replan(self):
+        flight_dir = data("datasets", "flights", "forest-0.16-seed1")
+        scenario = os.path.join(flight_dir, "forest.yaml")
+        log = os.path.join(flight_dir, "flight.bag")
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "replan")
+            run_eva("replan", "--map", scenario, "--log", log, "--every", "50", "--vehicle",
+                    "quadrotor", "--sensing", "range", "--out", out)
+            result = eva.replan(scenario, log, every=50, vehicle={"kind": "quadrotor"},
+                                sensing={"mode": "range"})
+            with open(os.path.join(out, "open_loop.csv")) as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual(len(rows), len(result["open_loop"]))
+            for row, instant in zip(rows, result["open_loop"]):
+                self.assertAlmostEqual(float(row["t"]), instant["t"], places=6)
+                self.assertEqual(int(row["ok"]), int(instant["ok"]))
+                # open_loop.csv prints 4 decimals.
+                for key in ("position_rms_m", "position_max_m", "speed_error_mps"):
+                    self.assertAlmostEqual(float(row[key]), instant[key], delta=6e-5, msg=key)
+            with open(os.path.join(out, "refly", "summary.json")) as f:
+                refly = json.load(f)
+            flown = result["closed_loop"]
+            for key in ("outcome", "flight_time_s", "mpcc_solves", "replans", "path_length_m"):
+                self.assertEqual(flown.summary[key], refly[key], key)
+            # eva.fly along the same route is the same flight.
+            logged, _ = eva.read_log(log)
+            again = eva.fly(scenario, route=logged, vehicle={"kind": "quadrotor"},
+                            sensing={"mode": "range"})
+            np.testing.assert_array_equal(again.trajectory["p"], flown.trajectory["p"])
+        with self.assertRaisesRegex(eva.Error, "route must be 'log' or 'goal'"):
+            eva.replan(scenario, log, route="other")
+
+
 class LogTest(unittest.TestCase):
     LOGS = [
         ("datasets/logs/euroc_V102_groundtruth.csv", ""),
