@@ -25,17 +25,14 @@
 #include "commands.h"
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
-#include "eva/eval/ompl_benchmark_db.h"
+#include "eva/eval/suite_results.h"
 #include "eva/eval/suite_runner.h"
-#include "eva/eval/suite_table.h"
 #include "plots.h"
 
 namespace eva::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-const std::vector<std::string> kOutputs = {"runs.csv", "table.md", "table.csv", "results.db"};
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -46,7 +43,7 @@ std::string Slurp(const std::string& path) {
 
 // Removes what eva writes into a results folder, and nothing else.
 void RemoveEvaResults(const std::string& dir) {
-  for (const std::string& f : kOutputs) fs::remove(dir + "/" + f);
+  for (const std::string& f : SuiteResultFiles()) fs::remove(dir + "/" + f);
   for (const char* f : {"suite.yaml", "job.json"}) fs::remove(dir + "/" + std::string(f));
   fs::remove_all(dir + "/runs");
   fs::remove_all(dir + "/flights");
@@ -56,19 +53,7 @@ void RemoveEvaResults(const std::string& dir) {
 // Writes runs.csv, the tables and the database; prints the table.
 void WriteResults(const std::string& dir, const Suite& suite, std::vector<RunRecord> records,
                   bool plot) {
-  std::sort(records.begin(), records.end(),
-            [](const RunRecord& a, const RunRecord& b) { return a.run_index < b.run_index; });
-  for (const std::string& f : kOutputs) fs::remove(dir + "/" + f);  // This job's own outputs.
-  WriteFileAtomically(dir + "/runs.csv", false, RunsCsv(records));
-  const std::vector<SuiteTableRow> table = SummarizeRuns(records, &suite);
-  WriteFileAtomically(dir + "/table.csv", false, SuiteTableCsv(table));
-  const std::string markdown = SuiteTableMarkdown(table);
-  WriteFileAtomically(dir + "/table.md", false, markdown);
-  WriteFileAtomically(dir + "/results.db", false, [&](const std::string& tmp) {
-    fs::remove(tmp);
-    WriteOmplBenchmarkDatabase(tmp, suite, records);
-  });
-  std::cout << markdown;
+  std::cout << WriteSuiteResults(dir, suite, std::move(records));
   if (plot) RunPlotScript("plot_ablation.py", {dir});
 }
 

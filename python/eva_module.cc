@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +13,9 @@
 
 #include "eva/common/error.h"
 #include "eva/eval/open_loop_replan.h"
+#include "eva/eval/suite.h"
+#include "eva/eval/suite_results.h"
+#include "eva/eval/suite_runner.h"
 #include "eva/eval/trajectory_comparison.h"
 #include "eva/log/trajectory_io.h"
 #include "eva/map/esdf.h"
@@ -652,6 +656,51 @@ py::dict ReplanPy(const std::string& map_path, const py::object& log_in, const s
   result["closed_loop"] = closed_loop ? py::cast(FlightOf(flight)) : py::none();
   return result;
 }
+
+py::dict AblatePy(const std::string& suite_path, const std::optional<std::string>& out, int jobs,
+                  int seeds, const std::vector<std::string>& variants, bool overwrite) {
+  namespace fs = std::filesystem;
+  if (jobs < 1) throw Error("jobs must be at least 1");
+  const Suite suite = ReadSuite(suite_path);
+  if (out && fs::exists(*out) && !overwrite) {
+    for (const std::string& f : SuiteResultFiles()) {
+      if (fs::exists(*out + "/" + f)) {
+        throw Error(*out + ": already holds results (overwrite=True replaces them)");
+      }
+    }
+  }
+  const std::vector<SuiteRun> runs = SuiteRuns(suite, seeds > 0 ? seeds : suite.seeds, variants);
+  SuiteRunnerOptions options;
+  options.jobs = jobs;
+  std::vector<RunRecord> records;
+  std::string table;
+  {
+    py::gil_scoped_release release;
+    records = RunSuite(suite, runs, options);
+    std::sort(records.begin(), records.end(),
+              [](const RunRecord& a, const RunRecord& b) { return a.run_index < b.run_index; });
+    if (out) {
+      fs::create_directories(*out);
+      table = WriteSuiteResults(*out, suite, records);
+    }
+  }
+  py::list rows;
+  for (const RunRecord& r : records) {
+    py::dict d;
+    d["run_index"] = r.run_index;
+    d["scenario"] = r.scenario;
+    d["variant"] = r.variant;
+    d["seed"] = r.seed;
+    d["outcome"] = FlightOutcomeName(r.summary.outcome);
+    for (const std::string& name : RunMetricNames()) d[py::str(name)] = RunMetric(r, name);
+    d["lower_bound_s"] = r.lower_bound_s;
+    rows.append(d);
+  }
+  py::dict result;
+  result["runs"] = rows;
+  result["table"] = table;
+  return result;
+}
 }  // namespace
 }  // namespace eva::python
 
@@ -773,6 +822,16 @@ PYBIND11_MODULE(eva, m) {
         "against the log), and closed_loop, the Flight re-flown along the logged route (route=\n"
         "'log') or to the log's end (route='goal'). map: a map file or scenario; log: a log\n"
         "file or a trajectory array. Keyword arguments as fly's.");
+
+  m.def("ablate", &AblatePy, py::arg("suite"), py::arg("out") = py::none(), py::arg("jobs") = 1,
+        py::arg("seeds") = 0, py::arg("variants") = std::vector<std::string>{},
+        py::arg("overwrite") = false,
+        "ablate(suite, out=None, jobs=1, seeds=0, variants=[], overwrite=False) -> dict\n\n"
+        "Flies every scenario x variant x seed of a suite file with `jobs` threads, as\n"
+        "`eva ablate`: runs, one dict per flight (run_index, scenario, variant, seed, outcome\n"
+        "and the metrics of runs.csv), and, with out, the folder's runs.csv, table.md,\n"
+        "table.csv and results.db (table: the markdown). seeds=0: the suite's. Results\n"
+        "already in out are kept unless overwrite.");
 
   py::class_<Flight>(m, "Flight", "A simulated flight.")
       .def_readonly("trajectory", &Flight::trajectory,

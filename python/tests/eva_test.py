@@ -231,6 +231,48 @@ class ReplanTest(unittest.TestCase):
             eva.replan(scenario, log, route="other")
 
 
+class AblateTest(unittest.TestCase):
+    SUITE = """name: tiny
+seeds: 2
+scenarios:
+  - name: small-forest
+    generator: {kind: forest, density: 0.3, size: [12, 5, 3]}
+    sensing: range
+    vehicle: quadrotor
+variants:
+  - {name: eva}
+  - {name: no-easa, config: {mpcc: {use_easa: false}}}
+"""
+
+    def test_ablate_equals_eva_ablate(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            suite = os.path.join(tmp, "suite.yaml")
+            with open(suite, "w") as f:
+                f.write(self.SUITE)
+            run_eva("ablate", suite, "--out", os.path.join(tmp, "cli"))
+            result = eva.ablate(suite, out=os.path.join(tmp, "py"), jobs=2)
+            timing = {"mpcc_solve_ms_median", "mpcc_solve_ms_p99", "mpcc_solve_ms_max",
+                      "sim_wall_s"}
+
+            def deterministic(path):
+                with open(path) as f:
+                    return [{k: v for k, v in row.items() if k not in timing}
+                            for row in csv.DictReader(f)]
+
+            self.assertEqual(deterministic(os.path.join(tmp, "py", "runs.csv")),
+                             deterministic(os.path.join(tmp, "cli", "runs.csv")))
+            self.assertEqual(len(result["runs"]), 4)
+            cli_rows = deterministic(os.path.join(tmp, "cli", "runs.csv"))
+            for run, row in zip(result["runs"], cli_rows):
+                self.assertEqual(run["outcome"], row["outcome"])
+                self.assertAlmostEqual(run["flight_time_s"], float(row["flight_time_s"]), places=3)
+            self.assertIn("| small-forest | eva |", result["table"])
+            with self.assertRaisesRegex(eva.Error, "already holds results"):
+                eva.ablate(suite, out=os.path.join(tmp, "py"))
+            with self.assertRaisesRegex(eva.Error, "unknown variant|no variant"):
+                eva.ablate(suite, variants=["nope"])
+
+
 class LogTest(unittest.TestCase):
     LOGS = [
         ("datasets/logs/euroc_V102_groundtruth.csv", ""),
