@@ -30,7 +30,10 @@ void Run(const MapArguments& args, bool json) {
   j["inflation_radius"] = args.inflation_radius_m;
   j["occupied_voxels"] = m.esdf_summary.occupied_voxels;
   j["load_ms"] = s.load_ms;
-  j["esdf_ms"] = m.esdf_summary.build_ms;
+  j["read_ms"] = s.read_ms;
+  j["voxelize_ms"] = s.voxelize_ms;
+  j["inflate_ms"] = s.inflate_ms;
+  j["esdf_ms"] = m.esdf_summary.build_ms;  // The distance transform alone (Esdf::Compute).
   j["min_distance"] = m.esdf_summary.min_distance_m;
   j["max_distance"] = m.esdf_summary.max_distance_m;
   if (s.format == "octomap") j["source_resolution"] = s.source_resolution_m;
@@ -53,8 +56,9 @@ void Run(const MapArguments& args, bool json) {
             << " m\n"
             << "distance         " << m.esdf_summary.min_distance_m << " .. "
             << m.esdf_summary.max_distance_m << " m\n"
-            << "time             load " << s.load_ms << " ms, ESDF " << m.esdf_summary.build_ms
-            << " ms\n";
+            << "time             read " << s.read_ms << " ms, voxelize " << s.voxelize_ms
+            << " ms, inflate " << s.inflate_ms << " ms (load " << s.load_ms << " ms); ESDF "
+            << m.esdf_summary.build_ms << " ms\n";
 }
 
 }  // namespace

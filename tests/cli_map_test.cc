@@ -34,6 +34,12 @@ TEST(CliMapTest, GenInfoQueryAndSliceWorkTogether) {
   EXPECT_EQ(j["bounds_min"][0].get<double>(), -20.0);
   EXPECT_EQ(j["bounds_max"][2].get<double>(), 3.0);
   EXPECT_GE(j["esdf_ms"].get<double>(), 0.0);
+  // The load's phases, each reported, add up to it.
+  const double read = j["read_ms"], voxelize = j["voxelize_ms"], inflate = j["inflate_ms"];
+  EXPECT_GT(read, 0.0);
+  EXPECT_GT(voxelize, 0.0);
+  EXPECT_GE(inflate, 0.0);
+  EXPECT_NEAR(read + voxelize + inflate, j["load_ms"].get<double>(), 1e-9);
   EXPECT_EQ(j["bounds_source"], "scenario");
   // The cloud alone: bounds around its data; --bounds: the ones given.
   for (const auto& [args, source] : std::vector<std::pair<std::string, std::string>>{

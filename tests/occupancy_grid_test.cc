@@ -7,26 +7,30 @@
 namespace eva {
 namespace {
 
+// Against brute force, on a sparse grid (Inflate stamps balls) and a dense
+// one (it takes the distance transform at the larger radii).
 TEST(OccupancyGridTest, InflateMarksExactlyTheVoxelsWithinTheRadius) {
-  const OccupancyGrid original = test::RandomGrid({18, 15, 12}, 0.1, 0.01, 21);
-  for (double radius : {0.05, 0.1, 0.17, 0.25, 0.4}) {
-    OccupancyGrid grid = original;
-    const int64_t added = grid.Inflate(radius);
-    const GridSpec& s = grid.spec();
-    int64_t expected_added = 0;
-    for (int64_t i = 0; i < s.NumVoxels(); ++i) {
-      const Eigen::Vector3i v = s.VoxelOfIndex(i);
-      bool near = original.IsOccupied(i);
-      for (int64_t j = 0; j < s.NumVoxels() && !near; ++j) {
-        if (original.IsOccupied(j) &&
-            (s.Centre(s.VoxelOfIndex(j)) - s.Centre(v)).norm() <= radius + 1e-9) {
-          near = true;
+  for (double density : {0.01, 0.3}) {
+    const OccupancyGrid original = test::RandomGrid({18, 15, 12}, 0.1, density, 21);
+    for (double radius : {0.05, 0.1, 0.17, 0.25, 0.4}) {
+      OccupancyGrid grid = original;
+      const int64_t added = grid.Inflate(radius);
+      const GridSpec& s = grid.spec();
+      int64_t expected_added = 0;
+      for (int64_t i = 0; i < s.NumVoxels(); ++i) {
+        const Eigen::Vector3i v = s.VoxelOfIndex(i);
+        bool near = original.IsOccupied(i);
+        for (int64_t j = 0; j < s.NumVoxels() && !near; ++j) {
+          if (original.IsOccupied(j) &&
+              (s.Centre(s.VoxelOfIndex(j)) - s.Centre(v)).norm() <= radius + 1e-9) {
+            near = true;
+          }
         }
+        ASSERT_EQ(grid.IsOccupied(i), near) << "radius " << radius << " voxel " << v.transpose();
+        if (near && !original.IsOccupied(i)) ++expected_added;
       }
-      ASSERT_EQ(grid.IsOccupied(i), near) << "radius " << radius << " voxel " << v.transpose();
-      if (near && !original.IsOccupied(i)) ++expected_added;
+      EXPECT_EQ(added, expected_added) << "density " << density << " radius " << radius;
     }
-    EXPECT_EQ(added, expected_added);
   }
 }
 

@@ -101,6 +101,7 @@ LoadedMap LoadMap(const std::string& path, const MapLoadOptions& options_in) {
                 ".ply, .dae, ...)");
   }
   if (obstacles.Empty()) throw Error(map_path + ": the map holds no obstacle");
+  const auto read_end = std::chrono::steady_clock::now();
 
   const double res = options.resolution_m.value_or(kDefaultResolutionM);
   GridSpec spec;
@@ -137,9 +138,16 @@ LoadedMap LoadMap(const std::string& path, const MapLoadOptions& options_in) {
         << summary.points << " outside)";
     throw Error(msg.str());
   }
+  const auto voxelized = std::chrono::steady_clock::now();
   result.grid.Inflate(options.inflation_radius_m);
-  summary.load_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const auto end = std::chrono::steady_clock::now();
+  const auto ms = [](auto from, auto to) {
+    return std::chrono::duration<double, std::milli>(to - from).count();
+  };
+  summary.read_ms = ms(start, read_end);
+  summary.voxelize_ms = ms(read_end, voxelized);
+  summary.inflate_ms = ms(voxelized, end);
+  summary.load_ms = ms(start, end);
   return result;
 }
 

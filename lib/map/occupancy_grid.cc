@@ -17,18 +17,62 @@ int64_t OccupancyGrid::CountOccupied() const {
 int64_t OccupancyGrid::Inflate(double radius_m) {
   const double r_voxels = radius_m / spec_.resolution_m;
   if (!(r_voxels >= 1.0) || cells_.empty()) return 0;
-  // On free voxels: the squared distance to the nearest occupied one.
-  std::vector<float> squared;
-  internal::SquaredDistanceToOtherKind(spec_, cells_.data(), Eigen::Vector3i::Zero(), spec_.dims,
-                                       &squared);
-  // Squared distances are integers; the small tolerance keeps r = 0.1 m at
-  // 0.1 m resolution from losing the six face neighbours to rounding.
-  const float limit = static_cast<float>(std::floor(r_voxels * r_voxels * (1.0 + 1e-9) + 1e-6));
+  // Squared distances between voxel centres are integers (in voxels^2); the
+  // small tolerance keeps r = 0.1 m at 0.1 m resolution from losing the six
+  // face neighbours to rounding.
+  const int64_t limit = static_cast<int64_t>(std::floor(r_voxels * r_voxels * (1.0 + 1e-9) + 1e-6));
+  const int reach = static_cast<int>(std::floor(std::sqrt(static_cast<double>(limit))));
+  std::vector<Eigen::Vector3i> ball;  // Offsets within the radius, but the centre.
+  for (int dz = -reach; dz <= reach; ++dz)
+    for (int dy = -reach; dy <= reach; ++dy)
+      for (int dx = -reach; dx <= reach; ++dx) {
+        const int64_t d2 = int64_t{dx} * dx + int64_t{dy} * dy + int64_t{dz} * dz;
+        if (d2 > 0 && d2 <= limit) ball.emplace_back(dx, dy, dz);
+      }
+  const int64_t occupied = CountOccupied();
   int64_t added = 0;
-  for (size_t i = 0; i < cells_.size(); ++i) {
-    if (cells_[i] == 0 && squared[i] <= limit) {
-      cells_[i] = 1;
+  if (occupied * static_cast<int64_t>(ball.size()) > 4 * static_cast<int64_t>(cells_.size())) {
+    // Dense for its radius: the distance transform, whose cost is the grid's.
+    std::vector<float> squared;  // On free voxels: to the nearest occupied one.
+    internal::SquaredDistanceToOtherKind(spec_, cells_.data(), Eigen::Vector3i::Zero(), spec_.dims,
+                                         &squared);
+    for (size_t i = 0; i < cells_.size(); ++i) {
+      if (cells_[i] == 0 && squared[i] <= static_cast<float>(limit)) {
+        cells_[i] = 1;
+        ++added;
+      }
+    }
+    return added;
+  }
+  // Sparse: the ball stamped around each occupied voxel (the same voxels: a
+  // free voxel within the radius of an occupied one).
+  const std::vector<uint8_t> source = cells_;
+  const Eigen::Vector3i& d = spec_.dims;
+  std::vector<int64_t> linear;
+  for (const Eigen::Vector3i& o : ball) {
+    linear.push_back(o.x() + int64_t{d.x()} * (o.y() + int64_t{d.y()} * o.z()));
+  }
+  const auto mark = [&](int64_t index) {
+    if (cells_[index] == 0) {
+      cells_[index] = 1;
       ++added;
+    }
+  };
+  for (int k = 0; k < d.z(); ++k) {
+    for (int j = 0; j < d.y(); ++j) {
+      const int64_t row = spec_.Index(0, j, k);
+      const bool inner_row = j >= reach && j < d.y() - reach && k >= reach && k < d.z() - reach;
+      for (int i = 0; i < d.x(); ++i) {
+        if (source[row + i] == 0) continue;
+        if (inner_row && i >= reach && i < d.x() - reach) {
+          for (int64_t offset : linear) mark(row + i + offset);
+          continue;
+        }
+        for (const Eigen::Vector3i& o : ball) {
+          const Eigen::Vector3i v(i + o.x(), j + o.y(), k + o.z());
+          if ((v.array() >= 0).all() && (v.array() < d.array()).all()) mark(spec_.Index(v));
+        }
+      }
     }
   }
   return added;

@@ -63,7 +63,10 @@ struct MapLoadSummary {
   // "data" (around the map's data), "data+points" (the data and
   // contain_points with their margin).
   std::string bounds_source;
-  double load_ms = 0.0;  // Reading, rasterizing and inflating.
+  // Wall times: reading the file (and the scenario), voxelizing (the grid's
+  // bounds, rasterizing, filling meshes), inflating; load_ms is their sum.
+  double read_ms = 0.0, voxelize_ms = 0.0, inflate_ms = 0.0;
+  double load_ms = 0.0;
 };
 
 struct LoadedMap {

@@ -30,8 +30,10 @@ class OccupancyGrid {
   int64_t CountOccupied() const;
 
   // Marks every free voxel whose centre lies within radius_m (inclusive) of an
-  // occupied voxel's centre: an exact Euclidean (spherical) dilation computed
-  // with the distance transform. A radius below one voxel changes nothing.
+  // occupied voxel's centre: an exact Euclidean (spherical) dilation, by
+  // stamping the ball around each occupied voxel where the obstacles are
+  // sparse for the radius, else with the distance transform (the same
+  // voxels either way). A radius below one voxel changes nothing.
   // Returns the number of voxels newly marked.
   int64_t Inflate(double radius_m);
 
