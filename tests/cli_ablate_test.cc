@@ -17,22 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr char kSuite[] = R"(name: tiny
-seeds: 2
-scenarios:
-  - name: small-forest
-    generator: {kind: forest, density: 0.3, size: [12, 5, 3]}
-    sensing: range
-    vehicle: quadrotor
-  - name: gap
-    generator: {kind: gap, gap_width: 1.2, block_distance: 0.8, size: [16, 6, 3]}
-    sensing: range
-    vehicle: quadrotor
-    noise: {position_m: 0.05, velocity_mps: 0.1}
-variants:
-  - {name: eva}
-  - {name: no-easa, config: {mpcc: {use_easa: false}}}
-)";
+using test::kTinySuite;
 
 // runs.csv without the timing columns (solve times, wall time), which are
 // measurements and differ from run to run.
@@ -64,7 +49,7 @@ class CliAblateTest : public ::testing::Test {
     // One folder per test: ctest runs them in parallel.
     dir_ = test::ScratchDir(std::string("cli_ablate_") +
                             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::ofstream(dir_ + "/tiny.yaml") << kSuite;
+    std::ofstream(dir_ + "/tiny.yaml") << kTinySuite;
   }
   std::string dir_;
 };

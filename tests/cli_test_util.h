@@ -10,6 +10,25 @@
 
 namespace eva::test {
 
+// A suite of 2 scenarios x 2 variants x 2 seeds, 8 flights of about half a
+// second each (eva ablate's and the cluster's tests).
+constexpr char kTinySuite[] = R"(name: tiny
+seeds: 2
+scenarios:
+  - name: small-forest
+    generator: {kind: forest, density: 0.3, size: [12, 5, 3]}
+    sensing: range
+    vehicle: quadrotor
+  - name: gap
+    generator: {kind: gap, gap_width: 1.2, block_distance: 0.8, size: [16, 6, 3]}
+    sensing: range
+    vehicle: quadrotor
+    noise: {position_m: 0.05, velocity_mps: 0.1}
+variants:
+  - {name: eva}
+  - {name: no-easa, config: {mpcc: {use_easa: false}}}
+)";
+
 struct CommandResult {
   int exit_code = -1;
   std::string out, err;

@@ -30,23 +30,6 @@ using test::RunEva;
 using test::Slurp;
 using test::SourcePath;
 
-// 2 scenarios x 2 variants x 2 seeds.
-constexpr char kSuite[] = R"(name: cluster
-seeds: 2
-scenarios:
-  - name: small-forest
-    generator: {kind: forest, density: 0.3, size: [12, 5, 3]}
-    sensing: range
-    vehicle: quadrotor
-  - name: gap
-    generator: {kind: gap, gap_width: 1.2, block_distance: 0.8, size: [16, 6, 3]}
-    sensing: range
-    vehicle: quadrotor
-variants:
-  - {name: eva}
-  - {name: no-easa, config: {mpcc: {use_easa: false}}}
-)";
-
 constexpr char kMissingMapSuite[] = R"(name: broken
 seeds: 1
 scenarios:
@@ -75,7 +58,7 @@ class LocalCluster : public ::testing::Environment {
     const CommandResult r = RunCommand(g_dir, ClusterScript("start"));
     ASSERT_EQ(r.exit_code, 0) << "the local Slurm cluster did not start:\n" << r.err;
     g_slurm_env = "SLURM_CONF='" + g_dir + "/state/slurm.conf' ";
-    std::ofstream(g_dir + "/suite.yaml") << kSuite;
+    std::ofstream(g_dir + "/suite.yaml") << test::kTinySuite;
     std::ofstream(g_dir + "/broken.yaml") << kMissingMapSuite;
   }
   void TearDown() override {
