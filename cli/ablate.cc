@@ -27,19 +27,13 @@
 #include "eva/common/error.h"
 #include "eva/eval/suite_results.h"
 #include "eva/eval/suite_runner.h"
+#include "file_text.h"
 #include "plots.h"
 
 namespace eva::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Removes what eva writes into a results folder, and nothing else.
 void RemoveEvaResults(const std::string& dir) {
@@ -128,8 +122,8 @@ void RunAblate(const AblateArguments& args) {
   if (fs::exists(dir)) {
     if (!fs::is_directory(dir)) throw Error(dir + ": exists and is not a folder");
     const bool same_job = fs::exists(dir + "/suite.yaml") && fs::exists(dir + "/job.json") &&
-                          Slurp(dir + "/suite.yaml") == suite.text &&
-                          nlohmann::json::parse(Slurp(dir + "/job.json"), nullptr, false) == job;
+                          FileText(dir + "/suite.yaml") == suite.text &&
+                          nlohmann::json::parse(FileText(dir + "/job.json"), nullptr, false) == job;
     if (args.force) {
       RemoveEvaResults(dir);
     } else if (same_job) {
@@ -217,8 +211,8 @@ void RunMerge(const MergeArguments& args) {
       if (!fs::exists(d + "/" + f))
         throw Error(d + ": no " + f + " (not a finished eva ablate folder)");
     }
-    const std::string text = Slurp(d + "/suite.yaml");
-    nlohmann::json j = nlohmann::json::parse(Slurp(d + "/job.json"), nullptr, false);
+    const std::string text = FileText(d + "/suite.yaml");
+    nlohmann::json j = nlohmann::json::parse(FileText(d + "/job.json"), nullptr, false);
     if (j.is_discarded()) throw Error(d + "/job.json: not valid JSON");
     j.erase("shard");
     if (suite_text.empty()) {

@@ -14,6 +14,7 @@
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
 #include "eva/eval/suite.h"
+#include "file_text.h"
 
 namespace eva::cli {
 namespace {
@@ -25,13 +26,6 @@ std::string Quoted(const std::string& text) {
   std::string q = "'";
   for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
-}
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 bool OnPath(const std::string& program) {
@@ -111,7 +105,7 @@ void SubmitAblateToSlurm(const SlurmAblateRequest& r) {
     if (!fs::is_directory(dir)) throw Error(r.out + ": exists and is not a folder");
     const bool ours = fs::exists(slurm / "job.json");
     const bool same =
-        ours && nlohmann::json::parse(Slurp(slurm / "job.json"), nullptr, false) == job;
+        ours && nlohmann::json::parse(FileText(slurm / "job.json"), nullptr, false) == job;
     if (r.force) {  // eva's files only: slurm/, merged/ and the shard-K folders.
       fs::remove_all(slurm);
       fs::remove_all(dir / "merged");

@@ -19,17 +19,7 @@ namespace fs = std::filesystem;
 
 using test::kTinySuite;
 
-// runs.csv without the timing columns (solve times, wall time), which are
-// measurements and differ from run to run.
-std::string Deterministic(const std::string& path) {
-  std::ostringstream out;
-  for (RunRecord r : ReadRunsCsv(path)) {
-    r.summary.mpcc_solve_ms_median = r.summary.mpcc_solve_ms_p99 = r.summary.mpcc_solve_ms_max = 0;
-    r.summary.sim_wall_s = 0;
-    out << RunCsvRow(r) << "\n";
-  }
-  return out.str();
-}
+std::string Deterministic(const std::string& path) { return test::DeterministicRuns(path); }
 
 int64_t Query(const std::string& db_path, const std::string& sql) {
   sqlite3* db = nullptr;

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include "eva/eval/run_record.h"
+
 namespace eva::test {
 
 // A suite of 2 scenarios x 2 variants x 2 seeds, 8 flights of about half a
@@ -39,6 +41,18 @@ inline std::string Slurp(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// runs.csv without the timing columns (solve times, wall time), which are
+// measurements and differ from run to run.
+inline std::string DeterministicRuns(const std::string& path) {
+  std::ostringstream out;
+  for (RunRecord r : ReadRunsCsv(path)) {
+    r.summary.mpcc_solve_ms_median = r.summary.mpcc_solve_ms_p99 = r.summary.mpcc_solve_ms_max = 0;
+    r.summary.sim_wall_s = 0;
+    out << RunCsvRow(r) << "\n";
+  }
+  return out.str();
 }
 
 // Runs the shell command `command` in `dir`, capturing its output.

@@ -103,16 +103,7 @@ std::pair<std::string, std::string> JobIds(const std::string& out) {
   return {m[1], m[2]};
 }
 
-// runs.csv without the timing columns (measurements, different every run).
-std::string Deterministic(const std::string& path) {
-  std::ostringstream out;
-  for (RunRecord r : ReadRunsCsv(path)) {
-    r.summary.mpcc_solve_ms_median = r.summary.mpcc_solve_ms_p99 = r.summary.mpcc_solve_ms_max = 0;
-    r.summary.sim_wall_s = 0;
-    out << RunCsvRow(r) << "\n";
-  }
-  return out.str();
-}
+std::string Deterministic(const std::string& path) { return test::DeterministicRuns(path); }
 
 // The single-process run of the suite, once.
 const std::string& Reference() {
