@@ -5,7 +5,7 @@
 #                                .ci/run runs)
 #   scripts/test.sh --quick      the Release build's unit and integration tiers
 #                                (ctest labels; not the slow tier): the
-#                                edit-compile-test loop, about 3 minutes here
+#                                edit-compile-test loop, about 1.5 minutes here
 #   scripts/test.sh --sanitize   the same suite built with AddressSanitizer and
 #                                UndefinedBehaviorSanitizer in ./build-sanitize
 #                                (without the Python module and the cluster test)
