@@ -34,6 +34,9 @@ eva_add_layer(map
           map/polyline_clearance.cc
   LAYERS common
   PRIVATE_DEPS PkgConfig::PCL_IO PkgConfig::OCTOMAP PkgConfig::ASSIMP)
+# The field's square roots (of non-negative squared distances) vectorize
+# without errno; IEEE square roots are correctly rounded either way.
+set_source_files_properties(map/esdf.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 eva_add_layer(path
   SOURCES path/astar.cc path/guide_path.cc path/route.cc path/route_guide.cc

@@ -133,6 +133,34 @@ TEST(EsdfTest, UpdateAfterAddingObstaclesIsExactWithinTheRadius) {
   }
 }
 
+// Filling the cavity of a thick hollow block: the new voxels' nearest free
+// voxels lie beyond the shell, outside the first box the update resolves
+// depths in, so it must grow that box. Every newly occupied voxel shallower
+// than the radius then has the full transform's depth, bit for bit, and
+// every free voxel nearer than the radius its distance.
+TEST(EsdfTest, UpdateAfterFillingACavityResolvesItsDepth) {
+  OccupancyGrid grid(GridSpec{Eigen::Vector3d::Zero(), 0.1, {40, 40, 40}});
+  SetBlock({8, 8, 8}, {32, 32, 32}, true, &grid);
+  const Eigen::Vector3i lo(14, 14, 14), hi(26, 26, 26);
+  SetBlock(lo, hi, false, &grid);
+  Esdf esdf = Esdf::Compute(grid);
+  SetBlock(lo, hi, true, &grid);
+  const double radius = 1.5;
+  esdf.UpdateAfterAddingObstacles(grid, lo, hi, radius);
+  const Esdf truth = Esdf::Compute(grid);
+  int64_t checked = 0;
+  for (int64_t i = 0; i < grid.spec().NumVoxels(); ++i) {
+    if (std::abs(truth.At(i)) >= radius) continue;
+    const Eigen::Vector3i v = grid.spec().VoxelOfIndex(i);
+    const bool in_cavity = (v.array() >= lo.array()).all() && (v.array() < hi.array()).all();
+    if (truth.At(i) > 0.0f || in_cavity) {
+      ASSERT_EQ(esdf.At(i), truth.At(i)) << v.transpose();
+      checked += in_cavity;
+    }
+  }
+  EXPECT_EQ(checked, 12 * 12 * 12);
+}
+
 // After obstacles are added and removed in a box, the general update equals
 // the full transform of the new grid (brute force) at every voxel whose
 // distance, of either sign, is below the radius, and is at least the radius

@@ -364,7 +364,7 @@ TEST(FlightTest, ARouteIsFlownWholeInOrderEvenWhenItEndsWhereItBegan) {
 // stays clear kept: the four flights that collided reach the goal.
 TEST(FlightTest, APlanAcrossAnObstacleIsSolvedAgainFromTheReference) {
   for (const auto& [density, seed] :
-       std::vector<std::pair<double, uint32_t>>{{0.16, 11}, {0.28, 11}, {0.40, 13}, {0.40, 16}}) {
+       std::vector<std::pair<double, uint32_t>>{{0.16, 11}, {0.28, 11}, {0.40, 13}, {0.40, 22}}) {
     SCOPED_TRACE("density " + std::to_string(density) + " seed " + std::to_string(seed));
     const World w = Forest(density, seed);
     FlightOptions o;

@@ -6,6 +6,7 @@
 
 #include "eva/common/error.h"
 #include "eva/map/map_generators.h"
+#include "eva/sim/flight.h"
 #include "test_util.h"
 
 namespace eva {
@@ -147,6 +148,71 @@ TEST(Sensing, UnknownAsOccupiedKeepsUnseenSpaceOccupiedForTheLocalPlanner) {
   // Some space seen, most of the grid not.
   EXPECT_GT(sensor.unseen_voxels(), spec.NumVoxels() / 4);
   EXPECT_LT(sensor.unseen_voxels(), spec.NumVoxels() * 3 / 4);
+}
+
+// Incremental sensing stays exact over a whole flight: the poses of a range
+// sensing flight across a forest, sensed again one by one, and after every
+// step the known field against a full recomputation of the known map (free
+// voxels nearer than the update radius bit for bit, farther ones at least
+// the radius, occupied ones negative and, where newly revealed, bit for bit
+// when shallower than the radius), and the same for the local field of
+// unknown_is_occupied (both signs).
+TEST(Sensing, FieldAfterEverySensingStepOfAFlightEqualsAFullRecomputation) {
+  MapGeneratorOptions g;
+  g.size_m = {16.0, 5.0, 3.0};
+  g.density_per_m2 = 0.35;
+  g.seed = 2;
+  const GeneratedMap map = GenerateMap(MapKind::kForest, g, "forest.pcd");
+  const OccupancyGrid truth = GeneratedMapGrid(map, 0.0);
+  const GridSpec& spec = truth.spec();
+  FlightOptions flight;
+  flight.sensing.mode = SensingMode::kRange;
+  const FlightLog log = Fly(truth, map.scenario.start_m, map.scenario.goal_m, flight);
+  ASSERT_GT(log.summary.flight_time_s, 3.0);
+  SensingOptions o = flight.sensing;
+  o.unknown_is_occupied = true;
+  Sensor sensor(truth, o);
+  const double r = o.esdf_update_radius_m;
+  int steps = 0, changed_steps = 0;
+  int64_t newly_occupied_checked = 0;
+  double next_t = 0.0;
+  for (const TrajectorySample& sample : log.flown.samples) {
+    if (sample.t_s + 1e-9 < next_t) continue;
+    next_t += o.period_s;
+    const std::vector<float> before = sensor.known_esdf().values();
+    const SensingUpdate update = sensor.Sense(sample.position_m, YawOf(sample.orientation));
+    ++steps;
+    changed_steps += update.map_changed;
+    const Esdf known = Esdf::Compute(sensor.known_map());
+    const Esdf local = Esdf::Compute(sensor.local_map());
+    for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
+      const float value = sensor.known_esdf().At(i), truth_value = known.At(i);
+      if (truth_value > 0.0f) {
+        if (truth_value < r) {
+          ASSERT_EQ(value, truth_value) << "step " << steps << " free voxel " << i;
+        } else {
+          ASSERT_GE(value, r) << "step " << steps << " free voxel " << i;
+        }
+      } else {
+        ASSERT_LT(value, 0.0f) << "step " << steps << " occupied voxel " << i;
+        if (before[i] > 0.0f && -truth_value < r) {
+          ASSERT_EQ(value, truth_value) << "step " << steps << " new voxel " << i;
+          ++newly_occupied_checked;
+        }
+      }
+      const float local_value = sensor.local_esdf().At(i), local_truth = local.At(i);
+      if (std::abs(local_truth) < r) {
+        ASSERT_EQ(local_value, local_truth) << "step " << steps << " local voxel " << i;
+      } else {
+        ASSERT_GE(std::abs(local_value), r) << "step " << steps << " local voxel " << i;
+        ASSERT_EQ(local_value > 0.0f, local_truth > 0.0f) << "step " << steps << " voxel " << i;
+      }
+    }
+  }
+  // A flight's worth of steps, most of them revealing something.
+  EXPECT_GT(steps, 40);
+  EXPECT_GT(changed_steps, steps / 2);
+  EXPECT_GT(newly_occupied_checked, 1000);
 }
 
 TEST(Sensing, RejectsInvalidOptions) {

@@ -1,6 +1,7 @@
 #include "map/distance_transform.h"
 
 #include <algorithm>
+#include <array>
 
 namespace eva::internal {
 namespace {
@@ -146,6 +147,50 @@ void TransformAlongX(const GridSpec& spec, const uint8_t* occupancy, const Eigen
   }
 }
 
+// Lines whose seed range is at most this long are transformed by brute force
+// (a minimum over the seeds for every sample, which vectorizes) instead of
+// the envelope: both give the same exact integers.
+constexpr int kBruteForceSeeds = 32;
+
+// The 1-D transform of a line of squared distances in place, every `stride`
+// floats: value[q] = min over p of (q - p)^2 + value[p], over the samples that
+// are not kNoSeed, all of which lie in [seed_from, seed_to) (a line without
+// any is left as it is).
+void TransformSeededLine(float* line, int64_t stride, int n, int seed_from, int seed_to,
+                         LineWorkspace* ws) {
+  if (seed_to - seed_from <= kBruteForceSeeds) {
+    int32_t* at = ws->vertex.data();
+    float* value = ws->lines.data() + n;
+    int seeds = 0;
+    for (int p = seed_from; p < seed_to; ++p) {
+      if (line[p * stride] == kNoSeed) continue;
+      at[seeds] = p;
+      value[seeds++] = line[p * stride];
+    }
+    if (seeds == 0) return;
+    float* out = stride == 1 ? line : ws->lines.data();
+    std::fill(out, out + n, kNoSeed);
+    for (int s = 0; s < seeds; ++s) {
+      const float p = static_cast<float>(at[s]), f = value[s];
+      for (int q = 0; q < n; ++q) {
+        const float d = static_cast<float>(q) - p;
+        out[q] = std::min(out[q], d * d + f);
+      }
+    }
+    if (stride != 1) {
+      for (int q = 0; q < n; ++q) line[q * stride] = out[q];
+    }
+    return;
+  }
+  Envelope env(ws->vertex.data(), ws->height.data());
+  for (int p = seed_from; p < seed_to; ++p) {
+    const float value = line[p * stride];
+    if (value != kNoSeed) env.Add(p, static_cast<int64_t>(value) + int64_t{p} * p);
+  }
+  if (env.Empty()) return;
+  for (int q = 0; q < n; ++q) line[q * stride] = static_cast<float>(env.At(q));
+}
+
 }  // namespace
 
 void SquaredDistanceToOtherKind(const GridSpec& spec, const uint8_t* occupancy,
@@ -160,6 +205,73 @@ void SquaredDistanceToOtherKind(const GridSpec& spec, const uint8_t* occupancy,
   TransformAlongX(spec, occupancy, lo, box, squared->data());
   TransformAlongAxis(spec, occupancy, lo, box, 1, squared->data(), &ws);
   TransformAlongAxis(spec, occupancy, lo, box, 2, squared->data(), &ws);
+}
+
+void SquaredDistanceToOccupiedIn(const GridSpec& spec, const uint8_t* occupancy,
+                                 const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
+                                 const Eigen::Vector3i& seed_lo, const Eigen::Vector3i& seed_hi,
+                                 std::vector<float>* squared) {
+  const Eigen::Vector3i box = hi - lo;
+  const int64_t count = static_cast<int64_t>(box.x()) * box.y() * box.z();
+  squared->assign(std::max<int64_t>(count, 0), kNoSeed);
+  if (count <= 0) return;
+  // The sub-box in box coordinates.
+  const Eigen::Vector3i sl = seed_lo.cwiseMax(lo).cwiseMin(hi) - lo;
+  const Eigen::Vector3i sh = (seed_hi.cwiseMin(hi) - lo).cwiseMax(sl);
+  if (((sh - sl).array() <= 0).any()) return;
+  // Passes along a1 (the lines through the sub-box), a2 (the slab through it
+  // along a3) and a3 (every line): the order with the fewest voxels visited.
+  const Eigen::Vector3i seeds = sh - sl;
+  std::array<int, 3> axes = {0, 1, 2}, best = axes;
+  int64_t best_cost = -1;
+  do {
+    const auto [a1, a2, a3] = axes;
+    const int64_t cost =
+        int64_t{box[a1]} * seeds[a2] * seeds[a3] + int64_t{box[a1]} * box[a2] * seeds[a3] + count;
+    if (best_cost < 0 || cost < best_cost) best_cost = cost, best = axes;
+  } while (std::next_permutation(axes.begin(), axes.end()));
+  const auto [a1, a2, a3] = best;
+  const int64_t stride[3] = {1, box.x(), static_cast<int64_t>(box.x()) * box.y()};
+  const int64_t grid_stride[3] = {1, spec.dims.x(),
+                                  static_cast<int64_t>(spec.dims.x()) * spec.dims.y()};
+  float* data = squared->data();
+  const uint8_t* grid_base = occupancy + spec.Index(lo);
+  // Along a1: the distance to the nearest occupied voxel of the sub-box on
+  // the same line, by a forward and a backward scan.
+  for (int w = sl[a3]; w < sh[a3]; ++w) {
+    for (int u = sl[a2]; u < sh[a2]; ++u) {
+      float* line = data + u * stride[a2] + w * stride[a3];
+      const uint8_t* occ = grid_base + u * grid_stride[a2] + w * grid_stride[a3];
+      const auto seed = [&](int i) {
+        return i >= sl[a1] && i < sh[a1] && occ[i * grid_stride[a1]] != 0;
+      };
+      for (int i = 0, last = -1; i < box[a1]; ++i) {
+        if (seed(i)) last = i;
+        if (last >= 0) line[i * stride[a1]] = static_cast<float>((i - last) * (i - last));
+      }
+      for (int i = box[a1] - 1, last = -1; i >= 0; --i) {
+        if (seed(i)) last = i;
+        float& value = line[i * stride[a1]];
+        if (last >= 0) value = std::min(value, static_cast<float>((last - i) * (last - i)));
+      }
+    }
+  }
+  // Lines along a2 hold values only where pass 1 wrote (a2 in the sub-box),
+  // lines along a3 only where pass 2 did (a3 in it).
+  LineWorkspace ws;
+  ws.Resize(box.maxCoeff());
+  for (int w = sl[a3]; w < sh[a3]; ++w) {
+    for (int t = 0; t < box[a1]; ++t) {
+      TransformSeededLine(data + t * stride[a1] + w * stride[a3], stride[a2], box[a2], sl[a2],
+                          sh[a2], &ws);
+    }
+  }
+  for (int u = 0; u < box[a2]; ++u) {
+    for (int t = 0; t < box[a1]; ++t) {
+      TransformSeededLine(data + t * stride[a1] + u * stride[a2], stride[a3], box[a3], sl[a3],
+                          sh[a3], &ws);
+    }
+  }
 }
 
 }  // namespace eva::internal

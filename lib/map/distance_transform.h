@@ -40,4 +40,16 @@ void SquaredDistanceToOtherKind(const GridSpec& spec, const uint8_t* occupancy,
                                 const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
                                 std::vector<float>* squared);
 
+// For every voxel of the box [lo, hi): the squared distance, in voxel units,
+// from its centre to the nearest occupied voxel of the sub-box [seed_lo,
+// seed_hi) (clipped to the box), or kNoSeed when that holds none; laid out
+// as above. Used when obstacles are added in a small box: the first two 1-D
+// passes only visit the lines through the sub-box (the axes are ordered to
+// make them fewest), so for a sub-box much smaller than the box the cost is
+// about one pass over the box instead of three.
+void SquaredDistanceToOccupiedIn(const GridSpec& spec, const uint8_t* occupancy,
+                                 const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
+                                 const Eigen::Vector3i& seed_lo, const Eigen::Vector3i& seed_hi,
+                                 std::vector<float>* squared);
+
 }  // namespace eva::internal

@@ -29,6 +29,46 @@ void FillSummary(int64_t voxels, int64_t occupied, float min_d, float max_d,
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The index of voxel v in the box [lo, hi), laid out x fastest.
+inline int64_t BoxIndex(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
+                        const Eigen::Vector3i& v) {
+  const Eigen::Vector3i box = hi - lo, c = v - lo;
+  return (static_cast<int64_t>(c.z()) * box.y() + c.y()) * box.x() + c.x();
+}
+
+// Distance (m) from a voxel's centre to the nearest face of the box [lo, hi)
+// that is not the grid's own border: the box's transform is exact for
+// distances up to it.
+inline float FaceDistance(const GridSpec& spec, const Eigen::Vector3i& lo,
+                          const Eigen::Vector3i& hi, const Eigen::Vector3i& v, float far) {
+  const float res = static_cast<float>(spec.resolution_m);
+  float d = far;
+  for (int a = 0; a < 3; ++a) {
+    if (lo[a] > 0) d = std::min(d, (v[a] - lo[a] + 0.5f) * res);
+    if (hi[a] < spec.dims[a]) d = std::min(d, (hi[a] - v[a] - 0.5f) * res);
+  }
+  return d;
+}
+
+// The summary of the values of the box [lo, hi).
+void SummarizeBox(const OccupancyGrid& grid, const std::vector<float>& values,
+                  const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
+                  std::chrono::steady_clock::time_point start, float far, EsdfSummary* summary) {
+  int64_t voxels = 0, occupied = 0;
+  float min_d = far, max_d = -far;
+  for (int k = lo.z(); k < hi.z(); ++k) {
+    for (int j = lo.y(); j < hi.y(); ++j) {
+      const int64_t row = grid.spec().Index(lo.x(), j, k);
+      for (int i = 0; i < hi.x() - lo.x(); ++i, ++voxels) {
+        occupied += grid.cells()[row + i] != 0;
+        min_d = std::min(min_d, values[row + i]);
+        max_d = std::max(max_d, values[row + i]);
+      }
+    }
+  }
+  FillSummary(voxels, occupied, min_d, max_d, start, summary);
+}
+
 }  // namespace
 
 Esdf::Esdf(const GridSpec& spec) : spec_(spec), far_distance_m_(FarDistance(spec)) {}
@@ -57,50 +97,80 @@ void Esdf::UpdateAfterAddingObstacles(const OccupancyGrid& grid, const Eigen::Ve
                                       EsdfSummary* summary, std::vector<float>* scratch) {
   CheckGrid(grid);
   const auto start = std::chrono::steady_clock::now();
-  Eigen::Vector3i lo, hi;
-  GrownBox(changed_lo, changed_hi, UpdatePad(radius_m), &lo, &hi);
-  const Eigen::Vector3i box = hi - lo;
-  std::vector<float> local;
-  std::vector<float>& squared = scratch != nullptr ? *scratch : local;
-  internal::SquaredDistanceToOtherKind(spec_, grid.cells().data(), lo, hi, &squared);
+  const int pad = UpdatePad(radius_m);
+  Eigen::Vector3i changed_lo_in, changed_hi_in, lo, hi;
+  GrownBox(changed_lo, changed_hi, 0, &changed_lo_in, &changed_hi_in);
+  GrownBox(changed_lo, changed_hi, pad, &lo, &hi);
+  const uint8_t* cells = grid.cells().data();
   const float res = static_cast<float>(spec_.resolution_m);
   const float far = static_cast<float>(far_distance_m_);
-  // Distance (m) from a voxel's centre to the nearest face of the box that is
-  // not the grid's own border: the box's transform is exact for distances up
-  // to it.
-  const auto face = [&](int axis, int i) {
-    float d = far;
-    if (lo[axis] > 0) d = std::min(d, (i - lo[axis] + 0.5f) * res);
-    if (hi[axis] < spec_.dims[axis]) d = std::min(d, (hi[axis] - i - 0.5f) * res);
-    return d;
-  };
-  int64_t b = 0, occupied = 0;
-  float min_d = far, max_d = -far;
-  for (int k = lo.z(); k < hi.z(); ++k) {
-    const float face_k = face(2, k);
-    for (int j = lo.y(); j < hi.y(); ++j) {
-      const float face_jk = std::min(face_k, face(1, j));
+
+  // Free voxels: the nearest obstacle is an old one, and the old value is
+  // exact below the radius, or one of the changed box, which the transform of
+  // the changed box's obstacles alone finds: the minimum of the two. Free
+  // voxels farther than the radius from the changed box cannot come nearer
+  // than the radius to it.
+  std::vector<float> local;
+  std::vector<float>& squared = scratch != nullptr ? *scratch : local;
+  internal::SquaredDistanceToOccupiedIn(spec_, cells, lo, hi, changed_lo_in, changed_hi_in,
+                                        &squared);
+  const Eigen::Vector3i box = hi - lo;
+  for (int k = lo.z(), b = 0; k < hi.z(); ++k) {
+    for (int j = lo.y(); j < hi.y(); ++j, b += box.x()) {
       const int64_t row = spec_.Index(lo.x(), j, k);
-      const uint8_t* cells = grid.cells().data() + row;
+      const uint8_t* occupied = cells + row;
+      const float* sq = squared.data() + b;
       float* out = values_.data() + row;
-      for (int i = 0; i < box.x(); ++i, ++b) {
-        const bool occ = cells[i] != 0;
-        occupied += occ;
-        const float d = SignedDistance(squared[b], occ, res, far);
-        float& value = out[i];
-        if (!occ) {
-          // Both the old value and the box's are at least the true distance,
-          // and one of them is it (module doc): their minimum.
-          value = std::min(value, d);
-        } else if (value > 0.0f || -d + 0.5f * res <= std::min(face_jk, face(0, lo.x() + i))) {
-          value = d;  // Newly occupied, or exact within the box.
-        }
-        min_d = std::min(min_d, value);
-        max_d = std::max(max_d, value);
+      // Branch-free (kNoSeed gives +inf, which the minimum ignores).
+      for (int i = 0; i < box.x(); ++i) {
+        const float d = std::sqrt(sq[i]) * res - 0.5f * res;
+        out[i] = occupied[i] == 0 ? std::min(out[i], d) : out[i];
       }
     }
   }
-  if (summary != nullptr) FillSummary(b, occupied, min_d, max_d, start, summary);
+
+  // Occupied voxels: the depth (the distance to the nearest free voxel) from
+  // the transform of the changed box grown by `depth_pad`, which is exact
+  // where it is within the box: grown until it is for every newly occupied
+  // voxel (all in the changed box) or as far as the free voxels' box. Newly
+  // occupied voxels get it, older ones where it is exact.
+  std::vector<float> depth;
+  Eigen::Vector3i depth_lo, depth_hi;
+  const auto exact_in_box = [&](const Eigen::Vector3i& v, float d) {
+    return -d + 0.5f * res <= FaceDistance(spec_, depth_lo, depth_hi, v, far);
+  };
+  for (int depth_pad = std::min(1, pad);; depth_pad = std::min(2 * depth_pad, pad)) {
+    GrownBox(changed_lo_in, changed_hi_in, depth_pad, &depth_lo, &depth_hi);
+    internal::SquaredDistanceToOtherKind(spec_, cells, depth_lo, depth_hi, &depth);
+    bool resolved = true;
+    for (int k = changed_lo_in.z(); resolved && depth_pad < pad && k < changed_hi_in.z(); ++k) {
+      for (int j = changed_lo_in.y(); resolved && j < changed_hi_in.y(); ++j) {
+        for (int i = changed_lo_in.x(); i < changed_hi_in.x(); ++i) {
+          const Eigen::Vector3i v(i, j, k);
+          const int64_t index = spec_.Index(v);
+          if (cells[index] == 0 || values_[index] <= 0.0f) continue;
+          const float d = SignedDistance(depth[BoxIndex(depth_lo, depth_hi, v)], true, res, far);
+          if (!exact_in_box(v, d)) {
+            resolved = false;
+            break;
+          }
+        }
+      }
+    }
+    if (resolved || depth_pad >= pad) break;
+  }
+  for (int k = depth_lo.z(), b = 0; k < depth_hi.z(); ++k) {
+    for (int j = depth_lo.y(); j < depth_hi.y(); ++j) {
+      const int64_t row = spec_.Index(depth_lo.x(), j, k);
+      for (int i = depth_lo.x(); i < depth_hi.x(); ++i, ++b) {
+        const int64_t index = row + (i - depth_lo.x());
+        if (cells[index] == 0) continue;
+        const float d = SignedDistance(depth[b], true, res, far);
+        if (values_[index] > 0.0f || exact_in_box({i, j, k}, d)) values_[index] = d;
+      }
+    }
+  }
+  if (summary != nullptr) SummarizeBox(grid, values_, lo, hi, start, far, summary);
 }
 
 void Esdf::UpdateAfterChange(const OccupancyGrid& grid, const Eigen::Vector3i& changed_lo,

@@ -19,3 +19,7 @@ target_link_libraries(mpcc_bench PRIVATE eva condensed_mpcc_reference)
 add_executable(flight_bench flight_bench.cc)
 target_compile_options(flight_bench PRIVATE ${EVA_WARNINGS})
 target_link_libraries(flight_bench PRIVATE eva)
+
+add_executable(sensing_bench sensing_bench.cc)
+target_compile_options(sensing_bench PRIVATE ${EVA_WARNINGS})
+target_link_libraries(sensing_bench PRIVATE eva benchmark::benchmark)

@@ -55,14 +55,18 @@ class Esdf {
   // After obstacles were added to `grid` inside the box [changed_lo,
   // changed_hi) (and nowhere else; nothing removed), as a local map update
   // does: makes the field exact at every free voxel whose distance is below
-  // radius_m (farther ones stay at least radius_m), from one transform of
-  // the box grown by radius_m. A free voxel's new distance is the minimum of
-  // its old one and the grown box's (both are upper bounds, and the nearer
-  // obstacle, new or old, is seen by one of them). Occupied voxels: newly
-  // occupied ones and those whose depth the box resolves exactly get it; the
-  // depth of older obstacle voxels far from the change is left as it was.
-  // `scratch`, when given, is the transform's buffer, kept between updates
-  // so that repeated updates do not fault in fresh memory each time.
+  // radius_m (farther ones stay at least radius_m). A free voxel's new
+  // distance is the minimum of its old one (exact below radius_m) and its
+  // distance to the obstacles of the changed box, which one transform of the
+  // changed box grown by radius_m gives; its cost is about one pass over that
+  // box when the change is thin (a sensing step's), and it follows the change
+  // (distance_transform.h). Occupied voxels: newly occupied ones get their
+  // depth, exact below radius_m, from a transform of the changed box grown
+  // only as far as that needs (1 voxel first, doubling); older obstacle
+  // voxels in that box get it where the box resolves it exactly, the others
+  // keep theirs. Values that are not exact depend on the order of the
+  // updates. `scratch`, when given, is the transform's buffer, kept between
+  // updates so that repeated updates do not fault in fresh memory each time.
   void UpdateAfterAddingObstacles(const OccupancyGrid& grid, const Eigen::Vector3i& changed_lo,
                                   const Eigen::Vector3i& changed_hi, double radius_m,
                                   EsdfSummary* summary = nullptr,
