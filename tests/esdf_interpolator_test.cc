@@ -54,6 +54,57 @@ TEST(EsdfInterpolatorTest, ExactOnVoxelCentres) {
   }
 }
 
+// The tricubic value, gradient and Hessian are the Catmull-Rom tensor-product
+// sums over the 4 x 4 x 4 samples around the point, written out here from the
+// basis matrix (w_i(t) = sum_k t^k M_ki and its derivatives in t), on a
+// field with obstacles, at random points away from the border.
+TEST(EsdfInterpolatorTest, TricubicIsTheCatmullRomTensorProductSum) {
+  const Esdf esdf = ForestField();
+  const GridSpec& spec = esdf.spec();
+  const EsdfInterpolator interp(esdf, Interpolation::kTricubic);
+  const double m[4][4] = {
+      {0, 1, 0, 0}, {-0.5, 0, 0.5, 0}, {1, -2.5, 2, -0.5}, {-0.5, 1.5, -1.5, 0.5}};
+  // weights[order][i] at t: order 0 the weight, 1 and 2 its derivatives.
+  const auto weights = [&](double t, double out[3][4]) {
+    for (int i = 0; i < 4; ++i) {
+      out[0][i] = m[0][i] + t * m[1][i] + t * t * m[2][i] + t * t * t * m[3][i];
+      out[1][i] = m[1][i] + 2 * t * m[2][i] + 3 * t * t * m[3][i];
+      out[2][i] = 2 * m[2][i] + 6 * t * m[3][i];
+    }
+  };
+  for (const Eigen::Vector3d& p : RandomPoints(spec, 0.25, 300, 21)) {
+    const Eigen::Vector3d u =
+        (p - spec.origin_m) / spec.resolution_m - Eigen::Vector3d::Constant(0.5);
+    const Eigen::Vector3i cell = u.array().floor().cast<int>();
+    double w[3][3][4];  // [axis][order][i]
+    for (int a = 0; a < 3; ++a) weights(u[a] - cell[a], w[a]);
+    // orders[d] = derivative orders along x, y, z of one quantity.
+    const auto sum = [&](int ox, int oy, int oz) {
+      double total = 0;
+      for (int k = 0; k < 4; ++k)
+        for (int j = 0; j < 4; ++j)
+          for (int i = 0; i < 4; ++i) {
+            const Eigen::Vector3i v = cell + Eigen::Vector3i(i - 1, j - 1, k - 1);
+            total += w[0][ox][i] * w[1][oy][j] * w[2][oz][k] * esdf.At(v);
+          }
+      return total;
+    };
+    const DistanceSample s = interp.Evaluate(p);
+    const double inv = 1.0 / spec.resolution_m;
+    ASSERT_NEAR(s.distance_m, sum(0, 0, 0), 1e-9);
+    ASSERT_NEAR(s.gradient.x(), sum(1, 0, 0) * inv, 1e-8);
+    ASSERT_NEAR(s.gradient.y(), sum(0, 1, 0) * inv, 1e-8);
+    ASSERT_NEAR(s.gradient.z(), sum(0, 0, 1) * inv, 1e-8);
+    ASSERT_NEAR(s.hessian(0, 0), sum(2, 0, 0) * inv * inv, 1e-6);
+    ASSERT_NEAR(s.hessian(1, 1), sum(0, 2, 0) * inv * inv, 1e-6);
+    ASSERT_NEAR(s.hessian(2, 2), sum(0, 0, 2) * inv * inv, 1e-6);
+    ASSERT_NEAR(s.hessian(0, 1), sum(1, 1, 0) * inv * inv, 1e-6);
+    ASSERT_NEAR(s.hessian(0, 2), sum(1, 0, 1) * inv * inv, 1e-6);
+    ASSERT_NEAR(s.hessian(1, 2), sum(0, 1, 1) * inv * inv, 1e-6);
+    ASSERT_EQ(interp.Distance(p), s.distance_m);  // The value-only pass: the same sums.
+  }
+}
+
 TEST(EsdfInterpolatorTest, TricubicReproducesQuadraticFieldsWithTheirDerivatives) {
   // Catmull-Rom reproduces polynomials of degree 2: value, gradient and the
   // full Hessian of a quadratic are exact away from the border.

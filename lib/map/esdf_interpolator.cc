@@ -16,10 +16,12 @@ struct AxisCell {
   double t = 0.0;
 };
 
+// u >= 0 (Project clamps it onto the grid), so truncation is its floor (and
+// needs no call to floor() on the baseline x86-64 instruction set).
 AxisCell LocateAxis(double u, int n) {
   AxisCell c;
   if (n <= 1) return c;
-  c.index = std::min(static_cast<int>(std::floor(u)), n - 2);
+  c.index = std::min(static_cast<int>(u), n - 2);
   c.t = u - c.index;
   return c;
 }

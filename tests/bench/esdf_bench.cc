@@ -84,8 +84,10 @@ void BM_DynamicEdt3d(benchmark::State& state, const std::string& name) {
 
 // Queries at 4096 points, either scattered uniformly over the forest (each
 // query touches cold memory) or along a path with 5 cm steps, as the points of
-// a planning horizon are.
-void BM_Query(benchmark::State& state, eva::Interpolation interpolation, bool along_path) {
+// a planning horizon are; with the gradient and Hessian, or the value alone
+// (EsdfInterpolator::Distance).
+void BM_Query(benchmark::State& state, eva::Interpolation interpolation, bool along_path,
+              bool value_only = false) {
   const eva::OccupancyGrid& grid = Grid("forest");
   const eva::Esdf esdf = eva::Esdf::Compute(grid);
   const eva::EsdfInterpolator interp(esdf, interpolation);
@@ -98,6 +100,10 @@ void BM_Query(benchmark::State& state, eva::Interpolation interpolation, bool al
                            : Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
   }
   size_t i = 0;
+  if (value_only) {
+    for (auto _ : state) benchmark::DoNotOptimize(interp.Distance(points[i++ & 4095]));
+    return;
+  }
   for (auto _ : state) {
     const eva::DistanceSample s = interp.Evaluate(points[i++ & 4095]);
     benchmark::DoNotOptimize(s);
@@ -133,6 +139,8 @@ BENCHMARK_CAPTURE(BM_DynamicEdt3d, kr_forest_70, std::string("kr_forest_70"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Query, tricubic_with_hessian_along_path, eva::Interpolation::kTricubic, true);
 BENCHMARK_CAPTURE(BM_Query, tricubic_with_hessian_scattered, eva::Interpolation::kTricubic, false);
+BENCHMARK_CAPTURE(BM_Query, tricubic_value_along_path, eva::Interpolation::kTricubic, true, true);
+BENCHMARK_CAPTURE(BM_Query, tricubic_value_scattered, eva::Interpolation::kTricubic, false, true);
 BENCHMARK_CAPTURE(BM_Query, trilinear_along_path, eva::Interpolation::kTrilinear, true);
 BENCHMARK_CAPTURE(BM_Query, trilinear_scattered, eva::Interpolation::kTrilinear, false);
 
