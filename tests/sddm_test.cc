@@ -179,6 +179,50 @@ Closed FlyGovernor(SddmGovernor* governor, int solves) {
   return out;
 }
 
+// Update after voxels were added (as sensing adds them) answers every query
+// exactly as an index rebuilt from scratch, with the same points checked;
+// after a voxel was freed it rebuilds, and answers as a rebuilt index too.
+TEST(ObstacleDistanceIndex, UpdateAnswersAsARebuiltIndex) {
+  OccupancyGrid grid = test::RandomGrid({40, 30, 20}, 0.1, 0.005, 4);
+  ObstacleDistanceIndex updated(0.3);
+  updated.Rebuild(grid);
+  const DirectionalMetric metric;
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int64_t> voxel(0, grid.spec().NumVoxels() - 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> normal;
+  const auto same_answers = [&](const ObstacleDistanceIndex& a, const ObstacleDistanceIndex& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (int trial = 0; trial < 100; ++trial) {
+      const Eigen::Vector3d p =
+          grid.spec().origin_m + Eigen::Vector3d(4 * u(rng), 3 * u(rng), 2 * u(rng));
+      const Eigen::Matrix3d q =
+          metric.Matrix(Eigen::Vector3d(normal(rng), normal(rng), normal(rng)));
+      const ObstacleDistance x = a.Query(p, q, metric.smallest_eigenvalue(), 2.0);
+      const ObstacleDistance y = b.Query(p, q, metric.smallest_eigenvalue(), 2.0);
+      ASSERT_EQ(x.found, y.found);
+      ASSERT_EQ(x.q_distance_m, y.q_distance_m);
+      ASSERT_EQ(x.euclidean_distance_m, y.euclidean_distance_m);
+      ASSERT_EQ(x.points_checked, y.points_checked);
+    }
+  };
+  for (int step = 0; step < 5; ++step) {
+    for (int k = 0; k < 300; ++k) grid.SetOccupied(voxel(rng));
+    updated.Update(grid);
+    ObstacleDistanceIndex rebuilt(0.3);
+    rebuilt.Rebuild(grid);
+    same_answers(updated, rebuilt);
+  }
+  int64_t freed = 0;
+  while (!grid.IsOccupied(freed)) ++freed;
+  grid.SetOccupied(freed, false);
+  updated.Update(grid);
+  ObstacleDistanceIndex rebuilt(0.3);
+  rebuilt.Rebuild(grid);
+  EXPECT_EQ(updated.size(), grid.CountOccupied());
+  same_answers(updated, rebuilt);
+}
+
 TEST(SddmGovernor, StaysOnThePathWithinItsSpeedAndBound) {
   OccupancyGrid grid = EmptyGrid();
   // A pillar beside the path (0.6 m from it) at x = 8 m.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "eva/common/error.h"
@@ -23,16 +24,46 @@ void ObstacleDistanceIndex::Rebuild(const OccupancyGrid& grid) {
   }
   cells_.assign(static_cast<size_t>(dims_.prod()), {});
   points_ = 0;
-  const auto& occupied = grid.cells();
-  for (int64_t i = 0; i < static_cast<int64_t>(occupied.size()); ++i) {
-    if (occupied[static_cast<size_t>(i)] == 0) continue;
-    const Eigen::Vector3d c = spec.Centre(spec.VoxelOfIndex(i));
-    Eigen::Vector3i cell = ((c - origin_m_) / cell_size_m_).array().floor().cast<int>();
-    cell = cell.cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
-    cells_[static_cast<size_t>(cell.x() + dims_.x() * (cell.y() + dims_.y() * cell.z()))].push_back(
-        c.cast<float>());
-    ++points_;
+  indexed_ = grid.cells();
+  indexed_spec_ = spec;
+  for (int64_t i = 0; i < static_cast<int64_t>(indexed_.size()); ++i) {
+    if (indexed_[static_cast<size_t>(i)] != 0) Add(spec, i);
   }
+}
+
+void ObstacleDistanceIndex::Update(const OccupancyGrid& grid) {
+  const GridSpec& spec = grid.spec();
+  const std::vector<uint8_t>& now = grid.cells();
+  if (now.size() != indexed_.size() || spec.dims != indexed_spec_.dims ||
+      spec.origin_m != indexed_spec_.origin_m || spec.resolution_m != indexed_spec_.resolution_m) {
+    Rebuild(grid);
+    return;
+  }
+  // Equal stretches are skipped a block at a time.
+  constexpr size_t kBlock = 64;
+  const size_t n = now.size();
+  for (size_t start = 0; start < n; start += kBlock) {
+    const size_t len = std::min(kBlock, n - start);
+    if (std::memcmp(now.data() + start, indexed_.data() + start, len) == 0) continue;
+    for (size_t i = start; i < start + len; ++i) {
+      if (now[i] == indexed_[i]) continue;
+      if (now[i] == 0) {  // Freed: the buckets cannot drop one point.
+        Rebuild(grid);
+        return;
+      }
+      indexed_[i] = now[i];
+      Add(spec, static_cast<int64_t>(i));
+    }
+  }
+}
+
+void ObstacleDistanceIndex::Add(const GridSpec& spec, int64_t voxel) {
+  const Eigen::Vector3d c = spec.Centre(spec.VoxelOfIndex(voxel));
+  Eigen::Vector3i cell = ((c - origin_m_) / cell_size_m_).array().floor().cast<int>();
+  cell = cell.cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
+  cells_[static_cast<size_t>(cell.x() + dims_.x() * (cell.y() + dims_.y() * cell.z()))].push_back(
+      c.cast<float>());
+  ++points_;
 }
 
 ObstacleDistance ObstacleDistanceIndex::Query(const Eigen::Vector3d& p_m, const Eigen::Matrix3d& q,

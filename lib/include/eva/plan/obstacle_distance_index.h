@@ -33,8 +33,14 @@ class ObstacleDistanceIndex {
  public:
   explicit ObstacleDistanceIndex(double cell_size_m = 0.5);
 
-  // Re-reads the occupied voxels of `grid` (call after the grid changed).
+  // Re-reads the occupied voxels of `grid`.
   void Rebuild(const OccupancyGrid& grid);
+  // After `grid` (the one indexed last) changed: adds its newly occupied
+  // voxels, at the cost of comparing its cells with those indexed; rebuilds
+  // when a voxel was freed or the grid is another one. Queries then give
+  // what they give after Rebuild (minima do not depend on the order of the
+  // points in a cell).
+  void Update(const OccupancyGrid& grid);
   // Q symmetric positive definite with smallest eigenvalue q_min > 0.
   ObstacleDistance Query(const Eigen::Vector3d& p_m, const Eigen::Matrix3d& q, double q_min,
                          double max_range_m) const;
@@ -45,7 +51,10 @@ class ObstacleDistanceIndex {
   Eigen::Vector3d origin_m_ = Eigen::Vector3d::Zero();
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();  // Cells along x, y, z.
   std::vector<std::vector<Eigen::Vector3f>> cells_;
+  std::vector<uint8_t> indexed_;  // The grid's cells as last indexed.
+  GridSpec indexed_spec_;
   int64_t points_ = 0;
+  void Add(const GridSpec& spec, int64_t voxel);
 };
 
 }  // namespace eva

@@ -87,7 +87,7 @@ class SddmGovernor : public LocalPlanner {
   double SetReference(const ReferenceTrajectory& reference, double theta_reached_s,
                       const Eigen::Vector3d& progress_point_m) override;
   void ResetWarmStart() override {}
-  void MapChanged() override { index_.Rebuild(*known_map_); }
+  void MapChanged() override { index_.Update(*known_map_); }
 
   // The governor's step from robot state (x_r, v_r) with the governor at
   // theta_s: the quantities above and the governor's next progress.
