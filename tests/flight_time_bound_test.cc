@@ -7,8 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
+#include "eva/eval/suite_runner.h"
 #include "eva/map/map_generators.h"
+#include "test_util.h"
 
 namespace eva {
 namespace {
@@ -96,6 +99,47 @@ TEST(MissionTimeBound, BelowTheFlightsOnAForest) {
   const FlightLog log = Fly(grid, map.scenario.start_m, map.scenario.goal_m, options);
   ASSERT_EQ(log.summary.outcome, FlightOutcome::kGoal);
   EXPECT_GE(log.summary.flight_time_s, bound.time_s);
+}
+
+// A sweep computes the bound once per map for the variants that do not
+// change what it depends on: every run's bound is still its own (computed
+// here from the run's own options), and the variant with another speed limit
+// gets another one.
+TEST(MissionTimeBound, ASweepsSharedBoundsAreEachRunsOwn) {
+  const std::string dir = test::ScratchDir("shared_bounds");
+  std::ofstream(dir + "/suite.yaml") << R"(name: bounds
+seeds: 2
+scenarios:
+  - name: forest
+    generator: {kind: forest, density: 0.16, size: [12, 5, 3]}
+variants:
+  - {name: eva}
+  - {name: no-easa, config: {mpcc: {use_easa: false}}}
+  - {name: slower, config: {mpcc: {max_speed_mps: 2.0}}}
+)";
+  const Suite suite = ReadSuite(dir + "/suite.yaml");
+  const std::vector<SuiteRun> runs = SuiteRuns(suite, suite.seeds, {});
+  SuiteRunnerOptions options;
+  options.jobs = 2;
+  const std::vector<RunRecord> records = RunSuite(suite, runs, options);
+  ASSERT_EQ(records.size(), 6u);
+  SuiteWorlds worlds(suite);
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const SuiteWorld world = worlds.Make(runs[k]);
+    const MissionTimeBound own = ComputeMissionTimeBound(world.map, world.start_m, world.goal_m,
+                                                         SuiteRunOptions(suite, runs[k]));
+    ASSERT_TRUE(own.ok) << own.message;
+    EXPECT_EQ(records[k].lower_bound_s, own.time_s) << records[k].variant << records[k].seed;
+  }
+  // Per seed: eva and no-easa share, slower differs.
+  for (uint32_t seed = 1; seed <= 2; ++seed) {
+    std::map<std::string, double> by_variant;
+    for (const RunRecord& r : records) {
+      if (r.seed == seed) by_variant[r.variant] = r.lower_bound_s;
+    }
+    EXPECT_EQ(by_variant["eva"], by_variant["no-easa"]);
+    EXPECT_GT(by_variant["slower"], by_variant["eva"] * 1.2);
+  }
 }
 
 }  // namespace

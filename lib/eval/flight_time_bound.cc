@@ -78,7 +78,8 @@ double MinimumTimeAlongPath(const std::vector<Eigen::Vector3d>& path_m,
 MissionTimeBound ComputeMissionTimeBound(const OccupancyGrid& true_map,
                                          const Eigen::Vector3d& start_m,
                                          const Eigen::Vector3d& goal_m,
-                                         const FlightOptions& options) {
+                                         const FlightOptions& all_options) {
+  const FlightOptions options = MissionTimeBoundOptions(all_options);
   MissionTimeBound bound;
   OccupancyGrid inflated = true_map;
   inflated.Inflate(options.sensing.inflation_radius_m);
@@ -105,6 +106,18 @@ MissionTimeBound ComputeMissionTimeBound(const OccupancyGrid& true_map,
   bound.time_s = MinimumTimeAlongPath(path, limits);
   bound.ok = std::isfinite(bound.time_s);
   if (!bound.ok) bound.message = "the reference cannot be flown within the limits";
+  return bound;
+}
+
+FlightOptions MissionTimeBoundOptions(const FlightOptions& options) {
+  FlightOptions bound;
+  bound.sensing.inflation_radius_m = options.sensing.inflation_radius_m;
+  bound.reference = options.reference;
+  bound.mpcc.max_speed_mps = options.mpcc.max_speed_mps;
+  bound.mpcc.max_acceleration_mps2 = options.mpcc.max_acceleration_mps2;
+  bound.mpcc.per_axis_limits = options.mpcc.per_axis_limits;
+  bound.goal_max_speed_mps = options.goal_max_speed_mps;
+  bound.goal_tolerance_m = options.goal_tolerance_m;
   return bound;
 }
 

@@ -56,10 +56,18 @@ struct MissionTimeBound {
 };
 
 // `true_map` as given to Fly (not inflated); limits from options.mpcc and the
-// goal's tolerance and speed from `options`.
+// goal's tolerance and speed from `options`; it reads only the options of
+// MissionTimeBoundOptions(options).
 MissionTimeBound ComputeMissionTimeBound(const OccupancyGrid& true_map,
                                          const Eigen::Vector3d& start_m,
                                          const Eigen::Vector3d& goal_m,
                                          const FlightOptions& options);
+
+// The options the bound depends on, the others at their defaults: the
+// inflation, the reference's options, the speed and acceleration limits, the
+// goal's tolerance and speed. Two flights on the same map whose projections
+// have no differing configuration key (DifferingFlightConfigKeys) have the
+// same bound, so a sweep computes it once per map for its variants.
+FlightOptions MissionTimeBoundOptions(const FlightOptions& options);
 
 }  // namespace eva
