@@ -83,6 +83,17 @@ ObstacleDistance ObstacleDistanceIndex::Query(const Eigen::Vector3d& p_m, const 
   const int max_ring = dims_.maxCoeff();
   const auto visit = [&](int x, int y, int z) {
     if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) return;
+    // No point of the cell is nearer than its box (less a micrometre for the
+    // points' float rounding): a cell that cannot beat both minima is skipped.
+    const Eigen::Vector3d lo = origin_m_ + Eigen::Vector3d(x, y, z) * cell_size_m_;
+    const double gap_m =
+        std::max(0.0, (lo - p_m)
+                              .cwiseMax(p_m - lo - Eigen::Vector3d::Constant(cell_size_m_))
+                              .cwiseMax(0.0)
+                              .norm() -
+                          1e-6);
+    const double gap2 = gap_m * gap_m;
+    if (gap2 > range2 || (gap2 > best_e2 && (1.0 - 1e-9) * q_min * gap2 > best_q2)) return;
     for (const Eigen::Vector3f& o :
          cells_[static_cast<size_t>(x + dims_.x() * (y + dims_.y() * z))]) {
       const Eigen::Vector3d d = p_m - o.cast<double>();
