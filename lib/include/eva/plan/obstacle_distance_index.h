@@ -6,9 +6,9 @@
 // The occupied centres are bucketed in cubic cells of cell_size_m. A query
 // visits cells in rings of growing Chebyshev distance around the point's
 // cell, skips a cell whose box is farther than the best found so far (in
-// both norms), and stops once a ring's nearest possible point is: with q_min the smallest
-// eigenvalue of Q, |x|_Q >= sqrt(q_min) |x|, so every obstacle closer in Q than the best so far has
-// been seen. The result is the minimum over all occupied centres (the test
+// both norms), and stops once a ring's nearest possible point is: with q_min
+// the smallest eigenvalue of Q, |x|_Q >= sqrt(q_min) |x|, so every obstacle
+// closer in Q than the best so far has been seen. The result is the minimum over all occupied centres (the test
 // checks it against brute force). Obstacles farther than max_range_m
 // (Euclidean) are not looked for: when none is nearer, the result is
 // sqrt(q_min) max_range_m for Q and max_range_m for the Euclidean norm, lower
