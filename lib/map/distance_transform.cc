@@ -169,7 +169,9 @@ void TransformSeededLine(float* line, int64_t stride, int n, int seed_from, int 
     }
     if (seeds == 0) return;
     float* out = stride == 1 ? line : ws->lines.data();
-    std::fill(out, out + n, kNoSeed);
+    // float{kNoSeed}, a copy: binding kNoSeed itself to the const reference
+    // would take its address, which the Python module's PIC link rejects.
+    std::fill(out, out + n, float{kNoSeed});
     for (int s = 0; s < seeds; ++s) {
       const float p = static_cast<float>(at[s]), f = value[s];
       for (int q = 0; q < n; ++q) {
@@ -213,7 +215,7 @@ void SquaredDistanceToOccupiedIn(const GridSpec& spec, const uint8_t* occupancy,
                                  std::vector<float>* squared) {
   const Eigen::Vector3i box = hi - lo;
   const int64_t count = static_cast<int64_t>(box.x()) * box.y() * box.z();
-  squared->assign(std::max<int64_t>(count, 0), kNoSeed);
+  squared->assign(std::max<int64_t>(count, 0), float{kNoSeed});  // A copy, as above.
   if (count <= 0) return;
   // The sub-box in box coordinates.
   const Eigen::Vector3i sl = seed_lo.cwiseMax(lo).cwiseMin(hi) - lo;
