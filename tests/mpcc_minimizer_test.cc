@@ -23,8 +23,13 @@ TEST(MpccMinimizerTest, CeresReachesEvasCostOnTheBenchProblems) {
   test::ForEachMpccBenchRow(
       [&](const test::MpccBenchRow& row) {
         ++rows;
-        HighLevelMpcc ours(*row.field, *row.reference, row.options);
-        HighLevelMpccOptions ceres_options = row.options;
+        // No time limit: the minimizers are compared, not this machine's
+        // speed (under the sanitizers a solve can exceed the default 0.1 s,
+        // stop early and, warm-starting the next ones, skew a whole flight).
+        HighLevelMpccOptions options = row.options;
+        options.max_time_s = 60.0;
+        HighLevelMpcc ours(*row.field, *row.reference, options);
+        HighLevelMpccOptions ceres_options = options;
         ceres_options.minimizer = MpccMinimizer::kCeres;
         HighLevelMpcc oracle(*row.field, *row.reference, ceres_options);
         double ours_cost = 0.0, oracle_cost = 0.0, worst_solve = 0.0;
