@@ -225,8 +225,7 @@ void Esdf::GrownBox(const Eigen::Vector3i& lo_in, const Eigen::Vector3i& hi_in, 
 }
 
 void Esdf::CheckGrid(const OccupancyGrid& grid) const {
-  if (grid.spec().dims != spec_.dims || grid.spec().origin_m != spec_.origin_m ||
-      grid.spec().resolution_m != spec_.resolution_m) {
+  if (grid.spec() != spec_) {
     throw Error("ESDF update: the occupancy grid does not match the field's grid");
   }
 }

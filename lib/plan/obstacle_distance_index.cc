@@ -17,7 +17,6 @@ ObstacleDistanceIndex::ObstacleDistanceIndex(double cell_size_m) : cell_size_m_(
 
 void ObstacleDistanceIndex::Rebuild(const OccupancyGrid& grid) {
   const GridSpec& spec = grid.spec();
-  origin_m_ = spec.origin_m;
   const Eigen::Vector3d extent = spec.dims.cast<double>() * spec.resolution_m;
   for (int a = 0; a < 3; ++a) {
     dims_[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell_size_m_)));
@@ -34,8 +33,7 @@ void ObstacleDistanceIndex::Rebuild(const OccupancyGrid& grid) {
 void ObstacleDistanceIndex::Update(const OccupancyGrid& grid) {
   const GridSpec& spec = grid.spec();
   const std::vector<uint8_t>& now = grid.cells();
-  if (now.size() != indexed_.size() || spec.dims != indexed_spec_.dims ||
-      spec.origin_m != indexed_spec_.origin_m || spec.resolution_m != indexed_spec_.resolution_m) {
+  if (spec != indexed_spec_) {
     Rebuild(grid);
     return;
   }
@@ -59,7 +57,7 @@ void ObstacleDistanceIndex::Update(const OccupancyGrid& grid) {
 
 void ObstacleDistanceIndex::Add(const GridSpec& spec, int64_t voxel) {
   const Eigen::Vector3d c = spec.Centre(spec.VoxelOfIndex(voxel));
-  Eigen::Vector3i cell = ((c - origin_m_) / cell_size_m_).array().floor().cast<int>();
+  Eigen::Vector3i cell = ((c - indexed_spec_.origin_m) / cell_size_m_).array().floor().cast<int>();
   cell = cell.cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
   cells_[static_cast<size_t>(cell.x() + dims_.x() * (cell.y() + dims_.y() * cell.z()))].push_back(
       c.cast<float>());
@@ -72,26 +70,25 @@ ObstacleDistance ObstacleDistanceIndex::Query(const Eigen::Vector3d& p_m, const 
   double best_q2 = std::numeric_limits<double>::infinity();
   double best_e2 = std::numeric_limits<double>::infinity();
   const double range2 = max_range_m * max_range_m;
+  // Distance (m) from the point to the box of a cell.
+  const auto gap_to = [&](const Eigen::Vector3i& cell) {
+    const Eigen::Vector3d lo = indexed_spec_.origin_m + cell.cast<double>() * cell_size_m_;
+    return (lo - p_m)
+        .cwiseMax(p_m - lo - Eigen::Vector3d::Constant(cell_size_m_))
+        .cwiseMax(0.0)
+        .norm();
+  };
   // The point's cell, clamped into the grid, and its distance to that cell's box.
-  const Eigen::Vector3d u = (p_m - origin_m_) / cell_size_m_;
+  const Eigen::Vector3d u = (p_m - indexed_spec_.origin_m) / cell_size_m_;
   Eigen::Vector3i centre = u.array().floor().cast<int>();
   centre = centre.cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
-  const Eigen::Vector3d box_lo = origin_m_ + centre.cast<double>() * cell_size_m_;
-  const Eigen::Vector3d outside =
-      (box_lo - p_m).cwiseMax(p_m - box_lo - Eigen::Vector3d::Constant(cell_size_m_)).cwiseMax(0.0);
-  const double offset_m = outside.norm();
+  const double offset_m = gap_to(centre);
   const int max_ring = dims_.maxCoeff();
   const auto visit = [&](int x, int y, int z) {
     if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) return;
     // No point of the cell is nearer than its box (less a micrometre for the
     // points' float rounding): a cell that cannot beat both minima is skipped.
-    const Eigen::Vector3d lo = origin_m_ + Eigen::Vector3d(x, y, z) * cell_size_m_;
-    const double gap_m =
-        std::max(0.0, (lo - p_m)
-                              .cwiseMax(p_m - lo - Eigen::Vector3d::Constant(cell_size_m_))
-                              .cwiseMax(0.0)
-                              .norm() -
-                          1e-6);
+    const double gap_m = std::max(0.0, gap_to({x, y, z}) - 1e-6);
     const double gap2 = gap_m * gap_m;
     if (gap2 > range2 || (gap2 > best_e2 && (1.0 - 1e-9) * q_min * gap2 > best_q2)) return;
     for (const Eigen::Vector3f& o :

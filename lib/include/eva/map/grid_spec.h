@@ -29,6 +29,12 @@ struct GridSpec {
   static GridSpec AlignedAround(const Eigen::Vector3d& min_m, const Eigen::Vector3d& max_m,
                                 double resolution_m);
 
+  // The same voxels: origin, resolution and dimensions equal.
+  bool operator==(const GridSpec& other) const {
+    return origin_m == other.origin_m && resolution_m == other.resolution_m && dims == other.dims;
+  }
+  bool operator!=(const GridSpec& other) const { return !(*this == other); }
+
   int64_t NumVoxels() const {
     return static_cast<int64_t>(dims.x()) * dims.y() * static_cast<int64_t>(dims.z());
   }

@@ -8,11 +8,11 @@
 // cell, skips a cell whose box is farther than the best found so far (in
 // both norms), and stops once a ring's nearest possible point is: with q_min
 // the smallest eigenvalue of Q, |x|_Q >= sqrt(q_min) |x|, so every obstacle
-// closer in Q than the best so far has been seen. The result is the minimum over all occupied centres (the test
-// checks it against brute force). Obstacles farther than max_range_m
-// (Euclidean) are not looked for: when none is nearer, the result is
-// sqrt(q_min) max_range_m for Q and max_range_m for the Euclidean norm, lower
-// bounds of the true distances (on the safe side).
+// closer in Q than the best so far has been seen. The result is the minimum
+// over all occupied centres (the test checks it against brute force). Obstacles farther than
+// max_range_m (Euclidean) are not looked for: when none is nearer, the result is sqrt(q_min)
+// max_range_m for Q and max_range_m for the Euclidean norm, lower bounds of the true distances (on
+// the safe side).
 #pragma once
 
 #include <Eigen/Core>
@@ -48,11 +48,10 @@ class ObstacleDistanceIndex {
 
  private:
   double cell_size_m_;
-  Eigen::Vector3d origin_m_ = Eigen::Vector3d::Zero();
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();  // Cells along x, y, z.
   std::vector<std::vector<Eigen::Vector3f>> cells_;
-  std::vector<uint8_t> indexed_;  // The grid's cells as last indexed.
-  GridSpec indexed_spec_;
+  GridSpec indexed_spec_;         // The grid last indexed (its origin is the cells').
+  std::vector<uint8_t> indexed_;  // Its cells as last indexed.
   int64_t points_ = 0;
   void Add(const GridSpec& spec, int64_t voxel);
 };
