@@ -138,7 +138,9 @@ TEST(ObstacleDistanceIndex, MatchesBruteForceOverAllObstacles) {
     checked += r.points_checked;
   }
   EXPECT_GT(limited, 0);
-  EXPECT_LT(checked, 300 * static_cast<int64_t>(obstacles.size()) / 4);  // It prunes.
+  // It prunes, in Q by the bound along Q's eigenvectors: 613 points checked
+  // here (of 67 200), 1491 with only q_min times the distance to the box.
+  EXPECT_LT(checked, 300 * static_cast<int64_t>(obstacles.size()) / 80);
 }
 
 // A straight reference along x at y = z = 1, 20 m long, sampled every 0.05 s.

@@ -1,5 +1,6 @@
 #include "eva/plan/obstacle_distance_index.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -22,6 +23,7 @@ void ObstacleDistanceIndex::Rebuild(const OccupancyGrid& grid) {
     dims_[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell_size_m_)));
   }
   cells_.assign(static_cast<size_t>(dims_.prod()), {});
+  filled_.assign(cells_.size(), 0);
   points_ = 0;
   indexed_ = grid.cells();
   indexed_spec_ = spec;
@@ -59,8 +61,13 @@ void ObstacleDistanceIndex::Add(const GridSpec& spec, int64_t voxel) {
   const Eigen::Vector3d c = spec.Centre(spec.VoxelOfIndex(voxel));
   Eigen::Vector3i cell = ((c - indexed_spec_.origin_m) / cell_size_m_).array().floor().cast<int>();
   cell = cell.cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
-  cells_[static_cast<size_t>(cell.x() + dims_.x() * (cell.y() + dims_.y() * cell.z()))].push_back(
-      c.cast<float>());
+  const size_t at = static_cast<size_t>(cell.x() + dims_.x() * (cell.y() + dims_.y() * cell.z()));
+  filled_[at] = 1;
+  Cell& bucket = cells_[at];
+  const Eigen::Vector3f point = c.cast<float>();
+  bucket.lo = bucket.points.empty() ? point : bucket.lo.cwiseMin(point);
+  bucket.hi = bucket.points.empty() ? point : bucket.hi.cwiseMax(point);
+  bucket.points.push_back(point);
   ++points_;
 }
 
@@ -70,34 +77,55 @@ ObstacleDistance ObstacleDistanceIndex::Query(const Eigen::Vector3d& p_m, const 
   double best_q2 = std::numeric_limits<double>::infinity();
   double best_e2 = std::numeric_limits<double>::infinity();
   const double range2 = max_range_m * max_range_m;
-  // Distance (m) from the point to the box of a cell.
-  const auto gap_to = [&](const Eigen::Vector3i& cell) {
-    const Eigen::Vector3d lo = indexed_spec_.origin_m + cell.cast<double>() * cell_size_m_;
-    return (lo - p_m)
-        .cwiseMax(p_m - lo - Eigen::Vector3d::Constant(cell_size_m_))
-        .cwiseMax(0.0)
-        .norm();
+  // Q = sum_i lambda_i u_i u_i^T, so over a box |x|_Q^2 >= sum_i lambda_i
+  // m_i^2, m_i the least |u_i . x| over the box: much tighter than q_min
+  // times the squared distance to the box when Q is anisotropic.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(q);
+  const Eigen::Matrix3d axes = eigen.eigenvectors();
+  const Eigen::Vector3d lambda = eigen.eigenvalues().cwiseMax(0.0);
+  // The squared distance (m^2) from the point to the box [lo, hi] (m).
+  const auto squared_gap = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    return (lo - p_m).cwiseMax(p_m - hi).cwiseMax(0.0).squaredNorm();
+  };
+  // The lower bound above of |x - p|_Q^2 over the box (and q_min times its
+  // squared distance e2).
+  const auto q_floor = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double e2) {
+    const Eigen::Vector3d a = lo - p_m, b = hi - p_m;
+    double sum = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d ua = axes.col(i).cwiseProduct(a), ub = axes.col(i).cwiseProduct(b);
+      const double low = ua.cwiseMin(ub).sum(), high = ua.cwiseMax(ub).sum();
+      const double m = low > 0.0 ? low : (high < 0.0 ? -high : 0.0);
+      sum += lambda[i] * m * m;
+    }
+    return std::max(sum, q_min * e2);
   };
   // The point's cell, clamped into the grid, and its distance to that cell's box.
   const Eigen::Vector3d u = (p_m - indexed_spec_.origin_m) / cell_size_m_;
   Eigen::Vector3i centre = u.array().floor().cast<int>();
   centre = centre.cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
-  const double offset_m = gap_to(centre);
+  const Eigen::Vector3d centre_lo = indexed_spec_.origin_m + centre.cast<double>() * cell_size_m_;
+  const double offset_m =
+      std::sqrt(squared_gap(centre_lo, centre_lo + Eigen::Vector3d::Constant(cell_size_m_)));
   const int max_ring = dims_.maxCoeff();
   const auto visit = [&](int x, int y, int z) {
-    if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) return;
-    // No point of the cell is nearer than its box (less a micrometre for the
-    // points' float rounding): a cell that cannot beat both minima is skipped.
-    const double gap_m = std::max(0.0, gap_to({x, y, z}) - 1e-6);
-    const double gap2 = gap_m * gap_m;
-    if (gap2 > range2 || (gap2 > best_e2 && (1.0 - 1e-9) * q_min * gap2 > best_q2)) return;
-    for (const Eigen::Vector3f& o :
-         cells_[static_cast<size_t>(x + dims_.x() * (y + dims_.y() * z))]) {
+    const size_t at = static_cast<size_t>(x + dims_.x() * (y + dims_.y() * z));
+    if (!filled_[at]) return;
+    const Cell& cell = cells_[at];
+    // No point of the cell is nearer than the box of its points (less a
+    // micrometre, and a relative 1e-9 in Q, for rounding): a cell that
+    // cannot beat both minima is skipped.
+    const Eigen::Vector3d lo = cell.lo.cast<double>() - Eigen::Vector3d::Constant(1e-6);
+    const Eigen::Vector3d hi = cell.hi.cast<double>() + Eigen::Vector3d::Constant(1e-6);
+    const double e2 = squared_gap(lo, hi);
+    if (e2 > range2 || (e2 > best_e2 && (1.0 - 1e-9) * q_floor(lo, hi, e2) > best_q2)) return;
+    for (const Eigen::Vector3f& o : cell.points) {
       const Eigen::Vector3d d = p_m - o.cast<double>();
-      const double e2 = d.squaredNorm();
+      const double point_e2 = d.squaredNorm();
       ++result.points_checked;
-      if (e2 > range2) continue;
-      best_e2 = std::min(best_e2, e2);
+      if (point_e2 > range2) continue;
+      best_e2 = std::min(best_e2, point_e2);
       best_q2 = std::min(best_q2, d.dot(q * d));
     }
   };
@@ -106,11 +134,18 @@ ObstacleDistance ObstacleDistanceIndex::Query(const Eigen::Vector3d& p_m, const 
     const double nearest_m = std::max(0.0, (r - 1) * cell_size_m_ - offset_m);
     if (nearest_m > max_range_m) break;
     if (q_min * nearest_m * nearest_m > best_q2 && nearest_m * nearest_m > best_e2) break;
-    for (int dz = -r; dz <= r; ++dz) {
-      for (int dy = -r; dy <= r; ++dy) {
-        const bool face = std::abs(dz) == r || std::abs(dy) == r;
-        for (int dx = -r; dx <= r; dx += face ? 1 : 2 * std::max(r, 1)) {
-          visit(centre.x() + dx, centre.y() + dy, centre.z() + dz);
+    // The ring's cells inside the grid: whole rows on its two z and two y
+    // faces, the two x ends of the rows between.
+    const Eigen::Vector3i from = (centre.array() - r).max(0);
+    const Eigen::Vector3i to =
+        (centre + Eigen::Vector3i::Constant(r)).cwiseMin(dims_ - Eigen::Vector3i::Ones());
+    for (int z = from.z(); z <= to.z(); ++z) {
+      for (int y = from.y(); y <= to.y(); ++y) {
+        if (std::abs(z - centre.z()) == r || std::abs(y - centre.y()) == r) {
+          for (int x = from.x(); x <= to.x(); ++x) visit(x, y, z);
+        } else if (r > 0) {
+          if (centre.x() - r >= 0) visit(centre.x() - r, y, z);
+          if (centre.x() + r < dims_.x()) visit(centre.x() + r, y, z);
         }
       }
     }

@@ -5,13 +5,17 @@
 //
 // The occupied centres are bucketed in cubic cells of cell_size_m. A query
 // visits cells in rings of growing Chebyshev distance around the point's
-// cell, skips a cell whose box is farther than the best found so far (in
-// both norms), and stops once a ring's nearest possible point is: with q_min
-// the smallest eigenvalue of Q, |x|_Q >= sqrt(q_min) |x|, so every obstacle
+// cell. It skips a cell whose points' bounding box B cannot beat the best
+// found so far in either norm: in Q, with Q = sum_i lambda_i u_i u_i^T, no
+// x in B (relative to the point) has |x|_Q^2 below sum_i lambda_i (min over
+// B of |u_i . x|)^2, a bound that follows the anisotropy of Q. It stops once
+// a ring's nearest possible point is farther in both norms: with q_min the
+// smallest eigenvalue of Q, |x|_Q >= sqrt(q_min) |x|, so every obstacle
 // closer in Q than the best so far has been seen. The result is the minimum
-// over all occupied centres (the test checks it against brute force). Obstacles farther than
-// max_range_m (Euclidean) are not looked for: when none is nearer, the result is sqrt(q_min)
-// max_range_m for Q and max_range_m for the Euclidean norm, lower bounds of the true distances (on
+// over all occupied centres (the test checks it against brute force).
+// Obstacles farther than max_range_m (Euclidean) are not looked for: when
+// none is nearer, the result is sqrt(q_min) max_range_m for Q and
+// max_range_m for the Euclidean norm, lower bounds of the true distances (on
 // the safe side).
 #pragma once
 
@@ -49,7 +53,12 @@ class ObstacleDistanceIndex {
  private:
   double cell_size_m_;
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();  // Cells along x, y, z.
-  std::vector<std::vector<Eigen::Vector3f>> cells_;
+  struct Cell {
+    std::vector<Eigen::Vector3f> points;  // Occupied centres (m).
+    Eigen::Vector3f lo, hi;               // Their bounding box, when there are any.
+  };
+  std::vector<Cell> cells_;
+  std::vector<uint8_t> filled_;   // Per cell: 1 if it holds points (read first, a byte per cell).
   GridSpec indexed_spec_;         // The grid last indexed (its origin is the cells').
   std::vector<uint8_t> indexed_;  // Its cells as last indexed.
   int64_t points_ = 0;
