@@ -59,12 +59,18 @@ Sensor::Sensor(const OccupancyGrid& true_map, const SensingOptions& options) : o
     local_esdf_ =
         Esdf::FromValues(spec, std::vector<float>(spec.NumVoxels(), -Esdf::FarDistance(spec)));
   }
+  // The occupied voxels by x, so that a sensing step scans only the slab
+  // within reach, in index order for each x (a counting sort).
+  const int nx = spec.dims.x();
+  std::vector<int64_t> per_x(static_cast<size_t>(nx) + 1, 0);
   for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
-    if (true_map.IsOccupied(i)) hidden_.push_back(i);
+    if (true_map.IsOccupied(i)) ++per_x[static_cast<size_t>(i % nx) + 1];
   }
-  // By x, so that a sensing step scans only the slab within reach.
-  std::stable_sort(hidden_.begin(), hidden_.end(),
-                   [nx = spec.dims.x()](int64_t a, int64_t b) { return a % nx < b % nx; });
+  for (int x = 0; x < nx; ++x) per_x[x + 1] += per_x[x];
+  hidden_.resize(static_cast<size_t>(per_x[nx]));
+  for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
+    if (true_map.IsOccupied(i)) hidden_[static_cast<size_t>(per_x[i % nx]++)] = i;
+  }
   // The same dilation as OccupancyGrid::Inflate: centres within the radius.
   const int r = static_cast<int>(std::floor(options.inflation_radius_m / spec.resolution_m));
   const double r2 = std::pow(options.inflation_radius_m / spec.resolution_m, 2) + 1e-9;
