@@ -70,7 +70,7 @@ eva_add_layer(eval
   SOURCES eval/flight_time_bound.cc eval/trajectory_association.cc
           eval/trajectory_alignment.cc eval/trajectory_comparison.cc eval/suite.cc
           eval/run_record.cc eval/suite_runner.cc eval/suite_table.cc eval/suite_results.cc eval/ompl_benchmark_db.cc
-          eval/bench_baseline.cc eval/open_loop_replan.cc
+          eval/bench_baseline.cc eval/open_loop_replan.cc eval/mission_time_bounds.cc
   LAYERS common map path plan log sim
   PRIVATE_DEPS SQLite::SQLite3 Threads::Threads)
 

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "eva/eval/mission_time_bounds.h"
+#include "eva/eval/mission_time_bounds.h"
 #include "eva/eval/suite_runner.h"
 #include "eva/map/map_generators.h"
 #include "test_util.h"
@@ -140,6 +142,37 @@ variants:
     EXPECT_EQ(by_variant["eva"], by_variant["no-easa"]);
     EXPECT_GT(by_variant["slower"], by_variant["eva"] * 1.2);
   }
+}
+
+// The seeds of a world that does not depend on them (the gate map; the seed
+// draws only the vehicle's noise) share one bound; the forests' seeds draw
+// other maps and get their own. Every bound equals the run's own.
+TEST(MissionTimeBound, SeedsOfOneWorldShareOneBound) {
+  const std::string dir = test::ScratchDir("seed_bounds");
+  std::ofstream(dir + "/suite.yaml") << R"(name: bounds
+seeds: 3
+scenarios:
+  - name: forest
+    generator: {kind: forest, density: 0.16, size: [12, 5, 3]}
+  - name: gate
+    generator: {kind: gate, size: [12, 5, 3]}
+    noise: {position_m: 0.02}
+variants:
+  - {name: eva}
+)";
+  const Suite suite = ReadSuite(dir + "/suite.yaml");
+  SuiteWorlds worlds(suite);
+  MissionTimeBounds bounds;
+  for (const SuiteRun& run : SuiteRuns(suite, suite.seeds, {})) {
+    const SuiteWorld world = worlds.Make(run);
+    const FlightOptions options = SuiteRunOptions(suite, run);
+    const MissionTimeBound shared = bounds.Get(run, world, options);
+    const MissionTimeBound own =
+        ComputeMissionTimeBound(world.map, world.start_m, world.goal_m, options);
+    ASSERT_TRUE(own.ok) << own.message;
+    EXPECT_EQ(shared.time_s, own.time_s) << run.scenario << " " << run.seed;
+  }
+  EXPECT_EQ(bounds.computed(), 3 + 1);
 }
 
 }  // namespace

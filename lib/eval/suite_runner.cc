@@ -5,45 +5,13 @@
 #include <exception>
 #include <mutex>
 #include <thread>
-#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "eva/common/error.h"
-#include "eva/eval/flight_time_bound.h"
-#include "eva/sim/flight_config.h"
+#include "eva/eval/mission_time_bounds.h"
 
 namespace eva {
-namespace {
-
-// The lower bounds computed so far, per scenario and seed (one map) and the
-// options they depend on: the variants of a sweep that do not change those
-// share one (an optimal A* over the whole map and a Low-level MPC each).
-// Thread-safe; two threads may compute the same bound, with the same result.
-class MissionTimeBounds {
- public:
-  MissionTimeBound Get(const SuiteRun& run, const SuiteWorld& world, const FlightOptions& options) {
-    const FlightOptions inputs = MissionTimeBoundOptions(options);
-    const std::pair<int, uint32_t> map_key(run.scenario, run.seed);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      for (const auto& [key, bound_inputs, bound] : bounds_) {
-        if (key == map_key && DifferingFlightConfigKeys(bound_inputs, inputs).empty()) return bound;
-      }
-    }
-    const MissionTimeBound bound =
-        ComputeMissionTimeBound(world.map, world.start_m, world.goal_m, inputs);
-    std::lock_guard<std::mutex> lock(mutex_);
-    bounds_.emplace_back(map_key, inputs, bound);
-    return bound;
-  }
-
- private:
-  std::mutex mutex_;
-  std::vector<std::tuple<std::pair<int, uint32_t>, FlightOptions, MissionTimeBound>> bounds_;
-};
-
-}  // namespace
 
 std::vector<RunRecord> RunSuite(const Suite& suite, const std::vector<SuiteRun>& runs,
                                 const SuiteRunnerOptions& options) {

@@ -1,0 +1,45 @@
+#include "eva/eval/mission_time_bounds.h"
+
+#include "eva/sim/flight_config.h"
+
+namespace eva {
+namespace {
+
+bool SameWorld(const SuiteWorld& a, const SuiteWorld& b) {
+  return a.start_m == b.start_m && a.goal_m == b.goal_m && a.map.spec() == b.map.spec() &&
+         a.map.cells() == b.map.cells();
+}
+
+}  // namespace
+
+MissionTimeBound MissionTimeBounds::Get(const SuiteRun& run, const SuiteWorld& world,
+                                        const FlightOptions& options) {
+  const FlightOptions inputs = MissionTimeBoundOptions(options);
+  uint32_t world_seed = run.seed;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto first = first_worlds_.try_emplace(run.scenario, FirstWorld{run.seed, world}).first;
+    if (first->second.seed != run.seed && SameWorld(first->second.world, world)) {
+      world_seed = first->second.seed;
+    }
+    for (const Entry& e : entries_) {
+      if (e.scenario == run.scenario && e.world_seed == world_seed &&
+          DifferingFlightConfigKeys(e.inputs, inputs).empty()) {
+        return e.bound;
+      }
+    }
+  }
+  const MissionTimeBound bound =
+      ComputeMissionTimeBound(world.map, world.start_m, world.goal_m, inputs);
+  std::lock_guard<std::mutex> lock(mutex_);
+  entries_.push_back({run.scenario, world_seed, inputs, bound});
+  ++computed_;
+  return bound;
+}
+
+int MissionTimeBounds::computed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return computed_;
+}
+
+}  // namespace eva
