@@ -104,6 +104,45 @@ TEST(LowLevelMpcTest, ForestsOfEveryPaperDensityGiveCollisionFreeReferences) {
   }
 }
 
+// eva's Levenberg-Marquardt follows Ceres' (the oracle) step for step: on
+// the references of every paper density, whole and cropped at 10 m as the
+// replanning loop plans them, the same iterations, the same termination and
+// the same knots to rounding.
+TEST(LowLevelMpcTest, EvasSolverTakesCeresStepsToTheSameReference) {
+  int compared = 0;
+  for (double density : {0.04, 0.16, 0.28, 0.40}) {
+    for (uint32_t seed : {1u, 2u}) {
+      Scenario scenario;
+      const Esdf esdf = Esdf::Compute(ForestGrid(density, seed, &scenario));
+      for (double local_range_m : {0.0, 10.0}) {
+        ReferencePlannerOptions options;
+        options.astar.heuristic_weight = 2.0;
+        options.local_range_m = local_range_m;
+        const std::string what = "density " + std::to_string(density) + " seed " +
+                                 std::to_string(seed) + " range " + std::to_string(local_range_m);
+        options.mpc.solver = LowLevelMpcSolver::kCeres;
+        const ReferencePlan ceres = PlanReference(esdf, scenario.start_m, scenario.goal_m, options);
+        options.mpc.solver = LowLevelMpcSolver::kEva;
+        const ReferencePlan eva = PlanReference(esdf, scenario.start_m, scenario.goal_m, options);
+        ASSERT_TRUE(ceres.ok() && eva.ok()) << what;
+        EXPECT_EQ(eva.mpc.iterations, ceres.mpc.iterations) << what;
+        EXPECT_EQ(eva.mpc.converged, ceres.mpc.converged) << what;
+        EXPECT_EQ(eva.clearance_retries, ceres.clearance_retries) << what;
+        EXPECT_NEAR(eva.mpc.final_cost, ceres.mpc.final_cost, 1e-9 * ceres.mpc.final_cost) << what;
+        ASSERT_EQ(eva.reference.knots().size(), ceres.reference.knots().size()) << what;
+        double max_difference_m = 0.0;
+        for (size_t i = 0; i < eva.reference.knots().size(); ++i) {
+          max_difference_m = std::max(
+              max_difference_m, (eva.reference.knots()[i] - ceres.reference.knots()[i]).norm());
+        }
+        EXPECT_LT(max_difference_m, 1e-9) << what;
+        compared += eva.mpc.iterations > 1;
+      }
+    }
+  }
+  EXPECT_GE(compared, 12);  // Most of them took several steps.
+}
+
 TEST(LowLevelMpcTest, KumarRoboticsForestGivesACollisionFreeReference) {
   const LoadedMap map = LoadMap(test::SourcePath("maps/kr_forest_70.pcd"));
   const Esdf esdf = Esdf::Compute(map.grid);

@@ -2,17 +2,31 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
+#include "eva/common/enum_names.h"
 #include "eva/common/error.h"
+#include "plan/banded_cholesky.h"
+#include "plan/collision_hinge.h"
 #include "plan/collision_residual.h"
 #include "plan/similarity_residual.h"
 #include "plan/smoothness_residual.h"
 #include "plan/term_cost.h"
 
 namespace eva {
+namespace {
+constexpr EnumName<LowLevelMpcSolver> kSolverNames[] = {{LowLevelMpcSolver::kEva, "eva"},
+                                                        {LowLevelMpcSolver::kCeres, "ceres"}};
+}  // namespace
+
+LowLevelMpcSolver ParseLowLevelMpcSolver(const std::string& name) {
+  return ParseEnum(kSolverNames, name, "Low-level MPC solver");
+}
+std::string LowLevelMpcSolverName(LowLevelMpcSolver solver) { return NameOf(kSolverNames, solver); }
+
 bool LowLevelMpcOptions::IsValid(std::string* error) const {
   std::string e;
   const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
@@ -42,6 +56,206 @@ std::string LowLevelMpcSummary::BriefReport() const {
   return s.str();
 }
 
+namespace {
+
+// Ceres' Levenberg-Marquardt with sparse normal Cholesky (the default, and
+// eva's oracle).
+void SolveWithCeres(const EsdfInterpolator& esdf, const std::vector<Eigen::Vector3d>& guide_points,
+                    const LowLevelMpcOptions& options, std::vector<Eigen::Vector3d>* positions,
+                    LowLevelMpcSummary* summary) {
+  std::vector<Eigen::Vector3d>& p = *positions;
+  LowLevelMpcSummary& s = *summary;
+  const int m = static_cast<int>(p.size()) - 1;
+  ceres::Problem problem;
+  for (auto& pi : p) problem.AddParameterBlock(pi.data(), 3);
+  problem.SetParameterBlockConstant(p[0].data());
+  std::vector<ceres::ResidualBlockId> similarity, collision, smoothness;
+  for (int i = 1; i <= m; ++i) {
+    similarity.push_back(problem.AddResidualBlock(
+        new internal::SimilarityResidual(guide_points[i], options.similarity_weight), nullptr,
+        p[i].data()));
+    collision.push_back(problem.AddResidualBlock(
+        new internal::CollisionResidual(&esdf, options.collision_threshold_m,
+                                        options.collision_weight),
+        nullptr, p[i].data()));
+  }
+  for (int i = 1; i <= m - 1; ++i) {
+    smoothness.push_back(problem.AddResidualBlock(
+        new internal::SmoothnessResidual(options.dt_s, options.smoothness_weight), nullptr,
+        p[i - 1].data(), p[i].data(), p[i + 1].data()));
+  }
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.max_num_iterations = options.max_iterations;
+  solver.max_solver_time_in_seconds = options.max_time_s;
+  solver.function_tolerance = options.function_tolerance;
+  solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary result;
+  ceres::Solve(solver, &problem, &result);
+  s.iterations = static_cast<int>(result.iterations.size()) - 1;
+  s.initial_cost = 2.0 * result.initial_cost;
+  s.final_cost = 2.0 * result.final_cost;
+  s.similarity_cost = internal::TermCost(&problem, similarity);
+  s.collision_cost = internal::TermCost(&problem, collision);
+  s.smoothness_cost = internal::TermCost(&problem, smoothness);
+  s.converged = result.termination_type == ceres::CONVERGENCE;
+  s.termination = ceres::TerminationTypeToString(result.termination_type);
+}
+
+// The terms of the Low-level MPC at positions p (p[0] fixed), in the
+// paper's units (sum r^2), and, when `gradient` is not null, the gradient
+// J^T r and the Gauss-Newton matrix J^T J of 1/2 sum r^2 over p_1 .. p_M
+// (unknown 3 (i - 1) + axis; J^T J's off-diagonal 3 x 3 blocks, from the
+// second differences, are diagonal, so its half-bandwidth is 6).
+struct LowLevelCosts {
+  double similarity = 0.0, collision = 0.0, smoothness = 0.0;
+  double total() const { return similarity + collision + smoothness; }
+};
+constexpr int kHalfBandwidth = 6;
+
+LowLevelCosts EvaluateLowLevel(const EsdfInterpolator& esdf,
+                               const std::vector<Eigen::Vector3d>& guide_points,
+                               const LowLevelMpcOptions& o, const std::vector<Eigen::Vector3d>& p,
+                               Eigen::VectorXd* gradient, internal::BandedCholesky* normal) {
+  const int m = static_cast<int>(p.size()) - 1;
+  const double w_similarity = o.similarity_weight, w_collision = o.collision_weight;
+  const double w_smoothness = o.smoothness_weight / (o.dt_s * o.dt_s);
+  if (gradient != nullptr) {
+    gradient->setZero(3 * m);
+    normal->SetZero();
+  }
+  LowLevelCosts c;
+  for (int i = 1; i <= m; ++i) {
+    const Eigen::Vector3d e = p[i] - guide_points[i];
+    c.similarity += w_similarity * e.squaredNorm();
+    const DistanceSample d = esdf.Evaluate(p[i], o.collision_threshold_m);
+    const internal::HingeValue h = internal::CollisionHinge(d.distance_m, o.collision_threshold_m);
+    c.collision += w_collision * h.residual * h.residual;
+    if (gradient == nullptr) continue;
+    const int at = 3 * (i - 1);
+    const Eigen::Vector3d dh = h.derivative * d.gradient;  // d hinge / d p_i.
+    gradient->segment<3>(at) += w_similarity * e + w_collision * h.residual * dh;
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        normal->Add(at + a, at + b, (a == b ? w_similarity : 0.0) + w_collision * dh[a] * dh[b]);
+      }
+    }
+  }
+  // u_{k+1} - u_k = (p_{k+1} - 2 p_k + p_{k-1}) / dt on knots k - 1, k, k + 1.
+  constexpr double kCoefficient[3] = {1.0, -2.0, 1.0};
+  for (int k = 1; k <= m - 1; ++k) {
+    const Eigen::Vector3d u = p[k + 1] - 2.0 * p[k] + p[k - 1];
+    c.smoothness += w_smoothness * u.squaredNorm();
+    if (gradient == nullptr) continue;
+    for (int x = 0; x < 3; ++x) {
+      const int knot_x = k - 1 + x;
+      if (knot_x == 0) continue;  // p_0 is fixed.
+      gradient->segment<3>(3 * (knot_x - 1)) += w_smoothness * kCoefficient[x] * u;
+      for (int y = 0; y <= x; ++y) {
+        const int knot_y = k - 1 + y;
+        if (knot_y == 0) continue;
+        for (int a = 0; a < 3; ++a) {
+          normal->Add(3 * (knot_x - 1) + a, 3 * (knot_y - 1) + a,
+                      w_smoothness * kCoefficient[x] * kCoefficient[y]);
+        }
+      }
+    }
+  }
+  return c;
+}
+
+// eva's Levenberg-Marquardt on the banded normal equations, by Ceres' rules
+// for its defaults (initial trust region radius 1e4, regularization
+// diag(J^T J) / radius with the diagonal clamped to [1e-6, 1e32], steps kept
+// when they achieve 1e-3 of the model's decrease, the radius grown by 1 /
+// max(1/3, 1 - (2 rho - 1)^3) or cut by a doubling factor, and its function,
+// gradient (1e-10) and parameter (1e-8) tolerances), at O(M) a step.
+void SolveWithEva(const EsdfInterpolator& esdf, const std::vector<Eigen::Vector3d>& guide_points,
+                  const LowLevelMpcOptions& options, std::vector<Eigen::Vector3d>* positions,
+                  LowLevelMpcSummary* summary) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto elapsed_s = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  std::vector<Eigen::Vector3d>& p = *positions;
+  LowLevelMpcSummary& s = *summary;
+  const int n = 3 * (static_cast<int>(p.size()) - 1);
+  Eigen::VectorXd gradient(n), step(n);
+  internal::BandedCholesky normal(n, kHalfBandwidth);
+  LowLevelCosts costs = EvaluateLowLevel(esdf, guide_points, options, p, &gradient, &normal);
+  s.initial_cost = costs.total();
+  double radius = 1e4, decrease_factor = 2.0;
+  std::vector<Eigen::Vector3d> candidate = p;
+  s.termination = "NO_CONVERGENCE (maximum iterations)";
+  while (true) {
+    if (gradient.lpNorm<Eigen::Infinity>() <= 1e-10) {
+      s.converged = true;
+      s.termination = "CONVERGENCE (gradient tolerance)";
+      break;
+    }
+    if (s.iterations >= options.max_iterations) break;
+    if (elapsed_s() > options.max_time_s) {
+      s.termination = "NO_CONVERGENCE (time limit)";
+      break;
+    }
+    internal::BandedCholesky system = normal;
+    for (int j = 0; j < n; ++j) system.Add(j, j, std::clamp(normal.At(j, j), 1e-6, 1e32) / radius);
+    step = -gradient;
+    const bool solved = system.Factor();
+    if (solved) system.Solve(&step);
+    // The decrease of 1/2 |r + J step|^2 from 1/2 |r|^2.
+    const double model_decrease =
+        solved ? -(gradient.dot(step) + 0.5 * normal.QuadraticForm(step)) : 0.0;
+    if (solved && model_decrease > 0.0) {
+      // As Ceres: both tolerances are checked on the candidate, before it is
+      // accepted, and end the solve at the current point.
+      double x_norm2 = 0.0;
+      for (size_t i = 1; i < p.size(); ++i) x_norm2 += p[i].squaredNorm();
+      if (step.norm() <= 1e-8 * (std::sqrt(x_norm2) + 1e-8)) {
+        s.converged = true;
+        s.termination = "CONVERGENCE (parameter tolerance)";
+        break;
+      }
+      for (size_t i = 1; i < p.size(); ++i) {
+        candidate[i] = p[i] + step.segment<3>(3 * (static_cast<int>(i) - 1));
+      }
+      const LowLevelCosts next =
+          EvaluateLowLevel(esdf, guide_points, options, candidate, nullptr, nullptr);
+      const double decrease = 0.5 * (costs.total() - next.total());
+      if (std::abs(decrease) <= options.function_tolerance * 0.5 * costs.total()) {
+        s.converged = true;
+        s.termination = "CONVERGENCE (function tolerance)";
+        break;
+      }
+      const double rho = decrease / model_decrease;
+      ++s.iterations;
+      if (rho > 1e-3) {
+        p.swap(candidate);
+        costs = EvaluateLowLevel(esdf, guide_points, options, p, &gradient, &normal);
+        candidate = p;
+        radius = std::min(1e16, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
+        decrease_factor = 2.0;
+        continue;
+      }
+    } else {
+      ++s.iterations;
+    }
+    radius /= decrease_factor;
+    decrease_factor *= 2.0;
+    if (radius < 1e-32) {
+      s.termination = "FAILURE (trust region radius below 1e-32)";
+      break;
+    }
+  }
+  s.final_cost = costs.total();
+  s.similarity_cost = costs.similarity;
+  s.collision_cost = costs.collision;
+  s.smoothness_cost = costs.smoothness;
+}
+}  // namespace
+
 ReferenceTrajectory SolveLowLevelMpc(const EsdfInterpolator& esdf,
                                      const std::vector<Eigen::Vector3d>& guide_points,
                                      const LowLevelMpcOptions& options, LowLevelMpcSummary* summary,
@@ -67,42 +281,11 @@ ReferenceTrajectory SolveLowLevelMpc(const EsdfInterpolator& esdf,
   s.horizon = m;
 
   if (m >= 1) {
-    ceres::Problem problem;
-    for (auto& pi : p) problem.AddParameterBlock(pi.data(), 3);
-    problem.SetParameterBlockConstant(p[0].data());
-    std::vector<ceres::ResidualBlockId> similarity, collision, smoothness;
-    for (int i = 1; i <= m; ++i) {
-      similarity.push_back(problem.AddResidualBlock(
-          new internal::SimilarityResidual(guide_points[i], options.similarity_weight), nullptr,
-          p[i].data()));
-      collision.push_back(problem.AddResidualBlock(
-          new internal::CollisionResidual(&esdf, options.collision_threshold_m,
-                                          options.collision_weight),
-          nullptr, p[i].data()));
+    if (options.solver == LowLevelMpcSolver::kEva) {
+      SolveWithEva(esdf, guide_points, options, &p, &s);
+    } else {
+      SolveWithCeres(esdf, guide_points, options, &p, &s);
     }
-    for (int i = 1; i <= m - 1; ++i) {
-      smoothness.push_back(problem.AddResidualBlock(
-          new internal::SmoothnessResidual(options.dt_s, options.smoothness_weight), nullptr,
-          p[i - 1].data(), p[i].data(), p[i + 1].data()));
-    }
-    ceres::Solver::Options solver;
-    solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    solver.max_num_iterations = options.max_iterations;
-    solver.max_solver_time_in_seconds = options.max_time_s;
-    solver.function_tolerance = options.function_tolerance;
-    solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-    solver.num_threads = 1;
-    solver.logging_type = ceres::SILENT;
-    ceres::Solver::Summary result;
-    ceres::Solve(solver, &problem, &result);
-    s.iterations = static_cast<int>(result.iterations.size()) - 1;
-    s.initial_cost = 2.0 * result.initial_cost;
-    s.final_cost = 2.0 * result.final_cost;
-    s.similarity_cost = internal::TermCost(&problem, similarity);
-    s.collision_cost = internal::TermCost(&problem, collision);
-    s.smoothness_cost = internal::TermCost(&problem, smoothness);
-    s.converged = result.termination_type == ceres::CONVERGENCE;
-    s.termination = ceres::TerminationTypeToString(result.termination_type);
   } else {
     s.converged = true;
     s.termination = "CONVERGENCE (a single point)";

@@ -123,6 +123,8 @@ const std::map<std::string, std::map<std::string, Option>>& Options() {
         {"collision_weight", EVA_NUMBER(reference.mpc.collision_weight)},
         {"smoothness_weight", EVA_NUMBER(reference.mpc.smoothness_weight)},
         {"collision_threshold_m", EVA_NUMBER(reference.mpc.collision_threshold_m)},
+        {"mpc_solver",
+         EVA_NAMED(reference.mpc.solver, ParseLowLevelMpcSolver, LowLevelMpcSolverName)},
         {"interpolation",
          EVA_NAMED(reference.interpolation, ParseInterpolation, InterpolationName)}}},
       {"sensing",

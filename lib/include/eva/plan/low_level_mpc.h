@@ -6,11 +6,18 @@
 //   min  kappa_1 J_s + kappa_2 J_c + kappa_3 J_u
 //   J_s = sum_{i=1..M} |p_i - g_i|^2,  J_c = sum_{i=1..M} F_c(c(p_i)),
 //   J_u = sum_{i=1..M-1} |u_{i+1} - u_i|^2,
-// with F_c the hinge of eq. (Fc) on the interpolated ESDF. Solved by Ceres
-// (Levenberg-Marquardt, sparse normal Cholesky) over the positions p_1 .. p_M,
-// which span exactly the paper's input space (u_i = (p_i - p_{i-1}) / dt) and
-// make every residual block local; one cost-function class per term, with
-// analytic Jacobians. Initial guess: p_i = g_i unless one is given.
+// with F_c the hinge of eq. (Fc) on the interpolated ESDF, over the
+// positions p_1 .. p_M, which span exactly the paper's input space (u_i =
+// (p_i - p_{i-1}) / dt) and make every residual local: J^T J is banded (its
+// off-diagonal 3 x 3 blocks reach two knots). One residual class per term,
+// with analytic Jacobians. Solved by Levenberg-Marquardt: Ceres' own with
+// sparse normal Cholesky (the default), or eva's on the banded normal
+// equations at O(M) a step, by Ceres' rules for its defaults: it takes
+// Ceres' steps to rounding (the test compares them) and is 1.3-29x faster
+// (reference_bench). It is not the default because the closed loop is
+// chaotic: rounding-level differences in the references change flights (on
+// the paper benchmark, 5 of 400 outcomes, docs/design.md). Initial guess:
+// p_i = g_i unless one is given.
 //
 // Defaults are the paper's weights as the authors' released configuration
 // sets them: similarity 1, collision 2, smoothness 5, c_thr 0.7 m, dt 0.05 s.
@@ -24,6 +31,11 @@
 
 namespace eva {
 
+// Ceres' Levenberg-Marquardt or eva's (see above). "ceres", "eva".
+enum class LowLevelMpcSolver { kCeres, kEva };
+LowLevelMpcSolver ParseLowLevelMpcSolver(const std::string& name);
+std::string LowLevelMpcSolverName(LowLevelMpcSolver solver);
+
 struct LowLevelMpcOptions {
   double dt_s = 0.05;                  // Model step (s).
   double similarity_weight = 1.0;      // kappa_1.
@@ -33,6 +45,7 @@ struct LowLevelMpcOptions {
   int max_iterations = 100;            // Levenberg-Marquardt iterations.
   double max_time_s = 1.0;             // Solver time limit.
   double function_tolerance = 1e-6;    // Relative cost change that ends the solve.
+  LowLevelMpcSolver solver = LowLevelMpcSolver::kCeres;
 
   bool IsValid(std::string* error) const;
 };
@@ -46,7 +59,7 @@ struct LowLevelMpcSummary {
   double similarity_cost = 0.0;  // kappa_1 J_s at the solution.
   double collision_cost = 0.0;   // kappa_2 J_c.
   double smoothness_cost = 0.0;  // kappa_3 J_u.
-  std::string termination;       // Ceres' termination type and message.
+  std::string termination;       // CONVERGENCE, NO_CONVERGENCE or FAILURE, and why.
   bool converged = false;
   double solve_ms = 0.0;
 
