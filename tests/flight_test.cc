@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "eva/common/error.h"
+#include "eva/map/esdf.h"
 #include "eva/map/map_generators.h"
 #include "eva/sim/flight_config.h"
 
@@ -236,6 +237,32 @@ TEST(FlightTest, SameSeedSameFlightBitForBit) {
   const FlightLog c = Fly(w.grid, w.start, w.goal, o);
   EXPECT_NE(a.flown.samples[a.flown.size() / 2].position_m,
             c.flown.samples[c.flown.size() / 2].position_m);
+}
+
+// With the true ESDF given (as a sweep shares it between the variants of a
+// world) the flight is the same, clearances included; an ESDF of another
+// grid or of another map is refused.
+TEST(FlightTest, AGivenTrueEsdfFliesTheSameFlight) {
+  const World w = Forest(0.16, 4);
+  FlightOptions o;
+  o.vehicle = VehicleKind::kQuadrotor;
+  o.sensing.mode = SensingMode::kRange;
+  const FlightMission mission = FlightMission::ToGoal(w.start, w.goal);
+  const FlightLog own = Fly(w.grid, mission, o);
+  const Esdf true_esdf = Esdf::Compute(w.grid);
+  const FlightLog given = Fly(w.grid, true_esdf, mission, o);
+  ASSERT_EQ(own.flown.size(), given.flown.size());
+  for (size_t i = 0; i < own.flown.size(); ++i) {
+    ASSERT_EQ(own.flown.samples[i].position_m, given.flown.samples[i].position_m) << i;
+    ASSERT_EQ(own.clearance_m[i], given.clearance_m[i]) << i;
+  }
+  EXPECT_EQ(own.summary.min_clearance_m, given.summary.min_clearance_m);
+  const World other = Forest(0.16, 5);
+  EXPECT_THROW(Fly(w.grid, Esdf::Compute(other.grid), mission, o), Error);
+  OccupancyGrid cropped(GridSpec::FromBounds(w.grid.spec().origin_m,
+                                             w.grid.spec().MaxCorner() - Eigen::Vector3d(1, 0, 0),
+                                             w.grid.spec().resolution_m));
+  EXPECT_THROW(Fly(w.grid, Esdf::Compute(cropped), mission, o), Error);
 }
 
 // A wall with a door off the centre line, unknown until sensed: the first

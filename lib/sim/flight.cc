@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "eva/common/enum_names.h"
 #include "eva/common/error.h"
@@ -138,15 +139,16 @@ bool ReferenceCollides(const ReferenceTrajectory& reference, double theta_s,
 // The state of one flight; Run() is the loop described in flight.h.
 class FlightSimulation {
  public:
-  FlightSimulation(const OccupancyGrid& true_map, const FlightMission& mission,
-                   const FlightOptions& options, const PlannerEntry& planner)
+  // `true_esdf`: the true map's, which must outlive the simulation.
+  FlightSimulation(const OccupancyGrid& true_map, const Esdf& true_esdf,
+                   const FlightMission& mission, const FlightOptions& options,
+                   const PlannerEntry& planner)
       : options_(options),
         planner_entry_(planner),
         spec_(true_map.spec()),
         goal_(mission.goal_m),
         route_(mission.route),
-        true_esdf_(Esdf::Compute(true_map)),
-        truth_(true_esdf_),
+        truth_(true_esdf),
         sensor_(true_map, options.sensing),
         known_field_(sensor_.known_esdf(), options.reference.interpolation),
         local_field_(sensor_.local_esdf(), options.reference.interpolation),
@@ -219,7 +221,6 @@ class FlightSimulation {
   const std::optional<Route> route_;
   double route_progress_m_ = 0.0;       // Arc length reached along route_.
   std::vector<double> reference_arcs_;  // Route arc length at each knot of reference_.
-  const Esdf true_esdf_;
   const EsdfInterpolator truth_;
   Sensor sensor_;
   const EsdfInterpolator known_field_;
@@ -483,8 +484,12 @@ FlightLog FlightSimulation::Run() {
 
 }  // namespace
 
-FlightLog Fly(const OccupancyGrid& true_map, const FlightMission& mission,
-              const FlightOptions& options, const PlannerRegistry* planners) {
+namespace {
+
+// Fly with the true map's ESDF given, or computed (and timed) when null.
+FlightLog FlyWith(const OccupancyGrid& true_map, const Esdf* true_esdf,
+                  const FlightMission& mission, const FlightOptions& options,
+                  const PlannerRegistry* planners) {
   std::optional<PlannerRegistry> built_in;
   if (planners == nullptr) built_in = PlannerRegistry::BuiltIn();
   const PlannerRegistry& registry = planners != nullptr ? *planners : *built_in;
@@ -505,11 +510,36 @@ FlightLog Fly(const OccupancyGrid& true_map, const FlightMission& mission,
       }
     }
   }
+  if (true_esdf != nullptr) {
+    if (true_esdf->spec() != spec) throw Error("flight: the true ESDF's grid is not the map's");
+    const std::vector<float>& values = true_esdf->values();
+    for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
+      if ((values[static_cast<size_t>(i)] < 0.0f) != true_map.IsOccupied(i)) {
+        throw Error("flight: the true ESDF's sign disagrees with the map at voxel " +
+                    std::to_string(i) + ": not the map's ESDF");
+      }
+    }
+  }
   const auto wall_start = Clock::now();
-  FlightSimulation simulation(true_map, mission, options, registry.Planner(options.planner));
+  std::optional<Esdf> computed;
+  if (true_esdf == nullptr) true_esdf = &computed.emplace(Esdf::Compute(true_map));
+  FlightSimulation simulation(true_map, *true_esdf, mission, options,
+                              registry.Planner(options.planner));
   FlightLog log = simulation.Run();
   log.summary.sim_wall_s = MsSince(wall_start) / 1000.0;  // With the set-up (true ESDF).
   return log;
+}
+
+}  // namespace
+
+FlightLog Fly(const OccupancyGrid& true_map, const FlightMission& mission,
+              const FlightOptions& options, const PlannerRegistry* planners) {
+  return FlyWith(true_map, nullptr, mission, options, planners);
+}
+
+FlightLog Fly(const OccupancyGrid& true_map, const Esdf& true_esdf, const FlightMission& mission,
+              const FlightOptions& options, const PlannerRegistry* planners) {
+  return FlyWith(true_map, &true_esdf, mission, options, planners);
 }
 
 FlightLog Fly(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,

@@ -3,8 +3,10 @@
 // results do not depend on the number of threads or their order; only the
 // timing fields do. `on_done` is called once per finished run, one call at a
 // time, in the order they finish (the CLI writes each run's row there, so an
-// interrupted sweep can resume). An eva::Error in a run stops the sweep and
-// is rethrown after the running flights end.
+// interrupted sweep can resume). The runs of one world (scenario and seed)
+// are flown one after another and share its map and true ESDF, made once;
+// the records keep the order of `runs`. An eva::Error in a run stops the
+// sweep and is rethrown after the running flights end.
 #pragma once
 
 #include <functional>

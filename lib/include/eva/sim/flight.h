@@ -183,7 +183,7 @@ struct FlightSummary {
   double route_length_m = 0.0, route_progress_m = 0.0, route_coverage_m = 0.0;
   double sensing_ms = 0.0;  // Total, sensing and ESDF updates.
   double reference_ms = 0.0;
-  double sim_wall_s = 0.0;
+  double sim_wall_s = 0.0;  // With the set-up (and the true ESDF, when Fly computed it).
 };
 
 struct FlightLog {
@@ -200,6 +200,13 @@ struct FlightLog {
 // null). Throws eva::Error for invalid options, an unknown planner, or a
 // start, goal or route point outside the map.
 FlightLog Fly(const OccupancyGrid& true_map, const FlightMission& mission,
+              const FlightOptions& options, const PlannerRegistry* planners = nullptr);
+// The same with the true map's ESDF given: Esdf::Compute(true_map), which a
+// caller flying one map several times (a sweep's variants) computes once;
+// the summary's sim_wall_s then leaves it out. Throws eva::Error as above,
+// and when its grid is not the map's or its sign disagrees with the map's
+// occupancy at a voxel.
+FlightLog Fly(const OccupancyGrid& true_map, const Esdf& true_esdf, const FlightMission& mission,
               const FlightOptions& options, const PlannerRegistry* planners = nullptr);
 // From start_m to goal_m.
 FlightLog Fly(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,
