@@ -91,17 +91,17 @@ void BM_Reference(benchmark::State& state, double density, double heuristic_weig
       ->Unit(benchmark::kMillisecond)                                   \
       ->Repetitions(5)                                                  \
       ->ReportAggregatesOnly(true)
-#define EVA_REFERENCE_BENCH(density, name)                                           \
-  EVA_REFERENCE_BENCH_ROW(density, name##_optimal_astar_38m, 1.0, 0.0,               \
-                          eva::LowLevelMpcSolver::kEva);                             \
-  EVA_REFERENCE_BENCH_ROW(density, name##_weighted_astar_38m, 2.0, 0.0,              \
-                          eva::LowLevelMpcSolver::kEva);                             \
-  EVA_REFERENCE_BENCH_ROW(density, name##_weighted_astar_38m_ceres, 2.0, 0.0,        \
-                          eva::LowLevelMpcSolver::kCeres);                           \
-  EVA_REFERENCE_BENCH_ROW(density, name##_weighted_astar_local_10m, 2.0, 10.0,       \
-                          eva::LowLevelMpcSolver::kEva);                             \
-  EVA_REFERENCE_BENCH_ROW(density, name##_weighted_astar_local_10m_ceres, 2.0, 10.0, \
-                          eva::LowLevelMpcSolver::kCeres)
+#define EVA_REFERENCE_BENCH(density, name)                                             \
+  EVA_REFERENCE_BENCH_ROW(density, name##_optimal_astar_38m, 1.0, 0.0,                 \
+                          eva::LowLevelMpcSolver::kCeres);                             \
+  EVA_REFERENCE_BENCH_ROW(density, name##_weighted_astar_38m, 2.0, 0.0,                \
+                          eva::LowLevelMpcSolver::kCeres);                             \
+  EVA_REFERENCE_BENCH_ROW(density, name##_weighted_astar_38m_eva_mpc, 2.0, 0.0,        \
+                          eva::LowLevelMpcSolver::kEva);                               \
+  EVA_REFERENCE_BENCH_ROW(density, name##_weighted_astar_local_10m, 2.0, 10.0,         \
+                          eva::LowLevelMpcSolver::kCeres);                             \
+  EVA_REFERENCE_BENCH_ROW(density, name##_weighted_astar_local_10m_eva_mpc, 2.0, 10.0, \
+                          eva::LowLevelMpcSolver::kEva)
 
 EVA_REFERENCE_BENCH(0.04, d004);
 EVA_REFERENCE_BENCH(0.16, d016);
