@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -75,6 +77,42 @@ INSTANTIATE_TEST_SUITE_P(
                       RandomCase{{9, 11, 13}, 0.9, 5}, RandomCase{{37, 6, 5}, 0.03, 6},
                       RandomCase{{1, 30, 4}, 0.05, 7}, RandomCase{{40, 1, 1}, 0.05, 8},
                       RandomCase{{3, 3, 40}, 0.02, 9}));
+
+// A grid whose occupancy does not change along `axis` (a random pattern in
+// the other two, repeated), but in the slices along it listed in `changed`,
+// which get more obstacles of their own: maps extruded along an axis, for
+// which the transform copies repeated slices and leaves lines constant along
+// the axis as they are.
+OccupancyGrid ExtrudedGrid(const Eigen::Vector3i& dims, int axis, const std::vector<int>& changed,
+                           uint32_t seed) {
+  const OccupancyGrid pattern = test::RandomGrid(dims, 0.1, 0.08, seed);
+  const OccupancyGrid extra = test::RandomGrid(dims, 0.1, 0.2, seed + 1);
+  OccupancyGrid grid(pattern.spec());
+  for (int64_t i = 0; i < grid.spec().NumVoxels(); ++i) {
+    Eigen::Vector3i v = grid.spec().VoxelOfIndex(i);
+    const bool changed_slice = std::count(changed.begin(), changed.end(), v[axis]) > 0;
+    if (changed_slice && extra.IsOccupied(i)) grid.SetOccupied(i);
+    v[axis] = 0;
+    if (pattern.IsOccupied(grid.spec().Index(v))) grid.SetOccupied(i);
+  }
+  return grid;
+}
+
+TEST(EsdfTest, ExtrudedGridsEqualBruteForce) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const std::vector<int>& changed : {std::vector<int>{}, std::vector<int>{0, 4, 5, 9}}) {
+      SCOPED_TRACE("axis " + std::to_string(axis) + ", " + std::to_string(changed.size()) +
+                   " changed slices");
+      const OccupancyGrid grid = ExtrudedGrid({17, 13, 11}, axis, changed, 21 + axis);
+      ExpectMatchesBruteForce(grid, Esdf::Compute(grid), Eigen::Vector3i::Zero(), {17, 13, 11});
+      // A box whose slices repeat inside it but not beyond.
+      Esdf esdf = Esdf::Compute(grid);
+      const Eigen::Vector3i lo(2, 1, 5), hi(15, 12, 9);
+      esdf.RecomputeBox(grid, lo, hi);
+      ExpectMatchesBruteForce(grid, esdf, lo, hi);
+    }
+  }
+}
 
 TEST(EsdfTest, SubBoxUsesOnlyObstaclesInsideAndKeepsTheRest) {
   const OccupancyGrid grid = test::RandomGrid({24, 19, 10}, 0.2, 0.04, 11);

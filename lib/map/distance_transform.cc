@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 
 namespace eva::internal {
 namespace {
@@ -83,20 +84,44 @@ void TransformLine(float* values, const uint8_t* occupied, int n, LineWorkspace*
   }
 }
 
-// Transforms the lines of the box along axis 1 or 2 in place.
+// Whether each of the `width` lines starting at base (values) and occ_base
+// (occupancy), n samples along strides `stride` and `occ_stride`, holds one
+// value and one kind all along. The transform leaves such a line as it is:
+// one run with no voxel of the other kind to bound it, whose parabolas all
+// have the same height, so min_p (q - p)^2 + c = c at every q (and a line
+// without seeds stays without). Forests of vertical obstacles make most
+// lines along z so; comparing rows is a contiguous read, where transforming
+// them gathers, transforms and scatters each line.
+bool ConstantAlongAxis(const float* base, const uint8_t* occ_base, int64_t stride,
+                       int64_t occ_stride, int n, int width) {
+  for (int q = 1; q < n; ++q) {
+    if (std::memcmp(base + q * stride, base, sizeof(float) * width) != 0 ||
+        std::memcmp(occ_base + q * occ_stride, occ_base, width) != 0) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Transforms the lines of the box along axis 1 or 2 in place, those whose
+// coordinate along the other of the two is in [o_begin, o_end).
 void TransformAlongAxis(const GridSpec& spec, const uint8_t* occupancy, const Eigen::Vector3i& lo,
-                        const Eigen::Vector3i& box, int axis, float* data, LineWorkspace* ws) {
+                        const Eigen::Vector3i& box, int axis, int o_begin, int o_end, float* data,
+                        LineWorkspace* ws) {
   const int n = box[axis];
   const int other_axis = axis == 1 ? 2 : 1;
   const int64_t box_stride[3] = {1, box.x(), static_cast<int64_t>(box.x()) * box.y()};
   const int64_t grid_stride[3] = {1, spec.dims.x(),
                                   static_cast<int64_t>(spec.dims.x()) * spec.dims.y()};
   const uint8_t* grid_base = occupancy + spec.Index(lo);
-  for (int o = 0; o < box[other_axis]; ++o) {
+  for (int o = o_begin; o < o_end; ++o) {
     for (int x0 = 0; x0 < box.x(); x0 += kBlock) {
       const int width = std::min(kBlock, box.x() - x0);
       float* base = data + o * box_stride[other_axis] + x0;
       const uint8_t* occ_base = grid_base + o * grid_stride[other_axis] + x0;
+      if (ConstantAlongAxis(base, occ_base, box_stride[axis], grid_stride[axis], n, width)) {
+        continue;
+      }
       for (int q = 0; q < n; ++q) {
         const float* row = base + q * box_stride[axis];
         const uint8_t* occ_row = occ_base + q * grid_stride[axis];
@@ -117,34 +142,45 @@ void TransformAlongAxis(const GridSpec& spec, const uint8_t* occupancy, const Ei
   }
 }
 
-// Along x: for each voxel, the squared distance to the nearest voxel of the
-// other kind on the same line, by a forward and a backward scan.
+// Along x, in slice k of the box: for each voxel, the squared distance to
+// the nearest voxel of the other kind on the same line, by a forward and a
+// backward scan.
 void TransformAlongX(const GridSpec& spec, const uint8_t* occupancy, const Eigen::Vector3i& lo,
-                     const Eigen::Vector3i& box, float* out) {
-  for (int k = 0; k < box.z(); ++k) {
-    for (int j = 0; j < box.y(); ++j) {
-      const uint8_t* occ = occupancy + spec.Index(lo.x(), lo.y() + j, lo.z() + k);
-      float* line = out + box.x() * (j + static_cast<int64_t>(box.y()) * k);
-      int last[2] = {-1, -1};  // Last free, last occupied voxel seen.
-      for (int i = 0; i < box.x(); ++i) {
-        const int kind = occ[i] != 0;
-        last[kind] = i;
-        const int other = last[1 - kind];
-        const float d = static_cast<float>(i - other);
-        line[i] = other >= 0 ? d * d : kNoSeed;
-      }
-      last[0] = last[1] = -1;
-      for (int i = box.x() - 1; i >= 0; --i) {
-        const int kind = occ[i] != 0;
-        last[kind] = i;
-        const int other = last[1 - kind];
-        if (other >= 0) {
-          const float d = static_cast<float>(other - i);
-          line[i] = std::min(line[i], d * d);
-        }
+                     const Eigen::Vector3i& box, int k, float* out) {
+  for (int j = 0; j < box.y(); ++j) {
+    const uint8_t* occ = occupancy + spec.Index(lo.x(), lo.y() + j, lo.z() + k);
+    float* line = out + box.x() * (j + static_cast<int64_t>(box.y()) * k);
+    int last[2] = {-1, -1};  // Last free, last occupied voxel seen.
+    for (int i = 0; i < box.x(); ++i) {
+      const int kind = occ[i] != 0;
+      last[kind] = i;
+      const int other = last[1 - kind];
+      const float d = static_cast<float>(i - other);
+      line[i] = other >= 0 ? d * d : kNoSeed;
+    }
+    last[0] = last[1] = -1;
+    for (int i = box.x() - 1; i >= 0; --i) {
+      const int kind = occ[i] != 0;
+      last[kind] = i;
+      const int other = last[1 - kind];
+      if (other >= 0) {
+        const float d = static_cast<float>(other - i);
+        line[i] = std::min(line[i], d * d);
       }
     }
   }
+}
+
+// Whether slice k of the box [lo, lo + box) holds the same occupancy as
+// slice k - 1.
+bool SameSliceOccupancy(const GridSpec& spec, const uint8_t* occupancy, const Eigen::Vector3i& lo,
+                        const Eigen::Vector3i& box, int k) {
+  for (int j = 0; j < box.y(); ++j) {
+    const uint8_t* row = occupancy + spec.Index(lo.x(), lo.y() + j, lo.z() + k);
+    const uint8_t* below = occupancy + spec.Index(lo.x(), lo.y() + j, lo.z() + k - 1);
+    if (std::memcmp(row, below, static_cast<size_t>(box.x())) != 0) return false;
+  }
+  return true;
 }
 
 // Lines whose seed range is at most this long are transformed by brute force
@@ -204,9 +240,20 @@ void SquaredDistanceToOtherKind(const GridSpec& spec, const uint8_t* occupancy,
   if (count <= 0) return;
   LineWorkspace ws;
   ws.Resize(std::max(box.y(), box.z()));
-  TransformAlongX(spec, occupancy, lo, box, squared->data());
-  TransformAlongAxis(spec, occupancy, lo, box, 1, squared->data(), &ws);
-  TransformAlongAxis(spec, occupancy, lo, box, 2, squared->data(), &ws);
+  // Slice by slice along z, the passes along x and y; a slice whose
+  // occupancy in the box is its predecessor's has its values too, copied
+  // (maps extruded along z, as forests of vertical obstacles, compute one).
+  const int64_t slice = static_cast<int64_t>(box.x()) * box.y();
+  float* data = squared->data();
+  for (int k = 0; k < box.z(); ++k) {
+    if (k > 0 && SameSliceOccupancy(spec, occupancy, lo, box, k)) {
+      std::copy(data + (k - 1) * slice, data + k * slice, data + k * slice);
+      continue;
+    }
+    TransformAlongX(spec, occupancy, lo, box, k, data);
+    TransformAlongAxis(spec, occupancy, lo, box, 1, k, k + 1, data, &ws);
+  }
+  TransformAlongAxis(spec, occupancy, lo, box, 2, 0, box.y(), data, &ws);
 }
 
 void SquaredDistanceToOccupiedIn(const GridSpec& spec, const uint8_t* occupancy,
