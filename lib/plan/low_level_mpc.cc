@@ -232,9 +232,8 @@ void SolveWithEva(const EsdfInterpolator& esdf, const std::vector<Eigen::Vector3
       const double rho = decrease / model_decrease;
       ++s.iterations;
       if (rho > 1e-3) {
-        p.swap(candidate);
+        p.swap(candidate);  // The candidate's points are all rewritten before use.
         costs = EvaluateLowLevel(esdf, guide_points, options, p, &gradient, &normal);
-        candidate = p;
         radius = std::min(1e16, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
         decrease_factor = 2.0;
         continue;
