@@ -11,9 +11,10 @@
 //
 // Keys are the option names of HighLevelMpccOptions, SddmOptions (c1 and c2
 // for the metric's eigenvalues), ReferencePlannerOptions
-// (plus astar_clearance_m, heuristic_weight, min_z_m, max_z_m and
-// interpolation), SensingOptions (mode: full|range), QuadrotorOptions (kind:
-// ideal|quadrotor) and FlightOptions. An unknown section or key, or a value
+// (plus astar_clearance_m, heuristic_weight, min_z_m, max_z_m,
+// interpolation, the Low-level MPC's weights and collision_threshold_m, and
+// mpc_solver: ceres|eva), SensingOptions (mode: full|range), QuadrotorOptions
+// (kind: ideal|quadrotor) and FlightOptions. An unknown section or key, or a value
 // of the wrong type, is an eva::Error naming the file, the key and its line.
 //
 // planner.profile (planner_registry.h) is applied first, wherever it stands
