@@ -6,6 +6,7 @@
 #include <random>
 
 #include "gradient_check.h"
+#include "plan/ceres_cost.h"
 #include "plan/collision_residual.h"
 #include "plan/similarity_residual.h"
 #include "plan/smoothness_residual.h"
@@ -14,10 +15,11 @@
 namespace eva::internal {
 namespace {
 
-void ExpectJacobiansMatch(const ceres::CostFunction& cost,
-                          std::vector<std::vector<double>> blocks) {
+template <typename Term>
+void ExpectJacobiansMatch(const Term& term, std::vector<std::vector<double>> blocks) {
   std::string log;
-  EXPECT_TRUE(test::JacobiansMatch(cost, std::move(blocks), &log, 1e-4, 1e-5)) << log;
+  EXPECT_TRUE(test::JacobiansMatch(CeresCost<Term>(term), std::move(blocks), &log, 1e-4, 1e-5))
+      << log;
 }
 
 TEST(LowLevelResidualsTest, SimilarityIsTheWeightedOffset) {

@@ -13,7 +13,9 @@ CollisionResidual::CollisionResidual(const EsdfInterpolator* esdf, double thresh
 bool CollisionResidual::Evaluate(double const* const* parameters, double* residuals,
                                  double** jacobians) const {
   const Eigen::Map<const Eigen::Vector3d> p(parameters[0]);
-  const DistanceSample s = esdf_->Evaluate(p);
+  // The gradient only where the hinge is active (zero elsewhere, as its
+  // derivative is).
+  const DistanceSample s = esdf_->Evaluate(p, threshold_m_);
   const HingeValue h = CollisionHinge(s.distance_m, threshold_m_);
   residuals[0] = sqrt_weight_ * h.residual;
   if (jacobians != nullptr && jacobians[0] != nullptr) {

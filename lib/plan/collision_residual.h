@@ -12,11 +12,11 @@
 
 namespace eva::internal {
 
-class CollisionResidual : public ceres::SizedCostFunction<1, 3> {
+class CollisionResidual {
  public:
+  using Sizes = ceres::SizedCostFunction<1, 3>;  // As a Ceres cost: CeresCost<CollisionResidual>.
   CollisionResidual(const EsdfInterpolator* esdf, double threshold_m, double weight);
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override;
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const;
 
  private:
   const EsdfInterpolator* esdf_;

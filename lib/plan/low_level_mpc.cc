@@ -10,7 +10,7 @@
 #include "eva/common/enum_names.h"
 #include "eva/common/error.h"
 #include "plan/banded_cholesky.h"
-#include "plan/collision_hinge.h"
+#include "plan/ceres_cost.h"
 #include "plan/collision_residual.h"
 #include "plan/similarity_residual.h"
 #include "plan/smoothness_residual.h"
@@ -58,31 +58,49 @@ std::string LowLevelMpcSummary::BriefReport() const {
 
 namespace {
 
+// The residual blocks of the Low-level MPC over p_0 .. p_M: one definition
+// of every term for both solvers. Stage i (1 .. M) has a similarity and a
+// collision block on p_i; input pair k (1 .. M - 1) a smoothness block on
+// p_{k-1}, p_k, p_{k+1}, the same object for every k.
+struct LowLevelTerms {
+  LowLevelTerms(const EsdfInterpolator& esdf, const std::vector<Eigen::Vector3d>& guide_points,
+                const LowLevelMpcOptions& options)
+      : smoothness(options.dt_s, options.smoothness_weight) {
+    similarity.reserve(guide_points.size());
+    collision.reserve(guide_points.size());
+    for (size_t i = 1; i < guide_points.size(); ++i) {
+      similarity.emplace_back(guide_points[i], options.similarity_weight);
+      collision.emplace_back(&esdf, options.collision_threshold_m, options.collision_weight);
+    }
+  }
+  int stages() const { return static_cast<int>(similarity.size()); }  // M.
+  std::vector<internal::SimilarityResidual> similarity;               // Stage i at i - 1.
+  std::vector<internal::CollisionResidual> collision;
+  internal::SmoothnessResidual smoothness;
+};
+
 // Ceres' Levenberg-Marquardt with sparse normal Cholesky (the default, and
 // eva's oracle).
-void SolveWithCeres(const EsdfInterpolator& esdf, const std::vector<Eigen::Vector3d>& guide_points,
-                    const LowLevelMpcOptions& options, std::vector<Eigen::Vector3d>* positions,
-                    LowLevelMpcSummary* summary) {
+void SolveWithCeres(const LowLevelTerms& terms, const LowLevelMpcOptions& options,
+                    std::vector<Eigen::Vector3d>* positions, LowLevelMpcSummary* summary) {
   std::vector<Eigen::Vector3d>& p = *positions;
   LowLevelMpcSummary& s = *summary;
-  const int m = static_cast<int>(p.size()) - 1;
+  const int m = terms.stages();
   ceres::Problem problem;
   for (auto& pi : p) problem.AddParameterBlock(pi.data(), 3);
   problem.SetParameterBlockConstant(p[0].data());
+  // Copies of the terms, which the problem owns.
+  const auto cost = [](const auto& term) { return new internal::CeresCost(term); };
   std::vector<ceres::ResidualBlockId> similarity, collision, smoothness;
   for (int i = 1; i <= m; ++i) {
-    similarity.push_back(problem.AddResidualBlock(
-        new internal::SimilarityResidual(guide_points[i], options.similarity_weight), nullptr,
-        p[i].data()));
-    collision.push_back(problem.AddResidualBlock(
-        new internal::CollisionResidual(&esdf, options.collision_threshold_m,
-                                        options.collision_weight),
-        nullptr, p[i].data()));
+    similarity.push_back(
+        problem.AddResidualBlock(cost(terms.similarity[i - 1]), nullptr, p[i].data()));
+    collision.push_back(
+        problem.AddResidualBlock(cost(terms.collision[i - 1]), nullptr, p[i].data()));
   }
   for (int i = 1; i <= m - 1; ++i) {
-    smoothness.push_back(problem.AddResidualBlock(
-        new internal::SmoothnessResidual(options.dt_s, options.smoothness_weight), nullptr,
-        p[i - 1].data(), p[i].data(), p[i + 1].data()));
+    smoothness.push_back(problem.AddResidualBlock(cost(terms.smoothness), nullptr, p[i - 1].data(),
+                                                  p[i].data(), p[i + 1].data()));
   }
   ceres::Solver::Options solver;
   solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -104,64 +122,74 @@ void SolveWithCeres(const EsdfInterpolator& esdf, const std::vector<Eigen::Vecto
   s.termination = ceres::TerminationTypeToString(result.termination_type);
 }
 
-// The terms of the Low-level MPC at positions p (p[0] fixed), in the
-// paper's units (sum r^2), and, when `gradient` is not null, the gradient
-// J^T r and the Gauss-Newton matrix J^T J of 1/2 sum r^2 over p_1 .. p_M
-// (unknown 3 (i - 1) + axis; J^T J's off-diagonal 3 x 3 blocks, from the
-// second differences, are diagonal, so its half-bandwidth is 6).
+// The terms of the Low-level MPC in the paper's units (sum r^2).
 struct LowLevelCosts {
   double similarity = 0.0, collision = 0.0, smoothness = 0.0;
   double total() const { return similarity + collision + smoothness; }
 };
+// The unknowns are p_1 .. p_M (unknown 3 (i - 1) + axis); the blocks reach
+// two knots apart, and the smoothness Jacobians are multiples of the
+// identity, so J^T J vanishes beyond 6 of its diagonal.
 constexpr int kHalfBandwidth = 6;
 
-LowLevelCosts EvaluateLowLevel(const EsdfInterpolator& esdf,
-                               const std::vector<Eigen::Vector3d>& guide_points,
-                               const LowLevelMpcOptions& o, const std::vector<Eigen::Vector3d>& p,
+// Evaluates one residual block on the knots `knots` (p_0 is fixed) at p;
+// returns sum r^2 and, when `gradient` is not null,
+// adds the block's J^T r and J^T J (lower band) to `gradient` and `normal`.
+template <typename Term, int kKnots = internal::kBlocksOf<Term>>
+double AddBlock(const Term& term, const int (&knots)[kKnots], const std::vector<Eigen::Vector3d>& p,
+                Eigen::VectorXd* gradient, internal::BandedCholesky* normal) {
+  constexpr int kResiduals = internal::kResidualsOf<Term>;
+  using Jacobian = Eigen::Matrix<double, kResiduals, 3, Eigen::RowMajor>;
+  const double* parameters[kKnots];
+  Jacobian jacobian[kKnots];
+  double* jacobians[kKnots];
+  for (int b = 0; b < kKnots; ++b) {
+    parameters[b] = p[knots[b]].data();
+    jacobians[b] = knots[b] == 0 ? nullptr : jacobian[b].data();
+  }
+  Eigen::Matrix<double, kResiduals, 1> r;
+  term.Evaluate(parameters, r.data(), gradient != nullptr ? jacobians : nullptr);
+  if (gradient == nullptr) return r.squaredNorm();
+  for (int b = 0; b < kKnots; ++b) {
+    if (knots[b] == 0) continue;
+    const int row = 3 * (knots[b] - 1);
+    gradient->segment<3>(row) += jacobian[b].transpose() * r;
+    for (int c = 0; c < kKnots; ++c) {
+      if (knots[c] == 0 || knots[c] > knots[b]) continue;
+      const Eigen::Matrix3d block = jacobian[b].transpose() * jacobian[c];
+      const int col = 3 * (knots[c] - 1);
+      for (int x = 0; x < 3; ++x) {
+        for (int y = 0; y < 3; ++y) {
+          const int i = row + x, j = col + y;
+          if (j > i || block(x, y) == 0.0) continue;  // The upper triangle, or nothing to add.
+          if (i - j > kHalfBandwidth) throw Error("Low-level MPC: J^T J is wider than its band");
+          normal->Add(i, j, block(x, y));
+        }
+      }
+    }
+  }
+  return r.squaredNorm();
+}
+
+// The terms at positions p (p[0] fixed) and, when `gradient` is not null,
+// the gradient J^T r and the Gauss-Newton matrix J^T J of 1/2 sum r^2 over
+// p_1 .. p_M.
+LowLevelCosts EvaluateLowLevel(const LowLevelTerms& terms, const std::vector<Eigen::Vector3d>& p,
                                Eigen::VectorXd* gradient, internal::BandedCholesky* normal) {
-  const int m = static_cast<int>(p.size()) - 1;
-  const double w_similarity = o.similarity_weight, w_collision = o.collision_weight;
-  const double w_smoothness = o.smoothness_weight / (o.dt_s * o.dt_s);
+  const int m = terms.stages();
   if (gradient != nullptr) {
     gradient->setZero(3 * m);
     normal->SetZero();
   }
   LowLevelCosts c;
   for (int i = 1; i <= m; ++i) {
-    const Eigen::Vector3d e = p[i] - guide_points[i];
-    c.similarity += w_similarity * e.squaredNorm();
-    const DistanceSample d = esdf.Evaluate(p[i], o.collision_threshold_m);
-    const internal::HingeValue h = internal::CollisionHinge(d.distance_m, o.collision_threshold_m);
-    c.collision += w_collision * h.residual * h.residual;
-    if (gradient == nullptr) continue;
-    const int at = 3 * (i - 1);
-    const Eigen::Vector3d dh = h.derivative * d.gradient;  // d hinge / d p_i.
-    gradient->segment<3>(at) += w_similarity * e + w_collision * h.residual * dh;
-    for (int a = 0; a < 3; ++a) {
-      for (int b = 0; b <= a; ++b) {
-        normal->Add(at + a, at + b, (a == b ? w_similarity : 0.0) + w_collision * dh[a] * dh[b]);
-      }
-    }
+    const int stage[1] = {i};
+    c.similarity += AddBlock(terms.similarity[i - 1], stage, p, gradient, normal);
+    c.collision += AddBlock(terms.collision[i - 1], stage, p, gradient, normal);
   }
-  // u_{k+1} - u_k = (p_{k+1} - 2 p_k + p_{k-1}) / dt on knots k - 1, k, k + 1.
-  constexpr double kCoefficient[3] = {1.0, -2.0, 1.0};
   for (int k = 1; k <= m - 1; ++k) {
-    const Eigen::Vector3d u = p[k + 1] - 2.0 * p[k] + p[k - 1];
-    c.smoothness += w_smoothness * u.squaredNorm();
-    if (gradient == nullptr) continue;
-    for (int x = 0; x < 3; ++x) {
-      const int knot_x = k - 1 + x;
-      if (knot_x == 0) continue;  // p_0 is fixed.
-      gradient->segment<3>(3 * (knot_x - 1)) += w_smoothness * kCoefficient[x] * u;
-      for (int y = 0; y <= x; ++y) {
-        const int knot_y = k - 1 + y;
-        if (knot_y == 0) continue;
-        for (int a = 0; a < 3; ++a) {
-          normal->Add(3 * (knot_x - 1) + a, 3 * (knot_y - 1) + a,
-                      w_smoothness * kCoefficient[x] * kCoefficient[y]);
-        }
-      }
-    }
+    const int pair[3] = {k - 1, k, k + 1};
+    c.smoothness += AddBlock(terms.smoothness, pair, p, gradient, normal);
   }
   return c;
 }
@@ -172,9 +200,8 @@ LowLevelCosts EvaluateLowLevel(const EsdfInterpolator& esdf,
 // when they achieve 1e-3 of the model's decrease, the radius grown by 1 /
 // max(1/3, 1 - (2 rho - 1)^3) or cut by a doubling factor, and its function,
 // gradient (1e-10) and parameter (1e-8) tolerances), at O(M) a step.
-void SolveWithEva(const EsdfInterpolator& esdf, const std::vector<Eigen::Vector3d>& guide_points,
-                  const LowLevelMpcOptions& options, std::vector<Eigen::Vector3d>* positions,
-                  LowLevelMpcSummary* summary) {
+void SolveWithEva(const LowLevelTerms& terms, const LowLevelMpcOptions& options,
+                  std::vector<Eigen::Vector3d>* positions, LowLevelMpcSummary* summary) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed_s = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -184,7 +211,7 @@ void SolveWithEva(const EsdfInterpolator& esdf, const std::vector<Eigen::Vector3
   const int n = 3 * (static_cast<int>(p.size()) - 1);
   Eigen::VectorXd gradient(n), step(n);
   internal::BandedCholesky normal(n, kHalfBandwidth);
-  LowLevelCosts costs = EvaluateLowLevel(esdf, guide_points, options, p, &gradient, &normal);
+  LowLevelCosts costs = EvaluateLowLevel(terms, p, &gradient, &normal);
   s.initial_cost = costs.total();
   double radius = 1e4, decrease_factor = 2.0;
   std::vector<Eigen::Vector3d> candidate = p;
@@ -221,8 +248,7 @@ void SolveWithEva(const EsdfInterpolator& esdf, const std::vector<Eigen::Vector3
       for (size_t i = 1; i < p.size(); ++i) {
         candidate[i] = p[i] + step.segment<3>(3 * (static_cast<int>(i) - 1));
       }
-      const LowLevelCosts next =
-          EvaluateLowLevel(esdf, guide_points, options, candidate, nullptr, nullptr);
+      const LowLevelCosts next = EvaluateLowLevel(terms, candidate, nullptr, nullptr);
       const double decrease = 0.5 * (costs.total() - next.total());
       if (std::abs(decrease) <= options.function_tolerance * 0.5 * costs.total()) {
         s.converged = true;
@@ -233,7 +259,7 @@ void SolveWithEva(const EsdfInterpolator& esdf, const std::vector<Eigen::Vector3
       ++s.iterations;
       if (rho > 1e-3) {
         p.swap(candidate);  // The candidate's points are all rewritten before use.
-        costs = EvaluateLowLevel(esdf, guide_points, options, p, &gradient, &normal);
+        costs = EvaluateLowLevel(terms, p, &gradient, &normal);
         radius = std::min(1e16, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
         decrease_factor = 2.0;
         continue;
@@ -280,10 +306,11 @@ ReferenceTrajectory SolveLowLevelMpc(const EsdfInterpolator& esdf,
   s.horizon = m;
 
   if (m >= 1) {
+    const LowLevelTerms terms(esdf, guide_points, options);
     if (options.solver == LowLevelMpcSolver::kEva) {
-      SolveWithEva(esdf, guide_points, options, &p, &s);
+      SolveWithEva(terms, options, &p, &s);
     } else {
-      SolveWithCeres(esdf, guide_points, options, &p, &s);
+      SolveWithCeres(terms, options, &p, &s);
     }
   } else {
     s.converged = true;

@@ -10,11 +10,11 @@
 
 namespace eva::internal {
 
-class SimilarityResidual : public ceres::SizedCostFunction<3, 3> {
+class SimilarityResidual {
  public:
+  using Sizes = ceres::SizedCostFunction<3, 3>;  // As a Ceres cost: CeresCost<SimilarityResidual>.
   SimilarityResidual(const Eigen::Vector3d& guide_point_m, double weight);
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override;
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const;
 
  private:
   Eigen::Vector3d guide_point_m_;

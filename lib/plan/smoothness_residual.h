@@ -14,11 +14,12 @@
 
 namespace eva::internal {
 
-class SmoothnessResidual : public ceres::SizedCostFunction<3, 3, 3, 3> {
+class SmoothnessResidual {
  public:
+  using Sizes =
+      ceres::SizedCostFunction<3, 3, 3, 3>;  // As a Ceres cost: CeresCost<SmoothnessResidual>.
   SmoothnessResidual(double dt_s, double weight);
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override;
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const;
 
  private:
   double scale_;  // sqrt(weight) / dt.
