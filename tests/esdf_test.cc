@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <cmath>
 #include <limits>
 #include <random>
@@ -76,7 +75,10 @@ INSTANTIATE_TEST_SUITE_P(
                       RandomCase{{20, 17, 11}, 0.01, 3}, RandomCase{{20, 17, 11}, 0.5, 4},
                       RandomCase{{9, 11, 13}, 0.9, 5}, RandomCase{{37, 6, 5}, 0.03, 6},
                       RandomCase{{1, 30, 4}, 0.05, 7}, RandomCase{{40, 1, 1}, 0.05, 8},
-                      RandomCase{{3, 3, 40}, 0.02, 9}));
+                      RandomCase{{3, 3, 40}, 0.02, 9},
+                      // Runs of one kind longer than the brute-force limit
+                      // of the line transform along y and z (the envelope).
+                      RandomCase{{6, 48, 40}, 0.003, 10}, RandomCase{{6, 48, 40}, 0.97, 11}));
 
 // A grid whose occupancy does not change along `axis` (a random pattern in
 // the other two, repeated), but in the slices along it listed in `changed`,

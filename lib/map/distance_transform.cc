@@ -11,12 +11,14 @@ constexpr int kBlock = 16;  // Lines gathered together along y and z.
 
 // Buffers of the 1-D transforms, sized to the longest line.
 struct LineWorkspace {
-  std::vector<int32_t> vertex;    // Abscissae of the parabolas of the envelope.
-  std::vector<int64_t> height;    // f(v) + v^2 of those parabolas.
-  std::vector<float> lines;       // kBlock gathered lines of values.
-  std::vector<uint8_t> occupied;  // And their occupancy.
+  std::vector<int32_t> vertex;     // Abscissae of the parabolas of the envelope.
+  std::vector<int64_t> height;     // f(v) + v^2 of those parabolas.
+  std::vector<float> lines;        // kBlock gathered lines of values.
+  std::vector<uint8_t> occupied;   // And their occupancy.
+  std::vector<float> seed_values;  // Values of the seeds at `vertex` (brute force).
   void Resize(int n) {
     vertex.resize(n + 2);
+    seed_values.resize(n + 2);
     height.resize(n + 2);
     lines.resize(static_cast<size_t>(n) * kBlock);
     occupied.resize(static_cast<size_t>(n) * kBlock);
@@ -58,6 +60,31 @@ class Envelope {
   int read_ = 0;
 };
 
+// Lines (or runs) with at most this many seeds are transformed by brute
+// force (a minimum over the seeds for every sample, which vectorizes)
+// instead of the envelope. Both give the same floats: the seeds' values and
+// (q - p)^2 are integers held exactly, so each sum is rounded once, as the
+// envelope's exact integer is when converted, and rounding keeps the order,
+// so the minimum of the rounded sums is the rounded minimum.
+constexpr int kBruteForceSeeds = 32;
+
+// out[q - q_from] = min over the seeds s of (q - at[s])^2 + value[s], for q
+// in [q_from, q_to); kNoSeed without seeds.
+void BruteForceEnvelope(const int32_t* at, const float* value, int seeds, int q_from, int q_to,
+                        float* out) {
+  const int n = q_to - q_from;
+  // float{kNoSeed}, a copy: binding kNoSeed itself to the const reference
+  // would take its address, which the Python module's PIC link rejects.
+  std::fill(out, out + n, float{kNoSeed});
+  for (int s = 0; s < seeds; ++s) {
+    const float p = static_cast<float>(at[s] - q_from), f = value[s];
+    for (int q = 0; q < n; ++q) {
+      const float d = static_cast<float>(q) - p;
+      out[q] = std::min(out[q], d * d + f);
+    }
+  }
+}
+
 // One gathered line, in place: values (each voxel's own half, see the header)
 // and occupancy. A maximal run [a, b] of voxels of one kind needs only its own
 // values and the two voxels of the other kind that bound it (distance 0 there):
@@ -70,6 +97,23 @@ void TransformLine(float* values, const uint8_t* occupied, int n, LineWorkspace*
     const bool kind = occupied[a] != 0;
     int b = a;
     while (b + 1 < n && (occupied[b + 1] != 0) == kind) ++b;
+    if (b - a + 3 <= kBruteForceSeeds) {  // Short runs: the run's seeds and its two bounds.
+      int32_t* at = ws->vertex.data();
+      float* value = ws->seed_values.data();
+      int seeds = 0;
+      const auto add = [&](int p, float f) {
+        at[seeds] = p;
+        value[seeds++] = f;
+      };
+      if (a > 0) add(a - 1, 0.0f);
+      for (int p = a; p <= b; ++p) {
+        if (values[p] != kNoSeed) add(p, values[p]);
+      }
+      if (b + 1 < n) add(b + 1, 0.0f);
+      if (seeds > 0) BruteForceEnvelope(at, value, seeds, a, b + 1, values + a);
+      a = b + 1;
+      continue;
+    }
     Envelope env(ws->vertex.data(), ws->height.data());
     if (a > 0) env.Add(a - 1, static_cast<int64_t>(a - 1) * (a - 1));
     for (int p = a; p <= b; ++p) {
@@ -183,11 +227,6 @@ bool SameSliceOccupancy(const GridSpec& spec, const uint8_t* occupancy, const Ei
   return true;
 }
 
-// Lines whose seed range is at most this long are transformed by brute force
-// (a minimum over the seeds for every sample, which vectorizes) instead of
-// the envelope: both give the same exact integers.
-constexpr int kBruteForceSeeds = 32;
-
 // The 1-D transform of a line of squared distances in place, every `stride`
 // floats: value[q] = min over p of (q - p)^2 + value[p], over the samples that
 // are not kNoSeed, all of which lie in [seed_from, seed_to) (a line without
@@ -196,7 +235,7 @@ void TransformSeededLine(float* line, int64_t stride, int n, int seed_from, int 
                          LineWorkspace* ws) {
   if (seed_to - seed_from <= kBruteForceSeeds) {
     int32_t* at = ws->vertex.data();
-    float* value = ws->lines.data() + n;
+    float* value = ws->seed_values.data();
     int seeds = 0;
     for (int p = seed_from; p < seed_to; ++p) {
       if (line[p * stride] == kNoSeed) continue;
@@ -205,16 +244,7 @@ void TransformSeededLine(float* line, int64_t stride, int n, int seed_from, int 
     }
     if (seeds == 0) return;
     float* out = stride == 1 ? line : ws->lines.data();
-    // float{kNoSeed}, a copy: binding kNoSeed itself to the const reference
-    // would take its address, which the Python module's PIC link rejects.
-    std::fill(out, out + n, float{kNoSeed});
-    for (int s = 0; s < seeds; ++s) {
-      const float p = static_cast<float>(at[s]), f = value[s];
-      for (int q = 0; q < n; ++q) {
-        const float d = static_cast<float>(q) - p;
-        out[q] = std::min(out[q], d * d + f);
-      }
-    }
+    BruteForceEnvelope(at, value, seeds, 0, n, out);
     if (stride != 1) {
       for (int q = 0; q < n; ++q) line[q * stride] = out[q];
     }
