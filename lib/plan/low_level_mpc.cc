@@ -132,9 +132,9 @@ struct LowLevelCosts {
 // identity, so J^T J vanishes beyond 6 of its diagonal.
 constexpr int kHalfBandwidth = 6;
 
-// Evaluates one residual block on the knots `knots` (p_0 is fixed) at p;
-// returns sum r^2 and, when `gradient` is not null,
-// adds the block's J^T r and J^T J (lower band) to `gradient` and `normal`.
+// Evaluates one residual block on the knots `knots` (p_0 is fixed) at p and
+// returns its sum r^2; when `gradient` is not null, also adds the block's
+// J^T r to `gradient` and its J^T J (lower band) to `normal`.
 template <typename Term, int kKnots = internal::kBlocksOf<Term>>
 double AddBlock(const Term& term, const int (&knots)[kKnots], const std::vector<Eigen::Vector3d>& p,
                 Eigen::VectorXd* gradient, internal::BandedCholesky* normal) {
