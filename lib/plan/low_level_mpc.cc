@@ -59,23 +59,23 @@ std::string LowLevelMpcSummary::BriefReport() const {
 namespace {
 
 // The residual blocks of the Low-level MPC over p_0 .. p_M: one definition
-// of every term for both solvers. Stage i (1 .. M) has a similarity and a
-// collision block on p_i; input pair k (1 .. M - 1) a smoothness block on
-// p_{k-1}, p_k, p_{k+1}, the same object for every k.
+// of every term for both solvers. Stage i (1 .. M) has a similarity block
+// (its own guide point) and a collision block on p_i; input pair k
+// (1 .. M - 1) a smoothness block on p_{k-1}, p_k, p_{k+1}. The collision and
+// smoothness terms are the same at every stage: one object each.
 struct LowLevelTerms {
   LowLevelTerms(const EsdfInterpolator& esdf, const std::vector<Eigen::Vector3d>& guide_points,
                 const LowLevelMpcOptions& options)
-      : smoothness(options.dt_s, options.smoothness_weight) {
+      : collision(&esdf, options.collision_threshold_m, options.collision_weight),
+        smoothness(options.dt_s, options.smoothness_weight) {
     similarity.reserve(guide_points.size());
-    collision.reserve(guide_points.size());
     for (size_t i = 1; i < guide_points.size(); ++i) {
       similarity.emplace_back(guide_points[i], options.similarity_weight);
-      collision.emplace_back(&esdf, options.collision_threshold_m, options.collision_weight);
     }
   }
   int stages() const { return static_cast<int>(similarity.size()); }  // M.
   std::vector<internal::SimilarityResidual> similarity;               // Stage i at i - 1.
-  std::vector<internal::CollisionResidual> collision;
+  internal::CollisionResidual collision;
   internal::SmoothnessResidual smoothness;
 };
 
@@ -95,8 +95,7 @@ void SolveWithCeres(const LowLevelTerms& terms, const LowLevelMpcOptions& option
   for (int i = 1; i <= m; ++i) {
     similarity.push_back(
         problem.AddResidualBlock(cost(terms.similarity[i - 1]), nullptr, p[i].data()));
-    collision.push_back(
-        problem.AddResidualBlock(cost(terms.collision[i - 1]), nullptr, p[i].data()));
+    collision.push_back(problem.AddResidualBlock(cost(terms.collision), nullptr, p[i].data()));
   }
   for (int i = 1; i <= m - 1; ++i) {
     smoothness.push_back(problem.AddResidualBlock(cost(terms.smoothness), nullptr, p[i - 1].data(),
@@ -185,7 +184,7 @@ LowLevelCosts EvaluateLowLevel(const LowLevelTerms& terms, const std::vector<Eig
   for (int i = 1; i <= m; ++i) {
     const int stage[1] = {i};
     c.similarity += AddBlock(terms.similarity[i - 1], stage, p, gradient, normal);
-    c.collision += AddBlock(terms.collision[i - 1], stage, p, gradient, normal);
+    c.collision += AddBlock(terms.collision, stage, p, gradient, normal);
   }
   for (int k = 1; k <= m - 1; ++k) {
     const int pair[3] = {k - 1, k, k + 1};
