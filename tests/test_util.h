@@ -2,6 +2,8 @@
 // and brute-force references.
 #pragma once
 
+#include <unistd.h>
+
 #include <Eigen/Core>
 #include <cmath>
 #include <filesystem>
@@ -17,9 +19,12 @@ inline std::string SourcePath(const std::string& relative) {
   return std::string(EVA_SOURCE_DIR) + "/" + relative;
 }
 
-// A fresh, empty folder for one test.
+// A fresh, empty folder for one test. Named after the process too: ctest
+// runs each test of a file as its own process, in parallel, and two tests
+// of one file that ask for the same name must not empty each other's.
 inline std::string ScratchDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("eva_test_" + name);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("eva_test_" + name + "_" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

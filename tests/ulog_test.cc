@@ -4,7 +4,6 @@
 // covers, checked against the values it wrote (converted to ENU there with
 // rotation matrices, independently of eva).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -31,8 +30,7 @@ const std::string kSample = "tests/data/logs/px4_sample.ulg";
 class UlogTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    // One folder per process: ctest runs the tests of this suite in parallel.
-    dir_ = ScratchDir("ulog_" + std::to_string(getpid()));
+    dir_ = ScratchDir("ulog");  // One folder per process (ScratchDir).
     const std::string command = "/usr/bin/python3 '" + SourcePath("tests/data/write_test_ulog.py") +
                                 "' '" + dir_ + "/test.ulg' '" + dir_ + "/expected'";
     ASSERT_EQ(std::system(command.c_str()), 0);
