@@ -10,7 +10,6 @@
 #include <fstream>
 
 #include "eva/eval/mission_time_bounds.h"
-#include "eva/eval/mission_time_bounds.h"
 #include "eva/eval/suite_runner.h"
 #include "eva/map/map_generators.h"
 #include "test_util.h"
@@ -173,6 +172,43 @@ variants:
     EXPECT_EQ(shared.time_s, own.time_s) << run.scenario << " " << run.seed;
   }
   EXPECT_EQ(bounds.computed(), 3 + 1);
+}
+
+// eva's and the `original` profile's bounds plan other references (the
+// original's guide points and interpolation) along one A* search, made once
+// per world; each bound still equals the run's own, computed alone.
+TEST(MissionTimeBound, BoundsWithOtherReferencesShareTheSearch) {
+  const std::string dir = test::ScratchDir("shared_searches");
+  std::ofstream(dir + "/suite.yaml") << R"(name: bounds
+seeds: 2
+scenarios:
+  - name: forest
+    generator: {kind: forest, density: 0.16, size: [12, 5, 3]}
+variants:
+  - {name: eva}
+  - {name: original, config: {planner: {profile: original}}}
+  - {name: wider, config: {reference: {astar_clearance_m: 0.4}}}
+)";
+  const Suite suite = ReadSuite(dir + "/suite.yaml");
+  SuiteWorlds worlds(suite);
+  MissionTimeBounds bounds;
+  std::map<uint32_t, std::map<std::string, double>> by_seed;
+  for (const SuiteRun& run : SuiteRuns(suite, suite.seeds, {})) {
+    const SuiteWorld world = worlds.Make(run);
+    const FlightOptions options = SuiteRunOptions(suite, run);
+    const MissionTimeBound shared = bounds.Get(run, world, options);
+    const MissionTimeBound own =
+        ComputeMissionTimeBound(world.map, world.start_m, world.goal_m, options);
+    ASSERT_TRUE(own.ok) << own.message;
+    EXPECT_EQ(shared.time_s, own.time_s) << run.variant << " " << run.seed;
+    EXPECT_EQ(shared.path_length_m, own.path_length_m) << run.variant << " " << run.seed;
+    by_seed[run.seed][suite.variants[run.variant].name] = own.time_s;
+  }
+  EXPECT_EQ(bounds.computed(), 2 * 3);  // Every variant its own bound ...
+  EXPECT_EQ(bounds.searched(), 2 * 2);  // ... and the clearance its own search.
+  for (const auto& [seed, bound] : by_seed) {
+    EXPECT_NE(bound.at("eva"), bound.at("original")) << seed;
+  }
 }
 
 }  // namespace

@@ -75,19 +75,44 @@ double MinimumTimeAlongPath(const std::vector<Eigen::Vector3d>& path_m,
   return time_s;
 }
 
-MissionTimeBound ComputeMissionTimeBound(const OccupancyGrid& true_map,
-                                         const Eigen::Vector3d& start_m,
-                                         const Eigen::Vector3d& goal_m,
-                                         const FlightOptions& all_options) {
-  const FlightOptions options = MissionTimeBoundOptions(all_options);
-  MissionTimeBound bound;
-  OccupancyGrid inflated = true_map;
-  inflated.Inflate(options.sensing.inflation_radius_m);
-  const Esdf esdf = Esdf::Compute(inflated);
+namespace {
+
+// The reference options the bound plans with: the whole way, optimal A*.
+ReferencePlannerOptions BoundReferenceOptions(const FlightOptions& options) {
   ReferencePlannerOptions reference = options.reference;
   reference.local_range_m = 0.0;
   reference.astar.heuristic_weight = 1.0;
-  const ReferencePlan plan = PlanReference(esdf, start_m, goal_m, reference);
+  return reference;
+}
+
+}  // namespace
+
+Esdf MissionEsdf(const OccupancyGrid& true_map, const FlightOptions& options) {
+  OccupancyGrid inflated = true_map;
+  inflated.Inflate(options.sensing.inflation_radius_m);
+  return Esdf::Compute(inflated);
+}
+
+MissionSearch SearchMission(const Esdf& mission_esdf, const Eigen::Vector3d& start_m,
+                            const Eigen::Vector3d& goal_m, const FlightOptions& options) {
+  MissionSearch search;
+  AStarSearch astar(mission_esdf, BoundReferenceOptions(options).astar);
+  search.astar = astar.Find(start_m, goal_m, &search.cells);
+  return search;
+}
+
+MissionTimeBound BoundAlongSearch(const Esdf& mission_esdf, const MissionSearch& search,
+                                  const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,
+                                  const FlightOptions& all_options) {
+  const FlightOptions options = MissionTimeBoundOptions(all_options);
+  MissionTimeBound bound;
+  const ReferencePlannerOptions reference = BoundReferenceOptions(options);
+  std::string error;
+  if (!reference.IsValid(&error)) throw Error(error);
+  ReferencePlan plan;
+  plan.astar = search.astar;
+  plan.cells = search.cells;
+  PlanFromSearch(mission_esdf, reference, start_m, goal_m, &plan);
   if (!plan.ok()) {
     bound.message = "no reference on the true map: " + plan.astar.message;
     return bound;
@@ -107,6 +132,22 @@ MissionTimeBound ComputeMissionTimeBound(const OccupancyGrid& true_map,
   bound.ok = std::isfinite(bound.time_s);
   if (!bound.ok) bound.message = "the reference cannot be flown within the limits";
   return bound;
+}
+
+MissionTimeBound ComputeMissionTimeBound(const OccupancyGrid& true_map,
+                                         const Eigen::Vector3d& start_m,
+                                         const Eigen::Vector3d& goal_m,
+                                         const FlightOptions& options) {
+  const Esdf esdf = MissionEsdf(true_map, options);
+  return BoundAlongSearch(esdf, SearchMission(esdf, start_m, goal_m, options), start_m, goal_m,
+                          options);
+}
+
+FlightOptions MissionSearchOptions(const FlightOptions& options) {
+  FlightOptions search;
+  search.sensing.inflation_radius_m = options.sensing.inflation_radius_m;
+  search.reference.astar = BoundReferenceOptions(options).astar;
+  return search;
 }
 
 FlightOptions MissionTimeBoundOptions(const FlightOptions& options) {

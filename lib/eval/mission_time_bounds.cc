@@ -15,7 +15,9 @@ bool SameWorld(const SuiteWorld& a, const SuiteWorld& b) {
 MissionTimeBound MissionTimeBounds::Get(const SuiteRun& run, const SuiteWorld& world,
                                         const FlightOptions& options) {
   const FlightOptions inputs = MissionTimeBoundOptions(options);
+  const FlightOptions search_inputs = MissionSearchOptions(options);
   uint32_t world_seed = run.seed;
+  std::shared_ptr<const MissionSearch> search;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto first = first_worlds_.try_emplace(run.scenario, FirstWorld{run.seed, world}).first;
@@ -28,9 +30,23 @@ MissionTimeBound MissionTimeBounds::Get(const SuiteRun& run, const SuiteWorld& w
         return e.bound;
       }
     }
+    for (const SearchEntry& e : searches_) {
+      if (e.scenario == run.scenario && e.world_seed == world_seed &&
+          DifferingFlightConfigKeys(e.inputs, search_inputs).empty()) {
+        search = e.search;
+        break;
+      }
+    }
+  }
+  const Esdf esdf = MissionEsdf(world.map, inputs);
+  if (!search) {
+    search = std::make_shared<const MissionSearch>(
+        SearchMission(esdf, world.start_m, world.goal_m, search_inputs));
+    std::lock_guard<std::mutex> lock(mutex_);
+    searches_.push_back({run.scenario, world_seed, search_inputs, search});
   }
   const MissionTimeBound bound =
-      ComputeMissionTimeBound(world.map, world.start_m, world.goal_m, inputs);
+      BoundAlongSearch(esdf, *search, world.start_m, world.goal_m, inputs);
   std::lock_guard<std::mutex> lock(mutex_);
   entries_.push_back({run.scenario, world_seed, inputs, bound});
   ++computed_;
@@ -40,6 +56,11 @@ MissionTimeBound MissionTimeBounds::Get(const SuiteRun& run, const SuiteWorld& w
 int MissionTimeBounds::computed() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return computed_;
+}
+
+int MissionTimeBounds::searched() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<int>(searches_.size());
 }
 
 }  // namespace eva

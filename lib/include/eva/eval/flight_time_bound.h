@@ -26,7 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "eva/map/esdf.h"
 #include "eva/map/occupancy_grid.h"
+#include "eva/path/astar.h"
 #include "eva/sim/flight.h"
 
 namespace eva {
@@ -57,11 +59,38 @@ struct MissionTimeBound {
 
 // `true_map` as given to Fly (not inflated); limits from options.mpcc and the
 // goal's tolerance and speed from `options`; it reads only the options of
-// MissionTimeBoundOptions(options).
+// MissionTimeBoundOptions(options). The three stages below, in one call.
 MissionTimeBound ComputeMissionTimeBound(const OccupancyGrid& true_map,
                                          const Eigen::Vector3d& start_m,
                                          const Eigen::Vector3d& goal_m,
                                          const FlightOptions& options);
+
+// The map the bound plans on: the ESDF of `true_map` inflated by
+// options.sensing.inflation_radius_m.
+Esdf MissionEsdf(const OccupancyGrid& true_map, const FlightOptions& options);
+
+// The bound's costly stage, the optimal A* over the whole map (most of its
+// time: about 50-100 ms on the paper's 40 m forests against a few ms for the
+// rest). It depends only on the map, start, goal and
+// MissionSearchOptions(options), so bounds whose other options differ (the
+// reference's interpolation or guide points, the limits: the `original`
+// profile against eva's) share it.
+struct MissionSearch {
+  AStarSummary astar;
+  std::vector<Eigen::Vector3i> cells;
+};
+MissionSearch SearchMission(const Esdf& mission_esdf, const Eigen::Vector3d& start_m,
+                            const Eigen::Vector3d& goal_m, const FlightOptions& options);
+
+// The bound along `search`, made on `mission_esdf` (the same map, start and
+// goal) with options of the same MissionSearchOptions.
+MissionTimeBound BoundAlongSearch(const Esdf& mission_esdf, const MissionSearch& search,
+                                  const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,
+                                  const FlightOptions& options);
+
+// The options the search depends on, the others at their defaults: the
+// inflation and the reference's A* options (at heuristic weight 1).
+FlightOptions MissionSearchOptions(const FlightOptions& options);
 
 // The options the bound depends on, the others at their defaults: the
 // inflation, the reference's options, the speed and acceleration limits, the

@@ -3,7 +3,10 @@
 // (MissionTimeBoundOptions): an optimal A* over the whole map and a
 // Low-level MPC, shared by the variants that do not change those options
 // and by the seeds that do not change the world (a map file, or a generator
-// that ignores the seed, flown with other vehicle noise).
+// that ignores the seed, flown with other vehicle noise). The A* search, the
+// costly part, is shared further: by every bound of a world with the same
+// MissionSearchOptions (eva's and the `original` profile's bounds differ in
+// the reference, not in the search). Each kept search is a voxel path.
 //
 // Two runs share a world when their scenario and seed are equal, or when
 // both worlds equal the scenario's first one (the same grid, voxel for
@@ -14,6 +17,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -28,6 +32,8 @@ class MissionTimeBounds {
   MissionTimeBound Get(const SuiteRun& run, const SuiteWorld& world, const FlightOptions& options);
   // How many bounds were computed (the others were shared).
   int computed() const;
+  // How many A* searches they took.
+  int searched() const;
 
  private:
   struct Entry {
@@ -36,12 +42,19 @@ class MissionTimeBounds {
     FlightOptions inputs;
     MissionTimeBound bound;
   };
+  struct SearchEntry {
+    int scenario;
+    uint32_t world_seed;
+    FlightOptions inputs;  // MissionSearchOptions.
+    std::shared_ptr<const MissionSearch> search;
+  };
   struct FirstWorld {
     uint32_t seed;
     SuiteWorld world;
   };
   mutable std::mutex mutex_;
   std::vector<Entry> entries_;
+  std::vector<SearchEntry> searches_;
   std::map<int, FirstWorld> first_worlds_;  // By scenario.
   int computed_ = 0;
 };

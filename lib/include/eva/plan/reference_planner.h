@@ -90,13 +90,19 @@ class ReferencePlanner {
   ReferencePlan PlanAlongRoute(const Eigen::Vector3d& start_m, const Route& route, double from_m);
 
  private:
-  // The Low-level MPC on plan->guide, with the clearance re-solves.
-  void Smooth(ReferencePlan* plan) const;
-
   const Esdf* esdf_;
   ReferencePlannerOptions options_;
   AStarSearch search_;
 };
+
+// The layers after A* (what Plan does with its search): from plan->astar and
+// plan->cells, found on `esdf` with options.astar from start_m to goal_m,
+// fills the guide, the reference and their clearances (nothing when the
+// search failed). For a search made once and shared by several options.
+// Does not validate `options` (ReferencePlanner does).
+void PlanFromSearch(const Esdf& esdf, const ReferencePlannerOptions& options,
+                    const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,
+                    ReferencePlan* plan);
 
 // One plan with a fresh ReferencePlanner.
 ReferencePlan PlanReference(const Esdf& esdf, const Eigen::Vector3d& start_m,
