@@ -187,17 +187,19 @@ AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vect
     return Eigen::Vector3i(static_cast<int>(rest % sy) - 1, static_cast<int>(rest / sy) - 1, k - 1);
   };
   enum State : uint8_t { kBlocked, kUnseen, kOpen, kClosed };
-  // The state of voxel i in this search, classified on first touch.
-  const auto state = [&](int64_t i) -> uint8_t& {
+  // The state of voxel v (padded index i) in this search, classified on
+  // first touch.
+  const auto state = [&](int64_t i, const Eigen::Vector3i& v) -> uint8_t& {
     if (stamp_[i] != round_) {
       stamp_[i] = round_;
-      state_[i] = IsTraversable(esdf, unpadded(i), options) ? kUnseen : kBlocked;
+      state_[i] = IsTraversable(esdf, v, options) ? kUnseen : kBlocked;
     }
     return state_[i];
   };
   struct Neighbour {
     int64_t offset;
     double cost;
+    Eigen::Vector3i step;  // In voxels: the neighbour is the voxel + step.
   };
   Neighbour neighbours[26];
   int count = 0;
@@ -206,12 +208,13 @@ AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vect
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
         neighbours[count++] = {dx + dy * sy + dz * sz,
-                               std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz))};
+                               std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)),
+                               Eigen::Vector3i(dx, dy, dz)};
       }
 
   std::priority_queue<OpenEntry> open;
   const int64_t start_index = padded(start), goal_index = padded(goal);
-  state(start_index) = kOpen;
+  state(start_index, start) = kOpen;
   g_[start_index] = 0.0;
   parent_[start_index] = -1;
   open.push({options.heuristic_weight * OctileDistance(start, goal), 0.0, start_index});
@@ -219,7 +222,7 @@ AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vect
   while (!open.empty()) {
     const OpenEntry top = open.top();
     open.pop();
-    uint8_t& top_state = state(top.index);
+    uint8_t& top_state = state_[top.index];  // Stamped when pushed.
     if (top_state == kClosed) continue;
     top_state = kClosed;
     if (top.index == goal_index) {
@@ -233,16 +236,18 @@ AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vect
     if ((summary.expansions & 1023) == 0 && elapsed_ms() > 1e3 * options.max_time_s) {
       return fail(AStarStatus::kTimeLimit, "A* stopped at its time limit");
     }
+    const Eigen::Vector3i top_voxel = unpadded(top.index);
     for (const Neighbour& nb : neighbours) {
       const int64_t wi = top.index + nb.offset;
-      uint8_t& ws = state(wi);
+      const Eigen::Vector3i w = top_voxel + nb.step;
+      uint8_t& ws = state(wi, w);
       if (ws == kBlocked || ws == kClosed) continue;
       const double gw = top.g + nb.cost;
       if (ws == kOpen && gw >= g_[wi]) continue;
       ws = kOpen;
       g_[wi] = gw;
       parent_[wi] = top.index;
-      open.push({gw + options.heuristic_weight * OctileDistance(unpadded(wi), goal), gw, wi});
+      open.push({gw + options.heuristic_weight * OctileDistance(w, goal), gw, wi});
     }
   }
   if (!found) {
