@@ -136,6 +136,15 @@ TEST(ObstacleDistanceIndex, MatchesBruteForceOverAllObstacles) {
     EXPECT_NEAR(r.euclidean_distance_m, e_best, 1e-6) << trial;
     EXPECT_NEAR(r.q_distance_m, std::min(q_best, range), 1e-6) << trial;
     checked += r.points_checked;
+    // The Euclidean query: the same minimum, to the bit, as the general
+    // query in the identity norm.
+    const ObstacleDistance e = index.EuclideanQuery(p, range);
+    const ObstacleDistance i = index.Query(p, Eigen::Matrix3d::Identity(), 1.0, range);
+    ASSERT_TRUE(e.found) << trial;
+    EXPECT_NEAR(e.euclidean_distance_m, e_best, 1e-6) << trial;
+    EXPECT_EQ(e.euclidean_distance_m, i.euclidean_distance_m) << trial;
+    EXPECT_EQ(e.q_distance_m, e.euclidean_distance_m) << trial;
+    EXPECT_LE(e.points_checked, i.points_checked) << trial;
   }
   EXPECT_GT(limited, 0);
   // It prunes, in Q by the bound along Q's eigenvectors: 613 points checked

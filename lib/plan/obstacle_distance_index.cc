@@ -73,6 +73,17 @@ void ObstacleDistanceIndex::Add(const GridSpec& spec, int64_t voxel) {
 
 ObstacleDistance ObstacleDistanceIndex::Query(const Eigen::Vector3d& p_m, const Eigen::Matrix3d& q,
                                               double q_min, double max_range_m) const {
+  return Search<true>(p_m, q, q_min, max_range_m);
+}
+
+ObstacleDistance ObstacleDistanceIndex::EuclideanQuery(const Eigen::Vector3d& p_m,
+                                                       double max_range_m) const {
+  return Search<false>(p_m, Eigen::Matrix3d::Identity(), 1.0, max_range_m);
+}
+
+template <bool kWithQ>
+ObstacleDistance ObstacleDistanceIndex::Search(const Eigen::Vector3d& p_m, const Eigen::Matrix3d& q,
+                                               double q_min, double max_range_m) const {
   ObstacleDistance result;
   double best_q2 = std::numeric_limits<double>::infinity();
   double best_e2 = std::numeric_limits<double>::infinity();
@@ -80,10 +91,14 @@ ObstacleDistance ObstacleDistanceIndex::Query(const Eigen::Vector3d& p_m, const 
   // Q = sum_i lambda_i u_i u_i^T, so over a box |x|_Q^2 >= sum_i lambda_i
   // m_i^2, m_i the least |u_i . x| over the box: much tighter than q_min
   // times the squared distance to the box when Q is anisotropic.
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
-  eigen.computeDirect(q);
-  const Eigen::Matrix3d axes = eigen.eigenvectors();
-  const Eigen::Vector3d lambda = eigen.eigenvalues().cwiseMax(0.0);
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d lambda = Eigen::Vector3d::Ones();
+  if constexpr (kWithQ) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+    eigen.computeDirect(q);
+    axes = eigen.eigenvectors();
+    lambda = eigen.eigenvalues().cwiseMax(0.0);
+  }
   // The squared distance (m^2) from the point to the box [lo, hi] (m).
   const auto squared_gap = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
     return (lo - p_m).cwiseMax(p_m - hi).cwiseMax(0.0).squaredNorm();
@@ -119,21 +134,28 @@ ObstacleDistance ObstacleDistanceIndex::Query(const Eigen::Vector3d& p_m, const 
     const Eigen::Vector3d lo = cell.lo.cast<double>() - Eigen::Vector3d::Constant(1e-6);
     const Eigen::Vector3d hi = cell.hi.cast<double>() + Eigen::Vector3d::Constant(1e-6);
     const double e2 = squared_gap(lo, hi);
-    if (e2 > range2 || (e2 > best_e2 && (1.0 - 1e-9) * q_floor(lo, hi, e2) > best_q2)) return;
+    if (e2 > range2) return;
+    if constexpr (kWithQ) {
+      if (e2 > best_e2 && (1.0 - 1e-9) * q_floor(lo, hi, e2) > best_q2) return;
+    } else if (e2 > best_e2) {
+      return;
+    }
     for (const Eigen::Vector3f& o : cell.points) {
       const Eigen::Vector3d d = p_m - o.cast<double>();
       const double point_e2 = d.squaredNorm();
       ++result.points_checked;
       if (point_e2 > range2) continue;
       best_e2 = std::min(best_e2, point_e2);
-      best_q2 = std::min(best_q2, d.dot(q * d));
+      if constexpr (kWithQ) best_q2 = std::min(best_q2, d.dot(q * d));
     }
   };
   for (int r = 0; r <= max_ring; ++r) {
     // No point of ring r is nearer than this (Euclidean).
     const double nearest_m = std::max(0.0, (r - 1) * cell_size_m_ - offset_m);
     if (nearest_m > max_range_m) break;
-    if (q_min * nearest_m * nearest_m > best_q2 && nearest_m * nearest_m > best_e2) break;
+    if (nearest_m * nearest_m > best_e2 && (!kWithQ || q_min * nearest_m * nearest_m > best_q2)) {
+      break;
+    }
     // The ring's cells inside the grid: whole rows on its two z and two y
     // faces, the two x ends of the rows between.
     const Eigen::Vector3i from = (centre.array() - r).max(0);
@@ -150,6 +172,7 @@ ObstacleDistance ObstacleDistanceIndex::Query(const Eigen::Vector3d& p_m, const 
       }
     }
   }
+  if constexpr (!kWithQ) best_q2 = best_e2;  // |x|_I = |x|.
   result.found = std::isfinite(best_q2);
   result.q_distance_m = result.found ? std::sqrt(best_q2) : std::sqrt(q_min) * max_range_m;
   result.euclidean_distance_m = result.found ? std::sqrt(best_e2) : max_range_m;

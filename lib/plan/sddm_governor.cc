@@ -115,7 +115,6 @@ LocalPlanSummary SddmGovernor::Solve(const MpccState& initial) {
   const double kp = options_.kp(), kd = options_.kd(), dt = options_.dt_s;
   const DampedErrorTransition transition = TransitionAt(kp, kd, dt);
   const double half_voxel_m = known_map_->spec().resolution_m / 2.0;
-  const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
   Eigen::Vector3d x = initial.position_m, v = initial.velocity_mps;
   double theta = std::clamp(initial.theta_s, 0.0, reference_->duration_s());
   horizon_.assign(static_cast<size_t>(options_.horizon) + 1, MpccKnotSample{});
@@ -132,7 +131,7 @@ LocalPlanSummary SddmGovernor::Solve(const MpccState& initial) {
     knot.acceleration_mps2 = -kp * (x - governor) - kd * v;
     knot.jerk_mps3.setZero();
     knot.theta_s = theta;
-    const ObstacleDistance clearance = index_.Query(x, identity, 1.0, options_.max_range_m);
+    const ObstacleDistance clearance = index_.EuclideanQuery(x, options_.max_range_m);
     points += clearance.points_checked;
     knot.distance_m = clearance.euclidean_distance_m - half_voxel_m;
     if (k == options_.horizon) break;

@@ -48,6 +48,9 @@ class ObstacleDistanceIndex {
   // Q symmetric positive definite with smallest eigenvalue q_min > 0.
   ObstacleDistance Query(const Eigen::Vector3d& p_m, const Eigen::Matrix3d& q, double q_min,
                          double max_range_m) const;
+  // Query with Q the identity: the Euclidean distance alone (q_distance_m
+  // equals it), without the work for another norm; the same minimum.
+  ObstacleDistance EuclideanQuery(const Eigen::Vector3d& p_m, double max_range_m) const;
   int64_t size() const { return points_; }
 
  private:
@@ -63,6 +66,9 @@ class ObstacleDistanceIndex {
   std::vector<uint8_t> indexed_;  // Its cells as last indexed.
   int64_t points_ = 0;
   void Add(const GridSpec& spec, int64_t voxel);
+  template <bool kWithQ>
+  ObstacleDistance Search(const Eigen::Vector3d& p_m, const Eigen::Matrix3d& q, double q_min,
+                          double max_range_m) const;
 };
 
 }  // namespace eva
