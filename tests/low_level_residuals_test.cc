@@ -64,6 +64,11 @@ TEST(LowLevelResidualsTest, CollisionIsTheHingeOfTheDistanceWithTheEsdfGradient)
     r.Evaluate(params, &residual, nullptr);
     const double c = interp.Distance({p[0], p[1], p[2]});
     EXPECT_NEAR(residual, c < threshold ? std::sqrt(weight) * (threshold - c) : 0.0, 1e-12);
+    // Without a Jacobian the value alone is computed: the same, to the bit.
+    double residual_with_jacobian, jacobian[3];
+    double* jacobians[] = {jacobian};
+    r.Evaluate(params, &residual_with_jacobian, jacobians);
+    ASSERT_EQ(residual, residual_with_jacobian) << t;
     if (std::abs(c - threshold) < 1e-3) continue;  // The hinge's kink: no finite difference.
     active += c < threshold;
     ExpectJacobiansMatch(r, {p});

@@ -13,12 +13,13 @@ CollisionResidual::CollisionResidual(const EsdfInterpolator* esdf, double thresh
 bool CollisionResidual::Evaluate(double const* const* parameters, double* residuals,
                                  double** jacobians) const {
   const Eigen::Map<const Eigen::Vector3d> p(parameters[0]);
-  // The gradient only where the hinge is active (zero elsewhere, as its
-  // derivative is).
-  const DistanceSample s = esdf_->Evaluate(p, threshold_m_);
+  // The gradient only where it is asked for and the hinge is active (zero
+  // elsewhere, as its derivative is); the value is the same either way.
+  const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+  const DistanceSample s = esdf_->Evaluate(p, want_jacobian ? threshold_m_ : -HUGE_VAL);
   const HingeValue h = CollisionHinge(s.distance_m, threshold_m_);
   residuals[0] = sqrt_weight_ * h.residual;
-  if (jacobians != nullptr && jacobians[0] != nullptr) {
+  if (want_jacobian) {
     Eigen::Map<Eigen::RowVector3d> j(jacobians[0]);
     j = sqrt_weight_ * h.derivative * s.gradient.transpose();
   }
