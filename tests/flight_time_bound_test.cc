@@ -24,6 +24,35 @@ std::vector<Eigen::Vector3d> Line(double length_m, double step_m) {
   return p;
 }
 
+// The suite `yaml`, written to a scratch folder `name` and read back.
+Suite WriteSuite(const std::string& name, const std::string& yaml) {
+  const std::string dir = test::ScratchDir(name);
+  std::ofstream(dir + "/suite.yaml") << yaml;
+  return ReadSuite(dir + "/suite.yaml");
+}
+
+// Every run's bound from `bounds` against its own, computed alone; the own
+// bounds' times by seed and variant.
+std::map<uint32_t, std::map<std::string, double>> ExpectSharedBoundsAreOwn(
+    const Suite& suite, MissionTimeBounds* bounds) {
+  SuiteWorlds worlds(suite);
+  std::map<uint32_t, std::map<std::string, double>> by_seed;
+  for (const SuiteRun& run : SuiteRuns(suite, suite.seeds, {})) {
+    const SuiteWorld world = worlds.Make(run);
+    const FlightOptions options = SuiteRunOptions(suite, run);
+    const MissionTimeBound shared = bounds->Get(run, world, options);
+    const MissionTimeBound own =
+        ComputeMissionTimeBound(world.map, world.start_m, world.goal_m, options);
+    const std::string name = suite.scenarios[run.scenario].name + " " +
+                             suite.variants[run.variant].name + " " + std::to_string(run.seed);
+    EXPECT_TRUE(own.ok) << name << ": " << own.message;
+    EXPECT_EQ(shared.time_s, own.time_s) << name;
+    EXPECT_EQ(shared.path_length_m, own.path_length_m) << name;
+    by_seed[run.seed][suite.variants[run.variant].name] = own.time_s;
+  }
+  return by_seed;
+}
+
 TEST(MinimumTimeAlongPath, StraightLineClosedForms) {
   PathTimeLimits limits;  // 3 m/s, 6 m/s^2.
   const double v = 3.0, a = 6.0;
@@ -107,8 +136,7 @@ TEST(MissionTimeBound, BelowTheFlightsOnAForest) {
 // here from the run's own options), and the variant with another speed limit
 // gets another one.
 TEST(MissionTimeBound, ASweepsSharedBoundsAreEachRunsOwn) {
-  const std::string dir = test::ScratchDir("shared_bounds");
-  std::ofstream(dir + "/suite.yaml") << R"(name: bounds
+  const Suite suite = WriteSuite("shared_bounds", R"(name: bounds
 seeds: 2
 scenarios:
   - name: forest
@@ -117,8 +145,7 @@ variants:
   - {name: eva}
   - {name: no-easa, config: {mpcc: {use_easa: false}}}
   - {name: slower, config: {mpcc: {max_speed_mps: 2.0}}}
-)";
-  const Suite suite = ReadSuite(dir + "/suite.yaml");
+)");
   const std::vector<SuiteRun> runs = SuiteRuns(suite, suite.seeds, {});
   SuiteRunnerOptions options;
   options.jobs = 2;
@@ -147,8 +174,7 @@ variants:
 // draws only the vehicle's noise) share one bound; the forests' seeds draw
 // other maps and get their own. Every bound equals the run's own.
 TEST(MissionTimeBound, SeedsOfOneWorldShareOneBound) {
-  const std::string dir = test::ScratchDir("seed_bounds");
-  std::ofstream(dir + "/suite.yaml") << R"(name: bounds
+  const Suite suite = WriteSuite("seed_bounds", R"(name: bounds
 seeds: 3
 scenarios:
   - name: forest
@@ -158,19 +184,9 @@ scenarios:
     noise: {position_m: 0.02}
 variants:
   - {name: eva}
-)";
-  const Suite suite = ReadSuite(dir + "/suite.yaml");
-  SuiteWorlds worlds(suite);
+)");
   MissionTimeBounds bounds;
-  for (const SuiteRun& run : SuiteRuns(suite, suite.seeds, {})) {
-    const SuiteWorld world = worlds.Make(run);
-    const FlightOptions options = SuiteRunOptions(suite, run);
-    const MissionTimeBound shared = bounds.Get(run, world, options);
-    const MissionTimeBound own =
-        ComputeMissionTimeBound(world.map, world.start_m, world.goal_m, options);
-    ASSERT_TRUE(own.ok) << own.message;
-    EXPECT_EQ(shared.time_s, own.time_s) << run.scenario << " " << run.seed;
-  }
+  ExpectSharedBoundsAreOwn(suite, &bounds);
   EXPECT_EQ(bounds.computed(), 3 + 1);
 }
 
@@ -178,8 +194,7 @@ variants:
 // original's guide points and interpolation) along one A* search, made once
 // per world; each bound still equals the run's own, computed alone.
 TEST(MissionTimeBound, BoundsWithOtherReferencesShareTheSearch) {
-  const std::string dir = test::ScratchDir("shared_searches");
-  std::ofstream(dir + "/suite.yaml") << R"(name: bounds
+  const Suite suite = WriteSuite("shared_searches", R"(name: bounds
 seeds: 2
 scenarios:
   - name: forest
@@ -188,22 +203,9 @@ variants:
   - {name: eva}
   - {name: original, config: {planner: {profile: original}}}
   - {name: wider, config: {reference: {astar_clearance_m: 0.4}}}
-)";
-  const Suite suite = ReadSuite(dir + "/suite.yaml");
-  SuiteWorlds worlds(suite);
+)");
   MissionTimeBounds bounds;
-  std::map<uint32_t, std::map<std::string, double>> by_seed;
-  for (const SuiteRun& run : SuiteRuns(suite, suite.seeds, {})) {
-    const SuiteWorld world = worlds.Make(run);
-    const FlightOptions options = SuiteRunOptions(suite, run);
-    const MissionTimeBound shared = bounds.Get(run, world, options);
-    const MissionTimeBound own =
-        ComputeMissionTimeBound(world.map, world.start_m, world.goal_m, options);
-    ASSERT_TRUE(own.ok) << own.message;
-    EXPECT_EQ(shared.time_s, own.time_s) << run.variant << " " << run.seed;
-    EXPECT_EQ(shared.path_length_m, own.path_length_m) << run.variant << " " << run.seed;
-    by_seed[run.seed][suite.variants[run.variant].name] = own.time_s;
-  }
+  const auto by_seed = ExpectSharedBoundsAreOwn(suite, &bounds);
   EXPECT_EQ(bounds.computed(), 2 * 3);  // Every variant its own bound ...
   EXPECT_EQ(bounds.searched(), 2 * 2);  // ... and the clearance its own search.
   for (const auto& [seed, bound] : by_seed) {

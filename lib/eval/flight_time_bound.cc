@@ -106,13 +106,10 @@ MissionTimeBound BoundAlongSearch(const Esdf& mission_esdf, const MissionSearch&
                                   const FlightOptions& all_options) {
   const FlightOptions options = MissionTimeBoundOptions(all_options);
   MissionTimeBound bound;
-  const ReferencePlannerOptions reference = BoundReferenceOptions(options);
-  std::string error;
-  if (!reference.IsValid(&error)) throw Error(error);
   ReferencePlan plan;
   plan.astar = search.astar;
   plan.cells = search.cells;
-  PlanFromSearch(mission_esdf, reference, start_m, goal_m, &plan);
+  PlanFromSearch(mission_esdf, BoundReferenceOptions(options), start_m, goal_m, &plan);
   if (!plan.ok()) {
     bound.message = "no reference on the true map: " + plan.astar.message;
     return bound;

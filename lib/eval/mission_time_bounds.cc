@@ -10,6 +10,19 @@ bool SameWorld(const SuiteWorld& a, const SuiteWorld& b) {
          a.map.cells() == b.map.cells();
 }
 
+// The entry kept for this world and these inputs, or nullptr.
+template <typename Entry>
+const Entry* Find(const std::vector<Entry>& entries, int scenario, uint32_t world_seed,
+                  const FlightOptions& inputs) {
+  for (const Entry& e : entries) {
+    if (e.scenario == scenario && e.world_seed == world_seed &&
+        DifferingFlightConfigKeys(e.inputs, inputs).empty()) {
+      return &e;
+    }
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 MissionTimeBound MissionTimeBounds::Get(const SuiteRun& run, const SuiteWorld& world,
@@ -24,18 +37,9 @@ MissionTimeBound MissionTimeBounds::Get(const SuiteRun& run, const SuiteWorld& w
     if (first->second.seed != run.seed && SameWorld(first->second.world, world)) {
       world_seed = first->second.seed;
     }
-    for (const Entry& e : entries_) {
-      if (e.scenario == run.scenario && e.world_seed == world_seed &&
-          DifferingFlightConfigKeys(e.inputs, inputs).empty()) {
-        return e.bound;
-      }
-    }
-    for (const SearchEntry& e : searches_) {
-      if (e.scenario == run.scenario && e.world_seed == world_seed &&
-          DifferingFlightConfigKeys(e.inputs, search_inputs).empty()) {
-        search = e.search;
-        break;
-      }
+    if (const Entry* e = Find(entries_, run.scenario, world_seed, inputs)) return e->bound;
+    if (const SearchEntry* e = Find(searches_, run.scenario, world_seed, search_inputs)) {
+      search = e->search;
     }
   }
   const Esdf esdf = MissionEsdf(world.map, inputs);

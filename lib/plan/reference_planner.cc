@@ -67,6 +67,27 @@ void Smooth(const Esdf& esdf, const ReferencePlannerOptions& options, ReferenceP
   }
 }
 
+// The layers after A*: PlanFromSearch without validating the options.
+void CompleteFromSearch(const Esdf& esdf, const ReferencePlannerOptions& options,
+                        const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,
+                        ReferencePlan* plan) {
+  if (!plan->astar.ok()) return;
+  GuidePathOptions guide_options;
+  guide_options.spacing_m = options.reference_speed_mps * options.mpc.dt_s;
+  guide_options.repeat_vertices = options.repeat_guide_vertices;
+  plan->guide = MakeGuidePath(esdf, plan->cells, start_m, goal_m, options.astar, guide_options);
+  if (options.local_range_m > 0.0) {
+    auto& points = plan->guide.points;
+    for (size_t i = 1; i < points.size(); ++i) {
+      if ((points[i] - start_m).head<2>().cwiseAbs().maxCoeff() > options.local_range_m) {
+        points.resize(i + 1);
+        break;
+      }
+    }
+  }
+  Smooth(esdf, options, plan);
+}
+
 }  // namespace
 
 ReferencePlanner::ReferencePlanner(const Esdf& esdf, const ReferencePlannerOptions& options)
@@ -77,7 +98,7 @@ ReferencePlan ReferencePlanner::Plan(const Eigen::Vector3d& start_m,
   const auto t0 = std::chrono::steady_clock::now();
   ReferencePlan plan;
   plan.astar = search_.Find(start_m, goal_m, &plan.cells);
-  PlanFromSearch(*esdf_, options_, start_m, goal_m, &plan);
+  CompleteFromSearch(*esdf_, options_, start_m, goal_m, &plan);
   plan.total_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return plan;
@@ -104,21 +125,7 @@ ReferencePlan ReferencePlanner::PlanAlongRoute(const Eigen::Vector3d& start_m, c
 void PlanFromSearch(const Esdf& esdf, const ReferencePlannerOptions& options,
                     const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,
                     ReferencePlan* plan) {
-  if (!plan->astar.ok()) return;
-  GuidePathOptions guide_options;
-  guide_options.spacing_m = options.reference_speed_mps * options.mpc.dt_s;
-  guide_options.repeat_vertices = options.repeat_guide_vertices;
-  plan->guide = MakeGuidePath(esdf, plan->cells, start_m, goal_m, options.astar, guide_options);
-  if (options.local_range_m > 0.0) {
-    auto& points = plan->guide.points;
-    for (size_t i = 1; i < points.size(); ++i) {
-      if ((points[i] - start_m).head<2>().cwiseAbs().maxCoeff() > options.local_range_m) {
-        points.resize(i + 1);
-        break;
-      }
-    }
-  }
-  Smooth(esdf, options, plan);
+  CompleteFromSearch(esdf, Validated(options), start_m, goal_m, plan);
 }
 
 ReferencePlan PlanReference(const Esdf& esdf, const Eigen::Vector3d& start_m,

@@ -70,8 +70,8 @@ MissionTimeBound ComputeMissionTimeBound(const OccupancyGrid& true_map,
 Esdf MissionEsdf(const OccupancyGrid& true_map, const FlightOptions& options);
 
 // The bound's costly stage, the optimal A* over the whole map (most of its
-// time: about 50-100 ms on the paper's 40 m forests against a few ms for the
-// rest). It depends only on the map, start, goal and
+// time: up to about 115 ms on the paper's 0.40 forests, against 7-12 ms for
+// the rest). It depends only on the map, start, goal and
 // MissionSearchOptions(options), so bounds whose other options differ (the
 // reference's interpolation or guide points, the limits: the `original`
 // profile against eva's) share it.

@@ -99,7 +99,7 @@ class ReferencePlanner {
 // plan->cells, found on `esdf` with options.astar from start_m to goal_m,
 // fills the guide, the reference and their clearances (nothing when the
 // search failed). For a search made once and shared by several options.
-// Does not validate `options` (ReferencePlanner does).
+// Throws eva::Error for invalid options, as ReferencePlanner.
 void PlanFromSearch(const Esdf& esdf, const ReferencePlannerOptions& options,
                     const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,
                     ReferencePlan* plan);
