@@ -65,19 +65,47 @@ struct TricubicStencil {
   int64_t ox[4], oy[4], oz[4];
 };
 
-TricubicStencil Stencil(const GridSpec& spec, const Eigen::Vector3d& u) {
+// Offsets of the samples at cell - 1 .. cell + 2 along an axis of n samples
+// spaced `stride` values apart, clamped to the grid.
+inline void AxisOffsets(int cell, int n, int64_t stride, int64_t offsets[4]) {
+  const int first = cell - 1;
+  if (first >= 0 && first + 3 < n) {
+    for (int a = 0; a < 4; ++a) offsets[a] = (first + a) * stride;
+    return;
+  }
+  for (int a = 0; a < 4; ++a) offsets[a] = std::clamp(first + a, 0, n - 1) * stride;
+}
+
+inline TricubicStencil Stencil(const GridSpec& spec, const Eigen::Vector3d& u) {
   const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
   const AxisCell cx = LocateAxis(u.x(), nx), cy = LocateAxis(u.y(), ny), cz = LocateAxis(u.z(), nz);
   TricubicStencil k;
   k.wx = CatmullRom(cx.t);
   k.wy = CatmullRom(cy.t);
   k.wz = CatmullRom(cz.t);
-  for (int a = 0; a < 4; ++a) {
-    k.ox[a] = std::clamp(cx.index - 1 + a, 0, nx - 1);
-    k.oy[a] = static_cast<int64_t>(std::clamp(cy.index - 1 + a, 0, ny - 1)) * nx;
-    k.oz[a] = static_cast<int64_t>(std::clamp(cz.index - 1 + a, 0, nz - 1)) * nx * ny;
-  }
+  AxisOffsets(cx.index, nx, 1, k.ox);
+  AxisOffsets(cy.index, ny, nx, k.oy);
+  AxisOffsets(cz.index, nz, static_cast<int64_t>(nx) * ny, k.oz);
   return k;
+}
+
+// The tricubic value alone at the stencil's point: the same sums, in the
+// same order, as the value in the pass that also computes the derivatives.
+inline double TricubicValue(const float* f, const TricubicStencil& k) {
+  const double* wx = k.wx.w;
+  const double* wy = k.wy.w;
+  const int64_t* ox = k.ox;
+  double v = 0;
+  for (int c = 0; c < 4; ++c) {
+    double b00 = 0;
+    for (int b = 0; b < 4; ++b) {
+      const float* row = f + k.oz[c] + k.oy[b];
+      b00 += wy[b] *
+             (wx[0] * row[ox[0]] + wx[1] * row[ox[1]] + wx[2] * row[ox[2]] + wx[3] * row[ox[3]]);
+    }
+    v += k.wz.w[c] * b00;
+  }
+  return v;
 }
 
 }  // namespace
@@ -114,7 +142,11 @@ Eigen::Vector3d EsdfInterpolator::Project(const Eigen::Vector3d& p_m, bool clamp
 }
 
 double EsdfInterpolator::Distance(const Eigen::Vector3d& p_m) const {
-  return Evaluate(p_m, -HUGE_VAL).distance_m;
+  if (interpolation_ != Interpolation::kTricubic) return Evaluate(p_m, -HUGE_VAL).distance_m;
+  bool clamped[3];
+  bool in_bounds = true;
+  const Eigen::Vector3d u = Project(p_m, clamped, &in_bounds);
+  return TricubicValue(esdf_->values().data(), Stencil(esdf_->spec(), u));
 }
 
 DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m) const {
@@ -160,18 +192,8 @@ DistanceSample EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u,
   const double resolution_m = esdf_->spec().resolution_m;
   const double nearest = f[oz[1] + oy[1] + ox[1]];
   if (!(nearest - resolution_m < derivatives_below_m)) {
-    double v = 0;
-    for (int c = 0; c < 4; ++c) {
-      double b00 = 0;
-      for (int b = 0; b < 4; ++b) {
-        const float* row = f + oz[c] + oy[b];
-        b00 += wy.w[b] * (wx.w[0] * row[ox[0]] + wx.w[1] * row[ox[1]] + wx.w[2] * row[ox[2]] +
-                          wx.w[3] * row[ox[3]]);
-      }
-      v += wz.w[c] * b00;
-    }
-    s.distance_m = v;
-    if (!(v < derivatives_below_m)) return s;
+    s.distance_m = TricubicValue(f, k);
+    if (!(s.distance_m < derivatives_below_m)) return s;
   }
   AddDerivatives(&wx);
   AddDerivatives(&wy);
