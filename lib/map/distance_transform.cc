@@ -4,6 +4,8 @@
 #include <array>
 #include <cstring>
 
+#include "eva/common/avx2_clone.h"
+
 namespace eva::internal {
 namespace {
 
@@ -69,19 +71,27 @@ class Envelope {
 constexpr int kBruteForceSeeds = 32;
 
 // out[q - q_from] = min over the seeds s of (q - at[s])^2 + value[s], for q
-// in [q_from, q_to); kNoSeed without seeds.
-void BruteForceEnvelope(const int32_t* at, const float* value, int seeds, int q_from, int q_to,
-                        float* out) {
+// in [q_from, q_to); kNoSeed without seeds. Vectorized over q, in blocks of
+// eight samples whose minima stay in registers across the seeds: the same
+// floats at any vector width (also compiled for AVX2).
+EVA_ALSO_FOR_AVX2 void BruteForceEnvelope(const int32_t* at, const float* value, int seeds,
+                                          int q_from, int q_to, float* out) {
+  // GCC's vector extension: one AVX register, or two SSE ones.
+  using Lanes = float __attribute__((vector_size(32)));
+  constexpr int kLanes = sizeof(Lanes) / sizeof(float);
+  const Lanes offsets = {0, 1, 2, 3, 4, 5, 6, 7};
   const int n = q_to - q_from;
-  // float{kNoSeed}, a copy: binding kNoSeed itself to the const reference
-  // would take its address, which the Python module's PIC link rejects.
-  std::fill(out, out + n, float{kNoSeed});
-  for (int s = 0; s < seeds; ++s) {
-    const float p = static_cast<float>(at[s] - q_from), f = value[s];
-    for (int q = 0; q < n; ++q) {
-      const float d = static_cast<float>(q) - p;
-      out[q] = std::min(out[q], d * d + f);
+  for (int q = 0; q < n; q += kLanes) {
+    // float{kNoSeed}, a copy: binding kNoSeed itself to the const reference
+    // would take its address, which the Python module's PIC link rejects.
+    Lanes best = Lanes{} + float{kNoSeed};
+    const Lanes qs = offsets + static_cast<float>(q);
+    for (int s = 0; s < seeds; ++s) {
+      const Lanes d = qs - static_cast<float>(at[s] - q_from);
+      const Lanes sum = d * d + value[s];
+      best = sum < best ? sum : best;
     }
+    for (int l = 0; l < kLanes && q + l < n; ++l) out[q + l] = best[l];
   }
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "eva/common/avx2_clone.h"
 #include "eva/common/error.h"
 #include "map/distance_transform.h"
 
@@ -17,6 +18,17 @@ inline float SignedDistance(float squared, bool occupied, float resolution, floa
   if (squared == internal::kNoSeed) return occupied ? -far : far;
   const float d = std::sqrt(squared) * resolution - 0.5f * resolution;
   return occupied ? -d : d;
+}
+
+// out[i] = min(out[i], the distance from squared[i]) at the free voxels of a
+// row of n; branch-free (kNoSeed gives +inf, which the minimum ignores).
+// Element-wise, so the same floats at any vector width.
+EVA_ALSO_FOR_AVX2 void LowerFreeVoxels(const float* squared, const uint8_t* occupied, int n,
+                                       float resolution, float* out) {
+  for (int i = 0; i < n; ++i) {
+    const float d = std::sqrt(squared[i]) * resolution - 0.5f * resolution;
+    out[i] = occupied[i] == 0 ? std::min(out[i], d) : out[i];
+  }
 }
 
 void FillSummary(int64_t voxels, int64_t occupied, float min_d, float max_d,
@@ -118,14 +130,7 @@ void Esdf::UpdateAfterAddingObstacles(const OccupancyGrid& grid, const Eigen::Ve
   for (int k = lo.z(), b = 0; k < hi.z(); ++k) {
     for (int j = lo.y(); j < hi.y(); ++j, b += box.x()) {
       const int64_t row = spec_.Index(lo.x(), j, k);
-      const uint8_t* occupied = cells + row;
-      const float* sq = squared.data() + b;
-      float* out = values_.data() + row;
-      // Branch-free (kNoSeed gives +inf, which the minimum ignores).
-      for (int i = 0; i < box.x(); ++i) {
-        const float d = std::sqrt(sq[i]) * res - 0.5f * res;
-        out[i] = occupied[i] == 0 ? std::min(out[i], d) : out[i];
-      }
+      LowerFreeVoxels(squared.data() + b, cells + row, box.x(), res, values_.data() + row);
     }
   }
 
