@@ -69,7 +69,8 @@ Sensor::Sensor(const OccupancyGrid& true_map, const SensingOptions& options) : o
   for (int x = 0; x < nx; ++x) per_x[x + 1] += per_x[x];
   hidden_.resize(static_cast<size_t>(per_x[nx]));
   for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
-    if (true_map.IsOccupied(i)) hidden_[static_cast<size_t>(per_x[i % nx]++)] = i;
+    if (true_map.IsOccupied(i))
+      hidden_[static_cast<size_t>(per_x[i % nx]++)] = spec.VoxelOfIndex(i);
   }
   // The same dilation as OccupancyGrid::Inflate: centres within the radius.
   const int r = static_cast<int>(std::floor(options.inflation_radius_m / spec.resolution_m));
@@ -123,20 +124,17 @@ SensingUpdate Sensor::Sense(const Eigen::Vector3d& position_m, double heading_ra
   Eigen::Vector3i lo = spec.dims, hi = Eigen::Vector3i::Zero();
   // The hidden voxels whose x lies within reach (hidden_ is sorted by x).
   const double reach = Reach();
-  const int nx = spec.dims.x();
-  const auto x_of = [nx](int64_t index) { return static_cast<int>(index % nx); };
   const int x_lo = spec.VoxelOf(position_m - Eigen::Vector3d(reach, 0, 0)).x() - 1;
   const int x_hi = spec.VoxelOf(position_m + Eigen::Vector3d(reach, 0, 0)).x() + 1;
   const auto first = std::lower_bound(hidden_.begin(), hidden_.end(), x_lo,
-                                      [&](int64_t index, int x) { return x_of(index) < x; });
+                                      [](const Eigen::Vector3i& v, int x) { return v.x() < x; });
   const auto last = std::upper_bound(first, hidden_.end(), x_hi,
-                                     [&](int x, int64_t index) { return x < x_of(index); });
+                                     [](int x, const Eigen::Vector3i& v) { return x < v.x(); });
   size_t kept = static_cast<size_t>(first - hidden_.begin());
   for (size_t n = kept; n < static_cast<size_t>(last - hidden_.begin()); ++n) {
-    const int64_t index = hidden_[n];
-    const Eigen::Vector3i v = spec.VoxelOfIndex(index);
+    const Eigen::Vector3i v = hidden_[n];
     if (!InView(spec.Centre(v) - position_m, heading)) {
-      hidden_[kept++] = index;
+      hidden_[kept++] = v;
       continue;
     }
     ++update.revealed_voxels;

@@ -82,7 +82,8 @@ class Sensor {
   SensingOptions options_;
   OccupancyGrid known_;
   Esdf esdf_;
-  std::vector<int64_t> hidden_;                  // True obstacle voxels not yet seen.
+  // True obstacle voxels not yet seen, by x, and in index order for each x.
+  std::vector<Eigen::Vector3i> hidden_;
   std::vector<Eigen::Vector3i> inflation_ball_;  // Offsets within the inflation radius.
   std::vector<float> scratch_;                   // The ESDF update's buffer.
 
