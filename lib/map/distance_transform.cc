@@ -73,9 +73,10 @@ constexpr int kBruteForceSeeds = 32;
 // out[q - q_from] = min over the seeds s of (q - at[s])^2 + value[s], for q
 // in [q_from, q_to); kNoSeed without seeds. Vectorized over q, in blocks of
 // eight samples whose minima stay in registers across the seeds: the same
-// floats at any vector width (also compiled for AVX2).
-EVA_ALSO_FOR_AVX2 void BruteForceEnvelope(const int32_t* at, const float* value, int seeds,
-                                          int q_from, int q_to, float* out) {
+// floats at any vector width. Inlined into the two line transforms, which
+// are also compiled for AVX2 (a call per line, not per run).
+inline void BruteForceEnvelope(const int32_t* at, const float* value, int seeds, int q_from,
+                               int q_to, float* out) {
   // GCC's vector extension: one AVX register, or two SSE ones.
   using Lanes = float __attribute__((vector_size(32)));
   constexpr int kLanes = sizeof(Lanes) / sizeof(float);
@@ -101,7 +102,8 @@ EVA_ALSO_FOR_AVX2 void BruteForceEnvelope(const int32_t* at, const float* value,
 // every voxel of the other kind farther out, and every voxel of another run,
 // is farther from all of the run than those two. So each run is transformed
 // on its own, and each voxel is visited once.
-void TransformLine(float* values, const uint8_t* occupied, int n, LineWorkspace* ws) {
+EVA_ALSO_FOR_AVX2 void TransformLine(float* values, const uint8_t* occupied, int n,
+                                     LineWorkspace* ws) {
   int a = 0;
   while (a < n) {
     const bool kind = occupied[a] != 0;
@@ -241,8 +243,8 @@ bool SameSliceOccupancy(const GridSpec& spec, const uint8_t* occupancy, const Ei
 // floats: value[q] = min over p of (q - p)^2 + value[p], over the samples that
 // are not kNoSeed, all of which lie in [seed_from, seed_to) (a line without
 // any is left as it is).
-void TransformSeededLine(float* line, int64_t stride, int n, int seed_from, int seed_to,
-                         LineWorkspace* ws) {
+EVA_ALSO_FOR_AVX2 void TransformSeededLine(float* line, int64_t stride, int n, int seed_from,
+                                           int seed_to, LineWorkspace* ws) {
   if (seed_to - seed_from <= kBruteForceSeeds) {
     int32_t* at = ws->vertex.data();
     float* value = ws->seed_values.data();
