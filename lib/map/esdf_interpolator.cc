@@ -126,28 +126,41 @@ std::string InterpolationName(Interpolation interpolation) {
   return NameOf(kInterpolationNames, interpolation);
 }
 
-Eigen::Vector3d EsdfInterpolator::Project(const Eigen::Vector3d& p_m, bool clamped[3],
-                                          bool* in_bounds) const {
-  const GridSpec& spec = esdf_->spec();
+namespace {
+
+// p_m in voxel-centre units, projected onto the box of the grid's centres (a
+// NaN coordinate goes to the first centre instead of propagating); with
+// kFlags, which axes were projected and whether p_m lies inside the grid.
+template <bool kFlags>
+inline Eigen::Vector3d OntoCentres(const GridSpec& spec, const Eigen::Vector3d& p_m,
+                                   bool clamped[3], bool* in_bounds) {
   Eigen::Vector3d u = (p_m - spec.origin_m) / spec.resolution_m - Eigen::Vector3d::Constant(0.5);
-  *in_bounds = true;
+  if constexpr (kFlags) *in_bounds = true;
   for (int a = 0; a < 3; ++a) {
     const double hi = spec.dims[a] - 1.0;
-    // A NaN coordinate is projected to the first centre instead of propagating.
     const double ua = std::isnan(u[a]) ? 0.0 : u[a];
-    clamped[a] = !(ua >= 0.0 && ua <= hi);
+    if constexpr (kFlags) {
+      clamped[a] = !(ua >= 0.0 && ua <= hi);
+      *in_bounds = *in_bounds && ua >= -0.5 && ua < hi + 0.5;
+    }
     u[a] = std::clamp(ua, 0.0, hi);
-    *in_bounds = *in_bounds && ua >= -0.5 && ua < hi + 0.5;
   }
   return u;
 }
 
+}  // namespace
+
+Eigen::Vector3d EsdfInterpolator::Project(const Eigen::Vector3d& p_m, bool clamped[3],
+                                          bool* in_bounds) const {
+  return OntoCentres<true>(esdf_->spec(), p_m, clamped, in_bounds);
+}
+
 double EsdfInterpolator::Distance(const Eigen::Vector3d& p_m) const {
   if (interpolation_ != Interpolation::kTricubic) return Evaluate(p_m, -HUGE_VAL).distance_m;
-  bool clamped[3];
-  bool in_bounds = true;
-  const Eigen::Vector3d u = Project(p_m, clamped, &in_bounds);
-  return TricubicValue(esdf_->values().data(), Stencil(esdf_->spec(), u));
+  // The value alone needs no flags: no derivative is zeroed.
+  const GridSpec& spec = esdf_->spec();
+  const Eigen::Vector3d u = OntoCentres<false>(spec, p_m, nullptr, nullptr);
+  return TricubicValue(esdf_->values().data(), Stencil(spec, u));
 }
 
 DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m) const {
