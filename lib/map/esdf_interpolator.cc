@@ -90,23 +90,44 @@ inline TricubicStencil Stencil(const GridSpec& spec, const Eigen::Vector3d& u) {
   return k;
 }
 
+// The four z layers of the stencil side by side, one lane each (GCC's vector
+// extension: an AVX register, or two SSE ones). Each lane runs the scalar
+// contraction over x, then y, in its order, and LayerSum adds the layers in
+// order, so the results are the scalar loops' to the bit.
+using Layers = double __attribute__((vector_size(32)));
+
+// s[a]: the samples at x offset a of row b, in the four layers.
+inline void LoadColumns(const float* f, const TricubicStencil& k, int b, Layers s[4]) {
+  const float* r0 = f + k.oz[0] + k.oy[b];
+  const float* r1 = f + k.oz[1] + k.oy[b];
+  const float* r2 = f + k.oz[2] + k.oy[b];
+  const float* r3 = f + k.oz[3] + k.oy[b];
+  for (int a = 0; a < 4; ++a) s[a] = Layers{r0[k.ox[a]], r1[k.ox[a]], r2[k.ox[a]], r3[k.ox[a]]};
+}
+
+inline void AsLayers(const double w[4], Layers* out) { *out = Layers{w[0], w[1], w[2], w[3]}; }
+
+// The sum over the layers, in order from the lowest.
+inline double LayerSum(const Layers& terms) {
+  double total = 0;
+  for (int c = 0; c < 4; ++c) total += terms[c];
+  return total;
+}
+
 // The tricubic value alone at the stencil's point: the same sums, in the
 // same order, as the value in the pass that also computes the derivatives.
 inline double TricubicValue(const float* f, const TricubicStencil& k) {
   const double* wx = k.wx.w;
-  const double* wy = k.wy.w;
-  const int64_t* ox = k.ox;
-  double v = 0;
-  for (int c = 0; c < 4; ++c) {
-    double b00 = 0;
-    for (int b = 0; b < 4; ++b) {
-      const float* row = f + k.oz[c] + k.oy[b];
-      b00 += wy[b] *
-             (wx[0] * row[ox[0]] + wx[1] * row[ox[1]] + wx[2] * row[ox[2]] + wx[3] * row[ox[3]]);
-    }
-    v += k.wz.w[c] * b00;
+  Layers b00{};
+  for (int b = 0; b < 4; ++b) {
+    Layers samples[4];
+    LoadColumns(f, k, b, samples);
+    b00 += k.wy.w[b] *
+           (wx[0] * samples[0] + wx[1] * samples[1] + wx[2] * samples[2] + wx[3] * samples[3]);
   }
-  return v;
+  Layers w;
+  AsLayers(k.wz.w, &w);
+  return LayerSum(w * b00);
 }
 
 }  // namespace
@@ -155,7 +176,7 @@ Eigen::Vector3d EsdfInterpolator::Project(const Eigen::Vector3d& p_m, bool clamp
   return OntoCentres<true>(esdf_->spec(), p_m, clamped, in_bounds);
 }
 
-double EsdfInterpolator::Distance(const Eigen::Vector3d& p_m) const {
+EVA_ALSO_FOR_AVX2 double EsdfInterpolator::Distance(const Eigen::Vector3d& p_m) const {
   if (interpolation_ != Interpolation::kTricubic) return Evaluate(p_m, -HUGE_VAL).distance_m;
   // The value alone needs no flags: no derivative is zeroed.
   const GridSpec& spec = esdf_->spec();
@@ -186,15 +207,14 @@ DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m,
   return s;
 }
 
-// Also compiled for AVX2 (about 6 % faster with the Hessian in esdf_bench);
-// without -ffast-math the compiler reorders no sum, so the values are the
-// same.
+// This and Distance are also compiled for AVX2, where the four layers fill
+// one register; without -ffast-math the compiler reorders no sum, so the
+// values are the same either way.
 EVA_ALSO_FOR_AVX2 DistanceSample
 EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u, double derivatives_below_m) const {
   const float* f = esdf_->values().data();
   TricubicStencil k = Stencil(esdf_->spec(), u);
   CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
-  const int64_t *ox = k.ox, *oy = k.oy, *oz = k.oz;
   DistanceSample s;
   s.gradient.setZero();
   s.hessian.setZero();
@@ -207,7 +227,7 @@ EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u, double derivatives_
   // guess costs a pass, never the result: both passes compute the value by
   // the same sums.
   const double resolution_m = esdf_->spec().resolution_m;
-  const double nearest = f[oz[1] + oy[1] + ox[1]];
+  const double nearest = f[k.oz[1] + k.oy[1] + k.ox[1]];
   if (!(nearest - resolution_m < derivatives_below_m)) {
     s.distance_m = TricubicValue(f, k);
     if (!(s.distance_m < derivatives_below_m)) return s;
@@ -215,33 +235,32 @@ EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u, double derivatives_
   AddDerivatives(&wx);
   AddDerivatives(&wy);
   AddDerivatives(&wz);
-  double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hyy = 0, hzz = 0, hxy = 0, hxz = 0, hyz = 0;
-  for (int c = 0; c < 4; ++c) {
-    double b00 = 0, b01 = 0, b02 = 0, b10 = 0, b11 = 0, b20 = 0;  // b[x order][y order]
-    for (int b = 0; b < 4; ++b) {
-      const float* row = f + oz[c] + oy[b];
-      const double s0 = row[ox[0]], s1 = row[ox[1]], s2 = row[ox[2]], s3 = row[ox[3]];
-      const double a0 = wx.w[0] * s0 + wx.w[1] * s1 + wx.w[2] * s2 + wx.w[3] * s3;
-      const double a1 = wx.dw[0] * s0 + wx.dw[1] * s1 + wx.dw[2] * s2 + wx.dw[3] * s3;
-      const double a2 = wx.ddw[0] * s0 + wx.ddw[1] * s1 + wx.ddw[2] * s2 + wx.ddw[3] * s3;
-      b00 += wy.w[b] * a0;
-      b01 += wy.dw[b] * a0;
-      b02 += wy.ddw[b] * a0;
-      b10 += wy.w[b] * a1;
-      b11 += wy.dw[b] * a1;
-      b20 += wy.w[b] * a2;
-    }
-    v += wz.w[c] * b00;
-    gx += wz.w[c] * b10;
-    gy += wz.w[c] * b01;
-    gz += wz.dw[c] * b00;
-    hxx += wz.w[c] * b20;
-    hyy += wz.w[c] * b02;
-    hzz += wz.ddw[c] * b00;
-    hxy += wz.w[c] * b11;
-    hxz += wz.dw[c] * b10;
-    hyz += wz.dw[c] * b01;
+  // The layers side by side (Layers, above).
+  Layers b00{}, b01{}, b02{}, b10{}, b11{}, b20{};  // b[x order][y order]
+  for (int b = 0; b < 4; ++b) {
+    Layers samples[4];
+    LoadColumns(f, k, b, samples);
+    const Layers a0 =
+        wx.w[0] * samples[0] + wx.w[1] * samples[1] + wx.w[2] * samples[2] + wx.w[3] * samples[3];
+    const Layers a1 = wx.dw[0] * samples[0] + wx.dw[1] * samples[1] + wx.dw[2] * samples[2] +
+                      wx.dw[3] * samples[3];
+    const Layers a2 = wx.ddw[0] * samples[0] + wx.ddw[1] * samples[1] + wx.ddw[2] * samples[2] +
+                      wx.ddw[3] * samples[3];
+    b00 += wy.w[b] * a0;
+    b01 += wy.dw[b] * a0;
+    b02 += wy.ddw[b] * a0;
+    b10 += wy.w[b] * a1;
+    b11 += wy.dw[b] * a1;
+    b20 += wy.w[b] * a2;
   }
+  Layers w, dw, ddw;
+  AsLayers(wz.w, &w);
+  AsLayers(wz.dw, &dw);
+  AsLayers(wz.ddw, &ddw);
+  const double v = LayerSum(w * b00), gx = LayerSum(w * b10), gy = LayerSum(w * b01),
+               gz = LayerSum(dw * b00), hxx = LayerSum(w * b20), hyy = LayerSum(w * b02),
+               hzz = LayerSum(ddw * b00), hxy = LayerSum(w * b11), hxz = LayerSum(dw * b10),
+               hyz = LayerSum(dw * b01);
   s.distance_m = v;
   if (!(v < derivatives_below_m)) return s;
   const double inv = 1.0 / resolution_m;

@@ -36,8 +36,8 @@
 // Esdf in place; the interpolator keeps no copy, so it always reads the
 // current values). Thread-safety: Evaluate and Distance are const and keep
 // no state, so any number of threads may query one interpolator while no
-// thread updates the Esdf. Cost (measured, docs/design.md): about 0.1 us a
-// tricubic query.
+// thread updates the Esdf. Cost (esdf_bench, README): a tricubic query with
+// the Hessian about 60-80 ns on an AVX2 machine, the value alone 40-50 ns.
 #pragma once
 
 #include <Eigen/Core>
