@@ -90,44 +90,78 @@ inline TricubicStencil Stencil(const GridSpec& spec, const Eigen::Vector3d& u) {
   return k;
 }
 
-// The four z layers of the stencil side by side, one lane each (GCC's vector
-// extension: an AVX register, or two SSE ones). Each lane runs the scalar
-// contraction over x, then y, in its order, and LayerSum adds the layers in
-// order, so the results are the scalar loops' to the bit.
-using Layers = double __attribute__((vector_size(32)));
+// The contraction's ten sums (value, gradient and Hessian, in voxel units).
+struct TricubicSums {
+  double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hyy = 0, hzz = 0, hxy = 0, hxz = 0, hyz = 0;
+};
 
-// s[a]: the samples at x offset a of row b, in the four layers.
-inline void LoadColumns(const float* f, const TricubicStencil& k, int b, Layers s[4]) {
-  const float* r0 = f + k.oz[0] + k.oy[b];
-  const float* r1 = f + k.oz[1] + k.oy[b];
-  const float* r2 = f + k.oz[2] + k.oy[b];
-  const float* r3 = f + k.oz[3] + k.oy[b];
-  for (int a = 0; a < 4; ++a) s[a] = Layers{r0[k.ox[a]], r1[k.ox[a]], r2[k.ox[a]], r3[k.ox[a]]};
-}
+// The contraction over x, then y, then z, with the stencil's four z layers
+// kLanes at a time side by side, one lane each (GCC's vector extension).
+// Each lane runs the scalar contraction over x and y in its order, and each
+// sum adds the layers' terms in order from the lowest, so the results are
+// the scalar loops' to the bit at any kLanes. Only the value without
+// kDerivatives (the derivative weights are then not read).
+template <int kLanes>
+struct LayerVector;
+template <>
+struct LayerVector<2> {
+  using type = double __attribute__((vector_size(16)));
+};
+template <>
+struct LayerVector<4> {
+  using type = double __attribute__((vector_size(32)));
+};
 
-inline void AsLayers(const double w[4], Layers* out) { *out = Layers{w[0], w[1], w[2], w[3]}; }
-
-// The sum over the layers, in order from the lowest.
-inline double LayerSum(const Layers& terms) {
-  double total = 0;
-  for (int c = 0; c < 4; ++c) total += terms[c];
-  return total;
-}
-
-// The tricubic value alone at the stencil's point: the same sums, in the
-// same order, as the value in the pass that also computes the derivatives.
-inline double TricubicValue(const float* f, const TricubicStencil& k) {
-  const double* wx = k.wx.w;
-  Layers b00{};
-  for (int b = 0; b < 4; ++b) {
-    Layers samples[4];
-    LoadColumns(f, k, b, samples);
-    b00 += k.wy.w[b] *
-           (wx[0] * samples[0] + wx[1] * samples[1] + wx[2] * samples[2] + wx[3] * samples[3]);
+template <int kLanes, bool kDerivatives>
+inline TricubicSums Contract(const float* f, const TricubicStencil& k) {
+  using Layers = typename LayerVector<kLanes>::type;
+  const CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
+  TricubicSums sums;
+  for (int first = 0; first < 4; first += kLanes) {
+    Layers b00{}, b01{}, b02{}, b10{}, b11{}, b20{};  // b[x order][y order]
+    for (int b = 0; b < 4; ++b) {
+      Layers s[4];  // s[a]: the samples at x offset a of row b, per layer.
+      for (int a = 0; a < 4; ++a) {
+        for (int l = 0; l < kLanes; ++l) s[a][l] = f[k.oz[first + l] + k.oy[b] + k.ox[a]];
+      }
+      const Layers a0 = wx.w[0] * s[0] + wx.w[1] * s[1] + wx.w[2] * s[2] + wx.w[3] * s[3];
+      b00 += wy.w[b] * a0;
+      if constexpr (kDerivatives) {
+        const Layers a1 = wx.dw[0] * s[0] + wx.dw[1] * s[1] + wx.dw[2] * s[2] + wx.dw[3] * s[3];
+        const Layers a2 = wx.ddw[0] * s[0] + wx.ddw[1] * s[1] + wx.ddw[2] * s[2] + wx.ddw[3] * s[3];
+        b01 += wy.dw[b] * a0;
+        b02 += wy.ddw[b] * a0;
+        b10 += wy.w[b] * a1;
+        b11 += wy.dw[b] * a1;
+        b20 += wy.w[b] * a2;
+      }
+    }
+    for (int l = 0; l < kLanes; ++l) {
+      const int c = first + l;
+      sums.v += wz.w[c] * b00[l];
+      if constexpr (kDerivatives) {
+        sums.gx += wz.w[c] * b10[l];
+        sums.gy += wz.w[c] * b01[l];
+        sums.gz += wz.dw[c] * b00[l];
+        sums.hxx += wz.w[c] * b20[l];
+        sums.hyy += wz.w[c] * b02[l];
+        sums.hzz += wz.ddw[c] * b00[l];
+        sums.hxy += wz.w[c] * b11[l];
+        sums.hxz += wz.dw[c] * b10[l];
+        sums.hyz += wz.dw[c] * b01[l];
+      }
+    }
   }
-  Layers w;
-  AsLayers(k.wz.w, &w);
-  return LayerSum(w * b00);
+  return sums;
+}
+
+// All four layers in one AVX register where the AVX2 code runs; two at a
+// time in SSE registers otherwise (four lanes there would spill registers:
+// 1.75x slower than the scalar loops with the Hessian).
+template <bool kDerivatives>
+inline TricubicSums ContractLayers(const float* f, const TricubicStencil& k) {
+  if (EVA_AVX2_CLONES_ON && __builtin_cpu_supports("avx2")) return Contract<4, kDerivatives>(f, k);
+  return Contract<2, kDerivatives>(f, k);
 }
 
 }  // namespace
@@ -181,7 +215,7 @@ EVA_ALSO_FOR_AVX2 double EsdfInterpolator::Distance(const Eigen::Vector3d& p_m) 
   // The value alone needs no flags: no derivative is zeroed.
   const GridSpec& spec = esdf_->spec();
   const Eigen::Vector3d u = OntoCentres<false>(spec, p_m, nullptr, nullptr);
-  return TricubicValue(esdf_->values().data(), Stencil(spec, u));
+  return ContractLayers<false>(esdf_->values().data(), Stencil(spec, u)).v;
 }
 
 DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m) const {
@@ -229,44 +263,19 @@ EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u, double derivatives_
   const double resolution_m = esdf_->spec().resolution_m;
   const double nearest = f[k.oz[1] + k.oy[1] + k.ox[1]];
   if (!(nearest - resolution_m < derivatives_below_m)) {
-    s.distance_m = TricubicValue(f, k);
+    s.distance_m = ContractLayers<false>(f, k).v;
     if (!(s.distance_m < derivatives_below_m)) return s;
   }
   AddDerivatives(&wx);
   AddDerivatives(&wy);
   AddDerivatives(&wz);
-  // The layers side by side (Layers, above).
-  Layers b00{}, b01{}, b02{}, b10{}, b11{}, b20{};  // b[x order][y order]
-  for (int b = 0; b < 4; ++b) {
-    Layers samples[4];
-    LoadColumns(f, k, b, samples);
-    const Layers a0 =
-        wx.w[0] * samples[0] + wx.w[1] * samples[1] + wx.w[2] * samples[2] + wx.w[3] * samples[3];
-    const Layers a1 = wx.dw[0] * samples[0] + wx.dw[1] * samples[1] + wx.dw[2] * samples[2] +
-                      wx.dw[3] * samples[3];
-    const Layers a2 = wx.ddw[0] * samples[0] + wx.ddw[1] * samples[1] + wx.ddw[2] * samples[2] +
-                      wx.ddw[3] * samples[3];
-    b00 += wy.w[b] * a0;
-    b01 += wy.dw[b] * a0;
-    b02 += wy.ddw[b] * a0;
-    b10 += wy.w[b] * a1;
-    b11 += wy.dw[b] * a1;
-    b20 += wy.w[b] * a2;
-  }
-  Layers w, dw, ddw;
-  AsLayers(wz.w, &w);
-  AsLayers(wz.dw, &dw);
-  AsLayers(wz.ddw, &ddw);
-  const double v = LayerSum(w * b00), gx = LayerSum(w * b10), gy = LayerSum(w * b01),
-               gz = LayerSum(dw * b00), hxx = LayerSum(w * b20), hyy = LayerSum(w * b02),
-               hzz = LayerSum(ddw * b00), hxy = LayerSum(w * b11), hxz = LayerSum(dw * b10),
-               hyz = LayerSum(dw * b01);
-  s.distance_m = v;
-  if (!(v < derivatives_below_m)) return s;
+  const TricubicSums t = ContractLayers<true>(f, k);
+  s.distance_m = t.v;
+  if (!(t.v < derivatives_below_m)) return s;
   const double inv = 1.0 / resolution_m;
   const double inv2 = inv * inv;
-  s.gradient = Eigen::Vector3d(gx, gy, gz) * inv;
-  s.hessian << hxx, hxy, hxz, hxy, hyy, hyz, hxz, hyz, hzz;
+  s.gradient = Eigen::Vector3d(t.gx, t.gy, t.gz) * inv;
+  s.hessian << t.hxx, t.hxy, t.hxz, t.hxy, t.hyy, t.hyz, t.hxz, t.hyz, t.hzz;
   s.hessian *= inv2;
   return s;
 }
