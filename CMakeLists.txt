@@ -29,6 +29,15 @@ if(EVA_SANITIZE)
   add_link_options(-fsanitize=${EVA_SANITIZE})
 endif()
 
+# A few hot loops are compiled twice, for the baseline x86-64 and for AVX2,
+# the CPU picking one at load time (lib/include/eva/common/avx2_clone.h).
+# OFF builds the baseline code alone: scripts/test.sh --sanitize does, so
+# that the suite also runs the code an AVX2 machine never takes.
+option(EVA_AVX2_CLONES "Also compile the hot loops for AVX2 (x86-64, GCC)" ON)
+if(NOT EVA_AVX2_CLONES)
+  add_compile_definitions(EVA_NO_AVX2_CLONES)
+endif()
+
 # libFuzzer targets for the parsers (tests/fuzz; clang only; scripts/fuzz.sh):
 # eva's code is instrumented for coverage and checked by AddressSanitizer and
 # UndefinedBehaviorSanitizer, and only the library and the targets are built.

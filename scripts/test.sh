@@ -8,7 +8,8 @@
 #                                edit-compile-test loop, about 1.5 minutes here
 #   scripts/test.sh --sanitize   the same suite built with AddressSanitizer and
 #                                UndefinedBehaviorSanitizer in ./build-sanitize
-#                                (without the Python module and the cluster test)
+#                                (without the Python module, the cluster test
+#                                and the AVX2 clones: the baseline x86-64 code)
 # The time budget (EVA_TEST_BUDGET_MIN, default 35 minutes) bounds the whole
 # run: the sanitizer suite starts only when at least 20 minutes of it are
 # left, and is stopped (and reported as not run to the end, without failing)
@@ -33,8 +34,10 @@ if [ "$mode" = "--sanitize" ]; then
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
   # Without the Python module (an instrumented module cannot load into
   # Debian's uninstrumented interpreter).
+  # Without the AVX2 clones: the normal suite runs the code this machine's
+  # CPU picks, this one the baseline x86-64 code (the same results).
   bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEVA_SANITIZE=address,undefined \
-    -DEVA_BUILD_BENCHMARKS=OFF -DEVA_BUILD_PYTHON=OFF
+    -DEVA_BUILD_BENCHMARKS=OFF -DEVA_BUILD_PYTHON=OFF -DEVA_AVX2_CLONES=OFF
 else
   bash scripts/build.sh
 fi
