@@ -95,12 +95,7 @@ struct TricubicSums {
   double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hyy = 0, hzz = 0, hxy = 0, hxz = 0, hyz = 0;
 };
 
-// The contraction over x, then y, then z, with the stencil's four z layers
-// kLanes at a time side by side, one lane each (GCC's vector extension).
-// Each lane runs the scalar contraction over x and y in its order, and each
-// sum adds the layers' terms in order from the lowest, so the results are
-// the scalar loops' to the bit at any kLanes. Only the value without
-// kDerivatives (the derivative weights are then not read).
+// A vector of kLanes doubles (GCC's vector extension).
 template <int kLanes>
 struct LayerVector;
 template <>
@@ -112,6 +107,12 @@ struct LayerVector<4> {
   using type = double __attribute__((vector_size(32)));
 };
 
+// The contraction over x, then y, then z, with the stencil's four z layers
+// kLanes at a time side by side, one lane each (GCC's vector extension).
+// Each lane runs the scalar contraction over x and y in its order, and each
+// sum adds the layers' terms in order from the lowest, so the results are
+// the scalar loops' to the bit at any kLanes. Only the value without
+// kDerivatives (the derivative weights are then not read).
 template <int kLanes, bool kDerivatives>
 inline TricubicSums Contract(const float* f, const TricubicStencil& k) {
   using Layers = typename LayerVector<kLanes>::type;

@@ -70,7 +70,7 @@ class EsdfInterpolator {
   // The same value, with the gradient and Hessian only where the value is
   // below `derivatives_below_m` (zero beyond it): for costs that vanish
   // beyond a distance, which need no derivatives there. The tricubic value
-  // alone is about a third of the work of all ten quantities.
+  // alone is about a third of the arithmetic of all ten quantities.
   DistanceSample Evaluate(const Eigen::Vector3d& p_m, double derivatives_below_m) const;
   // The value alone.
   double Distance(const Eigen::Vector3d& p_m) const;
