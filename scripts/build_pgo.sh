@@ -8,8 +8,9 @@
 # The profile changes how the code is laid out, inlined and unrolled, never
 # its arithmetic (GCC reorders no floating-point operation without
 # -ffast-math): the flights are the same, bit for bit, as build.sh's
-# (README, "Performance"). It takes about twice as long to build, and builds the CLI
-# alone; tests, benchmarks and the Python module stay with build.sh's build.
+# (README, "Performance"). It takes about twice as long to build, and
+# builds the CLI alone; tests, benchmarks and the Python module stay with
+# build.sh's build. Like build.sh, it expects the packages of setup.sh.
 # Extra arguments go to CMake.
 set -euo pipefail
 cd "$(dirname "$0")/.."
