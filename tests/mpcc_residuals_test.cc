@@ -102,6 +102,82 @@ TEST_F(MpccResidualsTest, EveryTermMatchesNumericDerivativesAtGenericPoints) {
   }
 }
 
+// The objective reads a term's derivatives in its state_columns() only, and
+// EvaluateAtKnot zeroes and writes only those: every term's full Jacobian
+// (EvaluateAt, zero-initialized) is zero outside them, and EvaluateAtKnot
+// writes the same values inside and leaves the rest of the buffer alone.
+template <typename Term>
+void ExpectOnlyStateColumns(const Term& term, const MpccKnot& knot, bool* any_derivative) {
+  constexpr int kResiduals = Term::StateJacobian::RowsAtCompileTime;
+  typename Term::StateJacobian full;
+  double r_full[kResiduals], r[kResiduals];
+  ASSERT_TRUE(term.EvaluateAt(knot, r_full, &full));
+  std::vector<double> buffer(kResiduals * 12, std::nan(""));
+  ASSERT_TRUE(term.EvaluateAtKnot(knot, r, buffer.data()));
+  const KnotTerm::Columns columns = term.state_columns();
+  for (int k = 0; k < kResiduals; ++k) {
+    EXPECT_EQ(r[k], r_full[k]);
+    for (int c = 0; c < 12; ++c) {
+      const double written = buffer[static_cast<size_t>(12 * k + c)];
+      if (c >= columns.first && c < columns.first + columns.count) {
+        EXPECT_EQ(written, full(k, c)) << "row " << k << " column " << c;
+        *any_derivative = *any_derivative || full(k, c) != 0.0;
+      } else {
+        EXPECT_EQ(full(k, c), 0.0) << "row " << k << " column " << c << " outside the columns";
+        EXPECT_TRUE(std::isnan(written)) << "row " << k << " column " << c << " was written";
+      }
+    }
+  }
+  // AddRows from that buffer: the full J^T scales, added to the state.
+  double scales[kResiduals], state[12];
+  for (int k = 0; k < kResiduals; ++k) scales[k] = k % 3 == 1 ? 0.0 : 0.5 + k;
+  for (int c = 0; c < 12; ++c) state[c] = 0.25 * c;
+  term.AddRows(scales, buffer.data(), state);
+  for (int c = 0; c < 12; ++c) {
+    double expected = 0.25 * c;
+    for (int k = 0; k < kResiduals; ++k) expected += scales[k] * full(k, c);
+    EXPECT_NEAR(state[c], expected, 1e-12 * (1.0 + std::abs(expected))) << "column " << c;
+  }
+}
+
+TEST_F(MpccResidualsTest, EveryTermWritesItsStateColumnsOnly) {
+  MpccLimits limits;
+  limits.max_speed_mps = 1.0;
+  limits.max_acceleration_mps2 = 2.0;
+  MpccLimits per_axis = limits;
+  per_axis.per_axis = true;
+  per_axis.quadratic = true;
+  EasaParameters easa;
+  easa.distance_threshold_m = 0.8;
+  ProgressRange range{1.0, 2.0};
+  const MpccTrackingResidual tracking(&reference_, 5.0, dt_);
+  const MpccProgressResidual progress(2.0, 1.0, dt_), reward(2.0, 1.0, dt_, /*linear=*/true);
+  const MpccProgressRangeResidual theta(&range, 100.0, dt_);
+  const MpccCollisionResidual collision(&memo_, 0.5, 10.0, dt_);
+  const MpccEasaResidual easa_term(&memo_, easa, 0.1, dt_);
+  const MpccKnotLimitResidual knot_limits(limits, 100.0, dt_), axis_limits(per_axis, 100.0, dt_);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(-0.6, 1.6), uy(2.4, 4.6), uz(0.8, 1.6), uv(-3, 3),
+      ut(0.1, 2.8);
+  bool seen[8] = {};
+  for (int t = 0; t < 200; ++t) {
+    MpccKnot knot;
+    knot.p = Eigen::Vector4d(ux(rng), uy(rng), uz(rng), ut(rng));
+    knot.v = Eigen::Vector4d(uv(rng), uv(rng), uv(rng), uv(rng));
+    knot.a = Eigen::Vector4d(uv(rng), uv(rng), uv(rng), uv(rng));
+    ExpectOnlyStateColumns(tracking, knot, &seen[0]);
+    ExpectOnlyStateColumns(progress, knot, &seen[1]);
+    ExpectOnlyStateColumns(reward, knot, &seen[2]);
+    ExpectOnlyStateColumns(theta, knot, &seen[3]);
+    ExpectOnlyStateColumns(collision, knot, &seen[4]);
+    ExpectOnlyStateColumns(easa_term, knot, &seen[5]);
+    ExpectOnlyStateColumns(knot_limits, knot, &seen[6]);
+    ExpectOnlyStateColumns(axis_limits, knot, &seen[7]);
+  }
+  // Every term had derivatives somewhere (else the test saw nothing).
+  for (int i = 0; i < 8; ++i) EXPECT_TRUE(seen[i]) << "term " << i;
+}
+
 TEST_F(MpccResidualsTest, SafeAndDifferentiableAtTheSingularPoints) {
   EasaParameters easa;
   const MpccEasaResidual easa_term(&memo_, easa, 0.1, dt_);

@@ -40,17 +40,31 @@ inline MpccKnot KnotAt(const KnotWeights& w, const Eigen::Vector4d& c_prev,
 // (mpcc_objective.h).
 class KnotTerm {
  public:
+  // The columns of d_state a term's derivatives can occupy, [first, first +
+  // count): the same for every row; the other columns are always zero.
+  struct Columns {
+    int first = 0;
+    int count = 12;
+  };
   virtual ~KnotTerm() = default;
   virtual int knot_residuals() const = 0;
+  virtual Columns state_columns() const = 0;
   // A linear term adds its one residual itself to the objective, not its
   // square (the progress reward of the original planner's form).
   virtual bool linear() const { return false; }
   // Residuals at the knot and, when `d_state` is not null, their derivatives
-  // with respect to (p, v, a): knot_residuals() x 12, row-major.
+  // with respect to (p, v, a): knot_residuals() x 12, row-major, written in
+  // state_columns() only (the other columns are left as they were).
   virtual bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const = 0;
+  // state += scales[k] x row k of `d_state` (as EvaluateAtKnot wrote it), for
+  // every row k whose scale is not zero, in state_columns() only: how an
+  // objective adds 2 J^T r (scales 2 r) or, for a linear term, J (scale 1).
+  virtual void AddRows(const double* scales, const double* d_state, double state[12]) const = 0;
 };
 
-template <int kResiduals>
+// kFirstColumn, kColumns: the columns of d_state the derived term's
+// EvaluateKnot writes (its state_columns()).
+template <int kResiduals, int kFirstColumn = 0, int kColumns = 12>
 class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, public KnotTerm {
  public:
   // d residuals / d (p, v, a): columns 0-3 p, 4-7 v, 8-11 a.
@@ -70,11 +84,20 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
   }
 
   int knot_residuals() const final { return kResiduals; }
+  Columns state_columns() const final { return {kFirstColumn, kColumns}; }
   bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const final {
     if (d_state == nullptr) return EvaluateKnot(knot, residuals, nullptr);
     StateJacobianMap d(d_state);
-    d.setZero();
+    d.template middleCols<kColumns>(kFirstColumn).setZero();
     return EvaluateKnot(knot, residuals, &d);
+  }
+  void AddRows(const double* scales, const double* d_state, double state[12]) const final {
+    using Columns = Eigen::Matrix<double, kColumns, 1>;
+    Eigen::Map<Columns> sum(state + kFirstColumn);
+    for (int k = 0; k < kResiduals; ++k) {
+      if (scales[k] == 0.0) continue;
+      sum += scales[k] * Eigen::Map<const Columns>(d_state + 12 * k + kFirstColumn);
+    }
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -99,7 +122,8 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
 
  protected:
   // Fills the residuals and, when `d_state` is not null, their derivatives
-  // (zero-initialized). Returns false only on a programming error.
+  // (zero-initialized), in columns [kFirstColumn, kFirstColumn + kColumns)
+  // only. Returns false only on a programming error.
   virtual bool EvaluateKnot(const MpccKnot& knot, double* residuals,
                             StateJacobianMap* d_state) const = 0;
 

@@ -94,8 +94,8 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
     for (const KnotBlock& block : blocks) {
       const int m = block.term->knot_residuals();
       // The limits are inactive at many knots: their residuals first, and
-      // their Jacobian (7 x 12, zeroed on every call) only where one is not
-      // zero. The residuals are the same either way.
+      // their Jacobian only where one is not zero. The residuals are the same
+      // either way.
       const bool probe = gradient != nullptr && block.kind == kFeasibility;
       const bool want_jacobian = gradient != nullptr && !probe;
       if (!block.term->EvaluateAtKnot(knot, r, want_jacobian ? jac : nullptr)) return false;
@@ -103,7 +103,8 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
         if (!std::isfinite(r[0])) return false;
         if (terms != nullptr) terms[block.kind] += r[0];
         if (gradient != nullptr) {
-          d_state.noalias() += Eigen::Map<const Eigen::Matrix<double, 12, 1>>(jac);
+          const double one = 1.0;
+          block.term->AddRows(&one, jac, d_state.data());
         }
         continue;
       }
@@ -113,12 +114,10 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
       if (terms != nullptr) terms[block.kind] += sum;
       if (gradient == nullptr || sum == 0.0) continue;
       if (probe && !block.term->EvaluateAtKnot(knot, r, jac)) return false;
-      // d_state += 2 J^T r, row by row (J is m x 12, row-major; m <= 7).
-      for (int k = 0; k < m; ++k) {
-        if (r[k] == 0.0) continue;
-        d_state.noalias() +=
-            (2.0 * r[k]) * Eigen::Map<const Eigen::Matrix<double, 12, 1>>(jac + 12 * k);
-      }
+      // d_state += 2 J^T r, row by row (J is m x 12, row-major; m <= 7), in
+      // the term's columns: the others hold what an earlier term left there.
+      for (int k = 0; k < m; ++k) r[k] *= 2.0;
+      block.term->AddRows(r, jac, d_state.data());
     }
     if (gradient == nullptr) continue;
     for (int b = 0; b < 3; ++b) {

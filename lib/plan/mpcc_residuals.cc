@@ -8,7 +8,7 @@ namespace eva::internal {
 
 MpccTrackingResidual::MpccTrackingResidual(const ReferenceTrajectory* reference, double weight,
                                            double dt_s)
-    : KnotResidual<3>(dt_s), reference_(reference), sqrt_weight_(std::sqrt(weight)) {}
+    : KnotResidual(dt_s), reference_(reference), sqrt_weight_(std::sqrt(weight)) {}
 
 bool MpccTrackingResidual::EvaluateKnot(const MpccKnot& knot, double* r,
                                         StateJacobianMap* d) const {
@@ -23,7 +23,7 @@ bool MpccTrackingResidual::EvaluateKnot(const MpccKnot& knot, double* r,
 
 MpccProgressResidual::MpccProgressResidual(double target_rate, double weight, double dt_s,
                                            bool linear)
-    : KnotResidual<1>(dt_s),
+    : KnotResidual(dt_s),
       target_rate_(linear ? 0.0 : target_rate),
       factor_(linear ? -weight * dt_s : std::sqrt(weight)),
       linear_(linear) {}
@@ -37,7 +37,7 @@ bool MpccProgressResidual::EvaluateKnot(const MpccKnot& knot, double* r,
 
 MpccProgressRangeResidual::MpccProgressRangeResidual(const ProgressRange* range, double weight,
                                                      double dt_s)
-    : KnotResidual<1>(dt_s), range_(range), sqrt_weight_(std::sqrt(weight)) {}
+    : KnotResidual(dt_s), range_(range), sqrt_weight_(std::sqrt(weight)) {}
 
 bool MpccProgressRangeResidual::EvaluateKnot(const MpccKnot& knot, double* r,
                                              StateJacobianMap* d) const {
@@ -49,7 +49,7 @@ bool MpccProgressRangeResidual::EvaluateKnot(const MpccKnot& knot, double* r,
 
 MpccCollisionResidual::MpccCollisionResidual(const MemoizedField* esdf, double threshold_m,
                                              double weight, double dt_s, bool absolute_gate)
-    : KnotResidual<1>(dt_s),
+    : KnotResidual(dt_s),
       esdf_(esdf),
       threshold_m_(threshold_m),
       sqrt_weight_(std::sqrt(weight)),
@@ -66,10 +66,7 @@ bool MpccCollisionResidual::EvaluateKnot(const MpccKnot& knot, double* r,
 
 MpccEasaResidual::MpccEasaResidual(const MemoizedField* esdf, const EasaParameters& parameters,
                                    double weight, double dt_s)
-    : KnotResidual<1>(dt_s),
-      esdf_(esdf),
-      parameters_(parameters),
-      sqrt_weight_(std::sqrt(weight)) {}
+    : KnotResidual(dt_s), esdf_(esdf), parameters_(parameters), sqrt_weight_(std::sqrt(weight)) {}
 
 bool MpccEasaResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const {
   const DistanceSample& field = esdf_->At(knot.p.head<3>());
@@ -86,24 +83,6 @@ bool MpccEasaResidual::EvaluateKnot(const MpccKnot& knot, double* r, StateJacobi
     d->block<1, 3>(0, 4) = sqrt_weight_ * e.d_velocity.transpose();
   }
   return true;
-}
-
-LimitValue CubicLimit(double d, double lo, double hi, double sqrt_weight) {
-  if (d > hi) {
-    const double e = d - hi;
-    return {sqrt_weight * e * std::sqrt(e), 1.5 * sqrt_weight * std::sqrt(e)};
-  }
-  if (d < lo) {
-    const double e = lo - d;
-    return {sqrt_weight * e * std::sqrt(e), -1.5 * sqrt_weight * std::sqrt(e)};
-  }
-  return {0.0, 0.0};
-}
-
-LimitValue QuadraticLimit(double d, double lo, double hi, double sqrt_weight) {
-  if (d > hi) return {sqrt_weight * (d - hi), sqrt_weight};
-  if (d < lo) return {sqrt_weight * (lo - d), -sqrt_weight};
-  return {0.0, 0.0};
 }
 
 namespace {
@@ -142,7 +121,7 @@ void LimitVector(const Eigen::Vector3d& x, double max, const MpccLimits& limits,
 }  // namespace
 
 MpccKnotLimitResidual::MpccKnotLimitResidual(const MpccLimits& limits, double weight, double dt_s)
-    : KnotResidual<7>(dt_s), limits_(limits), sqrt_weight_(std::sqrt(weight)) {}
+    : KnotResidual(dt_s), limits_(limits), sqrt_weight_(std::sqrt(weight)) {}
 
 bool MpccKnotLimitResidual::EvaluateKnot(const MpccKnot& knot, double* r,
                                          StateJacobianMap* d) const {

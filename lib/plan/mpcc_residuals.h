@@ -76,7 +76,7 @@ class MemoizedField {
   mutable DistanceSample sample_;
 };
 
-class MpccTrackingResidual : public KnotResidual<3> {
+class MpccTrackingResidual : public KnotResidual<3, 0, 4> {
  public:
   MpccTrackingResidual(const ReferenceTrajectory* reference, double weight, double dt_s);
 
@@ -88,7 +88,7 @@ class MpccTrackingResidual : public KnotResidual<3> {
   double sqrt_weight_;
 };
 
-class MpccProgressResidual : public KnotResidual<1> {
+class MpccProgressResidual : public KnotResidual<1, 7, 1> {
  public:
   // `linear`: r = -weight dt v_theta (a linear reward, see above); else r =
   // sqrt(weight) (v_theta - target_rate).
@@ -109,7 +109,7 @@ struct ProgressRange {
   double lo = -HUGE_VAL, hi = HUGE_VAL;
 };
 
-class MpccProgressRangeResidual : public KnotResidual<1> {
+class MpccProgressRangeResidual : public KnotResidual<1, 3, 1> {
  public:
   // Reads *range at every evaluation (it outlives the block).
   MpccProgressRangeResidual(const ProgressRange* range, double weight, double dt_s);
@@ -122,7 +122,7 @@ class MpccProgressRangeResidual : public KnotResidual<1> {
   double sqrt_weight_;
 };
 
-class MpccCollisionResidual : public KnotResidual<1> {
+class MpccCollisionResidual : public KnotResidual<1, 0, 3> {
  public:
   // `absolute_gate`: collision_hinge.h.
   MpccCollisionResidual(const MemoizedField* esdf, double threshold_m, double weight, double dt_s,
@@ -138,7 +138,7 @@ class MpccCollisionResidual : public KnotResidual<1> {
   bool absolute_gate_;
 };
 
-class MpccEasaResidual : public KnotResidual<1> {
+class MpccEasaResidual : public KnotResidual<1, 0, 7> {
  public:
   MpccEasaResidual(const MemoizedField* esdf, const EasaParameters& parameters, double weight,
                    double dt_s);
@@ -168,10 +168,26 @@ struct LimitValue {
   double residual;
   double derivative;
 };
-LimitValue CubicLimit(double d, double lo, double hi, double sqrt_weight);
-LimitValue QuadraticLimit(double d, double lo, double hi, double sqrt_weight);
+// Inline: they run for every limit of every knot and evaluation.
+inline LimitValue CubicLimit(double d, double lo, double hi, double sqrt_weight) {
+  if (d > hi) {
+    const double e = d - hi;
+    return {sqrt_weight * e * std::sqrt(e), 1.5 * sqrt_weight * std::sqrt(e)};
+  }
+  if (d < lo) {
+    const double e = lo - d;
+    return {sqrt_weight * e * std::sqrt(e), -1.5 * sqrt_weight * std::sqrt(e)};
+  }
+  return {0.0, 0.0};
+}
 
-class MpccKnotLimitResidual : public KnotResidual<7> {
+inline LimitValue QuadraticLimit(double d, double lo, double hi, double sqrt_weight) {
+  if (d > hi) return {sqrt_weight * (d - hi), sqrt_weight};
+  if (d < lo) return {sqrt_weight * (lo - d), -sqrt_weight};
+  return {0.0, 0.0};
+}
+
+class MpccKnotLimitResidual : public KnotResidual<7, 4, 7> {
  public:
   MpccKnotLimitResidual(const MpccLimits& limits, double weight, double dt_s);
 
