@@ -92,11 +92,11 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
     return EvaluateKnot(knot, residuals, &d);
   }
   void AddRows(const double* scales, const double* d_state, double state[12]) const final {
-    using Columns = Eigen::Matrix<double, kColumns, 1>;
-    Eigen::Map<Columns> sum(state + kFirstColumn);
+    using Span = Eigen::Matrix<double, kColumns, 1>;
+    Eigen::Map<Span> sum(state + kFirstColumn);
     for (int k = 0; k < kResiduals; ++k) {
       if (scales[k] == 0.0) continue;
-      sum += scales[k] * Eigen::Map<const Columns>(d_state + 12 * k + kFirstColumn);
+      sum += scales[k] * Eigen::Map<const Span>(d_state + 12 * k + kFirstColumn);
     }
   }
 
