@@ -77,7 +77,9 @@ inline void AxisOffsets(int cell, int n, int64_t stride, int64_t offsets[4]) {
   for (int a = 0; a < 4; ++a) offsets[a] = std::clamp(first + a, 0, n - 1) * stride;
 }
 
-inline TricubicStencil Stencil(const GridSpec& spec, const Eigen::Vector3d& u) {
+// Always inlined: its weights then stay in registers for the contraction.
+[[gnu::always_inline]] inline TricubicStencil Stencil(const GridSpec& spec,
+                                                      const Eigen::Vector3d& u) {
   const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
   const AxisCell cx = LocateAxis(u.x(), nx), cy = LocateAxis(u.y(), ny), cz = LocateAxis(u.z(), nz);
   TricubicStencil k;
@@ -188,8 +190,9 @@ namespace {
 // NaN coordinate goes to the first centre instead of propagating); with
 // kFlags, which axes were projected and whether p_m lies inside the grid.
 template <bool kFlags>
-inline Eigen::Vector3d OntoCentres(const GridSpec& spec, const Eigen::Vector3d& p_m,
-                                   bool clamped[3], bool* in_bounds) {
+[[gnu::always_inline]] inline Eigen::Vector3d OntoCentres(const GridSpec& spec,
+                                                          const Eigen::Vector3d& p_m,
+                                                          bool clamped[3], bool* in_bounds) {
   Eigen::Vector3d u = (p_m - spec.origin_m) / spec.resolution_m - Eigen::Vector3d::Constant(0.5);
   if constexpr (kFlags) *in_bounds = true;
   for (int a = 0; a < 3; ++a) {
@@ -205,11 +208,6 @@ inline Eigen::Vector3d OntoCentres(const GridSpec& spec, const Eigen::Vector3d& 
 }
 
 }  // namespace
-
-Eigen::Vector3d EsdfInterpolator::Project(const Eigen::Vector3d& p_m, bool clamped[3],
-                                          bool* in_bounds) const {
-  return OntoCentres<true>(esdf_->spec(), p_m, clamped, in_bounds);
-}
 
 EVA_ALSO_FOR_AVX2 double EsdfInterpolator::Distance(const Eigen::Vector3d& p_m) const {
   if (interpolation_ != Interpolation::kTricubic) return Evaluate(p_m, -HUGE_VAL).distance_m;
@@ -227,7 +225,7 @@ DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m,
                                           double derivatives_below_m) const {
   bool clamped[3];
   bool in_bounds = true;
-  const Eigen::Vector3d u = Project(p_m, clamped, &in_bounds);
+  const Eigen::Vector3d u = OntoCentres<true>(esdf_->spec(), p_m, clamped, &in_bounds);
   DistanceSample s = interpolation_ == Interpolation::kTricubic
                          ? EvaluateTricubic(u, derivatives_below_m)
                          : EvaluateTrilinear(u);

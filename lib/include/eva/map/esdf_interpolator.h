@@ -79,9 +79,6 @@ class EsdfInterpolator {
   const Esdf& esdf() const { return *esdf_; }
 
  private:
-  // p_m in voxel-centre units, projected onto the grid's centres; which axes
-  // were projected, and whether p_m lies inside the grid.
-  Eigen::Vector3d Project(const Eigen::Vector3d& p_m, bool clamped[3], bool* in_bounds) const;
   // At u, in voxel-centre units, already projected onto the grid's centres;
   // tricubic: derivatives only below derivatives_below_m.
   DistanceSample EvaluateTricubic(const Eigen::Vector3d& u, double derivatives_below_m) const;
