@@ -102,10 +102,10 @@ TEST_F(MpccResidualsTest, EveryTermMatchesNumericDerivativesAtGenericPoints) {
   }
 }
 
-// The objective reads a term's derivatives in its state_columns() only, and
-// EvaluateAtKnot zeroes and writes only those: every term's full Jacobian
-// (EvaluateAt, zero-initialized) is zero outside them, and EvaluateAtKnot
-// writes the same values inside and leaves the rest of the buffer alone.
+// The objective reads a term's derivatives in its columns only (kFirstStateColumn, kStateColumns),
+// and EvaluateAtKnot zeroes and writes only those: every term's full Jacobian (EvaluateAt,
+// zero-initialized) is zero outside them, and EvaluateAtKnot writes the same values inside and
+// leaves the rest of the buffer alone.
 template <typename Term>
 void ExpectOnlyStateColumns(const Term& term, const MpccKnot& knot, bool* any_derivative) {
   constexpr int kResiduals = Term::StateJacobian::RowsAtCompileTime;
@@ -114,12 +114,12 @@ void ExpectOnlyStateColumns(const Term& term, const MpccKnot& knot, bool* any_de
   ASSERT_TRUE(term.EvaluateAt(knot, r_full, &full));
   std::vector<double> buffer(kResiduals * 12, std::nan(""));
   ASSERT_TRUE(term.EvaluateAtKnot(knot, r, buffer.data()));
-  const KnotTerm::Columns columns = term.state_columns();
+  constexpr int kFirst = Term::kFirstStateColumn, kEnd = kFirst + Term::kStateColumns;
   for (int k = 0; k < kResiduals; ++k) {
     EXPECT_EQ(r[k], r_full[k]);
     for (int c = 0; c < 12; ++c) {
       const double written = buffer[static_cast<size_t>(12 * k + c)];
-      if (c >= columns.first && c < columns.first + columns.count) {
+      if (c >= kFirst && c < kEnd) {
         EXPECT_EQ(written, full(k, c)) << "row " << k << " column " << c;
         *any_derivative = *any_derivative || full(k, c) != 0.0;
       } else {

@@ -40,30 +40,24 @@ inline MpccKnot KnotAt(const KnotWeights& w, const Eigen::Vector4d& c_prev,
 // (mpcc_objective.h).
 class KnotTerm {
  public:
-  // The columns of d_state a term's derivatives can occupy, [first, first +
-  // count): the same for every row; the other columns are always zero.
-  struct Columns {
-    int first = 0;
-    int count = 12;
-  };
   virtual ~KnotTerm() = default;
   virtual int knot_residuals() const = 0;
-  virtual Columns state_columns() const = 0;
   // A linear term adds its one residual itself to the objective, not its
   // square (the progress reward of the original planner's form).
   virtual bool linear() const { return false; }
   // Residuals at the knot and, when `d_state` is not null, their derivatives
   // with respect to (p, v, a): knot_residuals() x 12, row-major, written in
-  // state_columns() only (the other columns are left as they were).
+  // the term's columns only (KnotResidual's kFirstColumn, kColumns; its
+  // derivatives are zero in the others, which are left as they were).
   virtual bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const = 0;
   // state += scales[k] x row k of `d_state` (as EvaluateAtKnot wrote it), for
-  // every row k whose scale is not zero, in state_columns() only: how an
+  // every row k whose scale is not zero, in the term's columns only: how an
   // objective adds 2 J^T r (scales 2 r) or, for a linear term, J (scale 1).
   virtual void AddRows(const double* scales, const double* d_state, double state[12]) const = 0;
 };
 
-// kFirstColumn, kColumns: the columns of d_state the derived term's
-// EvaluateKnot writes (its state_columns()).
+// kFirstColumn, kColumns: the columns of d_state, [kFirstColumn, kFirstColumn
+// + kColumns), the derived term's EvaluateKnot writes, the same for every row.
 template <int kResiduals, int kFirstColumn = 0, int kColumns = 12>
 class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, public KnotTerm {
  public:
@@ -83,8 +77,8 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
     return EvaluateKnot(knot, residuals, &d);
   }
 
+  static constexpr int kFirstStateColumn = kFirstColumn, kStateColumns = kColumns;
   int knot_residuals() const final { return kResiduals; }
-  Columns state_columns() const final { return {kFirstColumn, kColumns}; }
   bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const final {
     if (d_state == nullptr) return EvaluateKnot(knot, residuals, nullptr);
     StateJacobianMap d(d_state);
