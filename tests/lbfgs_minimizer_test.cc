@@ -2,7 +2,8 @@
 // quadratic's minimizer (x* = A^-1 b, to the bound its gradient tolerance
 // implies), Rosenbrock's (1, 1), accepted steps satisfying the strong Wolfe
 // conditions, the two-loop product against the dense BFGS inverse-Hessian
-// recursion, a function that fails beyond a wall, and one that fails at the
+// recursion and, to the bit, against the same recursion in Eigen's
+// expressions, a function that fails beyond a wall, and one that fails at the
 // start.
 #include "plan/lbfgs_minimizer.h"
 
@@ -230,6 +231,66 @@ TEST(LbfgsMinimizerTest, TwoLoopProductMatchesTheDenseBfgsRecursion) {
   Eigen::VectorXd again(n);
   memory.Direction(g, &again);
   EXPECT_EQ((again - d).norm(), 0.0);
+}
+
+// The two-loop recursion as Eigen expressions (Nocedal & Wright Alg. 7.4),
+// over the newest pairs, oldest first: what LbfgsMemory computed before it
+// summed in Eigen's order itself.
+Eigen::VectorXd EigenTwoLoop(const std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>>& pairs,
+                             const Eigen::VectorXd& g) {
+  const int m = static_cast<int>(pairs.size());
+  std::vector<double> alpha(m), rho(m);
+  for (int i = 0; i < m; ++i) rho[i] = 1.0 / pairs[i].first.dot(pairs[i].second);
+  Eigen::VectorXd d = g;
+  for (int i = m - 1; i >= 0; --i) {
+    alpha[i] = rho[i] * pairs[i].first.dot(d);
+    d -= alpha[i] * pairs[i].second;
+  }
+  if (m > 0) d *= 1.0 / (rho[m - 1] * pairs[m - 1].second.squaredNorm());
+  for (int i = 0; i < m; ++i) d += (alpha[i] - rho[i] * pairs[i].second.dot(d)) * pairs[i].first;
+  return -d;
+}
+
+TEST(LbfgsMinimizerTest, TwoLoopProductIsEigensToTheBit) {
+#ifdef EIGEN_VECTORIZE_AVX
+  GTEST_SKIP() << "Eigen sums four doubles a packet in this build; the order reproduced is SSE2's";
+#endif
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> magnitude(-6.0, 6.0);
+  int compared = 0, differ_from_sequential = 0;
+  for (const int n : {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 13, 172, 175}) {
+    for (const int pairs_added : {0, 1, 2, 7}) {  // Into a memory of 4: empty, partial, a ring.
+      LbfgsMemory memory(n, 4);
+      std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> pairs;
+      while (static_cast<int>(pairs.size()) < pairs_added) {
+        Eigen::VectorXd s(n), y(n);
+        for (int i = 0; i < n; ++i) {  // Values across many binades, so that order matters.
+          s[i] = normal(rng) * std::pow(10.0, magnitude(rng));
+          y[i] = s[i] * (1.0 + std::abs(normal(rng))) + 1e-3 * normal(rng);
+        }
+        if (!memory.Add(s, y)) continue;
+        pairs.emplace_back(s, y);
+      }
+      if (pairs.size() > 4) pairs.erase(pairs.begin(), pairs.end() - 4);
+      Eigen::VectorXd g(n), d(n);
+      for (int i = 0; i < n; ++i) g[i] = normal(rng) * std::pow(10.0, magnitude(rng));
+      memory.Direction(g, &d);
+      const Eigen::VectorXd expected = EigenTwoLoop(pairs, g);
+      for (int i = 0; i < n; ++i) {
+        ASSERT_EQ(d[i], expected[i]) << "n " << n << ", " << pairs.size() << " pairs, entry " << i;
+        ASSERT_EQ(std::signbit(d[i]), std::signbit(expected[i]));
+      }
+      ++compared;
+      // The order is what is tested: a plain left-to-right sum gives other
+      // floats for these inputs.
+      double sequential = 0.0, eigen = g.dot(g);
+      for (int i = 0; i < n; ++i) sequential += g[i] * g[i];
+      differ_from_sequential += sequential != eigen;
+    }
+  }
+  EXPECT_EQ(compared, 13 * 4);
+  EXPECT_GT(differ_from_sequential, 10);
 }
 
 // 1/2 |x - 3|^2 that fails (returns false) beyond x = 1: the minimizer must

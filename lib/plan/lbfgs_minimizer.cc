@@ -8,19 +8,77 @@
 #include <cmath>
 #include <utility>
 
+#include "eva/common/avx2_clone.h"
+
 namespace eva::internal {
+
+namespace {
+
+// term(0) + ... + term(n - 1) in the order of Eigen 3.4's vectorized sum at
+// two doubles a packet (Redux.h, the baseline x86-64 build's SSE2): lanes
+// i mod 4 from the first four terms on, then (lane 0 + lane 2) and (lane 1 +
+// lane 3), plus one more pair of terms when one is left, those two added,
+// then the last term. The two-loop recursion used Eigen's dot(), norms and
+// vector updates; with this order its floats stay the same to the bit while
+// one pass over d does an update and the next dot product (two passes
+// before), and the four lanes are independent sums that the compiler can run
+// as one vector where AVX2 is there. LbfgsMinimizerTest checks it against
+// Eigen's.
+template <class Term>
+[[gnu::always_inline]] inline double SumInEigenOrder(int n, Term term) {
+  if (n < 2) return n == 0 ? 0.0 : term(0);
+  const int quads_end = n / 4 * 4, pairs_end = n / 2 * 2;
+  double sum;
+  if (n < 4) {
+    const double t0 = term(0);
+    sum = t0 + term(1);
+  } else {
+    double l0 = term(0), l1 = term(1), l2 = term(2), l3 = term(3);
+    for (int i = 4; i < quads_end; i += 4) {
+      l0 += term(i);
+      l1 += term(i + 1);
+      l2 += term(i + 2);
+      l3 += term(i + 3);
+    }
+    l0 += l2;
+    l1 += l3;
+    if (pairs_end > quads_end) {
+      l0 += term(quads_end);
+      l1 += term(quads_end + 1);
+    }
+    sum = l0 + l1;
+  }
+  for (int i = pairs_end; i < n; ++i) sum += term(i);
+  return sum;
+}
+
+// d[i] = update(d[i], i) for every i, and returns w . d (the updated d).
+template <class Update>
+[[gnu::always_inline]] inline double UpdateThenDot(int n, double* __restrict d,
+                                                   const double* __restrict w, Update update) {
+  return SumInEigenOrder(n, [&](int i) {
+    d[i] = update(d[i], i);
+    return w[i] * d[i];
+  });
+}
+
+}  // namespace
 
 LbfgsMemory::LbfgsMemory(int num_parameters, int rank)
     : rank_(std::max(rank, 1)),
       s_(num_parameters, rank_ + 1),
       y_(num_parameters, rank_ + 1),
       rho_(rank_ + 1),
+      y_squared_(rank_ + 1),
       alpha_(rank_ + 1) {}
 
 bool LbfgsMemory::Commit(int column) {
   const double sy = s_.col(column).dot(y_.col(column));
   if (!(sy > 1e-10 * s_.col(column).norm() * y_.col(column).norm())) return false;
   rho_[column] = 1.0 / sy;
+  const double* y = y_.col(column).data();
+  y_squared_[column] =
+      SumInEigenOrder(static_cast<int>(y_.rows()), [&](int i) { return y[i] * y[i]; });
   if (count_ == rank_) {
     first_ = Column(1);  // The oldest pair's column becomes the free one.
   } else {
@@ -29,22 +87,41 @@ bool LbfgsMemory::Commit(int column) {
   return true;
 }
 
-void LbfgsMemory::Direction(const Eigen::VectorXd& g, Eigen::VectorXd* d) const {
-  *d = g;
-  for (int i = count_ - 1; i >= 0; --i) {
-    const int c = Column(i);
-    alpha_[c] = rho_[c] * s_.col(c).dot(*d);
-    *d -= alpha_[c] * y_.col(c);
+EVA_ALSO_FOR_AVX2 void LbfgsMemory::Direction(const Eigen::VectorXd& g,
+                                              Eigen::VectorXd* d_out) const {
+  const int n = static_cast<int>(g.size());
+  d_out->resize(n);
+  double* d = d_out->data();
+  const double* g_in = g.data();
+  if (count_ == 0) {
+    for (int i = 0; i < n; ++i) d[i] = -g_in[i];
+    return;
   }
-  if (count_ > 0) {
-    const int newest = Column(count_ - 1);
-    *d *= 1.0 / (rho_[newest] * y_.col(newest).squaredNorm());  // gamma = s^T y / y^T y.
+  const auto s = [&](int i) { return s_.col(Column(i)).data(); };
+  const auto y = [&](int i) { return y_.col(Column(i)).data(); };
+  const auto rho = [&](int i) { return rho_[Column(i)]; };
+  // q = g; from the newest pair down: alpha_i = rho_i s_i . q, q -= alpha_i y_i.
+  double dot = UpdateThenDot(n, d, s(count_ - 1), [&](double, int j) { return g_in[j]; });
+  for (int i = count_ - 1; i > 0; --i) {
+    const double a = alpha_[i] = rho(i) * dot;
+    const double* yi = y(i);
+    dot = UpdateThenDot(n, d, s(i - 1), [&](double q, int j) { return q - a * yi[j]; });
   }
-  for (int i = 0; i < count_; ++i) {
-    const int c = Column(i);
-    *d += (alpha_[c] - rho_[c] * y_.col(c).dot(*d)) * s_.col(c);
+  // The last update, the scaling by gamma = s^T y / y^T y of the newest pair,
+  // and y_0 . r for the second loop.
+  const double a0 = alpha_[0] = rho(0) * dot;
+  const double* y0 = y(0);
+  const double scale = 1.0 / (rho(count_ - 1) * y_squared_[Column(count_ - 1)]);
+  dot = UpdateThenDot(n, d, y0, [&](double q, int j) { return (q - a0 * y0[j]) * scale; });
+  // From the oldest pair up: r += (alpha_i - rho_i y_i . r) s_i.
+  for (int i = 0; i + 1 < count_; ++i) {
+    const double b = alpha_[i] - rho(i) * dot;
+    const double* si = s(i);
+    dot = UpdateThenDot(n, d, y(i + 1), [&](double r, int j) { return r + b * si[j]; });
   }
-  *d = -*d;
+  const double b = alpha_[count_ - 1] - rho(count_ - 1) * dot;
+  const double* si = s(count_ - 1);
+  for (int j = 0; j < n; ++j) d[j] = -(d[j] + b * si[j]);
 }
 
 std::string ToString(LbfgsTermination termination) {

@@ -45,10 +45,11 @@ class LbfgsMemory {
   bool Commit(int column);  // Keeps the pair written to `column` if its curvature allows.
 
   int rank_;
-  Eigen::MatrixXd s_, y_;  // Pairs as columns: a ring of rank + 1 (one free).
-  Eigen::VectorXd rho_;    // 1 / (s^T y) per column.
+  Eigen::MatrixXd s_, y_;      // Pairs as columns: a ring of rank + 1 (one free).
+  Eigen::VectorXd rho_;        // 1 / (s^T y) per column.
+  Eigen::VectorXd y_squared_;  // y^T y per column.
   int first_ = 0, count_ = 0;
-  mutable Eigen::VectorXd alpha_;  // Two-loop scratch.
+  mutable Eigen::VectorXd alpha_;  // Two-loop scratch, by age (0 the oldest pair).
 };
 
 struct LbfgsOptions {
