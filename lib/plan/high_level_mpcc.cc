@@ -20,6 +20,7 @@ namespace {
 // The free control points c_2 .. c_{N+1} are stored from index 3 on (c_{-1}
 // first).
 constexpr int kFirstFree = 3;
+static_assert(sizeof(Eigen::Vector4d) == 4 * sizeof(double));
 
 KnotState Channel(const MpccState& s, int c) {
   if (c < 3) return {s.position_m[c], s.velocity_mps[c], s.acceleration_mps2[c]};
@@ -280,17 +281,16 @@ LocalPlanSummary HighLevelMpcc::Minimize(const MpccState& initial) {
     std::vector<Eigen::Vector4d>* points;
     int n;
     mutable std::vector<Eigen::Vector4d> g;  // Scratch.
-    mutable std::vector<double> x;
     // The last point evaluated and its terms: usually the solution, whose
     // terms the summary then needs not evaluate again.
     mutable std::vector<double> last_z;
     mutable std::array<double, internal::kNumTerms> last_terms;
     // The control points at z (the first three are the initial state's).
+    // (A vector of Vector4d is 4 n contiguous doubles: solved in place.)
     void SetControlPoints(const double* z) const {
-      x.assign(z, z + 4 * n);
-      preconditioner->SolveTransposed(x.data());
-      for (int k = 0; k < n; ++k)
-        (*points)[kFirstFree + k] = Eigen::Map<const Eigen::Vector4d>(&x[4 * k]);
+      double* x = (*points)[kFirstFree].data();
+      std::copy(z, z + 4 * n, x);
+      preconditioner->SolveTransposed(x);
     }
     bool Evaluate(const double* z, double* cost, double* gradient) const override {
       SetControlPoints(z);
@@ -303,7 +303,7 @@ LocalPlanSummary HighLevelMpcc::Minimize(const MpccState& initial) {
       *cost = 0.0;
       for (double t : last_terms) *cost += t;
       if (gradient != nullptr) {
-        for (int i = 0; i < 4 * n; ++i) gradient[i] = g[kFirstFree + i / 4][i % 4];
+        std::copy(g[kFirstFree].data(), g[kFirstFree].data() + 4 * n, gradient);
         preconditioner->Solve(gradient);
       }
       return true;

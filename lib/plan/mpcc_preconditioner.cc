@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 
+#include "eva/common/avx2_clone.h"
 #include "eva/common/error.h"
 #include "eva/plan/jerk_bspline.h"
 
@@ -70,21 +71,34 @@ void MpccPreconditioner::MultiplyTransposed(double* x) const {
   }
 }
 
-void MpccPreconditioner::SolveTransposed(double* z) const {
+// The two substitutions run the four channels side by side, in plain loops
+// that the AVX2 clone computes as one vector (each channel's operations and
+// their order are those of the Eigen expressions they replace).
+EVA_ALSO_FOR_AVX2 void MpccPreconditioner::SolveTransposed(double* z) const {
   for (int k = n_ - 1; k >= 0; --k) {
-    Eigen::Map<Eigen::Vector4d> zk(z + 4 * k);
-    for (int j = 1; j <= kBand && k + j < n_; ++j)
-      zk -= factor_[k + j][j].cwiseProduct(Eigen::Map<const Eigen::Vector4d>(z + 4 * (k + j)));
-    zk = zk.cwiseProduct(inverse_diagonal_[k]);
+    double zk[4];
+    for (int c = 0; c < 4; ++c) zk[c] = z[4 * k + c];
+    for (int j = 1; j <= kBand && k + j < n_; ++j) {
+      const double* l = factor_[k + j][j].data();
+      const double* zj = z + 4 * (k + j);
+      for (int c = 0; c < 4; ++c) zk[c] -= l[c] * zj[c];
+    }
+    const double* inverse = inverse_diagonal_[k].data();
+    for (int c = 0; c < 4; ++c) z[4 * k + c] = zk[c] * inverse[c];
   }
 }
 
-void MpccPreconditioner::Solve(double* g) const {
+EVA_ALSO_FOR_AVX2 void MpccPreconditioner::Solve(double* g) const {
   for (int k = 0; k < n_; ++k) {
-    Eigen::Map<Eigen::Vector4d> gk(g + 4 * k);
-    for (int j = 1; j <= kBand && k - j >= 0; ++j)
-      gk -= factor_[k][j].cwiseProduct(Eigen::Map<const Eigen::Vector4d>(g + 4 * (k - j)));
-    gk = gk.cwiseProduct(inverse_diagonal_[k]);
+    double gk[4];
+    for (int c = 0; c < 4; ++c) gk[c] = g[4 * k + c];
+    for (int j = 1; j <= kBand && k - j >= 0; ++j) {
+      const double* l = factor_[k][j].data();
+      const double* gj = g + 4 * (k - j);
+      for (int c = 0; c < 4; ++c) gk[c] -= l[c] * gj[c];
+    }
+    const double* inverse = inverse_diagonal_[k].data();
+    for (int c = 0; c < 4; ++c) g[4 * k + c] = gk[c] * inverse[c];
   }
 }
 
