@@ -92,7 +92,11 @@ inline void BruteForceEnvelope(const int32_t* at, const float* value, int seeds,
       const Lanes sum = d * d + value[s];
       best = sum < best ? sum : best;
     }
-    for (int l = 0; l < kLanes && q + l < n; ++l) out[q + l] = best[l];
+    if (q + kLanes <= n) {  // One vector store; lane by lane at the end of the range.
+      std::memcpy(out + q, &best, sizeof(Lanes));
+    } else {
+      for (int l = 0; q + l < n; ++l) out[q + l] = best[l];
+    }
   }
 }
 
