@@ -103,6 +103,8 @@ TEST(ObstacleDistanceIndex, MatchesBruteForceOverAllObstacles) {
     if (grid.IsOccupied(i)) obstacles.push_back(spec.Centre(spec.VoxelOfIndex(i)));
   }
   ASSERT_GT(obstacles.size(), 100u);
+  std::vector<Eigen::Vector3f> float_obstacles;
+  for (const Eigen::Vector3d& o : obstacles) float_obstacles.push_back(o.cast<float>());
   ObstacleDistanceIndex index(0.3);
   index.Rebuild(grid);
   EXPECT_EQ(index.size(), static_cast<int64_t>(obstacles.size()));
@@ -135,6 +137,19 @@ TEST(ObstacleDistanceIndex, MatchesBruteForceOverAllObstacles) {
     }
     EXPECT_NEAR(r.euclidean_distance_m, e_best, 1e-6) << trial;
     EXPECT_NEAR(r.q_distance_m, std::min(q_best, range), 1e-6) << trial;
+    // To the bit: the index keeps the centres as floats and takes the
+    // minima of the Eigen expressions below (in any order of the points).
+    double e2_exact = INFINITY, q2_exact = INFINITY;
+    for (const Eigen::Vector3f& o : float_obstacles) {
+      const Eigen::Vector3d d = p - o.cast<double>();
+      if (d.squaredNorm() > range * range) continue;
+      e2_exact = std::min(e2_exact, d.squaredNorm());
+      q2_exact = std::min(q2_exact, d.dot(q * d));
+    }
+    EXPECT_EQ(r.euclidean_distance_m, std::sqrt(e2_exact)) << trial;
+    EXPECT_EQ(r.q_distance_m,
+              std::min(std::sqrt(q2_exact), std::sqrt(metric.smallest_eigenvalue()) * range))
+        << trial;
     checked += r.points_checked;
     // The Euclidean query: the same minimum, to the bit, as the general
     // query in the identity norm.

@@ -6,9 +6,72 @@
 #include <cstring>
 #include <limits>
 
+#include "eva/common/avx2_clone.h"
 #include "eva/common/error.h"
 
 namespace eva {
+
+namespace {
+
+// Lowers *best_e2 to the least squared distance (m^2) from p to the points
+// (x[i], y[i], z[i]) not farther than range2 (m^2) and, with q, *best_q2 to
+// their least |p - o|_Q^2. Each point's sums are those of the Eigen
+// expressions the index used, d.squaredNorm() and d.dot(q * d) for a
+// Vector3d d = p - o (Eigen 3.4 at two doubles a packet: the first two
+// products paired, the third added; (q d)_2 = q20 d0 + (q21 d1 + q22 d2), as
+// its unrolled sum of a non-contiguous row), so the minima are the same
+// floats; they are taken four points at a time (GCC's vector extension, one
+// AVX register where AVX2 is there), and a minimum does not depend on the
+// order of the points.
+template <class T>
+[[gnu::always_inline]] inline void SquaredNorms(const T& dx, const T& dy, const T& dz,
+                                                const Eigen::Matrix3d* q, T* e2, T* q2) {
+  *e2 = (dx * dx + dy * dy) + dz * dz;
+  if (q == nullptr) return;
+  const Eigen::Matrix3d& m = *q;
+  const T r0 = (m(0, 0) * dx + m(0, 1) * dy) + m(0, 2) * dz;
+  const T r1 = (m(1, 0) * dx + m(1, 1) * dy) + m(1, 2) * dz;
+  const T r2 = m(2, 0) * dx + (m(2, 1) * dy + m(2, 2) * dz);
+  *q2 = (dx * r0 + dy * r1) + dz * r2;
+}
+
+EVA_ALSO_FOR_AVX2 void LowerByPoints(const float* x, const float* y, const float* z, int n,
+                                     const Eigen::Vector3d& p, const Eigen::Matrix3d* q,
+                                     double range2, double* best_e2, double* best_q2) {
+  using Floats = float __attribute__((vector_size(16)));
+  using Lanes = double __attribute__((vector_size(32)));
+  const Lanes none = Lanes{} + std::numeric_limits<double>::infinity();
+  Lanes lane_e2 = none, lane_q2 = none;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Floats fx, fy, fz;
+    std::memcpy(&fx, x + i, sizeof(fx));
+    std::memcpy(&fy, y + i, sizeof(fy));
+    std::memcpy(&fz, z + i, sizeof(fz));
+    const Lanes dx = p.x() - __builtin_convertvector(fx, Lanes);
+    const Lanes dy = p.y() - __builtin_convertvector(fy, Lanes);
+    const Lanes dz = p.z() - __builtin_convertvector(fz, Lanes);
+    Lanes e2, q2 = none;
+    SquaredNorms(dx, dy, dz, q, &e2, &q2);
+    const auto in_range = !(e2 > range2);
+    lane_e2 = in_range && e2 < lane_e2 ? e2 : lane_e2;
+    lane_q2 = in_range && q2 < lane_q2 ? q2 : lane_q2;
+  }
+  for (int l = 0; l < 4; ++l) {
+    *best_e2 = std::min(*best_e2, lane_e2[l]);
+    if (q != nullptr) *best_q2 = std::min(*best_q2, lane_q2[l]);
+  }
+  for (; i < n; ++i) {
+    double e2, q2;
+    SquaredNorms(p.x() - static_cast<double>(x[i]), p.y() - static_cast<double>(y[i]),
+                 p.z() - static_cast<double>(z[i]), q, &e2, &q2);
+    if (e2 > range2) continue;
+    *best_e2 = std::min(*best_e2, e2);
+    if (q != nullptr) *best_q2 = std::min(*best_q2, q2);
+  }
+}
+
+}  // namespace
 
 ObstacleDistanceIndex::ObstacleDistanceIndex(double cell_size_m) : cell_size_m_(cell_size_m) {
   if (!(cell_size_m > 0.0) || !std::isfinite(cell_size_m)) {
@@ -65,9 +128,11 @@ void ObstacleDistanceIndex::Add(const GridSpec& spec, int64_t voxel) {
   filled_[at] = 1;
   Cell& bucket = cells_[at];
   const Eigen::Vector3f point = c.cast<float>();
-  bucket.lo = bucket.points.empty() ? point : bucket.lo.cwiseMin(point);
-  bucket.hi = bucket.points.empty() ? point : bucket.hi.cwiseMax(point);
-  bucket.points.push_back(point);
+  bucket.lo = bucket.x.empty() ? point : bucket.lo.cwiseMin(point);
+  bucket.hi = bucket.x.empty() ? point : bucket.hi.cwiseMax(point);
+  bucket.x.push_back(point.x());
+  bucket.y.push_back(point.y());
+  bucket.z.push_back(point.z());
   ++points_;
 }
 
@@ -140,14 +205,10 @@ ObstacleDistance ObstacleDistanceIndex::Search(const Eigen::Vector3d& p_m, const
     } else if (e2 > best_e2) {
       return;
     }
-    for (const Eigen::Vector3f& o : cell.points) {
-      const Eigen::Vector3d d = p_m - o.cast<double>();
-      const double point_e2 = d.squaredNorm();
-      ++result.points_checked;
-      if (point_e2 > range2) continue;
-      best_e2 = std::min(best_e2, point_e2);
-      if constexpr (kWithQ) best_q2 = std::min(best_q2, d.dot(q * d));
-    }
+    const int size = static_cast<int>(cell.x.size());
+    LowerByPoints(cell.x.data(), cell.y.data(), cell.z.data(), size, p_m, kWithQ ? &q : nullptr,
+                  range2, &best_e2, &best_q2);
+    result.points_checked += size;
   };
   for (int r = 0; r <= max_ring; ++r) {
     // No point of ring r is nearer than this (Euclidean).

@@ -57,8 +57,8 @@ class ObstacleDistanceIndex {
   double cell_size_m_;
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();  // Cells along x, y, z.
   struct Cell {
-    std::vector<Eigen::Vector3f> points;  // Occupied centres (m).
-    Eigen::Vector3f lo, hi;               // Their bounding box, when there are any.
+    std::vector<float> x, y, z;  // Occupied centres (m), by coordinate.
+    Eigen::Vector3f lo, hi;      // Their bounding box, when there are any.
   };
   std::vector<Cell> cells_;
   std::vector<uint8_t> filled_;   // Per cell: 1 if it holds points (read first, a byte per cell).
