@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cstring>
 
 #include "eva/common/avx2_clone.h"
 #include "eva/common/error.h"
@@ -71,35 +72,51 @@ void MpccPreconditioner::MultiplyTransposed(double* x) const {
   }
 }
 
-// The two substitutions run the four channels side by side, in plain loops
-// that the AVX2 clone computes as one vector (each channel's operations and
-// their order are those of the Eigen expressions they replace).
-EVA_ALSO_FOR_AVX2 void MpccPreconditioner::SolveTransposed(double* z) const {
-  for (int k = n_ - 1; k >= 0; --k) {
-    double zk[4];
-    for (int c = 0; c < 4; ++c) zk[c] = z[4 * k + c];
-    for (int j = 1; j <= kBand && k + j < n_; ++j) {
-      const double* l = factor_[k + j][j].data();
-      const double* zj = z + 4 * (k + j);
-      for (int c = 0; c < 4; ++c) zk[c] -= l[c] * zj[c];
+namespace {
+
+// The four channels of a control point side by side (GCC's vector
+// extension: one AVX register where the AVX2 clone runs, two SSE ones
+// otherwise). Each channel's operations, and their order, are those of the
+// Eigen expressions on Vector4d they replace, so the values are the same.
+using Channels = double __attribute__((vector_size(32)));
+
+// x[k] = (x[k] - sum over j of factor(k, j) x[k - j step]) / diagonal(k), k
+// from `from` to `to` (exclusive) by `step` (+-1), so that the x[k - j step]
+// are already solved; each x[k] is four channels, factor(k, j) L's entry j
+// off the diagonal that multiplies x[k - j step], for j = 1 .. band while
+// k - j step lies in [0, n).
+template <class Factor>
+[[gnu::always_inline]] inline void Substitute(int from, int to, int step, int n, int band,
+                                              Factor factor, const Eigen::Vector4d* inverse,
+                                              double* x) {
+  for (int k = from; k != to; k += step) {
+    Channels xk, l, xj, d;
+    std::memcpy(&xk, x + 4 * k, sizeof(xk));
+    for (int j = 1; j <= band && k - j * step >= 0 && k - j * step < n; ++j) {
+      std::memcpy(&l, factor(k, j).data(), sizeof(l));
+      std::memcpy(&xj, x + 4 * (k - j * step), sizeof(xj));
+      xk -= l * xj;
     }
-    const double* inverse = inverse_diagonal_[k].data();
-    for (int c = 0; c < 4; ++c) z[4 * k + c] = zk[c] * inverse[c];
+    std::memcpy(&d, inverse[k].data(), sizeof(d));
+    xk *= d;
+    std::memcpy(x + 4 * k, &xk, sizeof(xk));
   }
 }
 
+}  // namespace
+
+EVA_ALSO_FOR_AVX2 void MpccPreconditioner::SolveTransposed(double* z) const {
+  // L^T is upper triangular: from the last point back, L(k + j, k) = factor_[k + j][j].
+  Substitute(
+      n_ - 1, -1, -1, n_, kBand, [&](int k, int j) -> const auto& { return factor_[k + j][j]; },
+      inverse_diagonal_.data(), z);
+}
+
 EVA_ALSO_FOR_AVX2 void MpccPreconditioner::Solve(double* g) const {
-  for (int k = 0; k < n_; ++k) {
-    double gk[4];
-    for (int c = 0; c < 4; ++c) gk[c] = g[4 * k + c];
-    for (int j = 1; j <= kBand && k - j >= 0; ++j) {
-      const double* l = factor_[k][j].data();
-      const double* gj = g + 4 * (k - j);
-      for (int c = 0; c < 4; ++c) gk[c] -= l[c] * gj[c];
-    }
-    const double* inverse = inverse_diagonal_[k].data();
-    for (int c = 0; c < 4; ++c) g[4 * k + c] = gk[c] * inverse[c];
-  }
+  // L is lower triangular: from the first point on, L(k, k - j) = factor_[k][j].
+  Substitute(
+      0, n_, 1, n_, kBand, [&](int k, int j) -> const auto& { return factor_[k][j]; },
+      inverse_diagonal_.data(), g);
 }
 
 }  // namespace eva::internal
