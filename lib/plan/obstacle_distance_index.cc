@@ -130,6 +130,10 @@ void ObstacleDistanceIndex::Add(const GridSpec& spec, int64_t voxel) {
   const Eigen::Vector3f point = c.cast<float>();
   bucket.lo = bucket.x.empty() ? point : bucket.lo.cwiseMin(point);
   bucket.hi = bucket.x.empty() ? point : bucket.hi.cwiseMax(point);
+  // No point of the cell is nearer than the box of its points; less a
+  // micrometre for rounding, the box a query tests.
+  bucket.lo_m = bucket.lo.cast<double>() - Eigen::Vector3d::Constant(1e-6);
+  bucket.hi_m = bucket.hi.cast<double>() + Eigen::Vector3d::Constant(1e-6);
   bucket.x.push_back(point.x());
   bucket.y.push_back(point.y());
   bucket.z.push_back(point.z());
@@ -193,11 +197,11 @@ ObstacleDistance ObstacleDistanceIndex::Search(const Eigen::Vector3d& p_m, const
     const size_t at = static_cast<size_t>(x + dims_.x() * (y + dims_.y() * z));
     if (!filled_[at]) return;
     const Cell& cell = cells_[at];
-    // No point of the cell is nearer than the box of its points (less a
-    // micrometre, and a relative 1e-9 in Q, for rounding): a cell that
+    // No point of the cell is nearer than the box of its points (grown by a
+    // micrometre, and less a relative 1e-9 in Q, for rounding): a cell that
     // cannot beat both minima is skipped.
-    const Eigen::Vector3d lo = cell.lo.cast<double>() - Eigen::Vector3d::Constant(1e-6);
-    const Eigen::Vector3d hi = cell.hi.cast<double>() + Eigen::Vector3d::Constant(1e-6);
+    const Eigen::Vector3d& lo = cell.lo_m;
+    const Eigen::Vector3d& hi = cell.hi_m;
     const double e2 = squared_gap(lo, hi);
     if (e2 > range2) return;
     if constexpr (kWithQ) {

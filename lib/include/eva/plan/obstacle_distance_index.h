@@ -58,7 +58,8 @@ class ObstacleDistanceIndex {
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();  // Cells along x, y, z.
   struct Cell {
     std::vector<float> x, y, z;  // Occupied centres (m), by coordinate.
-    Eigen::Vector3f lo, hi;      // Their bounding box, when there are any.
+    Eigen::Vector3f lo, hi;      // Their bounding box, when there are any,
+    Eigen::Vector3d lo_m, hi_m;  // and that box grown by a micrometre (m).
   };
   std::vector<Cell> cells_;
   std::vector<uint8_t> filled_;   // Per cell: 1 if it holds points (read first, a byte per cell).
