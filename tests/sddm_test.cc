@@ -137,6 +137,7 @@ TEST(ObstacleDistanceIndex, MatchesBruteForceOverAllObstacles) {
     }
     EXPECT_NEAR(r.euclidean_distance_m, e_best, 1e-6) << trial;
     EXPECT_NEAR(r.q_distance_m, std::min(q_best, range), 1e-6) << trial;
+#ifndef EIGEN_VECTORIZE_AVX  // (Eigen's own association with two doubles a packet.)
     // To the bit: the index keeps the centres as floats and takes the
     // minima of the Eigen expressions below (in any order of the points).
     double e2_exact = INFINITY, q2_exact = INFINITY;
@@ -150,6 +151,7 @@ TEST(ObstacleDistanceIndex, MatchesBruteForceOverAllObstacles) {
     EXPECT_EQ(r.q_distance_m,
               std::min(std::sqrt(q2_exact), std::sqrt(metric.smallest_eigenvalue()) * range))
         << trial;
+#endif
     checked += r.points_checked;
     // The Euclidean query: the same minimum, to the bit, as the general
     // query in the identity norm.
