@@ -130,8 +130,8 @@ void ObstacleDistanceIndex::Add(const GridSpec& spec, int64_t voxel) {
   const Eigen::Vector3f point = c.cast<float>();
   bucket.lo = bucket.x.empty() ? point : bucket.lo.cwiseMin(point);
   bucket.hi = bucket.x.empty() ? point : bucket.hi.cwiseMax(point);
-  // No point of the cell is nearer than the box of its points; less a
-  // micrometre for rounding, the box a query tests.
+  // The box a query tests: the points' box grown by a micrometre (for
+  // rounding).
   bucket.lo_m = bucket.lo.cast<double>() - Eigen::Vector3d::Constant(1e-6);
   bucket.hi_m = bucket.hi.cast<double>() + Eigen::Vector3d::Constant(1e-6);
   bucket.x.push_back(point.x());
