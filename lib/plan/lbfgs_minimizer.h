@@ -37,7 +37,7 @@ class LbfgsMemory {
   // kept.
   template <class S, class Y>
   bool Add(const Eigen::MatrixBase<S>& s, const Eigen::MatrixBase<Y>& y);
-  // d = -H g (-g when empty).
+  // d = -H g (-g when empty); d is resized to g's size and must not be g.
   void Direction(const Eigen::VectorXd& g, Eigen::VectorXd* d) const;
 
  private:
