@@ -172,27 +172,31 @@ TEST(EsdfInterpolatorTest, TricubicGradientIsContinuousAcrossCellPlanesTrilinear
 TEST(EsdfInterpolatorTest, DerivativesOnlyBelowALimitKeepTheValueExactly) {
   const OccupancyGrid grid = test::RandomGrid({24, 18, 12}, 0.1, 0.01, 5);
   const Esdf esdf = Esdf::Compute(grid);
-  const EsdfInterpolator field(esdf);
-  const double limit = 0.3;
-  int below = 0, beyond = 0;
-  for (const Eigen::Vector3d& p : RandomPoints(grid.spec(), -0.3, 2000, 8)) {
-    const DistanceSample full = field.Evaluate(p);
-    const DistanceSample cut = field.Evaluate(p, limit);
-    ASSERT_EQ(cut.distance_m, full.distance_m);
-    ASSERT_EQ(field.Distance(p), full.distance_m);
-    ASSERT_EQ(cut.in_bounds, full.in_bounds);
-    if (full.distance_m < limit) {
-      ++below;
-      ASSERT_EQ(cut.gradient, full.gradient);
-      ASSERT_EQ(cut.hessian, full.hessian);
-    } else {
-      ++beyond;
-      ASSERT_EQ(cut.gradient, Eigen::Vector3d::Zero());
-      ASSERT_EQ(cut.hessian, Eigen::Matrix3d::Zero());
+  for (Interpolation kind : {Interpolation::kTricubic, Interpolation::kTrilinear,
+                             Interpolation::kTrilinearDiagonalHessian}) {
+    SCOPED_TRACE(InterpolationName(kind));
+    const EsdfInterpolator field(esdf, kind);
+    const double limit = 0.3;
+    int below = 0, beyond = 0;
+    for (const Eigen::Vector3d& p : RandomPoints(grid.spec(), -0.3, 2000, 8)) {
+      const DistanceSample full = field.Evaluate(p);
+      const DistanceSample cut = field.Evaluate(p, limit);
+      ASSERT_EQ(cut.distance_m, full.distance_m);
+      ASSERT_EQ(field.Distance(p), full.distance_m);
+      ASSERT_EQ(cut.in_bounds, full.in_bounds);
+      if (full.distance_m < limit) {
+        ++below;
+        ASSERT_EQ(cut.gradient, full.gradient);
+        ASSERT_EQ(cut.hessian, full.hessian);
+      } else {
+        ++beyond;
+        ASSERT_EQ(cut.gradient, Eigen::Vector3d::Zero());
+        ASSERT_EQ(cut.hessian, Eigen::Matrix3d::Zero());
+      }
     }
+    EXPECT_GT(below, 200);
+    EXPECT_GT(beyond, 200);
   }
-  EXPECT_GT(below, 200);
-  EXPECT_GT(beyond, 200);
 }
 
 TEST(EsdfInterpolatorTest, OutsideTheGridProjectsOntoTheNearestCentre) {
@@ -235,6 +239,55 @@ TEST(EsdfInterpolatorTest, TheReleasedCodesDiagonalHessianOnAQuadraticField) {
     EXPECT_EQ(s.gradient, t.gradient);
   }
   EXPECT_EQ(InterpolationName(ParseInterpolation("trilinear-fd")), "trilinear-fd");
+}
+
+// The same Hessian on an irregular field, against its definition written
+// out from the voxel values: along each axis, the second difference at
+// indices i, i + 1, i + 2 (clamped to the grid) at each of the cell's four
+// corners across the other two axes, interpolated bilinearly there. Points
+// fill the whole grid, its last cells (where i + 2 is clamped) included.
+TEST(EsdfInterpolatorTest, TheReleasedCodesDiagonalHessianIsItsDefinition) {
+  const Esdf esdf = ForestField();
+  const GridSpec& spec = esdf.spec();
+  const EsdfInterpolator fd(esdf, Interpolation::kTrilinearDiagonalHessian);
+  const double h = spec.resolution_m;
+  for (const Eigen::Vector3d& p : RandomPoints(spec, 0.5 * h, 500, 13)) {
+    Eigen::Vector3i cell;
+    Eigen::Vector3d t;
+    for (int a = 0; a < 3; ++a) {
+      const double u = (p[a] - spec.origin_m[a]) / h - 0.5;
+      cell[a] = std::min(static_cast<int>(std::floor(u)), spec.dims[a] - 2);
+      t[a] = u - cell[a];
+    }
+    const auto value = [&](Eigen::Vector3i v) {
+      for (int a = 0; a < 3; ++a) v[a] = std::min(v[a], spec.dims[a] - 1);
+      return static_cast<double>(esdf.At(v));
+    };
+    Eigen::Vector3d expected;
+    for (int axis = 0; axis < 3; ++axis) {
+      const int o1 = (axis + 1) % 3, o2 = (axis + 2) % 3;  // The other two axes.
+      double corner[2][2];
+      for (int a = 0; a < 2; ++a) {
+        for (int b = 0; b < 2; ++b) {
+          Eigen::Vector3i v = cell;
+          v[o1] += a;
+          v[o2] += b;
+          const Eigen::Vector3i step = Eigen::Vector3i::Unit(axis);
+          corner[a][b] = value(v + 2 * step) - 2.0 * value(v + step) + value(v);
+        }
+      }
+      const double along_o1_low = corner[0][0] + (corner[1][0] - corner[0][0]) * t[o1];
+      const double along_o1_high = corner[0][1] + (corner[1][1] - corner[0][1]) * t[o1];
+      expected[axis] = (along_o1_low + (along_o1_high - along_o1_low) * t[o2]) / (h * h);
+    }
+    const Eigen::Matrix3d hessian = fd.Evaluate(p).hessian;
+    EXPECT_LT((hessian.diagonal() - expected).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + expected.norm()))
+        << p.transpose() << ": " << hessian.diagonal().transpose() << " vs "
+        << expected.transpose();
+    EXPECT_EQ(hessian(0, 1), 0.0);
+    EXPECT_EQ(hessian(0, 2), 0.0);
+    EXPECT_EQ(hessian(1, 2), 0.0);
+  }
 }
 
 }  // namespace

@@ -228,7 +228,7 @@ DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m,
   const Eigen::Vector3d u = OntoCentres<true>(esdf_->spec(), p_m, clamped, &in_bounds);
   DistanceSample s = interpolation_ == Interpolation::kTricubic
                          ? EvaluateTricubic(u, derivatives_below_m)
-                         : EvaluateTrilinear(u);
+                         : EvaluateTrilinear(u, derivatives_below_m);
   s.in_bounds = in_bounds;
   // Projected axes: the extended field is constant along them.
   for (int a = 0; a < 3; ++a) {
@@ -279,7 +279,13 @@ EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u, double derivatives_
   return s;
 }
 
-DistanceSample EsdfInterpolator::EvaluateTrilinear(const Eigen::Vector3d& u) const {
+// The corners' values, the edges along x, the faces and the value come first;
+// the derivatives, by the product rule, only where the value is below the
+// limit. In the diagonal-Hessian form the off-diagonal terms are not
+// computed, and the second differences reuse the corners already read: each
+// axis adds the four samples at index + 2.
+DistanceSample EsdfInterpolator::EvaluateTrilinear(const Eigen::Vector3d& u,
+                                                   double derivatives_below_m) const {
   const GridSpec& spec = esdf_->spec();
   const float* f = esdf_->values().data();
   const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
@@ -297,54 +303,47 @@ DistanceSample EsdfInterpolator::EvaluateTrilinear(const Eigen::Vector3d& u) con
       for (int k = 0; k < 2; ++k) c[i][j][k] = f[zs[k] + ys[j] + xs[i]];
   const double tx = cx.t, ty = cy.t, tz = cz.t;
   auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
-  // Edges along x, then faces, then the value; derivatives by the product rule.
-  double ex[2][2], dex[2][2];
+  double ex[2][2];
   for (int j = 0; j < 2; ++j)
-    for (int k = 0; k < 2; ++k) {
-      ex[j][k] = lerp(c[0][j][k], c[1][j][k], tx);
-      dex[j][k] = c[1][j][k] - c[0][j][k];
-    }
+    for (int k = 0; k < 2; ++k) ex[j][k] = lerp(c[0][j][k], c[1][j][k], tx);
   const double fz0 = lerp(ex[0][0], ex[1][0], ty), fz1 = lerp(ex[0][1], ex[1][1], ty);
-  const double v = lerp(fz0, fz1, tz);
+  DistanceSample s;
+  s.distance_m = lerp(fz0, fz1, tz);
+  if (!(s.distance_m < derivatives_below_m)) return s;
+  double dex[2][2];
+  for (int j = 0; j < 2; ++j)
+    for (int k = 0; k < 2; ++k) dex[j][k] = c[1][j][k] - c[0][j][k];
   const double dx_z0 = lerp(dex[0][0], dex[1][0], ty), dx_z1 = lerp(dex[0][1], dex[1][1], ty);
   const double dy_z0 = ex[1][0] - ex[0][0], dy_z1 = ex[1][1] - ex[0][1];
-  const double gx = lerp(dx_z0, dx_z1, tz);
-  const double gy = lerp(dy_z0, dy_z1, tz);
-  const double gz = fz1 - fz0;
-  const double hxy = lerp(dex[1][0] - dex[0][0], dex[1][1] - dex[0][1], tz);
-  const double hxz = dx_z1 - dx_z0;
-  const double hyz = dy_z1 - dy_z0;
   const double inv = 1.0 / spec.resolution_m;
-  DistanceSample s;
-  s.distance_m = v;
-  s.gradient = Eigen::Vector3d(gx, gy, gz) * inv;
-  s.hessian << 0.0, hxy, hxz, hxy, 0.0, hyz, hxz, hyz, 0.0;
+  s.gradient = Eigen::Vector3d(lerp(dx_z0, dx_z1, tz), lerp(dy_z0, dy_z1, tz), fz1 - fz0) * inv;
   if (interpolation_ == Interpolation::kTrilinearDiagonalHessian) {
     // Second differences at the cell's + corners along each axis (indices
     // i, i + 1, i + 2, clamped to the grid), bilinear across the other two.
     const int64_t x2 = std::min(cx.index + 2, nx - 1);
     const int64_t y2 = static_cast<int64_t>(std::min(cy.index + 2, ny - 1)) * nx;
     const int64_t z2 = static_cast<int64_t>(std::min(cz.index + 2, nz - 1)) * nx * ny;
-    const int64_t xs3[3] = {x0, x1, x2}, ys3[3] = {y0, y1, y2}, zs3[3] = {z0, z1, z2};
-    const auto second = [&](int axis, int a, int b) {
-      // a, b: the corner along the other two axes in x, y, z order.
-      double d[3];
-      for (int m = 0; m < 3; ++m) {
-        const int64_t ix = axis == 0 ? xs3[m] : xs[a];
-        const int64_t iy = axis == 1 ? ys3[m] : (axis == 0 ? ys[a] : ys[b]);
-        const int64_t iz = axis == 2 ? zs3[m] : zs[b];
-        d[m] = f[iz + iy + ix];
+    const auto second = [](double d0, double d1, double d2) { return d2 - 2.0 * d1 + d0; };
+    // dd[axis][a][b]: along `axis` at corner (a, b) of the other two axes, in
+    // x, y, z order.
+    double dd[3][2][2];
+    for (int a = 0; a < 2; ++a) {
+      for (int b = 0; b < 2; ++b) {
+        dd[0][a][b] = second(c[0][a][b], c[1][a][b], f[zs[b] + ys[a] + x2]);
+        dd[1][a][b] = second(c[a][0][b], c[a][1][b], f[zs[b] + y2 + xs[a]]);
+        dd[2][a][b] = second(c[a][b][0], c[a][b][1], f[z2 + ys[b] + xs[a]]);
       }
-      return d[2] - 2.0 * d[1] + d[0];
-    };
+    }
     const auto bilinear = [&](int axis, double t0, double t1) {
-      return lerp(lerp(second(axis, 0, 0), second(axis, 1, 0), t0),
-                  lerp(second(axis, 0, 1), second(axis, 1, 1), t0), t1);
+      return lerp(lerp(dd[axis][0][0], dd[axis][1][0], t0),
+                  lerp(dd[axis][0][1], dd[axis][1][1], t0), t1);
     };
-    s.hessian.setZero();
-    s.hessian(0, 0) = bilinear(0, ty, tz);
-    s.hessian(1, 1) = bilinear(1, tx, tz);
-    s.hessian(2, 2) = bilinear(2, tx, ty);
+    s.hessian.diagonal() << bilinear(0, ty, tz), bilinear(1, tx, tz), bilinear(2, tx, ty);
+  } else {
+    const double hxy = lerp(dex[1][0] - dex[0][0], dex[1][1] - dex[0][1], tz);
+    const double hxz = dx_z1 - dx_z0;
+    const double hyz = dy_z1 - dy_z0;
+    s.hessian << 0.0, hxy, hxz, hxy, 0.0, hyz, hxz, hyz, 0.0;
   }
   s.hessian *= inv * inv;
   return s;

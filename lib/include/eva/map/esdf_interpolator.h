@@ -80,9 +80,9 @@ class EsdfInterpolator {
 
  private:
   // At u, in voxel-centre units, already projected onto the grid's centres;
-  // tricubic: derivatives only below derivatives_below_m.
+  // derivatives only below derivatives_below_m.
   DistanceSample EvaluateTricubic(const Eigen::Vector3d& u, double derivatives_below_m) const;
-  DistanceSample EvaluateTrilinear(const Eigen::Vector3d& u) const;
+  DistanceSample EvaluateTrilinear(const Eigen::Vector3d& u, double derivatives_below_m) const;
 
   const Esdf* esdf_;
   Interpolation interpolation_;
