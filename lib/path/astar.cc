@@ -16,9 +16,12 @@ namespace {
 // free space, in voxel units: sqrt(3) d1 + sqrt(2) (d2 - d1) + (d3 - d2) for
 // the sorted absolute offsets d1 <= d2 <= d3.
 double OctileDistance(const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
-  int d[3] = {std::abs(a.x() - b.x()), std::abs(a.y() - b.y()), std::abs(a.z() - b.z())};
-  std::sort(d, d + 3);
-  return std::sqrt(3.0) * d[0] + std::sqrt(2.0) * (d[1] - d[0]) + (d[2] - d[1]);
+  const int dx = std::abs(a.x() - b.x()), dy = std::abs(a.y() - b.y()),
+            dz = std::abs(a.z() - b.z());
+  // Sorted without a call: the smallest, the middle and the largest offset.
+  const int d1 = std::min(std::min(dx, dy), dz), d3 = std::max(std::max(dx, dy), dz);
+  const int d2 = dx + dy + dz - d1 - d3;
+  return std::sqrt(3.0) * d1 + std::sqrt(2.0) * (d2 - d1) + (d3 - d2);
 }
 
 struct OpenEntry {
