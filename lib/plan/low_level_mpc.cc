@@ -14,7 +14,6 @@
 #include "plan/collision_residual.h"
 #include "plan/similarity_residual.h"
 #include "plan/smoothness_residual.h"
-#include "plan/term_cost.h"
 
 namespace eva {
 namespace {
@@ -78,48 +77,6 @@ struct LowLevelTerms {
   internal::CollisionResidual collision;
   internal::SmoothnessResidual smoothness;
 };
-
-// Ceres' Levenberg-Marquardt with sparse normal Cholesky (the default, and
-// eva's oracle).
-void SolveWithCeres(const LowLevelTerms& terms, const LowLevelMpcOptions& options,
-                    std::vector<Eigen::Vector3d>* positions, LowLevelMpcSummary* summary) {
-  std::vector<Eigen::Vector3d>& p = *positions;
-  LowLevelMpcSummary& s = *summary;
-  const int m = terms.stages();
-  ceres::Problem problem;
-  for (auto& pi : p) problem.AddParameterBlock(pi.data(), 3);
-  problem.SetParameterBlockConstant(p[0].data());
-  // Copies of the terms, which the problem owns.
-  const auto cost = [](const auto& term) { return new internal::CeresCost(term); };
-  std::vector<ceres::ResidualBlockId> similarity, collision, smoothness;
-  for (int i = 1; i <= m; ++i) {
-    similarity.push_back(
-        problem.AddResidualBlock(cost(terms.similarity[i - 1]), nullptr, p[i].data()));
-    collision.push_back(problem.AddResidualBlock(cost(terms.collision), nullptr, p[i].data()));
-  }
-  for (int i = 1; i <= m - 1; ++i) {
-    smoothness.push_back(problem.AddResidualBlock(cost(terms.smoothness), nullptr, p[i - 1].data(),
-                                                  p[i].data(), p[i + 1].data()));
-  }
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver.max_num_iterations = options.max_iterations;
-  solver.max_solver_time_in_seconds = options.max_time_s;
-  solver.function_tolerance = options.function_tolerance;
-  solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-  solver.num_threads = 1;
-  solver.logging_type = ceres::SILENT;
-  ceres::Solver::Summary result;
-  ceres::Solve(solver, &problem, &result);
-  s.iterations = static_cast<int>(result.iterations.size()) - 1;
-  s.initial_cost = 2.0 * result.initial_cost;
-  s.final_cost = 2.0 * result.final_cost;
-  s.similarity_cost = internal::TermCost(&problem, similarity);
-  s.collision_cost = internal::TermCost(&problem, collision);
-  s.smoothness_cost = internal::TermCost(&problem, smoothness);
-  s.converged = result.termination_type == ceres::CONVERGENCE;
-  s.termination = ceres::TerminationTypeToString(result.termination_type);
-}
 
 // The terms of the Low-level MPC in the paper's units (sum r^2).
 struct LowLevelCosts {
@@ -191,6 +148,49 @@ LowLevelCosts EvaluateLowLevel(const LowLevelTerms& terms, const std::vector<Eig
     c.smoothness += AddBlock(terms.smoothness, pair, p, gradient, normal);
   }
   return c;
+}
+
+// Ceres' Levenberg-Marquardt with sparse normal Cholesky (the default, and
+// eva's oracle).
+void SolveWithCeres(const LowLevelTerms& terms, const LowLevelMpcOptions& options,
+                    std::vector<Eigen::Vector3d>* positions, LowLevelMpcSummary* summary) {
+  std::vector<Eigen::Vector3d>& p = *positions;
+  LowLevelMpcSummary& s = *summary;
+  const int m = terms.stages();
+  ceres::Problem problem;
+  for (auto& pi : p) problem.AddParameterBlock(pi.data(), 3);
+  problem.SetParameterBlockConstant(p[0].data());
+  // Copies of the terms, which the problem owns.
+  const auto cost = [](const auto& term) { return new internal::CeresCost(term); };
+  for (int i = 1; i <= m; ++i) {
+    problem.AddResidualBlock(cost(terms.similarity[i - 1]), nullptr, p[i].data());
+    problem.AddResidualBlock(cost(terms.collision), nullptr, p[i].data());
+  }
+  for (int i = 1; i <= m - 1; ++i) {
+    problem.AddResidualBlock(cost(terms.smoothness), nullptr, p[i - 1].data(), p[i].data(),
+                             p[i + 1].data());
+  }
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.max_num_iterations = options.max_iterations;
+  solver.max_solver_time_in_seconds = options.max_time_s;
+  solver.function_tolerance = options.function_tolerance;
+  solver.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary result;
+  ceres::Solve(solver, &problem, &result);
+  s.iterations = static_cast<int>(result.iterations.size()) - 1;
+  s.initial_cost = 2.0 * result.initial_cost;
+  s.final_cost = 2.0 * result.final_cost;
+  // The terms' shares by the same evaluation as eva's solver (one pass over
+  // the blocks; Ceres' own would take one per term).
+  const LowLevelCosts costs = EvaluateLowLevel(terms, p, nullptr, nullptr);
+  s.similarity_cost = costs.similarity;
+  s.collision_cost = costs.collision;
+  s.smoothness_cost = costs.smoothness;
+  s.converged = result.termination_type == ceres::CONVERGENCE;
+  s.termination = ceres::TerminationTypeToString(result.termination_type);
 }
 
 // eva's Levenberg-Marquardt on the banded normal equations, by Ceres' rules
