@@ -35,31 +35,14 @@ inline MpccKnot KnotAt(const KnotWeights& w, const Eigen::Vector4d& c_prev,
   return k;
 }
 
-// The terms of one knot seen through one interface, so that an evaluator can
-// compute the knot's state once for all of them and apply the chain rule once
-// (mpcc_objective.h).
-class KnotTerm {
- public:
-  virtual ~KnotTerm() = default;
-  virtual int knot_residuals() const = 0;
-  // A linear term adds its one residual itself to the objective, not its
-  // square (the progress reward of the original planner's form).
-  virtual bool linear() const { return false; }
-  // Residuals at the knot and, when `d_state` is not null, their derivatives
-  // with respect to (p, v, a): knot_residuals() x 12, row-major, written in
-  // the term's columns only (KnotResidual's kFirstColumn, kColumns; its
-  // derivatives are zero in the others, which are left as they were).
-  virtual bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const = 0;
-  // state += scales[k] x row k of `d_state` (as EvaluateAtKnot wrote it), for
-  // every row k whose scale is not zero, in the term's columns only: how an
-  // objective adds 2 J^T r (scales 2 r) or, for a linear term, J (scale 1).
-  virtual void AddRows(const double* scales, const double* d_state, double state[12]) const = 0;
-};
-
 // kFirstColumn, kColumns: the columns of d_state, [kFirstColumn, kFirstColumn
 // + kColumns), the derived term's EvaluateKnot writes, the same for every row.
+//
+// An evaluator that computes a knot's state once for all of its terms and
+// applies the chain rule once (mpcc_objective.h) calls EvaluateAtKnot and
+// AddRows through the derived (final) class, so neither call is virtual.
 template <int kResiduals, int kFirstColumn = 0, int kColumns = 12>
-class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, public KnotTerm {
+class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
  public:
   // d residuals / d (p, v, a): columns 0-3 p, 4-7 v, 8-11 a.
   using StateJacobian = Eigen::Matrix<double, kResiduals, 12, Eigen::RowMajor>;
@@ -78,14 +61,24 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4>, publi
   }
 
   static constexpr int kFirstStateColumn = kFirstColumn, kStateColumns = kColumns;
-  int knot_residuals() const final { return kResiduals; }
-  bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const final {
+  static constexpr int kKnotResiduals = kResiduals;
+  // A linear term adds its one residual itself to the objective, not its
+  // square (the progress reward of the original planner's form); a derived
+  // term that can be linear hides this.
+  bool linear() const { return false; }
+  // Residuals at the knot and, when `d_state` is not null, their derivatives
+  // with respect to (p, v, a): kResiduals x 12, row-major, written in the
+  // term's columns only (the others are left as they were).
+  bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const {
     if (d_state == nullptr) return EvaluateKnot(knot, residuals, nullptr);
     StateJacobianMap d(d_state);
     d.template middleCols<kColumns>(kFirstColumn).setZero();
     return EvaluateKnot(knot, residuals, &d);
   }
-  void AddRows(const double* scales, const double* d_state, double state[12]) const final {
+  // state += scales[k] x row k of `d_state` (as EvaluateAtKnot wrote it), for
+  // every row k whose scale is not zero, in the term's columns only: how an
+  // objective adds 2 J^T r (scales 2 r) or, for a linear term, J (scale 1).
+  void AddRows(const double* scales, const double* d_state, double state[12]) const {
     using Span = Eigen::Matrix<double, kColumns, 1>;
     Eigen::Map<Span> sum(state + kFirstColumn);
     for (int k = 0; k < kResiduals; ++k) {

@@ -32,9 +32,10 @@ MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTraje
   limits.per_axis = o.per_axis_limits;
   limits.quadratic = o.quadratic_limits;
   const EasaParameters easa = EasaParametersOf(o);
-  const auto add = [&](ceres::CostFunction* cost, int first, MpccTerm term) {
-    blocks_.push_back({std::unique_ptr<ceres::CostFunction>(cost), first, term});
+  const auto add = [&](auto* cost) {
+    blocks_.emplace_back(cost);
     max_residuals_ = std::max(max_residuals_, cost->num_residuals());
+    return cost;
   };
   // The collision and EASA terms vanish, with their derivatives, beyond their
   // distance thresholds.
@@ -44,37 +45,69 @@ MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTraje
   for (int i = 1; i <= o.horizon; ++i) {
     fields_.push_back(std::make_unique<MemoizedField>(field, derivatives_below_m));
     const MemoizedField* knot_field = fields_.back().get();
-    add(new MpccTrackingResidual(reference, o.tracking_weight, dt), i, kTracking);
-    add(new MpccProgressResidual(o.max_progress_rate, o.progress_weight, dt,
-                                 o.progress_term == MpccProgressTerm::kLinearReward),
-        i, kProgress);
-    add(new MpccCollisionResidual(knot_field, o.collision_threshold_m, o.collision_weight, dt,
-                                  o.absolute_distance_gates),
-        i, kCollision);
-    if (o.use_easa) add(new MpccEasaResidual(knot_field, easa, o.easa_weight, dt), i, kEasa);
-    add(new MpccKnotLimitResidual(limits, o.feasibility_weight, dt), i, kFeasibility);
+    KnotTerms k{};
+    k.first_control_point = i;
+    k.tracking = add(new MpccTrackingResidual(reference, o.tracking_weight, dt));
+    k.progress = add(new MpccProgressResidual(o.max_progress_rate, o.progress_weight, dt,
+                                              o.progress_term == MpccProgressTerm::kLinearReward));
+    k.collision = add(new MpccCollisionResidual(knot_field, o.collision_threshold_m,
+                                                o.collision_weight, dt, o.absolute_distance_gates));
+    if (o.use_easa) k.easa = add(new MpccEasaResidual(knot_field, easa, o.easa_weight, dt));
+    k.limits = add(new MpccKnotLimitResidual(limits, o.feasibility_weight, dt));
     if (o.theta_range_weight > 0.0) {
-      add(new MpccProgressRangeResidual(&range_, o.theta_range_weight, dt), i, kFeasibility);
+      k.range = add(new MpccProgressRangeResidual(&range_, o.theta_range_weight, dt));
     }
+    knots_.push_back(k);
   }
   // Interval i (0..N-1) is control points c_{i-1} .. c_{i+2}, from index i.
   for (int i = 0; i < o.horizon; ++i) {
-    add(new MpccJerkLimitResidual(limits, o.feasibility_weight, dt), i, kFeasibility);
-  }
-  knots_.resize(o.horizon + 1);
-  for (const Block& block : blocks_) {
-    if (const auto* term = dynamic_cast<const KnotTerm*>(block.cost.get())) {
-      knots_[block.first_control_point].push_back({term, block.first_control_point, block.term});
-    } else {
-      jerk_blocks_.push_back(
-          {&dynamic_cast<const MpccJerkLimitResidual&>(*block.cost), block.first_control_point});
-    }
+    jerk_blocks_.push_back({add(new MpccJerkLimitResidual(limits, o.feasibility_weight, dt)), i});
   }
 }
 
 void MpccObjective::ForgetField() {
   for (const auto& field : fields_) field->Forget();
 }
+
+namespace {
+
+// Adds one knot term at `knot` to the objective: its share to terms[kind]
+// and, when `d_state` is not null, its 2 J^T r (J for a linear term) to
+// d_state. r and jac are scratch for its residuals and their Jacobian.
+// False if a residual is not finite.
+template <typename Term>
+bool AddKnotTerm(const Term& term, MpccTerm kind, const MpccKnot& knot, double* r, double* jac,
+                 double* terms, double* d_state) {
+  constexpr int m = Term::kKnotResiduals;
+  // The limits are inactive at many knots: their residuals first, and their
+  // Jacobian only where one is not zero. The residuals are the same either
+  // way.
+  const bool probe = d_state != nullptr && kind == kFeasibility;
+  const bool want_jacobian = d_state != nullptr && !probe;
+  if (!term.EvaluateAtKnot(knot, r, want_jacobian ? jac : nullptr)) return false;
+  if (term.linear()) {  // Adds its residual itself: r and J.
+    if (!std::isfinite(r[0])) return false;
+    if (terms != nullptr) terms[kind] += r[0];
+    if (d_state != nullptr) {
+      const double one = 1.0;
+      term.AddRows(&one, jac, d_state);
+    }
+    return true;
+  }
+  double sum = 0.0;
+  for (int k = 0; k < m; ++k) sum += r[k] * r[k];
+  if (!std::isfinite(sum)) return false;
+  if (terms != nullptr) terms[kind] += sum;
+  if (d_state == nullptr || sum == 0.0) return true;
+  if (probe && !term.EvaluateAtKnot(knot, r, jac)) return false;
+  // d_state += 2 J^T r, row by row (J is m x 12, row-major), in the term's
+  // columns: the others hold what an earlier term left there.
+  for (int k = 0; k < m; ++k) r[k] *= 2.0;
+  term.AddRows(r, jac, d_state);
+  return true;
+}
+
+}  // namespace
 
 bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
                              std::vector<Eigen::Vector4d>* gradient,
@@ -86,39 +119,19 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
   double* r = residuals_.data();
   double* jac = jacobians_.data();
   // Per knot: its state once, every term on it, the chain rule once.
-  for (const std::vector<KnotBlock>& blocks : knots_) {
-    if (blocks.empty()) continue;
-    const int first = blocks.front().first_control_point;
+  for (const KnotTerms& k : knots_) {
+    const int first = k.first_control_point;
     const MpccKnot knot = KnotAt(weights_, cp[first], cp[first + 1], cp[first + 2]);
     Eigen::Matrix<double, 12, 1> d_state = Eigen::Matrix<double, 12, 1>::Zero();
-    for (const KnotBlock& block : blocks) {
-      const int m = block.term->knot_residuals();
-      // The limits are inactive at many knots: their residuals first, and
-      // their Jacobian only where one is not zero. The residuals are the same
-      // either way.
-      const bool probe = gradient != nullptr && block.kind == kFeasibility;
-      const bool want_jacobian = gradient != nullptr && !probe;
-      if (!block.term->EvaluateAtKnot(knot, r, want_jacobian ? jac : nullptr)) return false;
-      if (block.term->linear()) {  // Adds its residual itself: r and J.
-        if (!std::isfinite(r[0])) return false;
-        if (terms != nullptr) terms[block.kind] += r[0];
-        if (gradient != nullptr) {
-          const double one = 1.0;
-          block.term->AddRows(&one, jac, d_state.data());
-        }
-        continue;
-      }
-      double sum = 0.0;
-      for (int k = 0; k < m; ++k) sum += r[k] * r[k];
-      if (!std::isfinite(sum)) return false;
-      if (terms != nullptr) terms[block.kind] += sum;
-      if (gradient == nullptr || sum == 0.0) continue;
-      if (probe && !block.term->EvaluateAtKnot(knot, r, jac)) return false;
-      // d_state += 2 J^T r, row by row (J is m x 12, row-major; m <= 7), in
-      // the term's columns: the others hold what an earlier term left there.
-      for (int k = 0; k < m; ++k) r[k] *= 2.0;
-      block.term->AddRows(r, jac, d_state.data());
-    }
+    double* d = gradient != nullptr ? d_state.data() : nullptr;
+    const bool ok =
+        AddKnotTerm(*k.tracking, kTracking, knot, r, jac, terms, d) &&
+        AddKnotTerm(*k.progress, kProgress, knot, r, jac, terms, d) &&
+        AddKnotTerm(*k.collision, kCollision, knot, r, jac, terms, d) &&
+        (k.easa == nullptr || AddKnotTerm(*k.easa, kEasa, knot, r, jac, terms, d)) &&
+        AddKnotTerm(*k.limits, kFeasibility, knot, r, jac, terms, d) &&
+        (k.range == nullptr || AddKnotTerm(*k.range, kFeasibility, knot, r, jac, terms, d));
+    if (!ok) return false;
     if (gradient == nullptr) continue;
     for (int b = 0; b < 3; ++b) {
       (*gradient)[first + b] += d_state.segment<4>(0) * weights_.p[b] +

@@ -50,21 +50,21 @@ class MpccObjective {
   void SetProgressRange(double lo, double hi) { range_ = {lo, hi}; }
 
  private:
-  struct Block {
-    std::unique_ptr<ceres::CostFunction> cost;
-    int first_control_point;  // Index of the first of its 3 or 4 consecutive blocks.
-    MpccTerm term;
+  // The blocks of one knot, in the order they are evaluated (the order of
+  // their sums): each through its own class, so no call is virtual.
+  struct KnotTerms {
+    int first_control_point;  // Of its 3.
+    const MpccTrackingResidual* tracking;
+    const MpccProgressResidual* progress;
+    const MpccCollisionResidual* collision;
+    const MpccEasaResidual* easa;  // Null without EASA.
+    const MpccKnotLimitResidual* limits;
+    const MpccProgressRangeResidual* range;  // Null without the theta range term.
   };
-  struct KnotBlock {
-    const KnotTerm* term;
-    int first_control_point;
-    MpccTerm kind;
-  };
-  std::vector<std::unique_ptr<MemoizedField>> fields_;  // One per knot.
-  std::vector<Block> blocks_;                           // Owns every block.
-  // The per-knot blocks grouped by knot (evaluated through KnotTerm: the
-  // knot's state and the chain rule once per knot).
-  std::vector<std::vector<KnotBlock>> knots_;
+  std::vector<std::unique_ptr<MemoizedField>> fields_;        // One per knot.
+  std::vector<std::unique_ptr<ceres::CostFunction>> blocks_;  // Owns every block.
+  // Per knot (its state and the chain rule once for all its terms).
+  std::vector<KnotTerms> knots_;
   // The blocks on intervals (the jerk limits), evaluated on the jerk.
   struct JerkBlock {
     const MpccJerkLimitResidual* term;

@@ -76,7 +76,7 @@ class MemoizedField {
   mutable DistanceSample sample_;
 };
 
-class MpccTrackingResidual : public KnotResidual<3, 0, 4> {
+class MpccTrackingResidual final : public KnotResidual<3, 0, 4> {
  public:
   MpccTrackingResidual(const ReferenceTrajectory* reference, double weight, double dt_s);
 
@@ -88,12 +88,12 @@ class MpccTrackingResidual : public KnotResidual<3, 0, 4> {
   double sqrt_weight_;
 };
 
-class MpccProgressResidual : public KnotResidual<1, 7, 1> {
+class MpccProgressResidual final : public KnotResidual<1, 7, 1> {
  public:
   // `linear`: r = -weight dt v_theta (a linear reward, see above); else r =
   // sqrt(weight) (v_theta - target_rate).
   MpccProgressResidual(double target_rate, double weight, double dt_s, bool linear = false);
-  bool linear() const override { return linear_; }
+  bool linear() const { return linear_; }
 
  protected:
   bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
@@ -109,7 +109,7 @@ struct ProgressRange {
   double lo = -HUGE_VAL, hi = HUGE_VAL;
 };
 
-class MpccProgressRangeResidual : public KnotResidual<1, 3, 1> {
+class MpccProgressRangeResidual final : public KnotResidual<1, 3, 1> {
  public:
   // Reads *range at every evaluation (it outlives the block).
   MpccProgressRangeResidual(const ProgressRange* range, double weight, double dt_s);
@@ -122,7 +122,7 @@ class MpccProgressRangeResidual : public KnotResidual<1, 3, 1> {
   double sqrt_weight_;
 };
 
-class MpccCollisionResidual : public KnotResidual<1, 0, 3> {
+class MpccCollisionResidual final : public KnotResidual<1, 0, 3> {
  public:
   // `absolute_gate`: collision_hinge.h.
   MpccCollisionResidual(const MemoizedField* esdf, double threshold_m, double weight, double dt_s,
@@ -138,7 +138,7 @@ class MpccCollisionResidual : public KnotResidual<1, 0, 3> {
   bool absolute_gate_;
 };
 
-class MpccEasaResidual : public KnotResidual<1, 0, 7> {
+class MpccEasaResidual final : public KnotResidual<1, 0, 7> {
  public:
   MpccEasaResidual(const MemoizedField* esdf, const EasaParameters& parameters, double weight,
                    double dt_s);
@@ -187,7 +187,7 @@ inline LimitValue QuadraticLimit(double d, double lo, double hi, double sqrt_wei
   return {0.0, 0.0};
 }
 
-class MpccKnotLimitResidual : public KnotResidual<7, 4, 7> {
+class MpccKnotLimitResidual final : public KnotResidual<7, 4, 7> {
  public:
   MpccKnotLimitResidual(const MpccLimits& limits, double weight, double dt_s);
 
@@ -208,7 +208,7 @@ inline Eigen::Vector3d IntervalJerk(const std::array<double, 4>& w, const Eigen:
   return (w[0] * c0 + w[1] * c1 + w[2] * c2 + w[3] * c3).head<3>();
 }
 
-class MpccJerkLimitResidual : public ceres::SizedCostFunction<3, 4, 4, 4, 4> {
+class MpccJerkLimitResidual final : public ceres::SizedCostFunction<3, 4, 4, 4, 4> {
  public:
   using JerkJacobian = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
   MpccJerkLimitResidual(const MpccLimits& limits, double weight, double dt_s);
