@@ -40,7 +40,9 @@ inline MpccKnot KnotAt(const KnotWeights& w, const Eigen::Vector4d& c_prev,
 //
 // An evaluator that computes a knot's state once for all of its terms and
 // applies the chain rule once (mpcc_objective.h) calls EvaluateAtKnot and
-// AddRows through the derived (final) class, so neither call is virtual.
+// AddRows through the derived class, where both are inlined; the term's
+// EvaluateKnot stays one virtual call (GCC 12 does not devirtualize it
+// through the final class).
 template <int kResiduals, int kFirstColumn = 0, int kColumns = 12>
 class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
  public:

@@ -51,7 +51,8 @@ class MpccObjective {
 
  private:
   // The blocks of one knot, in the order they are evaluated (the order of
-  // their sums): each through its own class, so no call is virtual.
+  // their sums): each through its own class, so that a block costs one
+  // virtual call (its EvaluateKnot), not up to five.
   struct KnotTerms {
     int first_control_point;  // Of its 3.
     const MpccTrackingResidual* tracking;
