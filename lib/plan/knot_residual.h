@@ -38,12 +38,18 @@ inline MpccKnot KnotAt(const KnotWeights& w, const Eigen::Vector4d& c_prev,
 // kFirstColumn, kColumns: the columns of d_state, [kFirstColumn, kFirstColumn
 // + kColumns), the derived term's EvaluateKnot writes, the same for every row.
 //
-// An evaluator that computes a knot's state once for all of its terms and
-// applies the chain rule once (mpcc_objective.h) calls EvaluateAtKnot and
-// AddRows through the derived class, where both are inlined; the term's
-// EvaluateKnot stays one virtual call (GCC 12 does not devirtualize it
-// through the final class).
-template <int kResiduals, int kFirstColumn = 0, int kColumns = 12>
+// `Term` is the derived class (CRTP), which defines, as a friend of this
+// class (or public),
+//   bool EvaluateKnot(const MpccKnot& knot, double* residuals,
+//                     StateJacobianMap* d_state) const;
+// filling the residuals and, when `d_state` is not null, their derivatives
+// (zero-initialized), in columns [kFirstColumn, kFirstColumn + kColumns)
+// only; false only on a programming error. It is called statically, not
+// through a vtable: an evaluator that computes a knot's state once for all of
+// its terms and applies the chain rule once (mpcc_objective.h) gets
+// EvaluateAtKnot, AddRows and the term's own EvaluateKnot inlined, with no
+// call per block (Ceres' Evaluate stays the one virtual entry).
+template <typename Term, int kResiduals, int kFirstColumn = 0, int kColumns = 12>
 class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
  public:
   // d residuals / d (p, v, a): columns 0-3 p, 4-7 v, 8-11 a.
@@ -56,10 +62,10 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
   // The term at a knot given directly by its state (for other
   // parameterizations of the same objective, e.g. condensed jerk inputs).
   bool EvaluateAt(const MpccKnot& knot, double* residuals, StateJacobian* d_state) const {
-    if (d_state == nullptr) return EvaluateKnot(knot, residuals, nullptr);
+    if (d_state == nullptr) return term().EvaluateKnot(knot, residuals, nullptr);
     d_state->setZero();
     StateJacobianMap d(d_state->data());
-    return EvaluateKnot(knot, residuals, &d);
+    return term().EvaluateKnot(knot, residuals, &d);
   }
 
   static constexpr int kFirstStateColumn = kFirstColumn, kStateColumns = kColumns;
@@ -72,10 +78,10 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
   // with respect to (p, v, a): kResiduals x 12, row-major, written in the
   // term's columns only (the others are left as they were).
   bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const {
-    if (d_state == nullptr) return EvaluateKnot(knot, residuals, nullptr);
+    if (d_state == nullptr) return term().EvaluateKnot(knot, residuals, nullptr);
     StateJacobianMap d(d_state);
     d.template middleCols<kColumns>(kFirstColumn).setZero();
-    return EvaluateKnot(knot, residuals, &d);
+    return term().EvaluateKnot(knot, residuals, &d);
   }
   // state += scales[k] x row k of `d_state` (as EvaluateAtKnot wrote it), for
   // every row k whose scale is not zero, in the term's columns only: how an
@@ -97,7 +103,7 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
     StateJacobian d_state = StateJacobian::Zero();
     StateJacobianMap d(d_state.data());
     const bool want_jacobians = jacobians != nullptr;
-    if (!EvaluateKnot(knot, residuals, want_jacobians ? &d : nullptr)) return false;
+    if (!term().EvaluateKnot(knot, residuals, want_jacobians ? &d : nullptr)) return false;
     if (!want_jacobians) return true;
     for (int b = 0; b < 3; ++b) {
       if (jacobians[b] == nullptr) continue;
@@ -109,14 +115,8 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
     return true;
   }
 
- protected:
-  // Fills the residuals and, when `d_state` is not null, their derivatives
-  // (zero-initialized), in columns [kFirstColumn, kFirstColumn + kColumns)
-  // only. Returns false only on a programming error.
-  virtual bool EvaluateKnot(const MpccKnot& knot, double* residuals,
-                            StateJacobianMap* d_state) const = 0;
-
  private:
+  const Term& term() const { return static_cast<const Term&>(*this); }
   KnotWeights weights_;
 };
 

@@ -51,8 +51,8 @@ class MpccObjective {
 
  private:
   // The blocks of one knot, in the order they are evaluated (the order of
-  // their sums): each through its own class, so that a block costs one
-  // virtual call (its EvaluateKnot), not up to five.
+  // their sums): each through its own class, so that a block costs no call
+  // (knot_residual.h), not up to five virtual ones.
   struct KnotTerms {
     int first_control_point;  // Of its 3.
     const MpccTrackingResidual* tracking;

@@ -41,6 +41,7 @@
 
 #include "eva/map/esdf_interpolator.h"
 #include "eva/plan/reference_trajectory.h"
+#include "plan/collision_hinge.h"
 #include "plan/easa.h"
 #include "plan/knot_residual.h"
 
@@ -76,29 +77,27 @@ class MemoizedField {
   mutable DistanceSample sample_;
 };
 
-class MpccTrackingResidual final : public KnotResidual<3, 0, 4> {
+class MpccTrackingResidual final : public KnotResidual<MpccTrackingResidual, 3, 0, 4> {
  public:
   MpccTrackingResidual(const ReferenceTrajectory* reference, double weight, double dt_s);
 
- protected:
-  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
-
  private:
+  friend KnotResidual;
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const;
   const ReferenceTrajectory* reference_;
   double sqrt_weight_;
 };
 
-class MpccProgressResidual final : public KnotResidual<1, 7, 1> {
+class MpccProgressResidual final : public KnotResidual<MpccProgressResidual, 1, 7, 1> {
  public:
   // `linear`: r = -weight dt v_theta (a linear reward, see above); else r =
   // sqrt(weight) (v_theta - target_rate).
   MpccProgressResidual(double target_rate, double weight, double dt_s, bool linear = false);
   bool linear() const { return linear_; }
 
- protected:
-  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
-
  private:
+  friend KnotResidual;
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const;
   double target_rate_;
   double factor_;  // sqrt(weight), or -weight dt when linear.
   bool linear_;
@@ -109,44 +108,41 @@ struct ProgressRange {
   double lo = -HUGE_VAL, hi = HUGE_VAL;
 };
 
-class MpccProgressRangeResidual final : public KnotResidual<1, 3, 1> {
+class MpccProgressRangeResidual final : public KnotResidual<MpccProgressRangeResidual, 1, 3, 1> {
  public:
   // Reads *range at every evaluation (it outlives the block).
   MpccProgressRangeResidual(const ProgressRange* range, double weight, double dt_s);
 
- protected:
-  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
-
  private:
+  friend KnotResidual;
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const;
   const ProgressRange* range_;
   double sqrt_weight_;
 };
 
-class MpccCollisionResidual final : public KnotResidual<1, 0, 3> {
+class MpccCollisionResidual final : public KnotResidual<MpccCollisionResidual, 1, 0, 3> {
  public:
   // `absolute_gate`: collision_hinge.h.
   MpccCollisionResidual(const MemoizedField* esdf, double threshold_m, double weight, double dt_s,
                         bool absolute_gate = false);
 
- protected:
-  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
-
  private:
+  friend KnotResidual;
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const;
   const MemoizedField* esdf_;
   double threshold_m_;
   double sqrt_weight_;
   bool absolute_gate_;
 };
 
-class MpccEasaResidual final : public KnotResidual<1, 0, 7> {
+class MpccEasaResidual final : public KnotResidual<MpccEasaResidual, 1, 0, 7> {
  public:
   MpccEasaResidual(const MemoizedField* esdf, const EasaParameters& parameters, double weight,
                    double dt_s);
 
- protected:
-  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
-
  private:
+  friend KnotResidual;
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const;
   const MemoizedField* esdf_;
   EasaParameters parameters_;
   double sqrt_weight_;
@@ -187,14 +183,13 @@ inline LimitValue QuadraticLimit(double d, double lo, double hi, double sqrt_wei
   return {0.0, 0.0};
 }
 
-class MpccKnotLimitResidual final : public KnotResidual<7, 4, 7> {
+class MpccKnotLimitResidual final : public KnotResidual<MpccKnotLimitResidual, 7, 4, 7> {
  public:
   MpccKnotLimitResidual(const MpccLimits& limits, double weight, double dt_s);
 
- protected:
-  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const override;
-
  private:
+  friend KnotResidual;
+  bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const;
   MpccLimits limits_;
   double sqrt_weight_;
 };
@@ -224,5 +219,110 @@ class MpccJerkLimitResidual final : public ceres::SizedCostFunction<3, 4, 4, 4, 
   double sqrt_weight_;
   std::array<double, 4> jerk_weights_;  // JerkWeights(dt).
 };
+
+// The terms' evaluations, inline: the objective calls them for every knot
+// and interval of every evaluation (knot_residual.h).
+
+// The limit of the chosen form (MpccLimits::quadratic).
+inline LimitValue LimitOf(bool quadratic, double d, double lo, double hi, double sqrt_weight) {
+  return quadratic ? QuadraticLimit(d, lo, hi, sqrt_weight) : CubicLimit(d, lo, hi, sqrt_weight);
+}
+
+// The limit on a 3-vector x, into residual rows [row, row + 3) and the
+// Jacobian columns [column, column + 3): per axis against [-max, max], or on
+// |x| <= max in the first row (the other two stay zero).
+template <typename Jacobian>
+void LimitVector(const Eigen::Vector3d& x, double max, const MpccLimits& limits, double sqrt_weight,
+                 int row, int column, double* r, Jacobian* d) {
+  if (limits.per_axis) {
+    for (int k = 0; k < 3; ++k) {
+      const LimitValue l = LimitOf(limits.quadratic, x[k], -max, max, sqrt_weight);
+      r[row + k] = l.residual;
+      if (d != nullptr) (*d)(row + k, column + k) = l.derivative;
+    }
+    return;
+  }
+  r[row + 1] = r[row + 2] = 0.0;
+  const double squared_norm = x.squaredNorm();
+  if (squared_norm <= max * max) {  // Within the limit (no square root: most knots are).
+    r[row] = 0.0;
+    return;
+  }
+  const double norm = std::sqrt(squared_norm);
+  const LimitValue l = LimitOf(limits.quadratic, norm, -1.0, max, sqrt_weight);
+  r[row] = l.residual;
+  if (d != nullptr && norm > 0.0)
+    d->template block<1, 3>(row, column) = l.derivative * x.transpose() / norm;
+}
+
+inline bool MpccTrackingResidual::EvaluateKnot(const MpccKnot& knot, double* r,
+                                               StateJacobianMap* d) const {
+  const ReferenceTrajectory::Point rho = reference_->At(knot.p[3]);
+  Eigen::Map<Eigen::Vector3d>(r, 3) = sqrt_weight_ * (knot.p.head<3>() - rho.position_m);
+  if (d != nullptr) {
+    d->block<3, 3>(0, 0) = sqrt_weight_ * Eigen::Matrix3d::Identity();
+    d->block<3, 1>(0, 3) = -sqrt_weight_ * rho.derivative_mps;
+  }
+  return true;
+}
+
+inline bool MpccProgressResidual::EvaluateKnot(const MpccKnot& knot, double* r,
+                                               StateJacobianMap* d) const {
+  r[0] = factor_ * (knot.v[3] - target_rate_);
+  if (d != nullptr) (*d)(0, 7) = factor_;
+  return true;
+}
+
+inline bool MpccProgressRangeResidual::EvaluateKnot(const MpccKnot& knot, double* r,
+                                                    StateJacobianMap* d) const {
+  const LimitValue l = QuadraticLimit(knot.p[3], range_->lo, range_->hi, sqrt_weight_);
+  r[0] = l.residual;
+  if (d != nullptr) (*d)(0, 3) = l.derivative;
+  return true;
+}
+
+inline bool MpccCollisionResidual::EvaluateKnot(const MpccKnot& knot, double* r,
+                                                StateJacobianMap* d) const {
+  const DistanceSample& s = esdf_->At(knot.p.head<3>());
+  const HingeValue h = CollisionHinge(s.distance_m, threshold_m_, absolute_gate_);
+  r[0] = sqrt_weight_ * h.residual;
+  if (d != nullptr) d->block<1, 3>(0, 0) = sqrt_weight_ * h.derivative * s.gradient.transpose();
+  return true;
+}
+
+inline bool MpccEasaResidual::EvaluateKnot(const MpccKnot& knot, double* r,
+                                           StateJacobianMap* d) const {
+  const DistanceSample& field = esdf_->At(knot.p.head<3>());
+  // Beyond the threshold the residual and its derivatives are zero whatever
+  // eta is (EvaluateEasa returns the same), so eta is not computed there.
+  if (!(field.distance_m < parameters_.distance_threshold_m)) {
+    r[0] = 0.0;
+    return true;
+  }
+  const EasaValue e = EvaluateEasa(field, knot.v.head<3>(), parameters_);
+  r[0] = sqrt_weight_ * e.residual;
+  if (d != nullptr) {
+    d->block<1, 3>(0, 0) = sqrt_weight_ * e.d_position.transpose();
+    d->block<1, 3>(0, 4) = sqrt_weight_ * e.d_velocity.transpose();
+  }
+  return true;
+}
+
+inline bool MpccKnotLimitResidual::EvaluateKnot(const MpccKnot& knot, double* r,
+                                                StateJacobianMap* d) const {
+  LimitVector(knot.v.head<3>(), limits_.max_speed_mps, limits_, sqrt_weight_, 0, 4, r, d);
+  LimitVector(knot.a.head<3>(), limits_.max_acceleration_mps2, limits_, sqrt_weight_, 3, 8, r, d);
+  const LimitValue l = LimitOf(limits_.quadratic, knot.v[3], limits_.min_progress_rate,
+                               limits_.max_progress_rate, sqrt_weight_);
+  r[6] = l.residual;
+  if (d != nullptr) (*d)(6, 7) = l.derivative;
+  return true;
+}
+
+inline void MpccJerkLimitResidual::EvaluateAtJerk(const Eigen::Vector3d& jerk, double* residuals,
+                                                  JerkJacobian* d_jerk) const {
+  if (d_jerk != nullptr) d_jerk->setZero();
+  LimitVector(jerk, limits_.max_jerk_mps3, limits_, sqrt_weight_, 0, 0, residuals, d_jerk);
+}
 
 }  // namespace eva::internal
