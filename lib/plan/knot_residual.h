@@ -77,7 +77,8 @@ class KnotResidual : public ceres::SizedCostFunction<kResiduals, 4, 4, 4> {
   // Residuals at the knot and, when `d_state` is not null, their derivatives
   // with respect to (p, v, a): kResiduals x 12, row-major, written in the
   // term's columns only (the others are left as they were).
-  bool EvaluateAtKnot(const MpccKnot& knot, double* residuals, double* d_state) const {
+  [[gnu::always_inline]] bool EvaluateAtKnot(const MpccKnot& knot, double* residuals,
+                                             double* d_state) const {
     if (d_state == nullptr) return term().EvaluateKnot(knot, residuals, nullptr);
     StateJacobianMap d(d_state);
     d.template middleCols<kColumns>(kFirstColumn).setZero();

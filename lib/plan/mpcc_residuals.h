@@ -232,8 +232,9 @@ inline LimitValue LimitOf(bool quadratic, double d, double lo, double hi, double
 // Jacobian columns [column, column + 3): per axis against [-max, max], or on
 // |x| <= max in the first row (the other two stay zero).
 template <typename Jacobian>
-void LimitVector(const Eigen::Vector3d& x, double max, const MpccLimits& limits, double sqrt_weight,
-                 int row, int column, double* r, Jacobian* d) {
+[[gnu::always_inline]] inline void LimitVector(const Eigen::Vector3d& x, double max,
+                                               const MpccLimits& limits, double sqrt_weight,
+                                               int row, int column, double* r, Jacobian* d) {
   if (limits.per_axis) {
     for (int k = 0; k < 3; ++k) {
       const LimitValue l = LimitOf(limits.quadratic, x[k], -max, max, sqrt_weight);
