@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "eva/common/avx2_clone.h"
 #include "eva/common/enum_names.h"
@@ -98,9 +97,6 @@ struct TricubicSums {
   double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hyy = 0, hzz = 0, hxy = 0, hxz = 0, hyz = 0;
 };
 
-// Four samples along x, as loaded.
-using Row4 = float __attribute__((vector_size(16)));
-
 // A vector of kLanes doubles (GCC's vector extension).
 template <int kLanes>
 struct LayerVector;
@@ -113,29 +109,6 @@ struct LayerVector<4> {
   using type = double __attribute__((vector_size(32)));
 };
 
-// s[a][l] = r[l][a]: the rows of kLanes layers (4 samples along x each)
-// as 4 vectors of the layers, widened to double.
-inline void TransposeRows(const Row4 r[4], LayerVector<4>::type s[4]) {
-  using Layers = LayerVector<4>::type;
-  const Row4 lo01 = __builtin_shufflevector(r[0], r[1], 0, 4, 1, 5);
-  const Row4 hi01 = __builtin_shufflevector(r[0], r[1], 2, 6, 3, 7);
-  const Row4 lo23 = __builtin_shufflevector(r[2], r[3], 0, 4, 1, 5);
-  const Row4 hi23 = __builtin_shufflevector(r[2], r[3], 2, 6, 3, 7);
-  s[0] = __builtin_convertvector(__builtin_shufflevector(lo01, lo23, 0, 1, 4, 5), Layers);
-  s[1] = __builtin_convertvector(__builtin_shufflevector(lo01, lo23, 2, 3, 6, 7), Layers);
-  s[2] = __builtin_convertvector(__builtin_shufflevector(hi01, hi23, 0, 1, 4, 5), Layers);
-  s[3] = __builtin_convertvector(__builtin_shufflevector(hi01, hi23, 2, 3, 6, 7), Layers);
-}
-inline void TransposeRows(const Row4 r[2], LayerVector<2>::type s[4]) {
-  using Layers = LayerVector<2>::type;
-  const Row4 lo = __builtin_shufflevector(r[0], r[1], 0, 4, 1, 5);
-  const Row4 hi = __builtin_shufflevector(r[0], r[1], 2, 6, 3, 7);
-  s[0] = __builtin_convertvector(__builtin_shufflevector(lo, lo, 0, 1), Layers);
-  s[1] = __builtin_convertvector(__builtin_shufflevector(lo, lo, 2, 3), Layers);
-  s[2] = __builtin_convertvector(__builtin_shufflevector(hi, hi, 0, 1), Layers);
-  s[3] = __builtin_convertvector(__builtin_shufflevector(hi, hi, 2, 3), Layers);
-}
-
 // The contraction over x, then y, then z, with the stencil's four z layers
 // kLanes at a time side by side, one lane each (GCC's vector extension).
 // Each lane runs the scalar contraction over x and y in its order, and each
@@ -145,26 +118,14 @@ inline void TransposeRows(const Row4 r[2], LayerVector<2>::type s[4]) {
 template <int kLanes, bool kDerivatives>
 inline TricubicSums Contract(const float* f, const TricubicStencil& k) {
   using Layers = typename LayerVector<kLanes>::type;
-  using Row = Row4;
   const CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
-  // Away from the x border the 4 samples of a row are adjacent in memory:
-  // one load each, then transposed into the layers (the same values).
-  const bool adjacent_x = k.ox[3] - k.ox[0] == 3;
   TricubicSums sums;
   for (int first = 0; first < 4; first += kLanes) {
     Layers b00{}, b01{}, b02{}, b10{}, b11{}, b20{};  // b[x order][y order]
     for (int b = 0; b < 4; ++b) {
       Layers s[4];  // s[a]: the samples at x offset a of row b, per layer.
-      if (adjacent_x) {
-        Row r[kLanes];
-        for (int l = 0; l < kLanes; ++l) {
-          std::memcpy(&r[l], f + k.oz[first + l] + k.oy[b] + k.ox[0], sizeof(Row));
-        }
-        TransposeRows(r, s);
-      } else {
-        for (int a = 0; a < 4; ++a) {
-          for (int l = 0; l < kLanes; ++l) s[a][l] = f[k.oz[first + l] + k.oy[b] + k.ox[a]];
-        }
+      for (int a = 0; a < 4; ++a) {
+        for (int l = 0; l < kLanes; ++l) s[a][l] = f[k.oz[first + l] + k.oy[b] + k.ox[a]];
       }
       const Layers a0 = wx.w[0] * s[0] + wx.w[1] * s[1] + wx.w[2] * s[2] + wx.w[3] * s[3];
       b00 += wy.w[b] * a0;
