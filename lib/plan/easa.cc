@@ -5,9 +5,14 @@
 namespace eva::internal {
 
 double EasaRiskWeight(double beta, double alpha) {
-  // 2 / (1 + e^x) written to stay finite for large |x|.
+  // 2 / (1 + e^x) written to stay finite for large |x| (e^-x once: GCC
+  // does not merge the two calls, exp being able to set errno).
   const double x = alpha * beta;
-  return x > 0.0 ? 2.0 * std::exp(-x) / (1.0 + std::exp(-x)) : 2.0 / (1.0 + std::exp(x));
+  if (x > 0.0) {
+    const double e = std::exp(-x);
+    return 2.0 * e / (1.0 + e);
+  }
+  return 2.0 / (1.0 + std::exp(x));
 }
 
 namespace {
