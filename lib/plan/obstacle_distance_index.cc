@@ -102,20 +102,28 @@ void ObstacleDistanceIndex::Update(const OccupancyGrid& grid) {
     Rebuild(grid);
     return;
   }
-  // Equal stretches are skipped a block at a time.
-  constexpr size_t kBlock = 64;
+  // Equal stretches are skipped a block at a time, and a large block at a
+  // time (most of the grid does not change between two updates).
+  constexpr size_t kBlock = 64, kLargeBlock = 64 * kBlock;
   const size_t n = now.size();
-  for (size_t start = 0; start < n; start += kBlock) {
-    const size_t len = std::min(kBlock, n - start);
-    if (std::memcmp(now.data() + start, indexed_.data() + start, len) == 0) continue;
-    for (size_t i = start; i < start + len; ++i) {
-      if (now[i] == indexed_[i]) continue;
-      if (now[i] == 0) {  // Freed: the buckets cannot drop one point.
-        Rebuild(grid);
-        return;
+  const auto equal = [&](size_t start, size_t len) {
+    return std::memcmp(now.data() + start, indexed_.data() + start, len) == 0;
+  };
+  for (size_t large = 0; large < n; large += kLargeBlock) {
+    const size_t large_end = std::min(large + kLargeBlock, n);
+    if (equal(large, large_end - large)) continue;
+    for (size_t start = large; start < large_end; start += kBlock) {
+      const size_t end = std::min(start + kBlock, large_end);
+      if (equal(start, end - start)) continue;
+      for (size_t i = start; i < end; ++i) {
+        if (now[i] == indexed_[i]) continue;
+        if (now[i] == 0) {  // Freed: the buckets cannot drop one point.
+          Rebuild(grid);
+          return;
+        }
+        indexed_[i] = now[i];
+        Add(spec, static_cast<int64_t>(i));
       }
-      indexed_[i] = now[i];
-      Add(spec, static_cast<int64_t>(i));
     }
   }
 }
