@@ -48,7 +48,7 @@ eva_add_layer(plan
           plan/jerk_bspline.cc plan/easa.cc plan/mpcc_residuals.cc plan/local_planner.cc
           plan/high_level_mpcc.cc plan/directional_metric.cc plan/damped_error_bound.cc
           plan/obstacle_distance_index.cc plan/sddm_governor.cc plan/mpcc_objective.cc
-          plan/mpcc_preconditioner.cc plan/lbfgs_minimizer.cc plan/banded_cholesky.cc
+          plan/mpcc_preconditioner.cc plan/lbfgs_minimizer.cc plan/sparse_levenberg_marquardt.cc
   LAYERS common map path
   PRIVATE_DEPS Ceres::ceres)
 

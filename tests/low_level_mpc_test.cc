@@ -104,11 +104,11 @@ TEST(LowLevelMpcTest, ForestsOfEveryPaperDensityGiveCollisionFreeReferences) {
   }
 }
 
-// eva's Levenberg-Marquardt follows Ceres' (the oracle) step for step: on
-// the references of every paper density, whole and cropped at 10 m as the
-// replanning loop plans them, the same iterations, the same termination and
-// the same knots to rounding.
-TEST(LowLevelMpcTest, EvasSolverTakesCeresStepsToTheSameReference) {
+// eva's Levenberg-Marquardt does Ceres' arithmetic (the oracle): on the
+// references of every paper density, whole and cropped at 10 m as the
+// replanning loop plans them, the same iterations, termination, costs and
+// knots, to the bit.
+TEST(LowLevelMpcTest, EvasSolverGivesCeresReferencesToTheBit) {
   int compared = 0;
   for (double density : {0.04, 0.16, 0.28, 0.40}) {
     for (uint32_t seed : {1u, 2u}) {
@@ -126,16 +126,16 @@ TEST(LowLevelMpcTest, EvasSolverTakesCeresStepsToTheSameReference) {
         const ReferencePlan eva = PlanReference(esdf, scenario.start_m, scenario.goal_m, options);
         ASSERT_TRUE(ceres.ok() && eva.ok()) << what;
         EXPECT_EQ(eva.mpc.iterations, ceres.mpc.iterations) << what;
-        EXPECT_EQ(eva.mpc.converged, ceres.mpc.converged) << what;
+        EXPECT_EQ(eva.mpc.termination, ceres.mpc.termination) << what;
         EXPECT_EQ(eva.clearance_retries, ceres.clearance_retries) << what;
-        EXPECT_NEAR(eva.mpc.final_cost, ceres.mpc.final_cost, 1e-9 * ceres.mpc.final_cost) << what;
+        EXPECT_EQ(eva.mpc.initial_cost, ceres.mpc.initial_cost) << what;
+        EXPECT_EQ(eva.mpc.final_cost, ceres.mpc.final_cost) << what;
         ASSERT_EQ(eva.reference.knots().size(), ceres.reference.knots().size()) << what;
-        double max_difference_m = 0.0;
+        int differing = 0;
         for (size_t i = 0; i < eva.reference.knots().size(); ++i) {
-          max_difference_m = std::max(
-              max_difference_m, (eva.reference.knots()[i] - ceres.reference.knots()[i]).norm());
+          differing += eva.reference.knots()[i] != ceres.reference.knots()[i];
         }
-        EXPECT_LT(max_difference_m, 1e-9) << what;
+        EXPECT_EQ(differing, 0) << what;
         compared += eva.mpc.iterations > 1;
       }
     }

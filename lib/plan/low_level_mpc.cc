@@ -9,11 +9,11 @@
 
 #include "eva/common/enum_names.h"
 #include "eva/common/error.h"
-#include "plan/banded_cholesky.h"
 #include "plan/ceres_cost.h"
 #include "plan/collision_residual.h"
 #include "plan/similarity_residual.h"
 #include "plan/smoothness_residual.h"
+#include "plan/sparse_levenberg_marquardt.h"
 
 namespace eva {
 namespace {
@@ -83,69 +83,30 @@ struct LowLevelCosts {
   double similarity = 0.0, collision = 0.0, smoothness = 0.0;
   double total() const { return similarity + collision + smoothness; }
 };
-// The unknowns are p_1 .. p_M (unknown 3 (i - 1) + axis); the blocks reach
-// two knots apart, and the smoothness Jacobians are multiples of the
-// identity, so J^T J vanishes beyond 6 of its diagonal.
-constexpr int kHalfBandwidth = 6;
-
-// Evaluates one residual block on the knots `knots` (p_0 is fixed) at p and
-// returns its sum r^2; when `gradient` is not null, also adds the block's
-// J^T r to `gradient` and its J^T J (lower band) to `normal`.
+// The sum r^2 of one residual block on the knots `knots` at p.
 template <typename Term, int kKnots = internal::kBlocksOf<Term>>
-double AddBlock(const Term& term, const int (&knots)[kKnots], const std::vector<Eigen::Vector3d>& p,
-                Eigen::VectorXd* gradient, internal::BandedCholesky* normal) {
-  constexpr int kResiduals = internal::kResidualsOf<Term>;
-  using Jacobian = Eigen::Matrix<double, kResiduals, 3, Eigen::RowMajor>;
+double BlockCost(const Term& term, const int (&knots)[kKnots],
+                 const std::vector<Eigen::Vector3d>& p) {
   const double* parameters[kKnots];
-  Jacobian jacobian[kKnots];
-  double* jacobians[kKnots];
-  for (int b = 0; b < kKnots; ++b) {
-    parameters[b] = p[knots[b]].data();
-    jacobians[b] = knots[b] == 0 ? nullptr : jacobian[b].data();
-  }
-  Eigen::Matrix<double, kResiduals, 1> r;
-  term.Evaluate(parameters, r.data(), gradient != nullptr ? jacobians : nullptr);
-  if (gradient == nullptr) return r.squaredNorm();
-  for (int b = 0; b < kKnots; ++b) {
-    if (knots[b] == 0) continue;
-    const int row = 3 * (knots[b] - 1);
-    gradient->segment<3>(row) += jacobian[b].transpose() * r;
-    for (int c = 0; c < kKnots; ++c) {
-      if (knots[c] == 0 || knots[c] > knots[b]) continue;
-      const Eigen::Matrix3d block = jacobian[b].transpose() * jacobian[c];
-      const int col = 3 * (knots[c] - 1);
-      for (int x = 0; x < 3; ++x) {
-        for (int y = 0; y < 3; ++y) {
-          const int i = row + x, j = col + y;
-          if (j > i || block(x, y) == 0.0) continue;  // The upper triangle, or nothing to add.
-          if (i - j > kHalfBandwidth) throw Error("Low-level MPC: J^T J is wider than its band");
-          normal->Add(i, j, block(x, y));
-        }
-      }
-    }
-  }
+  for (int b = 0; b < kKnots; ++b) parameters[b] = p[knots[b]].data();
+  Eigen::Matrix<double, internal::kResidualsOf<Term>, 1> r;
+  term.Evaluate(parameters, r.data(), nullptr);
   return r.squaredNorm();
 }
 
-// The terms at positions p (p[0] fixed) and, when `gradient` is not null,
-// the gradient J^T r and the Gauss-Newton matrix J^T J of 1/2 sum r^2 over
-// p_1 .. p_M.
-LowLevelCosts EvaluateLowLevel(const LowLevelTerms& terms, const std::vector<Eigen::Vector3d>& p,
-                               Eigen::VectorXd* gradient, internal::BandedCholesky* normal) {
+// The terms at positions p, block by block (the order of the residual
+// blocks both solvers are given).
+LowLevelCosts EvaluateLowLevel(const LowLevelTerms& terms, const std::vector<Eigen::Vector3d>& p) {
   const int m = terms.stages();
-  if (gradient != nullptr) {
-    gradient->setZero(3 * m);
-    normal->SetZero();
-  }
   LowLevelCosts c;
   for (int i = 1; i <= m; ++i) {
     const int stage[1] = {i};
-    c.similarity += AddBlock(terms.similarity[i - 1], stage, p, gradient, normal);
-    c.collision += AddBlock(terms.collision, stage, p, gradient, normal);
+    c.similarity += BlockCost(terms.similarity[i - 1], stage, p);
+    c.collision += BlockCost(terms.collision, stage, p);
   }
   for (int k = 1; k <= m - 1; ++k) {
     const int pair[3] = {k - 1, k, k + 1};
-    c.smoothness += AddBlock(terms.smoothness, pair, p, gradient, normal);
+    c.smoothness += BlockCost(terms.smoothness, pair, p);
   }
   return c;
 }
@@ -185,7 +146,7 @@ void SolveWithCeres(const LowLevelTerms& terms, const LowLevelMpcOptions& option
   s.final_cost = 2.0 * result.final_cost;
   // The terms' shares by the same evaluation as eva's solver (one pass over
   // the blocks; Ceres' own would take one per term).
-  const LowLevelCosts costs = EvaluateLowLevel(terms, p, nullptr, nullptr);
+  const LowLevelCosts costs = EvaluateLowLevel(terms, p);
   s.similarity_cost = costs.similarity;
   s.collision_cost = costs.collision;
   s.smoothness_cost = costs.smoothness;
@@ -193,90 +154,56 @@ void SolveWithCeres(const LowLevelTerms& terms, const LowLevelMpcOptions& option
   s.termination = ceres::TerminationTypeToString(result.termination_type);
 }
 
-// eva's Levenberg-Marquardt on the banded normal equations, by Ceres' rules
-// for its defaults (initial trust region radius 1e4, regularization
-// diag(J^T J) / radius with the diagonal clamped to [1e-6, 1e32], steps kept
-// when they achieve 1e-3 of the model's decrease, the radius grown by 1 /
-// max(1/3, 1 - (2 rho - 1)^3) or cut by a doubling factor, and its function,
-// gradient (1e-10) and parameter (1e-8) tolerances), at O(M) a step.
+// The residual blocks as eva's Levenberg-Marquardt takes them, in the order
+// SolveWithCeres adds them: stage i's similarity and collision blocks, then
+// the smoothness blocks.
+class LowLevelResiduals final : public internal::LmResiduals {
+ public:
+  explicit LowLevelResiduals(const LowLevelTerms& terms) : terms_(terms) {}
+  bool Evaluate(int block, double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    if (block >= 2 * terms_.stages()) {
+      return terms_.smoothness.Evaluate(parameters, residuals, jacobians);
+    }
+    return block % 2 == 0 ? terms_.similarity[block / 2].Evaluate(parameters, residuals, jacobians)
+                          : terms_.collision.Evaluate(parameters, residuals, jacobians);
+  }
+
+ private:
+  const LowLevelTerms& terms_;
+};
+
+// eva's Levenberg-Marquardt: Ceres' arithmetic, without Ceres' problem and
+// preprocessing (sparse_levenberg_marquardt.h), so the same solution to the
+// bit.
 void SolveWithEva(const LowLevelTerms& terms, const LowLevelMpcOptions& options,
                   std::vector<Eigen::Vector3d>* positions, LowLevelMpcSummary* summary) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto elapsed_s = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-  std::vector<Eigen::Vector3d>& p = *positions;
-  LowLevelMpcSummary& s = *summary;
-  const int n = 3 * (static_cast<int>(p.size()) - 1);
-  Eigen::VectorXd gradient(n), step(n);
-  internal::BandedCholesky normal(n, kHalfBandwidth);
-  LowLevelCosts costs = EvaluateLowLevel(terms, p, &gradient, &normal);
-  s.initial_cost = costs.total();
-  double radius = 1e4, decrease_factor = 2.0;
-  std::vector<Eigen::Vector3d> candidate = p;
-  s.termination = "NO_CONVERGENCE (maximum iterations)";
-  while (true) {
-    if (gradient.lpNorm<Eigen::Infinity>() <= 1e-10) {
-      s.converged = true;
-      s.termination = "CONVERGENCE (gradient tolerance)";
-      break;
-    }
-    if (s.iterations >= options.max_iterations) break;
-    if (elapsed_s() > options.max_time_s) {
-      s.termination = "NO_CONVERGENCE (time limit)";
-      break;
-    }
-    internal::BandedCholesky system = normal;
-    for (int j = 0; j < n; ++j) system.Add(j, j, std::clamp(normal.At(j, j), 1e-6, 1e32) / radius);
-    step = -gradient;
-    const bool solved = system.Factor();
-    if (solved) system.Solve(&step);
-    // The decrease of 1/2 |r + J step|^2 from 1/2 |r|^2.
-    const double model_decrease =
-        solved ? -(gradient.dot(step) + 0.5 * normal.QuadraticForm(step)) : 0.0;
-    if (solved && model_decrease > 0.0) {
-      // As Ceres: both tolerances are checked on the candidate, before it is
-      // accepted, and end the solve at the current point.
-      double x_norm2 = 0.0;
-      for (size_t i = 1; i < p.size(); ++i) x_norm2 += p[i].squaredNorm();
-      if (step.norm() <= 1e-8 * (std::sqrt(x_norm2) + 1e-8)) {
-        s.converged = true;
-        s.termination = "CONVERGENCE (parameter tolerance)";
-        break;
-      }
-      for (size_t i = 1; i < p.size(); ++i) {
-        candidate[i] = p[i] + step.segment<3>(3 * (static_cast<int>(i) - 1));
-      }
-      const LowLevelCosts next = EvaluateLowLevel(terms, candidate, nullptr, nullptr);
-      const double decrease = 0.5 * (costs.total() - next.total());
-      if (std::abs(decrease) <= options.function_tolerance * 0.5 * costs.total()) {
-        s.converged = true;
-        s.termination = "CONVERGENCE (function tolerance)";
-        break;
-      }
-      const double rho = decrease / model_decrease;
-      ++s.iterations;
-      if (rho > 1e-3) {
-        p.swap(candidate);  // The candidate's points are all rewritten before use.
-        costs = EvaluateLowLevel(terms, p, &gradient, &normal);
-        radius = std::min(1e16, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
-        decrease_factor = 2.0;
-        continue;
-      }
-    } else {
-      ++s.iterations;
-    }
-    radius /= decrease_factor;
-    decrease_factor *= 2.0;
-    if (radius < 1e-32) {
-      s.termination = "FAILURE (trust region radius below 1e-32)";
-      break;
-    }
+  const int m = terms.stages();
+  std::vector<internal::LmResidualBlock> blocks;
+  blocks.reserve(3 * m - 1);
+  for (int i = 1; i <= m; ++i) {
+    blocks.push_back({3, 1, {i, 0, 0}});
+    blocks.push_back({1, 1, {i, 0, 0}});
   }
-  s.final_cost = costs.total();
+  for (int k = 1; k <= m - 1; ++k) blocks.push_back({3, 3, {k - 1, k, k + 1}});
+  std::vector<bool> constant(positions->size(), false);
+  constant[0] = true;
+  internal::LmOptions lm;
+  lm.max_iterations = options.max_iterations;
+  lm.max_time_s = options.max_time_s;
+  lm.function_tolerance = options.function_tolerance;
+  const internal::LmSummary result =
+      internal::MinimizeLikeCeres(blocks, LowLevelResiduals(terms), constant, lm, positions);
+  LowLevelMpcSummary& s = *summary;
+  s.iterations = result.iterations;
+  s.initial_cost = 2.0 * result.initial_cost;
+  s.final_cost = 2.0 * result.final_cost;
+  const LowLevelCosts costs = EvaluateLowLevel(terms, *positions);
   s.similarity_cost = costs.similarity;
   s.collision_cost = costs.collision;
   s.smoothness_cost = costs.smoothness;
+  s.converged = result.converged;
+  s.termination = result.termination;
 }
 }  // namespace
 

@@ -6,9 +6,9 @@
 // (heuristic weight 1) and the weighted A* (weight 2), over the whole 38 m
 // and as the original planner's local reference (guide cropped at 10 m).
 // The weighted A*'s references are solved by both Low-level MPC solvers in
-// the same run, Ceres' (the default) and eva's (mpc_solver eva): after the
-// runs the program prints, per density, both mean times and costs and their
-// ratio.
+// the same run, Ceres' (mpc_solver ceres) and eva's (the default, Ceres'
+// arithmetic): after the runs the program prints, per density, both mean
+// times and costs (equal) and their ratio.
 //
 //   build/tests/bench/reference_bench
 #include <benchmark/benchmark.h>

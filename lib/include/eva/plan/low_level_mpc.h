@@ -10,14 +10,13 @@
 // positions p_1 .. p_M, which span exactly the paper's input space (u_i =
 // (p_i - p_{i-1}) / dt) and make every residual local: J^T J is banded (its
 // off-diagonal 3 x 3 blocks reach two knots). One residual class per term,
-// with analytic Jacobians. Solved by Levenberg-Marquardt: Ceres' own with
-// sparse normal Cholesky (the default), or eva's on the banded normal
-// equations at O(M) a step, by Ceres' rules for its defaults: it takes
-// Ceres' steps to rounding (the test compares them) and is 1.3-29x faster
-// (reference_bench). It is not the default because the closed loop is
-// chaotic: rounding-level differences in the references change flights (on
-// the paper benchmark, 5 of 400 outcomes, docs/design.md). Initial guess:
-// p_i = g_i unless one is given.
+// with analytic Jacobians. Solved by Levenberg-Marquardt: Ceres 2.1's, with
+// sparse normal Cholesky, either as eva's reimplementation of its
+// arithmetic (the default: the same floating-point operations in the same
+// order, so the same references to the bit, without Ceres' problem and
+// preprocessing; lib/plan/sparse_levenberg_marquardt.h) or by calling Ceres
+// itself (the oracle the tests compare with). Initial guess: p_i = g_i
+// unless one is given.
 //
 // Defaults are the paper's weights as the authors' released configuration
 // sets them: similarity 1, collision 2, smoothness 5, c_thr 0.7 m, dt 0.05 s.
@@ -31,7 +30,7 @@
 
 namespace eva {
 
-// Ceres' Levenberg-Marquardt or eva's (see above). "ceres", "eva".
+// eva's Levenberg-Marquardt or Ceres' (see above). "eva", "ceres".
 enum class LowLevelMpcSolver { kCeres, kEva };
 LowLevelMpcSolver ParseLowLevelMpcSolver(const std::string& name);
 std::string LowLevelMpcSolverName(LowLevelMpcSolver solver);
@@ -45,7 +44,7 @@ struct LowLevelMpcOptions {
   int max_iterations = 100;            // Levenberg-Marquardt iterations.
   double max_time_s = 1.0;             // Solver time limit.
   double function_tolerance = 1e-6;    // Relative cost change that ends the solve.
-  LowLevelMpcSolver solver = LowLevelMpcSolver::kCeres;
+  LowLevelMpcSolver solver = LowLevelMpcSolver::kEva;
 
   bool IsValid(std::string* error) const;
 };
