@@ -34,6 +34,8 @@ struct Block {
   std::array<int, 3> cell_column{};  // Per cell: its column block.
   std::array<int, 3> cell_values{};  // Per cell: its Jacobian in jacobian_.
   std::array<int, 3> sorted{};       // The cells by column block.
+  // Per cell: its Jacobian at x is 3 x 3 and diagonal (see Diagonal).
+  std::array<bool, 3> diagonal{};
 };
 
 // Calls f with a block's residual count (1-3) as a compile-time constant,
@@ -51,10 +53,22 @@ template <typename F>
 
 // Ceres' small kernels (small_blas.h, the loops it runs for blocks of at
 // most 3 rows and 3 columns): every entry summed from 0.0 over the rows in
-// ascending order, then added (c += ...).
+// ascending order, then added (c += ...). A `diagonal` block (3 x 3, its
+// off-diagonal entries exactly zero, as the similarity and smoothness
+// terms' are) skips the products with those zeros: with finite factors they
+// are zeros, which change no sum of Ceres' (the sums start at +0.0 and never
+// become -0.0, so adding +0.0 or -0.0 to them leaves every bit).
+inline bool Diagonal(const double* a) {
+  return a[1] == 0.0 && a[2] == 0.0 && a[3] == 0.0 && a[5] == 0.0 && a[6] == 0.0 && a[7] == 0.0;
+}
 // c[0..2] += A^T b, A kRows x 3.
 template <int kRows>
-[[gnu::always_inline]] inline void AddTransposeTimes(const double* a, const double* b, double* c) {
+[[gnu::always_inline]] inline void AddTransposeTimes(const double* a, bool diagonal,
+                                                     const double* b, double* c) {
+  if (kRows == 3 && diagonal) {
+    for (int col = 0; col < 3; ++col) c[col] += a[4 * col] * b[col];
+    return;
+  }
   for (int col = 0; col < 3; ++col) {
     double sum = 0.0;
     for (int k = 0; k < kRows; ++k) sum += a[3 * k + col] * b[k];
@@ -63,7 +77,12 @@ template <int kRows>
 }
 // c[0..kRows-1] += A b, A kRows x 3.
 template <int kRows>
-[[gnu::always_inline]] inline void AddTimes(const double* a, const double* b, double* c) {
+[[gnu::always_inline]] inline void AddTimes(const double* a, bool diagonal, const double* b,
+                                            double* c) {
+  if (kRows == 3 && diagonal) {
+    for (int row = 0; row < 3; ++row) c[row] += a[4 * row] * b[row];
+    return;
+  }
   for (int row = 0; row < kRows; ++row) {
     double sum = 0.0;
     for (int k = 0; k < 3; ++k) sum += a[3 * row + k] * b[k];
@@ -72,8 +91,13 @@ template <int kRows>
 }
 // C += A^T B, A and B kRows x 3, C 3 x 3 with row stride `stride`.
 template <int kRows>
-[[gnu::always_inline]] inline void AddTransposeProduct(const double* a, const double* b, double* c,
+[[gnu::always_inline]] inline void AddTransposeProduct(const double* a, bool a_diagonal,
+                                                       const double* b, bool b_diagonal, double* c,
                                                        int stride) {
+  if (kRows == 3 && a_diagonal && b_diagonal) {
+    for (int i = 0; i < 3; ++i) c[i * stride + i] += a[4 * i] * b[4 * i];
+    return;
+  }
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       double sum = 0.0;
@@ -296,7 +320,7 @@ bool Minimizer::Evaluate(const Eigen::VectorXd& state, bool jacobian, double* co
   double sum = 0.0;
   double scratch[3];
   bool ok = true;
-  for (const Block& b : blocks_) {
+  for (Block& b : blocks_) {
     const double* parameters[3];
     double* jacobians[3];
     for (int j = 0; j < b.num_parameters; ++j) {
@@ -324,7 +348,9 @@ bool Minimizer::Evaluate(const Eigen::VectorXd& state, bool jacobian, double* co
           ok = false;
           return;
         }
-        AddTransposeTimes<rows>(jacobians[j], r, gradient_.data() + 3 * b.cell_column[cell]);
+        b.diagonal[cell] = rows == 3 && Diagonal(jacobians[j]);
+        AddTransposeTimes<rows>(jacobians[j], b.diagonal[cell], r,
+                                gradient_.data() + 3 * b.cell_column[cell]);
       }
     });
     if (!ok) return false;
@@ -341,6 +367,10 @@ void Minimizer::SquaredColumnNorms(Eigen::VectorXd* norms) const {
         const double* a = jacobian_.data() + b.cell_values[c];
         double* n = norms->data() + 3 * b.cell_column[c];
         for (int col = 0; col < 3; ++col) {
+          if (b.diagonal[c]) {
+            n[col] += a[4 * col] * a[4 * col];
+            continue;
+          }
           double s = a[col] * a[col];
           for (int k = 1; k < rows; ++k) s += a[3 * k + col] * a[3 * k + col];
           n[col] += s;
@@ -359,15 +389,16 @@ Minimizer::LinearSolve Minimizer::SolveNormal(const Eigen::VectorXd& d, Eigen::V
     WithRows(b.residuals, [&](auto rows) {
       for (int s = 0; s < b.num_cells; ++s) {
         const int c = b.sorted[s];
-        AddTransposeTimes<rows>(jacobian_.data() + b.cell_values[c], residual_.data() + b.row,
-                                rhs.data() + 3 * b.cell_column[c]);
+        AddTransposeTimes<rows>(jacobian_.data() + b.cell_values[c], b.diagonal[c],
+                                residual_.data() + b.row, rhs.data() + 3 * b.cell_column[c]);
       }
       for (int c1 = 0; c1 < b.num_cells; ++c1) {
         const int cell1 = b.sorted[c1];
         const int stride = row_nonzeros_[b.cell_column[cell1]];
         for (int c2 = 0; c2 <= c1; ++c2, ++cursor) {
-          AddTransposeProduct<rows>(jacobian_.data() + b.cell_values[cell1],
-                                    jacobian_.data() + b.cell_values[b.sorted[c2]],
+          const int cell2 = b.sorted[c2];
+          AddTransposeProduct<rows>(jacobian_.data() + b.cell_values[cell1], b.diagonal[cell1],
+                                    jacobian_.data() + b.cell_values[cell2], b.diagonal[cell2],
                                     values + product_offsets_[cursor], stride);
         }
       }
@@ -503,7 +534,7 @@ LmSummary Minimizer::Run(const LmOptions& options, std::vector<Eigen::Vector3d>*
         WithRows(b.residuals, [&](auto rows) {
           for (int c = 0; c < b.num_cells; ++c) {
             const int cell = b.sorted[c];
-            AddTimes<rows>(jacobian_.data() + b.cell_values[cell],
+            AddTimes<rows>(jacobian_.data() + b.cell_values[cell], b.diagonal[cell],
                            step.data() + 3 * b.cell_column[cell], model.data() + b.row);
           }
         });
