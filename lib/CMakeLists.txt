@@ -49,6 +49,7 @@ eva_add_layer(plan
           plan/high_level_mpcc.cc plan/directional_metric.cc plan/damped_error_bound.cc
           plan/obstacle_distance_index.cc plan/sddm_governor.cc plan/mpcc_objective.cc
           plan/mpcc_preconditioner.cc plan/lbfgs_minimizer.cc plan/sparse_levenberg_marquardt.cc
+          plan/simplicial_ldlt.cc
   LAYERS common map path
   PRIVATE_DEPS Ceres::ceres)
 

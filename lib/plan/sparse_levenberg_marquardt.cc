@@ -1,15 +1,16 @@
 #include "plan/sparse_levenberg_marquardt.h"
 
 #include <Eigen/OrderingMethods>
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <type_traits>
 
 #include "eva/common/error.h"
+#include "plan/simplicial_ldlt.h"
 
 namespace eva::internal {
 namespace {
@@ -145,11 +146,9 @@ class Minimizer {
   bool Evaluate(const Eigen::VectorXd& state, bool jacobian, double* cost);
   // Squared column norms of the Jacobian (BlockSparseMatrix::SquaredColumnNorm).
   void SquaredColumnNorms(Eigen::VectorXd* norms) const;
-  // Solves (J^T J + D^2) y = J^T r for y (SparseNormalCholeskySolver), or
-  // says why not: the factorization or y failed (an invalid step), or the
-  // symbolic analysis did (the solve fails).
-  enum class LinearSolve { kSolved, kFailed, kFatal };
-  LinearSolve SolveNormal(const Eigen::VectorXd& d, Eigen::VectorXd* y);
+  // Solves (J^T J + D^2) y = J^T r for y (SparseNormalCholeskySolver);
+  // false if the factorization or y failed (an invalid step).
+  bool SolveNormal(const Eigen::VectorXd& d, Eigen::VectorXd* y);
 
   const LmResiduals& residuals_;
   const std::vector<Eigen::Vector3d>& user_x_;  // The constant blocks' values.
@@ -163,12 +162,10 @@ class Minimizer {
   // J^T J + D^2, lower block triangle by rows, read as the upper triangle of
   // a column-major matrix, as Ceres hands it to Eigen.
   Eigen::SparseMatrix<double> normal_;
-  std::vector<int> product_offsets_;   // Per (block, c1, c2 <= c1), Ceres' cursor order.
-  std::vector<int> diagonal_offsets_;  // Per column block: its diagonal block.
-  std::vector<int> row_nonzeros_;      // Per column block: entries in each of its rows.
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
-      ldlt_;
-  bool analyzed_ = false;
+  std::vector<int> product_offsets_;      // Per (block, c1, c2 <= c1), Ceres' cursor order.
+  std::vector<int> diagonal_offsets_;     // Per column block: its diagonal block.
+  std::vector<int> row_nonzeros_;         // Per column block: entries in each of its rows.
+  std::unique_ptr<SimplicialLdlt> ldlt_;  // Eigen's SimplicialLDLT, on normal_'s pattern.
 };
 
 void Minimizer::Layout(const std::vector<LmResidualBlock>& blocks,
@@ -313,6 +310,7 @@ void Minimizer::BuildNormalPattern() {
   }
   diagonal_offsets_.resize(columns);
   for (int i = 0; i < columns; ++i) diagonal_offsets_[i] = offset(i, i);
+  ldlt_ = std::make_unique<SimplicialLdlt>(normal_);
 }
 
 bool Minimizer::Evaluate(const Eigen::VectorXd& state, bool jacobian, double* cost) {
@@ -380,7 +378,7 @@ void Minimizer::SquaredColumnNorms(Eigen::VectorXd* norms) const {
   }
 }
 
-Minimizer::LinearSolve Minimizer::SolveNormal(const Eigen::VectorXd& d, Eigen::VectorXd* y) {
+bool Minimizer::SolveNormal(const Eigen::VectorXd& d, Eigen::VectorXd* y) {
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(gradient_.size());
   double* values = normal_.valuePtr();
   std::fill(values, values + normal_.nonZeros(), 0.0);
@@ -412,16 +410,9 @@ Minimizer::LinearSolve Minimizer::SolveNormal(const Eigen::VectorXd& d, Eigen::V
       values[diagonal_offsets_[i] + k * row_nonzeros_[i] + k] += dk * dk;
     }
   }
-  if (!analyzed_) {
-    ldlt_.analyzePattern(normal_);
-    if (ldlt_.info() != Eigen::Success) return LinearSolve::kFatal;
-    analyzed_ = true;
-  }
-  ldlt_.factorize(normal_);
-  if (ldlt_.info() != Eigen::Success) return LinearSolve::kFailed;
-  *y = ldlt_.solve(rhs);
-  return ldlt_.info() == Eigen::Success && y->allFinite() ? LinearSolve::kSolved
-                                                          : LinearSolve::kFailed;
+  if (!ldlt_->Factorize(normal_)) return false;
+  ldlt_->Solve(rhs, y);
+  return y->allFinite();
 }
 
 LmSummary Minimizer::Run(const LmOptions& options, std::vector<Eigen::Vector3d>* x_io) {
@@ -522,9 +513,7 @@ LmSummary Minimizer::Run(const LmOptions& options, std::vector<Eigen::Vector3d>*
       }
     }
     lm_diagonal = (diagonal / radius).array().sqrt();
-    const LinearSolve solve = SolveNormal(lm_diagonal, &y);
-    if (solve == LinearSolve::kFatal) return finish("FAILURE");
-    const bool solved = solve == LinearSolve::kSolved;
+    const bool solved = SolveNormal(lm_diagonal, &y);
     reuse_diagonal = true;
     double model_cost_change = 0.0;
     if (solved) {

@@ -16,7 +16,8 @@
 //   trust region radius (initially 1e4, at most 1e16);
 // - J^T J + D^2 and J^T r summed block by block in Ceres' order, with its
 //   small kernels' order of sums (each entry from 0.0, rows ascending);
-// - Eigen's SimplicialLDLT on that matrix, with its storage;
+// - Eigen's SimplicialLDLT factorization of that matrix in Ceres' storage
+//   (simplicial_ldlt.h: its operations, the symbolic work done once);
 // - the step's model decrease, its acceptance (relative decrease above
 //   1e-3), the radius updates and the function, gradient (1e-10) and
 //   parameter (1e-8) tolerances as Ceres' trust-region minimizer computes
