@@ -215,8 +215,8 @@ TEST(SparseLevenbergMarquardtTest, EndsWhereCeresEnds) {
   EXPECT_EQ(limited.termination, "NO_CONVERGENCE");
   ExpectSame(SolveWithEva(blocks, Start(7, 3), few, HUGE_VAL), limited, "limited");
 
-  // The single-block problem's optimum: x_1 = (1, 1, 0.5) with the hinge
-  // inactive and the coupling block at sin(y0 - x1) = 0, y1 x2 = 1.
+  // The optimum of a single Rosenbrock-like block: x_1 = (1, 1, 0.5), where
+  // its residuals are zero.
   const std::vector<TestBlock> single = {{0, {3, 1, {1, 0, 0}}}};
   const std::vector<Eigen::Vector3d> optimum = {Eigen::Vector3d::Zero(), {1.0, 1.0, 0.5}};
   const Outcome at_optimum = SolveWithCeres(single, optimum, LmOptions(), HUGE_VAL);

@@ -111,12 +111,28 @@ LowLevelCosts EvaluateLowLevel(const LowLevelTerms& terms, const std::vector<Eig
   return c;
 }
 
-// Ceres' Levenberg-Marquardt with sparse normal Cholesky (the default, and
-// eva's oracle).
+// The summary of a solve that ended at p: the solver's iterations and
+// termination, its costs 1/2 sum r^2 doubled into the paper's units, and
+// the terms' shares at p by one pass over the blocks (Ceres' own would take
+// one per term).
+void Summarize(const LowLevelTerms& terms, const std::vector<Eigen::Vector3d>& p, int iterations,
+               double initial_half_cost, double final_half_cost, const std::string& termination,
+               LowLevelMpcSummary* s) {
+  s->iterations = iterations;
+  s->initial_cost = 2.0 * initial_half_cost;
+  s->final_cost = 2.0 * final_half_cost;
+  const LowLevelCosts costs = EvaluateLowLevel(terms, p);
+  s->similarity_cost = costs.similarity;
+  s->collision_cost = costs.collision;
+  s->smoothness_cost = costs.smoothness;
+  s->termination = termination;
+  s->converged = termination == "CONVERGENCE";
+}
+
+// Ceres' Levenberg-Marquardt with sparse normal Cholesky (eva's oracle).
 void SolveWithCeres(const LowLevelTerms& terms, const LowLevelMpcOptions& options,
                     std::vector<Eigen::Vector3d>* positions, LowLevelMpcSummary* summary) {
   std::vector<Eigen::Vector3d>& p = *positions;
-  LowLevelMpcSummary& s = *summary;
   const int m = terms.stages();
   ceres::Problem problem;
   for (auto& pi : p) problem.AddParameterBlock(pi.data(), 3);
@@ -141,17 +157,8 @@ void SolveWithCeres(const LowLevelTerms& terms, const LowLevelMpcOptions& option
   solver.logging_type = ceres::SILENT;
   ceres::Solver::Summary result;
   ceres::Solve(solver, &problem, &result);
-  s.iterations = static_cast<int>(result.iterations.size()) - 1;
-  s.initial_cost = 2.0 * result.initial_cost;
-  s.final_cost = 2.0 * result.final_cost;
-  // The terms' shares by the same evaluation as eva's solver (one pass over
-  // the blocks; Ceres' own would take one per term).
-  const LowLevelCosts costs = EvaluateLowLevel(terms, p);
-  s.similarity_cost = costs.similarity;
-  s.collision_cost = costs.collision;
-  s.smoothness_cost = costs.smoothness;
-  s.converged = result.termination_type == ceres::CONVERGENCE;
-  s.termination = ceres::TerminationTypeToString(result.termination_type);
+  Summarize(terms, p, static_cast<int>(result.iterations.size()) - 1, result.initial_cost,
+            result.final_cost, ceres::TerminationTypeToString(result.termination_type), summary);
 }
 
 // The residual blocks as eva's Levenberg-Marquardt takes them, in the order
@@ -194,16 +201,8 @@ void SolveWithEva(const LowLevelTerms& terms, const LowLevelMpcOptions& options,
   lm.function_tolerance = options.function_tolerance;
   const internal::LmSummary result =
       internal::MinimizeLikeCeres(blocks, LowLevelResiduals(terms), constant, lm, positions);
-  LowLevelMpcSummary& s = *summary;
-  s.iterations = result.iterations;
-  s.initial_cost = 2.0 * result.initial_cost;
-  s.final_cost = 2.0 * result.final_cost;
-  const LowLevelCosts costs = EvaluateLowLevel(terms, *positions);
-  s.similarity_cost = costs.similarity;
-  s.collision_cost = costs.collision;
-  s.smoothness_cost = costs.smoothness;
-  s.converged = result.converged;
-  s.termination = result.termination;
+  Summarize(terms, *positions, result.iterations, result.initial_cost, result.final_cost,
+            result.termination, summary);
 }
 }  // namespace
 

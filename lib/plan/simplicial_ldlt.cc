@@ -81,11 +81,9 @@ bool SimplicialLdlt::Factorize(const Eigen::SparseMatrix<double>& a) {
       l_[updates_[u].slot] = l_ki;
     }
     diagonal_[k] = d;
-    if (d == 0.0) {
-      // Eigen stops here; clear what the rows after k would have cleared.
-      std::fill(y_.begin(), y_.end(), 0.0);
-      return false;
-    }
+    // Eigen stops here. y is all zero again: every entry row k touched is
+    // in its pattern, and was cleared.
+    if (d == 0.0) return false;
   }
   return true;
 }

@@ -47,7 +47,7 @@ class SimplicialLdlt {
   std::vector<Update> updates_;  // Per row k, its pattern in Eigen's order.
   std::vector<int> update_start_;
   std::vector<double> l_, diagonal_;
-  mutable std::vector<double> y_;  // Zero between factorizations.
+  std::vector<double> y_;  // Zero between factorizations.
 };
 
 }  // namespace eva::internal

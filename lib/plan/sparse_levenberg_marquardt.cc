@@ -129,7 +129,7 @@ class Minimizer {
             const std::vector<bool>& constant, const std::vector<Eigen::Vector3d>& x)
       : residuals_(residuals), user_x_(x) {
     Layout(blocks, constant);
-    Order(constant);
+    Order();
     PlaceJacobian();
     BuildNormalPattern();
   }
@@ -138,7 +138,7 @@ class Minimizer {
 
  private:
   void Layout(const std::vector<LmResidualBlock>& blocks, const std::vector<bool>& constant);
-  void Order(const std::vector<bool>& constant);
+  void Order();
   void PlaceJacobian();
   void BuildNormalPattern();
   // The cost 1/2 sum r^2 at `state` and, when `jacobian` is set, the
@@ -154,11 +154,12 @@ class Minimizer {
   const std::vector<Eigen::Vector3d>& user_x_;  // The constant blocks' values.
   std::vector<Block> blocks_;
   int num_residuals_ = 0;
-  std::vector<int> free_of_;    // Per parameter block: its free index, or -1.
-  std::vector<int> column_of_;  // Per free index: its column block (Ceres' order).
-  std::vector<int> free_at_;    // Per column block: its free index.
+  int num_free_ = 0;               // Parameter blocks not constant: the column blocks.
+  std::vector<int> free_of_;       // Per parameter block: its free index, or -1.
+  std::vector<int> column_of_;     // Per free index: its column block (Ceres' order).
+  std::vector<int> parameter_at_;  // Per column block: its parameter block.
   std::vector<double> jacobian_;
-  Eigen::VectorXd residual_, gradient_;
+  Eigen::VectorXd residual_, gradient_, rhs_;  // rhs_: J^T r for the step.
   // J^T J + D^2, lower block triangle by rows, read as the upper triangle of
   // a column-major matrix, as Ceres hands it to Eigen.
   Eigen::SparseMatrix<double> normal_;
@@ -175,9 +176,8 @@ void Minimizer::Layout(const std::vector<LmResidualBlock>& blocks,
   }
   if (blocks.empty()) throw Error("Levenberg-Marquardt: no residual blocks");
   free_of_.assign(user_x_.size(), -1);
-  int num_free = 0;
   for (size_t p = 0; p < user_x_.size(); ++p) {
-    if (!constant[p]) free_of_[p] = num_free++;
+    if (!constant[p]) free_of_[p] = num_free_++;
   }
   blocks_.reserve(blocks.size());
   for (const LmResidualBlock& in : blocks) {
@@ -210,8 +210,7 @@ void Minimizer::Layout(const std::vector<LmResidualBlock>& blocks,
 // Ceres' preprocessor (reorder_program.cc, for EIGEN_SPARSE): Eigen's AMD on
 // the block pattern of J^T J, the free blocks in the problem's order; new
 // position i holds the block perm.indices()[i].
-void Minimizer::Order(const std::vector<bool>& constant) {
-  const int num_free = static_cast<int>(std::count(constant.begin(), constant.end(), false));
+void Minimizer::Order() {
   std::vector<Eigen::Triplet<int>> triplets;
   for (size_t c = 0; c < blocks_.size(); ++c) {
     const Block& b = blocks_[c];
@@ -221,17 +220,17 @@ void Minimizer::Order(const std::vector<bool>& constant) {
       }
     }
   }
-  Eigen::SparseMatrix<int> block_jacobian(static_cast<int>(blocks_.size()), num_free);
+  Eigen::SparseMatrix<int> block_jacobian(static_cast<int>(blocks_.size()), num_free_);
   block_jacobian.setFromTriplets(triplets.begin(), triplets.end());
   const Eigen::SparseMatrix<int> block_hessian = block_jacobian.transpose() * block_jacobian;
   Eigen::AMDOrdering<int> amd;
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> permutation;
   amd(block_hessian, permutation);
-  free_at_.resize(num_free);
-  column_of_.resize(num_free);
-  for (int i = 0; i < num_free; ++i) {
-    free_at_[i] = permutation.indices()[i];
-    column_of_[free_at_[i]] = i;
+  column_of_.resize(num_free_);
+  for (int i = 0; i < num_free_; ++i) column_of_[permutation.indices()[i]] = i;
+  parameter_at_.resize(num_free_);
+  for (size_t p = 0; p < free_of_.size(); ++p) {
+    if (free_of_[p] >= 0) parameter_at_[column_of_[free_of_[p]]] = static_cast<int>(p);
   }
 }
 
@@ -251,14 +250,15 @@ void Minimizer::PlaceJacobian() {
   }
   jacobian_.assign(values, 0.0);
   residual_.setZero(num_residuals_);
-  gradient_.setZero(3 * static_cast<Eigen::Index>(free_at_.size()));
+  gradient_.setZero(3 * static_cast<Eigen::Index>(num_free_));
+  rhs_.setZero(gradient_.size());
 }
 
 // InnerProductComputer's lower-triangular product with the regularizer's
 // rows appended: per row block, its column blocks in ascending order, each
 // a dense 3 x 3 block.
 void Minimizer::BuildNormalPattern() {
-  const int columns = static_cast<int>(free_at_.size());
+  const int columns = num_free_;
   std::vector<std::vector<int>> pairs(columns);  // Per row block: its column blocks.
   for (const Block& b : blocks_) {
     for (int c1 = 0; c1 < b.num_cells; ++c1) {
@@ -379,7 +379,7 @@ void Minimizer::SquaredColumnNorms(Eigen::VectorXd* norms) const {
 }
 
 bool Minimizer::SolveNormal(const Eigen::VectorXd& d, Eigen::VectorXd* y) {
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(gradient_.size());
+  rhs_.setZero();
   double* values = normal_.valuePtr();
   std::fill(values, values + normal_.nonZeros(), 0.0);
   int cursor = 0;
@@ -388,7 +388,7 @@ bool Minimizer::SolveNormal(const Eigen::VectorXd& d, Eigen::VectorXd* y) {
       for (int s = 0; s < b.num_cells; ++s) {
         const int c = b.sorted[s];
         AddTransposeTimes<rows>(jacobian_.data() + b.cell_values[c], b.diagonal[c],
-                                residual_.data() + b.row, rhs.data() + 3 * b.cell_column[c]);
+                                residual_.data() + b.row, rhs_.data() + 3 * b.cell_column[c]);
       }
       for (int c1 = 0; c1 < b.num_cells; ++c1) {
         const int cell1 = b.sorted[c1];
@@ -411,20 +411,15 @@ bool Minimizer::SolveNormal(const Eigen::VectorXd& d, Eigen::VectorXd* y) {
     }
   }
   if (!ldlt_->Factorize(normal_)) return false;
-  ldlt_->Solve(rhs, y);
+  ldlt_->Solve(rhs_, y);
   return y->allFinite();
 }
 
 LmSummary Minimizer::Run(const LmOptions& options, std::vector<Eigen::Vector3d>* x_io) {
   const auto start = std::chrono::steady_clock::now();
   const Eigen::Index n = gradient_.size();
-  const int num_columns = static_cast<int>(free_at_.size());
-  std::vector<int> parameter_at(num_columns);  // Per column block: its parameter block.
-  for (size_t p = 0; p < free_of_.size(); ++p) {
-    if (free_of_[p] >= 0) parameter_at[column_of_[free_of_[p]]] = static_cast<int>(p);
-  }
   Eigen::VectorXd x(n);
-  for (int i = 0; i < num_columns; ++i) x.segment<3>(3 * i) = user_x_[parameter_at[i]];
+  for (int i = 0; i < num_free_; ++i) x.segment<3>(3 * i) = user_x_[parameter_at_[i]];
 
   // TrustRegionMinimizer::EvaluateGradientAndJacobian: the cost, residuals,
   // gradient and Jacobian at x, the Jacobian scaled by the first one's
@@ -467,7 +462,7 @@ LmSummary Minimizer::Run(const LmOptions& options, std::vector<Eigen::Vector3d>*
     s.termination = termination;
     s.converged = s.termination == "CONVERGENCE";
     if (s.termination != "FAILURE") {
-      for (int i = 0; i < num_columns; ++i) (*x_io)[parameter_at[i]] = best.segment<3>(3 * i);
+      for (int i = 0; i < num_free_; ++i) (*x_io)[parameter_at_[i]] = best.segment<3>(3 * i);
     }
     return s;
   };
