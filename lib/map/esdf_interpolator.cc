@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "eva/common/avx2_clone.h"
 #include "eva/common/enum_names.h"
@@ -29,15 +30,20 @@ AxisCell LocateAxis(double u, int n) {
 
 // Catmull-Rom weights for samples at offsets -1, 0, 1, 2 and, when asked
 // for (AddDerivatives), their first and second derivatives with respect to t.
-struct CubicWeights {
-  double t = 0.0;
-  double w[4], dw[4], ddw[4];
+// T is double, or a vector of doubles (GCC's vector extension) holding the
+// weights of several points side by side, each lane by the same operations.
+template <typename T>
+struct CubicWeightsOf {
+  T t{};
+  T w[4], dw[4], ddw[4];
 };
+using CubicWeights = CubicWeightsOf<double>;
 
-inline CubicWeights CatmullRom(double t) {
-  const double t2 = t * t;
-  const double t3 = t2 * t;
-  CubicWeights k;
+template <typename T>
+inline CubicWeightsOf<T> CatmullRom(T t) {
+  const T t2 = t * t;
+  const T t3 = t2 * t;
+  CubicWeightsOf<T> k;
   k.t = t;
   k.w[0] = 0.5 * (-t3 + 2.0 * t2 - t);
   k.w[1] = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0);
@@ -46,9 +52,10 @@ inline CubicWeights CatmullRom(double t) {
   return k;
 }
 
-inline void AddDerivatives(CubicWeights* k) {
-  const double t = k->t;
-  const double t2 = t * t;
+template <typename T>
+inline void AddDerivatives(CubicWeightsOf<T>* k) {
+  const T t = k->t;
+  const T t2 = t * t;
   k->dw[0] = 0.5 * (-3.0 * t2 + 4.0 * t - 1.0);
   k->dw[1] = 0.5 * (9.0 * t2 - 10.0 * t);
   k->dw[2] = 0.5 * (-9.0 * t2 + 8.0 * t + 1.0);
@@ -167,6 +174,104 @@ inline TricubicSums ContractLayers(const float* f, const TricubicStencil& k) {
   return Contract<2, kDerivatives>(f, k);
 }
 
+// kLanes points side by side, one lane each: their weights, and the offsets
+// of their samples as in TricubicStencil.
+template <int kLanes>
+struct PointLanes {
+  using Vector = typename LayerVector<kLanes>::type;
+  CubicWeightsOf<Vector> wx, wy, wz;
+  int64_t ox[kLanes][4], oy[kLanes][4], oz[kLanes][4];
+};
+
+// TricubicSums, one lane per point.
+template <int kLanes>
+struct SumLanes {
+  using Vector = typename LayerVector<kLanes>::type;
+  Vector v{}, gx{}, gy{}, gz{}, hxx{}, hyy{}, hzz{}, hxy{}, hxz{}, hyz{};
+  TricubicSums Lane(int l) const {
+    return {v[l], gx[l], gy[l], gz[l], hxx[l], hyy[l], hzz[l], hxy[l], hxz[l], hyz[l]};
+  }
+};
+
+// Contract's sums for kLanes points at once, each lane doing what Contract
+// does for its point, operation for operation (the x sums in the same
+// order, each y and z sum from zero and from the lowest row and layer up):
+// so every lane's sums are Contract's to the bit. Here the weights are
+// vectors too, and no sum is reduced across lanes. kInteriorX: every
+// point's four x samples are consecutive (none clamped at the border), so
+// they are read from the row without their offsets.
+template <int kLanes, bool kDerivatives, bool kInteriorX>
+[[gnu::always_inline]] inline SumLanes<kLanes> ContractPoints(const float* f,
+                                                              const PointLanes<kLanes>& k) {
+  using Vector = typename PointLanes<kLanes>::Vector;
+  const auto &wx = k.wx, &wy = k.wy, &wz = k.wz;
+  SumLanes<kLanes> sums;
+  for (int c = 0; c < 4; ++c) {
+    Vector b00{}, b01{}, b02{}, b10{}, b11{}, b20{};  // b[x order][y order]
+    for (int b = 0; b < 4; ++b) {
+      Vector s[4];  // s[a]: the samples at x offset a of row b of layer c, per point.
+      if constexpr (kInteriorX && kLanes == 4) {
+        // Each point's four samples in one load, transposed into the lanes.
+        using Floats = float __attribute__((vector_size(16)));
+        using Mask = int __attribute__((vector_size(16)));
+        Floats r[4];
+        for (int l = 0; l < 4; ++l) {
+          std::memcpy(&r[l], f + k.oz[l][c] + k.oy[l][b] + k.ox[l][0], sizeof(Floats));
+        }
+        const Floats t0 = __builtin_shuffle(r[0], r[1], Mask{0, 4, 1, 5});
+        const Floats t1 = __builtin_shuffle(r[0], r[1], Mask{2, 6, 3, 7});
+        const Floats t2 = __builtin_shuffle(r[2], r[3], Mask{0, 4, 1, 5});
+        const Floats t3 = __builtin_shuffle(r[2], r[3], Mask{2, 6, 3, 7});
+        s[0] = __builtin_convertvector(__builtin_shuffle(t0, t2, Mask{0, 1, 4, 5}), Vector);
+        s[1] = __builtin_convertvector(__builtin_shuffle(t0, t2, Mask{2, 3, 6, 7}), Vector);
+        s[2] = __builtin_convertvector(__builtin_shuffle(t1, t3, Mask{0, 1, 4, 5}), Vector);
+        s[3] = __builtin_convertvector(__builtin_shuffle(t1, t3, Mask{2, 3, 6, 7}), Vector);
+      } else {
+        for (int l = 0; l < kLanes; ++l) {
+          const float* row = f + k.oz[l][c] + k.oy[l][b];
+          if constexpr (kInteriorX) {
+            for (int a = 0; a < 4; ++a) s[a][l] = row[k.ox[l][0] + a];
+          } else {
+            for (int a = 0; a < 4; ++a) s[a][l] = row[k.ox[l][a]];
+          }
+        }
+      }
+      const Vector a0 = wx.w[0] * s[0] + wx.w[1] * s[1] + wx.w[2] * s[2] + wx.w[3] * s[3];
+      b00 += wy.w[b] * a0;
+      if constexpr (kDerivatives) {
+        const Vector a1 = wx.dw[0] * s[0] + wx.dw[1] * s[1] + wx.dw[2] * s[2] + wx.dw[3] * s[3];
+        const Vector a2 = wx.ddw[0] * s[0] + wx.ddw[1] * s[1] + wx.ddw[2] * s[2] + wx.ddw[3] * s[3];
+        b01 += wy.dw[b] * a0;
+        b02 += wy.ddw[b] * a0;
+        b10 += wy.w[b] * a1;
+        b11 += wy.dw[b] * a1;
+        b20 += wy.w[b] * a2;
+      }
+    }
+    sums.v += wz.w[c] * b00;
+    if constexpr (kDerivatives) {
+      sums.gx += wz.w[c] * b10;
+      sums.gy += wz.w[c] * b01;
+      sums.gz += wz.dw[c] * b00;
+      sums.hxx += wz.w[c] * b20;
+      sums.hyy += wz.w[c] * b02;
+      sums.hzz += wz.ddw[c] * b00;
+      sums.hxy += wz.w[c] * b11;
+      sums.hxz += wz.dw[c] * b10;
+      sums.hyz += wz.dw[c] * b01;
+    }
+  }
+  return sums;
+}
+
+template <int kLanes, bool kDerivatives>
+[[gnu::always_inline]] inline SumLanes<kLanes> ContractPoints(const float* f,
+                                                              const PointLanes<kLanes>& k,
+                                                              bool interior_x) {
+  return interior_x ? ContractPoints<kLanes, kDerivatives, true>(f, k)
+                    : ContractPoints<kLanes, kDerivatives, false>(f, k);
+}
+
 }  // namespace
 
 namespace {
@@ -207,6 +312,102 @@ template <bool kFlags>
   return u;
 }
 
+// The tricubic sample from the contraction's sums (voxel units): the value,
+// and the gradient and Hessian (in metres, `inverse_resolution` 1/m) only
+// where the value is below the limit.
+inline DistanceSample SampleOfSums(const TricubicSums& t, double derivatives_below_m,
+                                   double inverse_resolution) {
+  DistanceSample s;
+  s.distance_m = t.v;
+  if (!(t.v < derivatives_below_m)) return s;
+  const double inv2 = inverse_resolution * inverse_resolution;
+  s.gradient = Eigen::Vector3d(t.gx, t.gy, t.gz) * inverse_resolution;
+  s.hessian << t.hxx, t.hxy, t.hxz, t.hxy, t.hyy, t.hyz, t.hxz, t.hyz, t.hzz;
+  s.hessian *= inv2;
+  return s;
+}
+
+// Whether the derivatives may be wanted at a point, from the sample at the
+// first corner of its cell: a distance field changes by at most the
+// distance, and the corner is within a voxel's diagonal. A wrong guess costs
+// a pass, never the result (EvaluateTricubic).
+inline bool PredictedNear(double corner_m, double resolution_m, double derivatives_below_m) {
+  return corner_m - resolution_m < derivatives_below_m;
+}
+
+// The flags of OntoCentres into the sample: whether the point is in the
+// grid, and zero gradient and Hessian along the projected axes (the extended
+// field is constant along them).
+inline void ApplyProjection(const bool clamped[3], bool in_bounds, DistanceSample* s) {
+  s->in_bounds = in_bounds;
+  for (int a = 0; a < 3; ++a) {
+    if (!clamped[a]) continue;
+    s->gradient[a] = 0.0;
+    s->hessian.row(a).setZero();
+    s->hessian.col(a).setZero();
+  }
+}
+
+// EvaluateMany's tricubic queries, kLanes points at a time (ContractPoints):
+// the same samples as Evaluate's, to the bit. A group computes the
+// derivatives for all its points when one of them needs them; the others'
+// values are the same (both passes compute the value by the same sums) and
+// SampleOfSums drops their derivatives.
+template <int kLanes>
+[[gnu::always_inline]] inline void EvaluateTricubicGroups(const Esdf& esdf,
+                                                          const Eigen::Vector3d* points_m,
+                                                          int count, double derivatives_below_m,
+                                                          DistanceSample* samples) {
+  using Vector = typename PointLanes<kLanes>::Vector;
+  const GridSpec& spec = esdf.spec();
+  const float* f = esdf.values().data();
+  const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
+  const int64_t nxy = static_cast<int64_t>(nx) * ny;
+  const double inverse_resolution = 1.0 / spec.resolution_m;
+  for (int first = 0; first < count; first += kLanes) {
+    // A last, partial group repeats its last point in the lanes left over.
+    const int valid = std::min(kLanes, count - first);
+    PointLanes<kLanes> k;
+    Vector tx{}, ty{}, tz{};
+    bool clamped[kLanes][3], in_bounds[kLanes];
+    bool full = false, interior_x = true;
+    for (int l = 0; l < kLanes; ++l) {
+      const Eigen::Vector3d u = OntoCentres<true>(spec, points_m[first + std::min(l, valid - 1)],
+                                                  clamped[l], &in_bounds[l]);
+      const AxisCell cx = LocateAxis(u.x(), nx), cy = LocateAxis(u.y(), ny),
+                     cz = LocateAxis(u.z(), nz);
+      tx[l] = cx.t;
+      ty[l] = cy.t;
+      tz[l] = cz.t;
+      AxisOffsets(cx.index, nx, 1, k.ox[l]);
+      interior_x = interior_x && cx.index >= 1 && cx.index + 2 < nx;
+      AxisOffsets(cy.index, ny, nx, k.oy[l]);
+      AxisOffsets(cz.index, nz, nxy, k.oz[l]);
+      full = full || PredictedNear(f[k.oz[l][1] + k.oy[l][1] + k.ox[l][1]], spec.resolution_m,
+                                   derivatives_below_m);
+    }
+    k.wx = CatmullRom(tx);
+    k.wy = CatmullRom(ty);
+    k.wz = CatmullRom(tz);
+    SumLanes<kLanes> sums;
+    if (!full) {
+      sums = ContractPoints<kLanes, false>(f, k, interior_x);
+      for (int l = 0; l < valid; ++l) full = full || sums.v[l] < derivatives_below_m;
+    }
+    if (full) {
+      AddDerivatives(&k.wx);
+      AddDerivatives(&k.wy);
+      AddDerivatives(&k.wz);
+      sums = ContractPoints<kLanes, true>(f, k, interior_x);
+    }
+    for (int l = 0; l < valid; ++l) {
+      DistanceSample& s = samples[first + l];
+      s = SampleOfSums(sums.Lane(l), derivatives_below_m, inverse_resolution);
+      ApplyProjection(clamped[l], in_bounds[l], &s);
+    }
+  }
+}
+
 }  // namespace
 
 EVA_ALSO_FOR_AVX2 double EsdfInterpolator::Distance(const Eigen::Vector3d& p_m) const {
@@ -229,15 +430,23 @@ DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m,
   DistanceSample s = interpolation_ == Interpolation::kTricubic
                          ? EvaluateTricubic(u, derivatives_below_m)
                          : EvaluateTrilinear(u, derivatives_below_m);
-  s.in_bounds = in_bounds;
-  // Projected axes: the extended field is constant along them.
-  for (int a = 0; a < 3; ++a) {
-    if (!clamped[a]) continue;
-    s.gradient[a] = 0.0;
-    s.hessian.row(a).setZero();
-    s.hessian.col(a).setZero();
-  }
+  ApplyProjection(clamped, in_bounds, &s);
   return s;
+}
+
+// Also compiled for AVX2, where four points fill one register.
+EVA_ALSO_FOR_AVX2 void EsdfInterpolator::EvaluateMany(const Eigen::Vector3d* points_m, int count,
+                                                      double derivatives_below_m,
+                                                      DistanceSample* samples) const {
+  if (interpolation_ != Interpolation::kTricubic) {
+    for (int i = 0; i < count; ++i) samples[i] = Evaluate(points_m[i], derivatives_below_m);
+    return;
+  }
+  if (EVA_AVX2_CLONES_ON && __builtin_cpu_supports("avx2")) {
+    EvaluateTricubicGroups<4>(*esdf_, points_m, count, derivatives_below_m, samples);
+  } else {
+    EvaluateTricubicGroups<2>(*esdf_, points_m, count, derivatives_below_m, samples);
+  }
 }
 
 // This and Distance are also compiled for AVX2, where the four layers fill
@@ -247,36 +456,22 @@ EVA_ALSO_FOR_AVX2 DistanceSample
 EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u, double derivatives_below_m) const {
   const float* f = esdf_->values().data();
   TricubicStencil k = Stencil(esdf_->spec(), u);
-  CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
-  DistanceSample s;
-  s.gradient.setZero();
-  s.hessian.setZero();
   // Contract x, then y, then z. The derivatives are wanted only below the
-  // limit, which the value decides; the sample at the first corner of u's
-  // cell predicts it (a distance field changes by at most the distance, and
-  // the corner is within a voxel's diagonal): when it says "near", one pass
+  // limit, which the value decides; when PredictedNear says "near", one pass
   // computes everything, otherwise a pass computes the value alone and the
   // full pass follows only if the value turned out below the limit. A wrong
   // guess costs a pass, never the result: both passes compute the value by
   // the same sums.
   const double resolution_m = esdf_->spec().resolution_m;
-  const double nearest = f[k.oz[1] + k.oy[1] + k.ox[1]];
-  if (!(nearest - resolution_m < derivatives_below_m)) {
+  if (!PredictedNear(f[k.oz[1] + k.oy[1] + k.ox[1]], resolution_m, derivatives_below_m)) {
+    DistanceSample s;
     s.distance_m = ContractLayers<false>(f, k).v;
     if (!(s.distance_m < derivatives_below_m)) return s;
   }
-  AddDerivatives(&wx);
-  AddDerivatives(&wy);
-  AddDerivatives(&wz);
-  const TricubicSums t = ContractLayers<true>(f, k);
-  s.distance_m = t.v;
-  if (!(t.v < derivatives_below_m)) return s;
-  const double inv = 1.0 / resolution_m;
-  const double inv2 = inv * inv;
-  s.gradient = Eigen::Vector3d(t.gx, t.gy, t.gz) * inv;
-  s.hessian << t.hxx, t.hxy, t.hxz, t.hxy, t.hyy, t.hyz, t.hxz, t.hyz, t.hzz;
-  s.hessian *= inv2;
-  return s;
+  AddDerivatives(&k.wx);
+  AddDerivatives(&k.wy);
+  AddDerivatives(&k.wz);
+  return SampleOfSums(ContractLayers<true>(f, k), derivatives_below_m, 1.0 / resolution_m);
 }
 
 // The corners' values, the edges along x, the faces and the value come first;

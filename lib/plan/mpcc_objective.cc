@@ -22,7 +22,13 @@ const char* MpccTermName(MpccTerm term) {
 
 MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTrajectory* reference,
                              const HighLevelMpccOptions& o)
-    : weights_(o.dt_s), jerk_weights_(JerkWeights(o.dt_s)) {
+    : field_(field),
+      // The collision and EASA terms vanish, with their derivatives, beyond
+      // their distance thresholds.
+      derivatives_below_m_(o.use_easa ? std::max(o.collision_threshold_m, o.easa_distance_m)
+                                      : o.collision_threshold_m),
+      weights_(o.dt_s),
+      jerk_weights_(JerkWeights(o.dt_s)) {
   const double dt = o.dt_s;
   MpccLimits limits;
   limits.max_speed_mps = o.max_speed_mps;
@@ -37,13 +43,9 @@ MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTraje
     max_residuals_ = std::max(max_residuals_, cost->num_residuals());
     return cost;
   };
-  // The collision and EASA terms vanish, with their derivatives, beyond their
-  // distance thresholds.
-  const double derivatives_below_m =
-      o.use_easa ? std::max(o.collision_threshold_m, o.easa_distance_m) : o.collision_threshold_m;
   // Knot i (1..N) is control points c_{i-1}, c_i, c_{i+1}, stored from index i.
   for (int i = 1; i <= o.horizon; ++i) {
-    fields_.push_back(std::make_unique<MemoizedField>(field, derivatives_below_m));
+    fields_.push_back(std::make_unique<MemoizedField>(field, derivatives_below_m_));
     const MemoizedField* knot_field = fields_.back().get();
     KnotTerms k{};
     k.first_control_point = i;
@@ -118,10 +120,24 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
   jacobians_.resize(static_cast<size_t>(max_residuals_) * 12);  // One knot term's.
   double* r = residuals_.data();
   double* jac = jacobians_.data();
-  // Per knot: its state once, every term on it, the chain rule once.
-  for (const KnotTerms& k : knots_) {
+  // Every knot's state, and the field at every knot in one batch (the
+  // knots' MemoizedFields then hold what their terms ask for).
+  const int num_knots = static_cast<int>(knots_.size());
+  knot_states_.resize(num_knots);
+  positions_m_.resize(num_knots);
+  samples_.resize(num_knots);
+  for (int i = 0; i < num_knots; ++i) {
+    const int first = knots_[i].first_control_point;
+    knot_states_[i] = KnotAt(weights_, cp[first], cp[first + 1], cp[first + 2]);
+    positions_m_[i] = knot_states_[i].p.head<3>();
+  }
+  field_->EvaluateMany(positions_m_.data(), num_knots, derivatives_below_m_, samples_.data());
+  for (int i = 0; i < num_knots; ++i) fields_[i]->Remember(positions_m_[i], samples_[i]);
+  // Per knot: every term on it, the chain rule once.
+  for (int i = 0; i < num_knots; ++i) {
+    const KnotTerms& k = knots_[i];
     const int first = k.first_control_point;
-    const MpccKnot knot = KnotAt(weights_, cp[first], cp[first + 1], cp[first + 2]);
+    const MpccKnot& knot = knot_states_[i];
     Eigen::Matrix<double, 12, 1> d_state = Eigen::Matrix<double, 12, 1>::Zero();
     double* d = gradient != nullptr ? d_state.data() : nullptr;
     const bool ok =

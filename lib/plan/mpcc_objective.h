@@ -62,6 +62,8 @@ class MpccObjective {
     const MpccKnotLimitResidual* limits;
     const MpccProgressRangeResidual* range;  // Null without the theta range term.
   };
+  const EsdfInterpolator* field_;
+  double derivatives_below_m_;                                // MemoizedField's.
   std::vector<std::unique_ptr<MemoizedField>> fields_;        // One per knot.
   std::vector<std::unique_ptr<ceres::CostFunction>> blocks_;  // Owns every block.
   // Per knot (its state and the chain rule once for all its terms).
@@ -79,6 +81,9 @@ class MpccObjective {
   // Scratch of Evaluate, kept to avoid allocating in the line search's loop
   // (so, like MemoizedField, one objective serves one thread).
   mutable std::vector<double> residuals_, jacobians_;
+  mutable std::vector<MpccKnot> knot_states_;  // Per knot.
+  mutable std::vector<Eigen::Vector3d> positions_m_;
+  mutable std::vector<DistanceSample> samples_;
 };
 
 }  // namespace eva::internal

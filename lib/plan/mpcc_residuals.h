@@ -69,6 +69,12 @@ class MemoizedField {
     return sample_;
   }
   void Forget() { position_ = Eigen::Vector3d::Constant(std::nan("")); }
+  // Stores the sample at p, computed by the caller as At would compute it
+  // (for an evaluator that queries the field for every knot at once).
+  void Remember(const Eigen::Vector3d& p, const DistanceSample& sample) const {
+    position_ = p;
+    sample_ = sample;
+  }
 
  private:
   const EsdfInterpolator* field_;

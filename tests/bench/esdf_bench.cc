@@ -85,9 +85,10 @@ void BM_DynamicEdt3d(benchmark::State& state, const std::string& name) {
 // Queries at 4096 points, either scattered uniformly over the forest (each
 // query touches cold memory) or along a path with 5 cm steps, as the points of
 // a planning horizon are; with the gradient and Hessian, or the value alone
-// (EsdfInterpolator::Distance).
+// (EsdfInterpolator::Distance); or with both, 16 points at a time
+// (EsdfInterpolator::EvaluateMany; the time is per 16, items/s per point).
 void BM_Query(benchmark::State& state, eva::Interpolation interpolation, bool along_path,
-              bool value_only = false) {
+              bool value_only = false, int batch = 0) {
   const eva::OccupancyGrid& grid = Grid("forest");
   const eva::Esdf esdf = eva::Esdf::Compute(grid);
   const eva::EsdfInterpolator interp(esdf, interpolation);
@@ -100,6 +101,16 @@ void BM_Query(benchmark::State& state, eva::Interpolation interpolation, bool al
                            : Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
   }
   size_t i = 0;
+  if (batch > 0) {  // EvaluateMany, `batch` points at a time.
+    std::vector<eva::DistanceSample> samples(batch);
+    for (auto _ : state) {
+      interp.EvaluateMany(points.data() + (i & 4095), batch, HUGE_VAL, samples.data());
+      benchmark::DoNotOptimize(samples.data());
+      i += batch;
+    }
+    state.SetItemsProcessed(state.iterations() * batch);
+    return;
+  }
   if (value_only) {
     for (auto _ : state) benchmark::DoNotOptimize(interp.Distance(points[i++ & 4095]));
     return;
@@ -139,6 +150,10 @@ BENCHMARK_CAPTURE(BM_DynamicEdt3d, kr_forest_70, std::string("kr_forest_70"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Query, tricubic_with_hessian_along_path, eva::Interpolation::kTricubic, true);
 BENCHMARK_CAPTURE(BM_Query, tricubic_with_hessian_scattered, eva::Interpolation::kTricubic, false);
+BENCHMARK_CAPTURE(BM_Query, tricubic_with_hessian_16_along_path, eva::Interpolation::kTricubic,
+                  true, false, 16);
+BENCHMARK_CAPTURE(BM_Query, tricubic_with_hessian_16_scattered, eva::Interpolation::kTricubic,
+                  false, false, 16);
 BENCHMARK_CAPTURE(BM_Query, tricubic_value_along_path, eva::Interpolation::kTricubic, true, true);
 BENCHMARK_CAPTURE(BM_Query, tricubic_value_scattered, eva::Interpolation::kTricubic, false, true);
 BENCHMARK_CAPTURE(BM_Query, trilinear_along_path, eva::Interpolation::kTrilinear, true);

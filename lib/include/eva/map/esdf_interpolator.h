@@ -74,6 +74,12 @@ class EsdfInterpolator {
   DistanceSample Evaluate(const Eigen::Vector3d& p_m, double derivatives_below_m) const;
   // The value alone.
   double Distance(const Eigen::Vector3d& p_m) const;
+  // samples[i] = Evaluate(points_m[i], derivatives_below_m) for i < count,
+  // to the bit, for a batch of points (a planning horizon's): the tricubic
+  // queries run four at a time side by side in AVX2 registers, which is
+  // about twice as fast per point as one at a time.
+  void EvaluateMany(const Eigen::Vector3d* points_m, int count, double derivatives_below_m,
+                    DistanceSample* samples) const;
 
   Interpolation interpolation() const { return interpolation_; }
   const Esdf& esdf() const { return *esdf_; }
