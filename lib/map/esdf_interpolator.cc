@@ -320,10 +320,12 @@ inline DistanceSample SampleOfSums(const TricubicSums& t, double derivatives_bel
   DistanceSample s;
   s.distance_m = t.v;
   if (!(t.v < derivatives_below_m)) return s;
-  const double inv2 = inverse_resolution * inverse_resolution;
-  s.gradient = Eigen::Vector3d(t.gx, t.gy, t.gz) * inverse_resolution;
-  s.hessian << t.hxx, t.hxy, t.hxz, t.hxy, t.hyy, t.hyz, t.hxz, t.hyz, t.hzz;
-  s.hessian *= inv2;
+  // Each entry scaled as it is stored (scaling the stored matrix in place
+  // would read back, as vectors, what was just written as scalars).
+  const double inv = inverse_resolution, inv2 = inv * inv;
+  s.gradient << t.gx * inv, t.gy * inv, t.gz * inv;
+  const double hxy = t.hxy * inv2, hxz = t.hxz * inv2, hyz = t.hyz * inv2;
+  s.hessian << t.hxx * inv2, hxy, hxz, hxy, t.hyy * inv2, hyz, hxz, hyz, t.hzz * inv2;
   return s;
 }
 
