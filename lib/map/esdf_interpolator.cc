@@ -312,6 +312,49 @@ template <bool kFlags>
   return u;
 }
 
+// OntoCentres along axis a for a vector of points' coordinates x (metres in,
+// voxel-centre units out), lane by lane by OntoCentres' operations: sets
+// in `projected` the lanes that were projected, and clears in `inside` those
+// outside the grid.
+template <typename Vector, typename Mask>
+[[gnu::always_inline]] inline void OntoAxisCentres(const GridSpec& spec, int a, Vector* x,
+                                                   Mask* projected, Mask* inside) {
+  const Vector zero{};
+  const Vector hi = zero + (spec.dims[a] - 1.0);
+  Vector u = (*x - spec.origin_m[a]) / spec.resolution_m - 0.5;
+  u = u == u ? u : zero;  // NaN to the first centre.
+  *projected = ~((u >= 0.0) & (u <= hi));
+  *inside &= (u >= -0.5) & (u < hi + 0.5);
+  *x = u < zero ? zero : (hi < u ? hi : u);  // std::clamp's comparisons.
+}
+
+// LocateAxis for a vector of coordinates: the cells' indices, and the
+// fractions into *t.
+template <int kLanes>
+struct IndexVector;
+template <>
+struct IndexVector<2> {
+  using type = int __attribute__((vector_size(8)));
+};
+template <>
+struct IndexVector<4> {
+  using type = int __attribute__((vector_size(16)));
+};
+
+template <typename Vector>
+[[gnu::always_inline]] inline auto LocateAxis(const Vector& u, int n, Vector* t) {
+  using Ints = typename IndexVector<sizeof(Vector) / sizeof(double)>::type;
+  if (n <= 1) {
+    *t = Vector{};
+    return Ints{};
+  }
+  Ints index = __builtin_convertvector(u, Ints);  // u >= 0: truncation is the floor.
+  const Ints last = Ints{} + (n - 2);
+  index = last < index ? last : index;  // std::min's comparison.
+  *t = u - __builtin_convertvector(index, Vector);
+  return index;
+}
+
 // The tricubic sample from the contraction's sums (voxel units): the value,
 // and the gradient and Hessian (in metres, `inverse_resolution` 1/m) only
 // where the value is below the limit.
@@ -361,6 +404,7 @@ template <int kLanes>
                                                           int count, double derivatives_below_m,
                                                           DistanceSample* samples) {
   using Vector = typename PointLanes<kLanes>::Vector;
+  using Mask = decltype(Vector{} < Vector{});
   const GridSpec& spec = esdf.spec();
   const float* f = esdf.values().data();
   const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
@@ -370,24 +414,30 @@ template <int kLanes>
     // A last, partial group repeats its last point in the lanes left over.
     const int valid = std::min(kLanes, count - first);
     PointLanes<kLanes> k;
-    Vector tx{}, ty{}, tz{};
+    Vector t[3];  // Per axis, the points' fractions in their cells.
+    int cell[3][kLanes];
     bool clamped[kLanes][3], in_bounds[kLanes];
+    Mask inside = ~Mask{};
+    for (int a = 0; a < 3; ++a) {
+      Vector x;
+      for (int l = 0; l < kLanes; ++l) x[l] = points_m[first + std::min(l, valid - 1)][a];
+      Mask projected;
+      OntoAxisCentres(spec, a, &x, &projected, &inside);
+      for (int l = 0; l < kLanes; ++l) clamped[l][a] = projected[l] != 0;
+      const auto index = LocateAxis(x, spec.dims[a], &t[a]);
+      for (int l = 0; l < kLanes; ++l) cell[a][l] = index[l];
+    }
     bool full = false, interior_x = true;
     for (int l = 0; l < kLanes; ++l) {
-      const Eigen::Vector3d u = OntoCentres<true>(spec, points_m[first + std::min(l, valid - 1)],
-                                                  clamped[l], &in_bounds[l]);
-      const AxisCell cx = LocateAxis(u.x(), nx), cy = LocateAxis(u.y(), ny),
-                     cz = LocateAxis(u.z(), nz);
-      tx[l] = cx.t;
-      ty[l] = cy.t;
-      tz[l] = cz.t;
-      AxisOffsets(cx.index, nx, 1, k.ox[l]);
-      interior_x = interior_x && cx.index >= 1 && cx.index + 2 < nx;
-      AxisOffsets(cy.index, ny, nx, k.oy[l]);
-      AxisOffsets(cz.index, nz, nxy, k.oz[l]);
+      in_bounds[l] = inside[l] != 0;
+      AxisOffsets(cell[0][l], nx, 1, k.ox[l]);
+      interior_x = interior_x && cell[0][l] >= 1 && cell[0][l] + 2 < nx;
+      AxisOffsets(cell[1][l], ny, nx, k.oy[l]);
+      AxisOffsets(cell[2][l], nz, nxy, k.oz[l]);
       full = full || PredictedNear(f[k.oz[l][1] + k.oy[l][1] + k.ox[l][1]], spec.resolution_m,
                                    derivatives_below_m);
     }
+    const Vector &tx = t[0], &ty = t[1], &tz = t[2];
     k.wx = CatmullRom(tx);
     k.wy = CatmullRom(ty);
     k.wz = CatmullRom(tz);
