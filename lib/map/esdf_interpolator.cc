@@ -99,10 +99,58 @@ inline void AxisOffsets(int cell, int n, int64_t stride, int64_t offsets[4]) {
   return k;
 }
 
-// The contraction's ten sums (value, gradient and Hessian, in voxel units).
-struct TricubicSums {
-  double v = 0, gx = 0, gy = 0, gz = 0, hxx = 0, hyy = 0, hzz = 0, hxy = 0, hxz = 0, hyz = 0;
+// The contraction's ten sums (value, gradient and Hessian, in voxel units);
+// T as in CubicWeightsOf (one point per lane).
+template <typename T>
+struct TricubicSumsOf {
+  T v{}, gx{}, gy{}, gz{}, hxx{}, hyy{}, hzz{}, hxy{}, hxz{}, hyz{};
 };
+using TricubicSums = TricubicSumsOf<double>;
+
+// The sums over x and y of one layer, b[x order][y order]; V is a vector of
+// doubles, one lane per layer (Contract) or per point (ContractPoints).
+template <typename V>
+struct LayerSums {
+  V b00{}, b01{}, b02{}, b10{}, b11{}, b20{};
+  LayerSums<double> Lane(int l) const { return {b00[l], b01[l], b02[l], b10[l], b11[l], b20[l]}; }
+};
+
+// Adds row b of a layer, its samples s[a] at x offsets a, to the layer's
+// sums: the x sums from the lowest offset, then each y sum. W is double
+// (every lane's weights the same) or V.
+template <bool kDerivatives, typename W, typename V>
+[[gnu::always_inline]] inline void AddRow(const CubicWeightsOf<W>& wx, const CubicWeightsOf<W>& wy,
+                                          int b, const V s[4], LayerSums<V>* y) {
+  const V a0 = wx.w[0] * s[0] + wx.w[1] * s[1] + wx.w[2] * s[2] + wx.w[3] * s[3];
+  y->b00 += wy.w[b] * a0;
+  if constexpr (kDerivatives) {
+    const V a1 = wx.dw[0] * s[0] + wx.dw[1] * s[1] + wx.dw[2] * s[2] + wx.dw[3] * s[3];
+    const V a2 = wx.ddw[0] * s[0] + wx.ddw[1] * s[1] + wx.ddw[2] * s[2] + wx.ddw[3] * s[3];
+    y->b01 += wy.dw[b] * a0;
+    y->b02 += wy.ddw[b] * a0;
+    y->b10 += wy.w[b] * a1;
+    y->b11 += wy.dw[b] * a1;
+    y->b20 += wy.w[b] * a2;
+  }
+}
+
+// Adds layer c's sums to the ten sums (T double, or one lane per point).
+template <bool kDerivatives, typename T>
+[[gnu::always_inline]] inline void AddLayer(const CubicWeightsOf<T>& wz, int c,
+                                            const LayerSums<T>& y, TricubicSumsOf<T>* sums) {
+  sums->v += wz.w[c] * y.b00;
+  if constexpr (kDerivatives) {
+    sums->gx += wz.w[c] * y.b10;
+    sums->gy += wz.w[c] * y.b01;
+    sums->gz += wz.dw[c] * y.b00;
+    sums->hxx += wz.w[c] * y.b20;
+    sums->hyy += wz.w[c] * y.b02;
+    sums->hzz += wz.ddw[c] * y.b00;
+    sums->hxy += wz.w[c] * y.b11;
+    sums->hxz += wz.dw[c] * y.b10;
+    sums->hyz += wz.dw[c] * y.b01;
+  }
+}
 
 // A vector of kLanes doubles (GCC's vector extension).
 template <int kLanes>
@@ -128,39 +176,15 @@ inline TricubicSums Contract(const float* f, const TricubicStencil& k) {
   const CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
   TricubicSums sums;
   for (int first = 0; first < 4; first += kLanes) {
-    Layers b00{}, b01{}, b02{}, b10{}, b11{}, b20{};  // b[x order][y order]
+    LayerSums<Layers> y;
     for (int b = 0; b < 4; ++b) {
       Layers s[4];  // s[a]: the samples at x offset a of row b, per layer.
       for (int a = 0; a < 4; ++a) {
         for (int l = 0; l < kLanes; ++l) s[a][l] = f[k.oz[first + l] + k.oy[b] + k.ox[a]];
       }
-      const Layers a0 = wx.w[0] * s[0] + wx.w[1] * s[1] + wx.w[2] * s[2] + wx.w[3] * s[3];
-      b00 += wy.w[b] * a0;
-      if constexpr (kDerivatives) {
-        const Layers a1 = wx.dw[0] * s[0] + wx.dw[1] * s[1] + wx.dw[2] * s[2] + wx.dw[3] * s[3];
-        const Layers a2 = wx.ddw[0] * s[0] + wx.ddw[1] * s[1] + wx.ddw[2] * s[2] + wx.ddw[3] * s[3];
-        b01 += wy.dw[b] * a0;
-        b02 += wy.ddw[b] * a0;
-        b10 += wy.w[b] * a1;
-        b11 += wy.dw[b] * a1;
-        b20 += wy.w[b] * a2;
-      }
+      AddRow<kDerivatives>(wx, wy, b, s, &y);
     }
-    for (int l = 0; l < kLanes; ++l) {
-      const int c = first + l;
-      sums.v += wz.w[c] * b00[l];
-      if constexpr (kDerivatives) {
-        sums.gx += wz.w[c] * b10[l];
-        sums.gy += wz.w[c] * b01[l];
-        sums.gz += wz.dw[c] * b00[l];
-        sums.hxx += wz.w[c] * b20[l];
-        sums.hyy += wz.w[c] * b02[l];
-        sums.hzz += wz.ddw[c] * b00[l];
-        sums.hxy += wz.w[c] * b11[l];
-        sums.hxz += wz.dw[c] * b10[l];
-        sums.hyz += wz.dw[c] * b01[l];
-      }
-    }
+    for (int l = 0; l < kLanes; ++l) AddLayer<kDerivatives>(wz, first + l, y.Lane(l), &sums);
   }
   return sums;
 }
@@ -185,13 +209,14 @@ struct PointLanes {
 
 // TricubicSums, one lane per point.
 template <int kLanes>
-struct SumLanes {
-  using Vector = typename LayerVector<kLanes>::type;
-  Vector v{}, gx{}, gy{}, gz{}, hxx{}, hyy{}, hzz{}, hxy{}, hxz{}, hyz{};
-  TricubicSums Lane(int l) const {
-    return {v[l], gx[l], gy[l], gz[l], hxx[l], hyy[l], hzz[l], hxy[l], hxz[l], hyz[l]};
-  }
-};
+using SumLanes = TricubicSumsOf<typename LayerVector<kLanes>::type>;
+
+// Lane l of the sums.
+template <typename V>
+TricubicSums LaneOf(const TricubicSumsOf<V>& t, int l) {
+  return {t.v[l],   t.gx[l],  t.gy[l],  t.gz[l],  t.hxx[l],
+          t.hyy[l], t.hzz[l], t.hxy[l], t.hxz[l], t.hyz[l]};
+}
 
 // Contract's sums for kLanes points at once, each lane doing what Contract
 // does for its point, operation for operation (the x sums in the same
@@ -207,7 +232,7 @@ template <int kLanes, bool kDerivatives, bool kInteriorX>
   const auto &wx = k.wx, &wy = k.wy, &wz = k.wz;
   SumLanes<kLanes> sums;
   for (int c = 0; c < 4; ++c) {
-    Vector b00{}, b01{}, b02{}, b10{}, b11{}, b20{};  // b[x order][y order]
+    LayerSums<Vector> y;
     for (int b = 0; b < 4; ++b) {
       Vector s[4];  // s[a]: the samples at x offset a of row b of layer c, per point.
       if constexpr (kInteriorX && kLanes == 4) {
@@ -236,30 +261,9 @@ template <int kLanes, bool kDerivatives, bool kInteriorX>
           }
         }
       }
-      const Vector a0 = wx.w[0] * s[0] + wx.w[1] * s[1] + wx.w[2] * s[2] + wx.w[3] * s[3];
-      b00 += wy.w[b] * a0;
-      if constexpr (kDerivatives) {
-        const Vector a1 = wx.dw[0] * s[0] + wx.dw[1] * s[1] + wx.dw[2] * s[2] + wx.dw[3] * s[3];
-        const Vector a2 = wx.ddw[0] * s[0] + wx.ddw[1] * s[1] + wx.ddw[2] * s[2] + wx.ddw[3] * s[3];
-        b01 += wy.dw[b] * a0;
-        b02 += wy.ddw[b] * a0;
-        b10 += wy.w[b] * a1;
-        b11 += wy.dw[b] * a1;
-        b20 += wy.w[b] * a2;
-      }
+      AddRow<kDerivatives>(wx, wy, b, s, &y);
     }
-    sums.v += wz.w[c] * b00;
-    if constexpr (kDerivatives) {
-      sums.gx += wz.w[c] * b10;
-      sums.gy += wz.w[c] * b01;
-      sums.gz += wz.dw[c] * b00;
-      sums.hxx += wz.w[c] * b20;
-      sums.hyy += wz.w[c] * b02;
-      sums.hzz += wz.ddw[c] * b00;
-      sums.hxy += wz.w[c] * b11;
-      sums.hxz += wz.dw[c] * b10;
-      sums.hyz += wz.dw[c] * b01;
-    }
+    AddLayer<kDerivatives>(wz, c, y, &sums);
   }
   return sums;
 }
@@ -328,8 +332,7 @@ template <typename Vector, typename Mask>
   *x = u < zero ? zero : (hi < u ? hi : u);  // std::clamp's comparisons.
 }
 
-// LocateAxis for a vector of coordinates: the cells' indices, and the
-// fractions into *t.
+// A vector of kLanes ints: cell indices, one per point.
 template <int kLanes>
 struct IndexVector;
 template <>
@@ -341,6 +344,8 @@ struct IndexVector<4> {
   using type = int __attribute__((vector_size(16)));
 };
 
+// LocateAxis for a vector of coordinates: the cells' indices, and the
+// fractions into *t.
 template <typename Vector>
 [[gnu::always_inline]] inline auto LocateAxis(const Vector& u, int n, Vector* t) {
   using Ints = typename IndexVector<sizeof(Vector) / sizeof(double)>::type;
@@ -437,10 +442,9 @@ template <int kLanes>
       full = full || PredictedNear(f[k.oz[l][1] + k.oy[l][1] + k.ox[l][1]], spec.resolution_m,
                                    derivatives_below_m);
     }
-    const Vector &tx = t[0], &ty = t[1], &tz = t[2];
-    k.wx = CatmullRom(tx);
-    k.wy = CatmullRom(ty);
-    k.wz = CatmullRom(tz);
+    k.wx = CatmullRom(t[0]);
+    k.wy = CatmullRom(t[1]);
+    k.wz = CatmullRom(t[2]);
     SumLanes<kLanes> sums;
     if (!full) {
       sums = ContractPoints<kLanes, false>(f, k, interior_x);
@@ -454,7 +458,7 @@ template <int kLanes>
     }
     for (int l = 0; l < valid; ++l) {
       DistanceSample& s = samples[first + l];
-      s = SampleOfSums(sums.Lane(l), derivatives_below_m, inverse_resolution);
+      s = SampleOfSums(LaneOf(sums, l), derivatives_below_m, inverse_resolution);
       ApplyProjection(clamped[l], in_bounds[l], &s);
     }
   }

@@ -76,8 +76,8 @@ class EsdfInterpolator {
   double Distance(const Eigen::Vector3d& p_m) const;
   // samples[i] = Evaluate(points_m[i], derivatives_below_m) for i < count,
   // to the bit, for a batch of points (a planning horizon's): the tricubic
-  // queries run four at a time side by side in AVX2 registers, which is
-  // about twice as fast per point as one at a time.
+  // queries run four at a time side by side in AVX2 registers (1.4-1.7x
+  // the speed per point of one at a time in esdf_bench).
   void EvaluateMany(const Eigen::Vector3d* points_m, int count, double derivatives_below_m,
                     DistanceSample* samples) const;
 
