@@ -202,38 +202,47 @@ TEST(EsdfInterpolatorTest, DerivativesOnlyBelowALimitKeepTheValueExactly) {
 // EvaluateMany against Evaluate, to the bit: points inside, on the border
 // and outside the grid (and NaN), in batches of every size around the group
 // of four, at limits that take the value-only pass, the full pass, or both
-// within one group.
+// within one group. On a distance field the first corner's sample nearly
+// always predicts which pass a point needs; on a field of random values
+// (which is no distance field) it often does not, which exercises the value
+// pass followed by the full pass for some points of a group and not others.
 TEST(EsdfInterpolatorTest, ManyPointsAtOnceAreEvaluatesToTheBit) {
   const OccupancyGrid grid = test::RandomGrid({24, 18, 12}, 0.1, 0.01, 5);
-  const Esdf esdf = Esdf::Compute(grid);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> value(0.0, 1.0);
+  const Esdf fields[] = {
+      Esdf::Compute(grid),
+      SampledField(grid.spec(), [&](const Eigen::Vector3d&) { return value(rng); })};
   std::vector<Eigen::Vector3d> points = RandomPoints(grid.spec(), -0.3, 3000, 9);
   points[7] = Eigen::Vector3d(std::nan(""), 1.0, 0.5);
   points[100] = grid.spec().origin_m;
   points[101] = grid.spec().MaxCorner();
-  for (Interpolation kind : {Interpolation::kTricubic, Interpolation::kTrilinear,
-                             Interpolation::kTrilinearDiagonalHessian}) {
-    SCOPED_TRACE(InterpolationName(kind));
-    const EsdfInterpolator field(esdf, kind);
-    for (double limit : {HUGE_VAL, 0.25, -HUGE_VAL}) {
-      SCOPED_TRACE(limit);
-      int with_derivatives = 0, without = 0;
-      size_t first = 0;
-      for (int count = 0; first + count <= points.size();
-           first += count, count = (count + 1) % 10) {
-        std::vector<DistanceSample> many(count);
-        field.EvaluateMany(points.data() + first, count, limit, many.data());
-        for (int i = 0; i < count; ++i) {
-          const DistanceSample one = field.Evaluate(points[first + i], limit);
-          ASSERT_EQ(many[i].distance_m, one.distance_m);
-          ASSERT_EQ(many[i].gradient, one.gradient);
-          ASSERT_EQ(many[i].hessian, one.hessian);
-          ASSERT_EQ(many[i].in_bounds, one.in_bounds);
-          (one.gradient.isZero() ? without : with_derivatives) += 1;
+  for (const Esdf& esdf : fields) {
+    for (Interpolation kind : {Interpolation::kTricubic, Interpolation::kTrilinear,
+                               Interpolation::kTrilinearDiagonalHessian}) {
+      SCOPED_TRACE(InterpolationName(kind));
+      const EsdfInterpolator field(esdf, kind);
+      for (double limit : {HUGE_VAL, 0.25, 0.5, -HUGE_VAL}) {
+        SCOPED_TRACE(limit);
+        int with_derivatives = 0, without = 0;
+        size_t first = 0;
+        for (int count = 0; first + count <= points.size();
+             first += count, count = (count + 1) % 10) {
+          std::vector<DistanceSample> many(count);
+          field.EvaluateMany(points.data() + first, count, limit, many.data());
+          for (int i = 0; i < count; ++i) {
+            const DistanceSample one = field.Evaluate(points[first + i], limit);
+            ASSERT_EQ(many[i].distance_m, one.distance_m);
+            ASSERT_EQ(many[i].gradient, one.gradient);
+            ASSERT_EQ(many[i].hessian, one.hessian);
+            ASSERT_EQ(many[i].in_bounds, one.in_bounds);
+            (one.gradient.isZero() ? without : with_derivatives) += 1;
+          }
         }
-      }
-      if (limit == 0.25) {
-        EXPECT_GT(with_derivatives, 200);
-        EXPECT_GT(without, 200);
+        if (limit == 0.25) {
+          EXPECT_GT(with_derivatives, 200);
+          EXPECT_GT(without, 200);
+        }
       }
     }
   }
