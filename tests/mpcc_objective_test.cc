@@ -84,10 +84,10 @@ TEST_F(MpccObjectiveTest, GradientMatchesCentralDifferences) {
   }
 }
 
-// Sensing updates the map in place between solves; the knots remember the
-// field at their last positions, so the objective must forget it before a
-// solve (HighLevelMpcc does) or a knot that has not moved sees the old map.
-TEST_F(MpccObjectiveTest, ForgettingTheFieldSeesAMapUpdatedInPlace) {
+// Sensing updates the map in place between solves; the objective queries
+// the field afresh for every knot at every evaluation, so even knots that
+// have not moved see the new map.
+TEST_F(MpccObjectiveTest, EvaluationSeesAMapUpdatedInPlace) {
   MpccObjective objective(&field_, &reference_, options_);
   double before[kNumTerms], after[kNumTerms], fresh[kNumTerms];
   ASSERT_TRUE(objective.Evaluate(points_, nullptr, before));
@@ -99,7 +99,6 @@ TEST_F(MpccObjectiveTest, ForgettingTheFieldSeesAMapUpdatedInPlace) {
       if ((c - reference_.knots()[k]).norm() < 0.3) grid.SetOccupied(i);
   }
   esdf_ = Esdf::Compute(grid);  // field_ interpolates the new values.
-  objective.ForgetField();
   ASSERT_TRUE(objective.Evaluate(points_, nullptr, after));
   ASSERT_TRUE(MpccObjective(&field_, &reference_, options_).Evaluate(points_, nullptr, fresh));
   for (int t = 0; t < kNumTerms; ++t) EXPECT_EQ(after[t], fresh[t]) << "term " << t;

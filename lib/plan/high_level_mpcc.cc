@@ -269,7 +269,6 @@ LocalPlanSummary HighLevelMpcc::Minimize(const MpccState& initial) {
     for (int k = 0; k < 3; ++k) control_points_[k][c] = init[k];
   }
   const std::vector<Eigen::Vector4d> start_guess = control_points_;
-  objective_->ForgetField();  // The field may have been updated since the last solve.
 
   // Limited-memory BFGS on z = L^T x, x the free control points c_2 ..
   // c_{N+1} and L L^T a fixed approximation of the Hessian

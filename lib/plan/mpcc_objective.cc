@@ -67,10 +67,6 @@ MpccObjective::MpccObjective(const EsdfInterpolator* field, const ReferenceTraje
   }
 }
 
-void MpccObjective::ForgetField() {
-  for (const auto& field : fields_) field->Forget();
-}
-
 namespace {
 
 // Adds one knot term at `knot` to the objective: its share to terms[kind]

@@ -41,10 +41,6 @@ class MpccObjective {
   bool Evaluate(const std::vector<Eigen::Vector4d>& control_points,
                 std::vector<Eigen::Vector4d>* gradient, double terms[kNumTerms]) const;
 
-  // Drops what the knots remember of the field (MemoizedField::Forget): to
-  // be called before a solve, since the field may have changed in place
-  // (sensing updates it between solves).
-  void ForgetField();
   // The interval of the theta range term (options.theta_range_weight), for
   // the next solves.
   void SetProgressRange(double lo, double hi) { range_ = {lo, hi}; }

@@ -51,9 +51,10 @@ namespace eva::internal {
 // blocks of one knot query the same point one after the other, so each knot
 // owns one of these and the field is interpolated once per knot and
 // evaluation. Not thread-safe (the MPCC evaluates its blocks in one thread).
-// Forget() must be called when the field may have changed in place: a knot
-// at exactly the position it had before (a vehicle holding still) would
-// otherwise see the old field.
+// MpccObjective stores every knot's sample before each evaluation
+// (Remember), so the field may change in place between evaluations (sensing
+// updates it between solves). At alone would keep the old sample for a knot
+// at exactly the position it had before the field changed.
 class MemoizedField {
  public:
   // `derivatives_below_m`: the farthest distance at which a term using the
@@ -68,7 +69,6 @@ class MemoizedField {
     }
     return sample_;
   }
-  void Forget() { position_ = Eigen::Vector3d::Constant(std::nan("")); }
   // Stores the sample at p, computed by the caller as At would compute it
   // (for an evaluator that queries the field for every knot at once).
   void Remember(const Eigen::Vector3d& p, const DistanceSample& sample) const {
