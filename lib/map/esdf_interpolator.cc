@@ -99,13 +99,14 @@ inline void AxisOffsets(int cell, int n, int64_t stride, int64_t offsets[4]) {
   return k;
 }
 
-// The contraction's ten sums (value, gradient and Hessian, in voxel units);
-// T as in CubicWeightsOf (one point per lane).
+// A sample's ten sums (value, gradient and Hessian, in voxel units: the
+// tricubic contraction's, or the trilinear interpolant's); T as in
+// CubicWeightsOf (one point per lane).
 template <typename T>
-struct TricubicSumsOf {
+struct FieldSumsOf {
   T v{}, gx{}, gy{}, gz{}, hxx{}, hyy{}, hzz{}, hxy{}, hxz{}, hyz{};
 };
-using TricubicSums = TricubicSumsOf<double>;
+using FieldSums = FieldSumsOf<double>;
 
 // The sums over x and y of one layer, b[x order][y order]; V is a vector of
 // doubles, one lane per layer (Contract) or per point (ContractPoints).
@@ -137,7 +138,7 @@ template <bool kDerivatives, typename W, typename V>
 // Adds layer c's sums to the ten sums (T double, or one lane per point).
 template <bool kDerivatives, typename T>
 [[gnu::always_inline]] inline void AddLayer(const CubicWeightsOf<T>& wz, int c,
-                                            const LayerSums<T>& y, TricubicSumsOf<T>* sums) {
+                                            const LayerSums<T>& y, FieldSumsOf<T>* sums) {
   sums->v += wz.w[c] * y.b00;
   if constexpr (kDerivatives) {
     sums->gx += wz.w[c] * y.b10;
@@ -152,17 +153,14 @@ template <bool kDerivatives, typename T>
   }
 }
 
-// A vector of kLanes doubles (GCC's vector extension).
+// A vector of kLanes Scalars (GCC's vector extension): doubles for the
+// layers or points side by side, ints for the points' cells.
+template <typename Scalar, int kLanes>
+struct VectorOf {
+  typedef Scalar type __attribute__((vector_size(sizeof(Scalar) * kLanes)));
+};
 template <int kLanes>
-struct LayerVector;
-template <>
-struct LayerVector<2> {
-  using type = double __attribute__((vector_size(16)));
-};
-template <>
-struct LayerVector<4> {
-  using type = double __attribute__((vector_size(32)));
-};
+using Doubles = typename VectorOf<double, kLanes>::type;
 
 // The contraction over x, then y, then z, with the stencil's four z layers
 // kLanes at a time side by side, one lane each (GCC's vector extension).
@@ -171,10 +169,10 @@ struct LayerVector<4> {
 // the scalar loops' to the bit at any kLanes. Only the value without
 // kDerivatives (the derivative weights are then not read).
 template <int kLanes, bool kDerivatives>
-inline TricubicSums Contract(const float* f, const TricubicStencil& k) {
-  using Layers = typename LayerVector<kLanes>::type;
+inline FieldSums Contract(const float* f, const TricubicStencil& k) {
+  using Layers = Doubles<kLanes>;
   const CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
-  TricubicSums sums;
+  FieldSums sums;
   for (int first = 0; first < 4; first += kLanes) {
     LayerSums<Layers> y;
     for (int b = 0; b < 4; ++b) {
@@ -193,7 +191,7 @@ inline TricubicSums Contract(const float* f, const TricubicStencil& k) {
 // time in SSE registers otherwise (four lanes there would spill registers:
 // 1.75x slower than the scalar loops with the Hessian).
 template <bool kDerivatives>
-inline TricubicSums ContractLayers(const float* f, const TricubicStencil& k) {
+inline FieldSums ContractLayers(const float* f, const TricubicStencil& k) {
   if (EVA_AVX2_CLONES_ON && __builtin_cpu_supports("avx2")) return Contract<4, kDerivatives>(f, k);
   return Contract<2, kDerivatives>(f, k);
 }
@@ -202,18 +200,18 @@ inline TricubicSums ContractLayers(const float* f, const TricubicStencil& k) {
 // of their samples as in TricubicStencil.
 template <int kLanes>
 struct PointLanes {
-  using Vector = typename LayerVector<kLanes>::type;
+  using Vector = Doubles<kLanes>;
   CubicWeightsOf<Vector> wx, wy, wz;
   int64_t ox[kLanes][4], oy[kLanes][4], oz[kLanes][4];
 };
 
-// TricubicSums, one lane per point.
+// FieldSums, one lane per point.
 template <int kLanes>
-using SumLanes = TricubicSumsOf<typename LayerVector<kLanes>::type>;
+using SumLanes = FieldSumsOf<Doubles<kLanes>>;
 
 // Lane l of the sums.
 template <typename V>
-TricubicSums LaneOf(const TricubicSumsOf<V>& t, int l) {
+FieldSums LaneOf(const FieldSumsOf<V>& t, int l) {
   return {t.v[l],   t.gx[l],  t.gy[l],  t.gz[l],  t.hxx[l],
           t.hyy[l], t.hzz[l], t.hxy[l], t.hxz[l], t.hyz[l]};
 }
@@ -332,23 +330,11 @@ template <typename Vector, typename Mask>
   *x = u < zero ? zero : (hi < u ? hi : u);  // std::clamp's comparisons.
 }
 
-// A vector of kLanes ints: cell indices, one per point.
-template <int kLanes>
-struct IndexVector;
-template <>
-struct IndexVector<2> {
-  using type = int __attribute__((vector_size(8)));
-};
-template <>
-struct IndexVector<4> {
-  using type = int __attribute__((vector_size(16)));
-};
-
 // LocateAxis for a vector of coordinates: the cells' indices, and the
 // fractions into *t.
 template <typename Vector>
 [[gnu::always_inline]] inline auto LocateAxis(const Vector& u, int n, Vector* t) {
-  using Ints = typename IndexVector<sizeof(Vector) / sizeof(double)>::type;
+  using Ints = typename VectorOf<int, sizeof(Vector) / sizeof(double)>::type;
   if (n <= 1) {
     *t = Vector{};
     return Ints{};
@@ -360,10 +346,10 @@ template <typename Vector>
   return index;
 }
 
-// The tricubic sample from the contraction's sums (voxel units): the value,
+// The sample from its sums (voxel units): the value,
 // and the gradient and Hessian (in metres, `inverse_resolution` 1/m) only
 // where the value is below the limit.
-inline DistanceSample SampleOfSums(const TricubicSums& t, double derivatives_below_m,
+inline DistanceSample SampleOfSums(const FieldSums& t, double derivatives_below_m,
                                    double inverse_resolution) {
   DistanceSample s;
   s.distance_m = t.v;
@@ -398,6 +384,57 @@ inline void ApplyProjection(const bool clamped[3], bool in_bounds, DistanceSampl
   }
 }
 
+// Whether a value is below the limit: v's, or one of the first `valid`
+// lanes'.
+inline bool AnyBelow(double v, int, double limit) { return v < limit; }
+template <typename V>
+inline bool AnyBelow(const V& v, int valid, double limit) {
+  for (int l = 0; l < valid; ++l) {
+    if (v[l] < limit) return true;
+  }
+  return false;
+}
+
+// Up to kLanes points of a batch, projected onto the grid's centres and
+// located in their cells, one lane each (OntoCentres' and LocateAxis'
+// operations, lane by lane). A partial group (valid < kLanes) repeats its
+// last point in the lanes left over.
+template <int kLanes>
+struct PointGroup {
+  using Vector = Doubles<kLanes>;
+  using Mask = decltype(Vector{} < Vector{});
+
+  [[gnu::always_inline]] PointGroup(const GridSpec& spec, const Eigen::Vector3d* points_m,
+                                    int valid_points)
+      : valid(valid_points) {
+    Mask inside = ~Mask{};
+    for (int a = 0; a < 3; ++a) {
+      Vector x;
+      for (int l = 0; l < kLanes; ++l) x[l] = points_m[std::min(l, valid - 1)][a];
+      Mask projected;
+      OntoAxisCentres(spec, a, &x, &projected, &inside);
+      for (int l = 0; l < kLanes; ++l) clamped[l][a] = projected[l] != 0;
+      const auto index = LocateAxis(x, spec.dims[a], &t[a]);
+      for (int l = 0; l < kLanes; ++l) cell[a][l] = index[l];
+    }
+    for (int l = 0; l < kLanes; ++l) in_bounds[l] = inside[l] != 0;
+  }
+
+  // The valid points' samples from their sums, as Evaluate makes them.
+  [[gnu::always_inline]] void Store(const FieldSumsOf<Vector>& sums, double derivatives_below_m,
+                                    double inverse_resolution, DistanceSample* samples) const {
+    for (int l = 0; l < valid; ++l) {
+      samples[l] = SampleOfSums(LaneOf(sums, l), derivatives_below_m, inverse_resolution);
+      ApplyProjection(clamped[l], in_bounds[l], &samples[l]);
+    }
+  }
+
+  int valid;
+  Vector t[3];          // Per axis, the points' fractions in their cells.
+  int cell[3][kLanes];  // Per axis, the points' cell indices.
+  bool clamped[kLanes][3], in_bounds[kLanes];
+};
+
 // EvaluateMany's tricubic queries, kLanes points at a time (ContractPoints):
 // the same samples as Evaluate's, to the bit. A group computes the
 // derivatives for all its points when one of them needs them; the others'
@@ -408,47 +445,30 @@ template <int kLanes>
                                                           const Eigen::Vector3d* points_m,
                                                           int count, double derivatives_below_m,
                                                           DistanceSample* samples) {
-  using Vector = typename PointLanes<kLanes>::Vector;
-  using Mask = decltype(Vector{} < Vector{});
   const GridSpec& spec = esdf.spec();
   const float* f = esdf.values().data();
   const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
   const int64_t nxy = static_cast<int64_t>(nx) * ny;
   const double inverse_resolution = 1.0 / spec.resolution_m;
   for (int first = 0; first < count; first += kLanes) {
-    // A last, partial group repeats its last point in the lanes left over.
-    const int valid = std::min(kLanes, count - first);
+    const PointGroup<kLanes> g(spec, points_m + first, std::min(kLanes, count - first));
     PointLanes<kLanes> k;
-    Vector t[3];  // Per axis, the points' fractions in their cells.
-    int cell[3][kLanes];
-    bool clamped[kLanes][3], in_bounds[kLanes];
-    Mask inside = ~Mask{};
-    for (int a = 0; a < 3; ++a) {
-      Vector x;
-      for (int l = 0; l < kLanes; ++l) x[l] = points_m[first + std::min(l, valid - 1)][a];
-      Mask projected;
-      OntoAxisCentres(spec, a, &x, &projected, &inside);
-      for (int l = 0; l < kLanes; ++l) clamped[l][a] = projected[l] != 0;
-      const auto index = LocateAxis(x, spec.dims[a], &t[a]);
-      for (int l = 0; l < kLanes; ++l) cell[a][l] = index[l];
-    }
     bool full = false, interior_x = true;
     for (int l = 0; l < kLanes; ++l) {
-      in_bounds[l] = inside[l] != 0;
-      AxisOffsets(cell[0][l], nx, 1, k.ox[l]);
-      interior_x = interior_x && cell[0][l] >= 1 && cell[0][l] + 2 < nx;
-      AxisOffsets(cell[1][l], ny, nx, k.oy[l]);
-      AxisOffsets(cell[2][l], nz, nxy, k.oz[l]);
+      AxisOffsets(g.cell[0][l], nx, 1, k.ox[l]);
+      interior_x = interior_x && g.cell[0][l] >= 1 && g.cell[0][l] + 2 < nx;
+      AxisOffsets(g.cell[1][l], ny, nx, k.oy[l]);
+      AxisOffsets(g.cell[2][l], nz, nxy, k.oz[l]);
       full = full || PredictedNear(f[k.oz[l][1] + k.oy[l][1] + k.ox[l][1]], spec.resolution_m,
                                    derivatives_below_m);
     }
-    k.wx = CatmullRom(t[0]);
-    k.wy = CatmullRom(t[1]);
-    k.wz = CatmullRom(t[2]);
+    k.wx = CatmullRom(g.t[0]);
+    k.wy = CatmullRom(g.t[1]);
+    k.wz = CatmullRom(g.t[2]);
     SumLanes<kLanes> sums;
     if (!full) {
       sums = ContractPoints<kLanes, false>(f, k, interior_x);
-      for (int l = 0; l < valid; ++l) full = full || sums.v[l] < derivatives_below_m;
+      full = AnyBelow(sums.v, g.valid, derivatives_below_m);
     }
     if (full) {
       AddDerivatives(&k.wx);
@@ -456,11 +476,163 @@ template <int kLanes>
       AddDerivatives(&k.wz);
       sums = ContractPoints<kLanes, true>(f, k, interior_x);
     }
-    for (int l = 0; l < valid; ++l) {
-      DistanceSample& s = samples[first + l];
-      s = SampleOfSums(LaneOf(sums, l), derivatives_below_m, inverse_resolution);
-      ApplyProjection(clamped[l], in_bounds[l], &s);
+    g.Store(sums, derivatives_below_m, inverse_resolution, samples + first);
+  }
+}
+
+// (The four-lane code is also compiled into the baseline x86-64 clone of
+// EvaluateMany, unused there, and GCC notes that AVX vectors passed by
+// value change the ABI: these helpers are always inlined, no ABI is
+// concerned. GCC places the note at the end of the file.)
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+// The trilinear interpolants (kTrilinear, kTrilinearDiagonalHessian) of
+// one point (T double) or of a vector of points, one per lane: the cell's
+// corners c[i][j][k] at corner (i, j, k), and for the diagonal Hessian the
+// samples beyond its + corners, far[axis][a][b] at index + 2 along `axis`
+// and corner (a, b) of the other two axes (in x, y, z order).
+template <typename T>
+struct TrilinearCell {
+  T c[2][2][2];
+  T far[3][2][2];
+};
+
+template <typename T>
+constexpr int kLanesOf = sizeof(T) / sizeof(double);
+
+inline void SetLane(double* v, int, double x) { *v = x; }
+template <typename V>
+inline void SetLane(V* v, int l, double x) {
+  (*v)[l] = x;
+}
+
+// o[axis][i]: the offset into the values of the sample at index[axis] + i
+// along the axis, clamped to the grid (the index itself is on it), for i <
+// kSamples: 2 for the cell's corners, 3 with the samples beyond its +
+// corners.
+template <int kSamples>
+[[gnu::always_inline]] inline void CellOffsets(const GridSpec& spec, const int index[3],
+                                               int64_t o[3][3]) {
+  const int64_t stride[3] = {1, spec.dims.x(), static_cast<int64_t>(spec.dims.x()) * spec.dims.y()};
+  for (int a = 0; a < 3; ++a) {
+    o[a][0] = index[a] * stride[a];
+    for (int i = 1; i < kSamples; ++i)
+      o[a][i] = std::min(index[a] + i, spec.dims[a] - 1) * stride[a];
+  }
+}
+
+template <typename T>
+[[gnu::always_inline]] inline T Lerp(T a, T b, T t) {
+  return a + (b - a) * t;
+}
+
+// The trilinear sums at fractions t of the lanes' cells (sample offsets
+// o[lane], CellOffsets'). The corners' values, the edges along x, the faces
+// and the value come first; the derivatives, by the product rule, only
+// where a value (of the first `valid` lanes) is below the limit. In the
+// diagonal-Hessian form the off-diagonal terms are zero, and the second
+// differences reuse the corners already read: each axis adds the four
+// samples at index + 2.
+template <bool kDiagonalHessian, typename T>
+[[gnu::always_inline]] inline FieldSumsOf<T> TrilinearSums(const float* f, const int64_t o[][3][3],
+                                                           const T t[3], int valid,
+                                                           double derivatives_below_m) {
+  TrilinearCell<T> k;
+  for (int l = 0; l < kLanesOf<T>; ++l) {  // Lane by lane: its offsets once.
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int m = 0; m < 2; ++m)
+          SetLane(&k.c[i][j][m], l, f[o[l][2][m] + o[l][1][j] + o[l][0][i]]);
+  }
+  const T tx = t[0], ty = t[1], tz = t[2];
+  T ex[2][2];
+  for (int j = 0; j < 2; ++j)
+    for (int m = 0; m < 2; ++m) ex[j][m] = Lerp(k.c[0][j][m], k.c[1][j][m], tx);
+  const T fz0 = Lerp(ex[0][0], ex[1][0], ty), fz1 = Lerp(ex[0][1], ex[1][1], ty);
+  FieldSumsOf<T> s;
+  s.v = Lerp(fz0, fz1, tz);
+  if (!AnyBelow(s.v, valid, derivatives_below_m)) return s;
+  T dex[2][2];
+  for (int j = 0; j < 2; ++j)
+    for (int m = 0; m < 2; ++m) dex[j][m] = k.c[1][j][m] - k.c[0][j][m];
+  const T dx_z0 = Lerp(dex[0][0], dex[1][0], ty), dx_z1 = Lerp(dex[0][1], dex[1][1], ty);
+  const T dy_z0 = ex[1][0] - ex[0][0], dy_z1 = ex[1][1] - ex[0][1];
+  s.gx = Lerp(dx_z0, dx_z1, tz);
+  s.gy = Lerp(dy_z0, dy_z1, tz);
+  s.gz = fz1 - fz0;
+  if constexpr (kDiagonalHessian) {
+    // Second differences at the cell's + corners along each axis (indices
+    // i, i + 1, i + 2), bilinear across the other two.
+    for (int l = 0; l < kLanesOf<T>; ++l) {
+      for (int a = 0; a < 2; ++a) {
+        for (int b = 0; b < 2; ++b) {
+          SetLane(&k.far[0][a][b], l, f[o[l][2][b] + o[l][1][a] + o[l][0][2]]);
+          SetLane(&k.far[1][a][b], l, f[o[l][2][b] + o[l][1][2] + o[l][0][a]]);
+          SetLane(&k.far[2][a][b], l, f[o[l][2][2] + o[l][1][b] + o[l][0][a]]);
+        }
+      }
     }
+    T dd[3][2][2];  // As far, the second differences f(i + 2) - 2 f(i + 1) + f(i).
+    for (int a = 0; a < 2; ++a) {
+      for (int b = 0; b < 2; ++b) {
+        dd[0][a][b] = k.far[0][a][b] - 2.0 * k.c[1][a][b] + k.c[0][a][b];
+        dd[1][a][b] = k.far[1][a][b] - 2.0 * k.c[a][1][b] + k.c[a][0][b];
+        dd[2][a][b] = k.far[2][a][b] - 2.0 * k.c[a][b][1] + k.c[a][b][0];
+      }
+    }
+    T h[3];  // Axis a's, bilinear in the other two axes' fractions.
+    for (int a = 0; a < 3; ++a) {
+      const T t0 = a == 0 ? ty : tx, t1 = a == 2 ? ty : tz;
+      h[a] = Lerp(Lerp(dd[a][0][0], dd[a][1][0], t0), Lerp(dd[a][0][1], dd[a][1][1], t0), t1);
+    }
+    s.hxx = h[0];
+    s.hyy = h[1];
+    s.hzz = h[2];
+  } else {
+    s.hxy = Lerp(dex[1][0] - dex[0][0], dex[1][1] - dex[0][1], tz);
+    s.hxz = dx_z1 - dx_z0;
+    s.hyz = dy_z1 - dy_z0;
+  }
+  return s;
+}
+
+// EvaluateMany's trilinear queries, kLanes points at a time: TrilinearSums'
+// operations lane by lane, so the same samples as Evaluate's, to the bit.
+template <int kLanes, bool kDiagonalHessian>
+[[gnu::always_inline]] inline void EvaluateTrilinearGroups(const Esdf& esdf,
+                                                           const Eigen::Vector3d* points_m,
+                                                           int count, double derivatives_below_m,
+                                                           DistanceSample* samples) {
+  const GridSpec& spec = esdf.spec();
+  const double inverse_resolution = 1.0 / spec.resolution_m;
+  for (int first = 0; first < count; first += kLanes) {
+    const PointGroup<kLanes> g(spec, points_m + first, std::min(kLanes, count - first));
+    int64_t o[kLanes][3][3];
+    for (int l = 0; l < kLanes; ++l) {
+      const int index[3] = {g.cell[0][l], g.cell[1][l], g.cell[2][l]};
+      CellOffsets<kDiagonalHessian ? 3 : 2>(spec, index, o[l]);
+    }
+    const auto sums =
+        TrilinearSums<kDiagonalHessian>(esdf.values().data(), o, g.t, g.valid, derivatives_below_m);
+    g.Store(sums, derivatives_below_m, inverse_resolution, samples + first);
+  }
+}
+
+// EvaluateMany's queries, kLanes points at a time.
+template <int kLanes>
+[[gnu::always_inline]] inline void EvaluateGroups(const Esdf& esdf, Interpolation interpolation,
+                                                  const Eigen::Vector3d* points_m, int count,
+                                                  double derivatives_below_m,
+                                                  DistanceSample* samples) {
+  switch (interpolation) {
+    case Interpolation::kTricubic:
+      return EvaluateTricubicGroups<kLanes>(esdf, points_m, count, derivatives_below_m, samples);
+    case Interpolation::kTrilinear:
+      return EvaluateTrilinearGroups<kLanes, false>(esdf, points_m, count, derivatives_below_m,
+                                                    samples);
+    case Interpolation::kTrilinearDiagonalHessian:
+      return EvaluateTrilinearGroups<kLanes, true>(esdf, points_m, count, derivatives_below_m,
+                                                   samples);
   }
 }
 
@@ -494,14 +666,10 @@ DistanceSample EsdfInterpolator::Evaluate(const Eigen::Vector3d& p_m,
 EVA_ALSO_FOR_AVX2 void EsdfInterpolator::EvaluateMany(const Eigen::Vector3d* points_m, int count,
                                                       double derivatives_below_m,
                                                       DistanceSample* samples) const {
-  if (interpolation_ != Interpolation::kTricubic) {
-    for (int i = 0; i < count; ++i) samples[i] = Evaluate(points_m[i], derivatives_below_m);
-    return;
-  }
   if (EVA_AVX2_CLONES_ON && __builtin_cpu_supports("avx2")) {
-    EvaluateTricubicGroups<4>(*esdf_, points_m, count, derivatives_below_m, samples);
+    EvaluateGroups<4>(*esdf_, interpolation_, points_m, count, derivatives_below_m, samples);
   } else {
-    EvaluateTricubicGroups<2>(*esdf_, points_m, count, derivatives_below_m, samples);
+    EvaluateGroups<2>(*esdf_, interpolation_, points_m, count, derivatives_below_m, samples);
   }
 }
 
@@ -530,74 +698,27 @@ EsdfInterpolator::EvaluateTricubic(const Eigen::Vector3d& u, double derivatives_
   return SampleOfSums(ContractLayers<true>(f, k), derivatives_below_m, 1.0 / resolution_m);
 }
 
-// The corners' values, the edges along x, the faces and the value come first;
-// the derivatives, by the product rule, only where the value is below the
-// limit. In the diagonal-Hessian form the off-diagonal terms are not
-// computed, and the second differences reuse the corners already read: each
-// axis adds the four samples at index + 2.
 DistanceSample EsdfInterpolator::EvaluateTrilinear(const Eigen::Vector3d& u,
                                                    double derivatives_below_m) const {
   const GridSpec& spec = esdf_->spec();
-  const float* f = esdf_->values().data();
-  const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
-  const AxisCell cx = LocateAxis(u.x(), nx), cy = LocateAxis(u.y(), ny), cz = LocateAxis(u.z(), nz);
-  const int64_t x0 = cx.index, x1 = std::min(cx.index + 1, nx - 1);
-  const int64_t y0 = static_cast<int64_t>(cy.index) * nx,
-                y1 = static_cast<int64_t>(std::min(cy.index + 1, ny - 1)) * nx;
-  const int64_t z0 = static_cast<int64_t>(cz.index) * nx * ny,
-                z1 = static_cast<int64_t>(std::min(cz.index + 1, nz - 1)) * nx * ny;
-  // c[i][j][k]: the value at corner (i, j, k) of the cell.
-  double c[2][2][2];
-  const int64_t xs[2] = {x0, x1}, ys[2] = {y0, y1}, zs[2] = {z0, z1};
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j)
-      for (int k = 0; k < 2; ++k) c[i][j][k] = f[zs[k] + ys[j] + xs[i]];
-  const double tx = cx.t, ty = cy.t, tz = cz.t;
-  auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
-  double ex[2][2];
-  for (int j = 0; j < 2; ++j)
-    for (int k = 0; k < 2; ++k) ex[j][k] = lerp(c[0][j][k], c[1][j][k], tx);
-  const double fz0 = lerp(ex[0][0], ex[1][0], ty), fz1 = lerp(ex[0][1], ex[1][1], ty);
-  DistanceSample s;
-  s.distance_m = lerp(fz0, fz1, tz);
-  if (!(s.distance_m < derivatives_below_m)) return s;
-  double dex[2][2];
-  for (int j = 0; j < 2; ++j)
-    for (int k = 0; k < 2; ++k) dex[j][k] = c[1][j][k] - c[0][j][k];
-  const double dx_z0 = lerp(dex[0][0], dex[1][0], ty), dx_z1 = lerp(dex[0][1], dex[1][1], ty);
-  const double dy_z0 = ex[1][0] - ex[0][0], dy_z1 = ex[1][1] - ex[0][1];
-  const double inv = 1.0 / spec.resolution_m;
-  s.gradient = Eigen::Vector3d(lerp(dx_z0, dx_z1, tz), lerp(dy_z0, dy_z1, tz), fz1 - fz0) * inv;
-  if (interpolation_ == Interpolation::kTrilinearDiagonalHessian) {
-    // Second differences at the cell's + corners along each axis (indices
-    // i, i + 1, i + 2, clamped to the grid), bilinear across the other two.
-    const int64_t x2 = std::min(cx.index + 2, nx - 1);
-    const int64_t y2 = static_cast<int64_t>(std::min(cy.index + 2, ny - 1)) * nx;
-    const int64_t z2 = static_cast<int64_t>(std::min(cz.index + 2, nz - 1)) * nx * ny;
-    const auto second = [](double d0, double d1, double d2) { return d2 - 2.0 * d1 + d0; };
-    // dd[axis][a][b]: along `axis` at corner (a, b) of the other two axes, in
-    // x, y, z order.
-    double dd[3][2][2];
-    for (int a = 0; a < 2; ++a) {
-      for (int b = 0; b < 2; ++b) {
-        dd[0][a][b] = second(c[0][a][b], c[1][a][b], f[zs[b] + ys[a] + x2]);
-        dd[1][a][b] = second(c[a][0][b], c[a][1][b], f[zs[b] + y2 + xs[a]]);
-        dd[2][a][b] = second(c[a][b][0], c[a][b][1], f[z2 + ys[b] + xs[a]]);
-      }
-    }
-    const auto bilinear = [&](int axis, double t0, double t1) {
-      return lerp(lerp(dd[axis][0][0], dd[axis][1][0], t0),
-                  lerp(dd[axis][0][1], dd[axis][1][1], t0), t1);
-    };
-    s.hessian.diagonal() << bilinear(0, ty, tz), bilinear(1, tx, tz), bilinear(2, tx, ty);
-  } else {
-    const double hxy = lerp(dex[1][0] - dex[0][0], dex[1][1] - dex[0][1], tz);
-    const double hxz = dx_z1 - dx_z0;
-    const double hyz = dy_z1 - dy_z0;
-    s.hessian << 0.0, hxy, hxz, hxy, 0.0, hyz, hxz, hyz, 0.0;
+  int index[3];
+  double t[3];
+  for (int a = 0; a < 3; ++a) {
+    const AxisCell cell = LocateAxis(u[a], spec.dims[a]);
+    index[a] = cell.index;
+    t[a] = cell.t;
   }
-  s.hessian *= inv * inv;
-  return s;
+  const float* f = esdf_->values().data();
+  int64_t o[1][3][3];
+  FieldSums sums;
+  if (interpolation_ == Interpolation::kTrilinearDiagonalHessian) {
+    CellOffsets<3>(spec, index, o[0]);
+    sums = TrilinearSums<true>(f, o, t, 1, derivatives_below_m);
+  } else {
+    CellOffsets<2>(spec, index, o[0]);
+    sums = TrilinearSums<false>(f, o, t, 1, derivatives_below_m);
+  }
+  return SampleOfSums(sums, derivatives_below_m, 1.0 / spec.resolution_m);
 }
 
 }  // namespace eva

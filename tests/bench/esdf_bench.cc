@@ -158,6 +158,15 @@ BENCHMARK_CAPTURE(BM_Query, tricubic_value_along_path, eva::Interpolation::kTric
 BENCHMARK_CAPTURE(BM_Query, tricubic_value_scattered, eva::Interpolation::kTricubic, false, true);
 BENCHMARK_CAPTURE(BM_Query, trilinear_along_path, eva::Interpolation::kTrilinear, true);
 BENCHMARK_CAPTURE(BM_Query, trilinear_scattered, eva::Interpolation::kTrilinear, false);
+// The `original` profile's field (the released code's diagonal Hessian).
+BENCHMARK_CAPTURE(BM_Query, trilinear_fd_along_path, eva::Interpolation::kTrilinearDiagonalHessian,
+                  true);
+BENCHMARK_CAPTURE(BM_Query, trilinear_fd_scattered, eva::Interpolation::kTrilinearDiagonalHessian,
+                  false);
+BENCHMARK_CAPTURE(BM_Query, trilinear_fd_16_along_path,
+                  eva::Interpolation::kTrilinearDiagonalHessian, true, false, 16);
+BENCHMARK_CAPTURE(BM_Query, trilinear_fd_16_scattered,
+                  eva::Interpolation::kTrilinearDiagonalHessian, false, false, 16);
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);

@@ -75,9 +75,10 @@ class EsdfInterpolator {
   // The value alone.
   double Distance(const Eigen::Vector3d& p_m) const;
   // samples[i] = Evaluate(points_m[i], derivatives_below_m) for i < count,
-  // to the bit, for a batch of points (a planning horizon's): the tricubic
-  // queries run four at a time side by side in AVX2 registers (1.4-1.7x
-  // the speed per point of one at a time in esdf_bench).
+  // to the bit, for a batch of points (a planning horizon's): the queries
+  // run four at a time side by side in AVX2 registers, two in SSE ones
+  // (esdf_bench, per point: tricubic 1.4-1.7x, trilinear with the diagonal
+  // Hessian about 1.5x the speed of one at a time).
   void EvaluateMany(const Eigen::Vector3d* points_m, int count, double derivatives_below_m,
                     DistanceSample* samples) const;
 
