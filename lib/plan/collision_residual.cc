@@ -16,10 +16,14 @@ bool CollisionResidual::Evaluate(double const* const* parameters, double* residu
   // The gradient only where it is asked for and the hinge is active (zero
   // elsewhere, as its derivative is); the value is the same either way.
   const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
-  const DistanceSample s = esdf_->Evaluate(p, want_jacobian ? threshold_m_ : -HUGE_VAL);
+  return EvaluateSample(esdf_->Evaluate(p, QueryLimitM(want_jacobian)), residuals, jacobians);
+}
+
+bool CollisionResidual::EvaluateSample(const DistanceSample& s, double* residuals,
+                                       double** jacobians) const {
   const HingeValue h = CollisionHinge(s.distance_m, threshold_m_);
   residuals[0] = sqrt_weight_ * h.residual;
-  if (want_jacobian) {
+  if (jacobians != nullptr && jacobians[0] != nullptr) {
     Eigen::Map<Eigen::RowVector3d> j(jacobians[0]);
     j = sqrt_weight_ * h.derivative * s.gradient.transpose();
   }

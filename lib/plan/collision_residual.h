@@ -8,6 +8,8 @@
 
 #include <ceres/sized_cost_function.h>
 
+#include <cmath>
+
 #include "eva/map/esdf_interpolator.h"
 
 namespace eva::internal {
@@ -17,6 +19,13 @@ class CollisionResidual {
   using Sizes = ceres::SizedCostFunction<1, 3>;  // As a Ceres cost: CeresCost<CollisionResidual>.
   CollisionResidual(const EsdfInterpolator* esdf, double threshold_m, double weight);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const;
+
+  // Evaluate's result from the field's sample at p_i, queried with
+  // derivatives below QueryLimitM(Jacobian wanted): for an evaluator that
+  // queries the field at every stage at once.
+  double QueryLimitM(bool jacobian) const { return jacobian ? threshold_m_ : -HUGE_VAL; }
+  bool EvaluateSample(const DistanceSample& sample, double* residuals, double** jacobians) const;
+  const EsdfInterpolator& field() const { return *esdf_; }
 
  private:
   const EsdfInterpolator* esdf_;

@@ -163,21 +163,44 @@ void SolveWithCeres(const LowLevelTerms& terms, const LowLevelMpcOptions& option
 
 // The residual blocks as eva's Levenberg-Marquardt takes them, in the order
 // SolveWithCeres adds them: stage i's similarity and collision blocks, then
-// the smoothness blocks.
+// the smoothness blocks. The collision blocks of a pass read the field at
+// every stage, queried in one batch before the pass (EvaluateMany, the same
+// samples to the bit); a block at another point or limit than its batched
+// sample's queries the field itself.
 class LowLevelResiduals final : public internal::LmResiduals {
  public:
-  explicit LowLevelResiduals(const LowLevelTerms& terms) : terms_(terms) {}
+  explicit LowLevelResiduals(const LowLevelTerms& terms)
+      : terms_(terms), positions_m_(terms.stages()), samples_(terms.stages()) {}
+
+  void BeginPass(double const* const* parameters, bool jacobians) const override {
+    const int m = terms_.stages();
+    for (int i = 1; i <= m; ++i)
+      positions_m_[i - 1] = Eigen::Map<const Eigen::Vector3d>(parameters[i]);
+    limit_m_ = terms_.collision.QueryLimitM(jacobians);
+    terms_.collision.field().EvaluateMany(positions_m_.data(), m, limit_m_, samples_.data());
+  }
+
   bool Evaluate(int block, double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     if (block >= 2 * terms_.stages()) {
       return terms_.smoothness.Evaluate(parameters, residuals, jacobians);
     }
-    return block % 2 == 0 ? terms_.similarity[block / 2].Evaluate(parameters, residuals, jacobians)
-                          : terms_.collision.Evaluate(parameters, residuals, jacobians);
+    if (block % 2 == 0)
+      return terms_.similarity[block / 2].Evaluate(parameters, residuals, jacobians);
+    const int stage = block / 2;  // Stage i = stage + 1.
+    const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+    if (terms_.collision.QueryLimitM(want_jacobian) == limit_m_ &&
+        Eigen::Map<const Eigen::Vector3d>(parameters[0]) == positions_m_[stage]) {
+      return terms_.collision.EvaluateSample(samples_[stage], residuals, jacobians);
+    }
+    return terms_.collision.Evaluate(parameters, residuals, jacobians);
   }
 
  private:
   const LowLevelTerms& terms_;
+  mutable std::vector<Eigen::Vector3d> positions_m_;  // Stage i's at i - 1, in the pass.
+  mutable std::vector<DistanceSample> samples_;       // The field there.
+  mutable double limit_m_ = std::nan("");             // Their derivatives' limit.
 };
 
 // eva's Levenberg-Marquardt: Ceres' arithmetic, without Ceres' problem and

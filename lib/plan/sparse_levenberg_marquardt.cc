@@ -154,10 +154,11 @@ class Minimizer {
   const std::vector<Eigen::Vector3d>& user_x_;  // The constant blocks' values.
   std::vector<Block> blocks_;
   int num_residuals_ = 0;
-  int num_free_ = 0;               // Parameter blocks not constant: the column blocks.
-  std::vector<int> free_of_;       // Per parameter block: its free index, or -1.
-  std::vector<int> column_of_;     // Per free index: its column block (Ceres' order).
-  std::vector<int> parameter_at_;  // Per column block: its parameter block.
+  int num_free_ = 0;                            // Parameter blocks not constant: the column blocks.
+  std::vector<int> free_of_;                    // Per parameter block: its free index, or -1.
+  std::vector<int> column_of_;                  // Per free index: its column block (Ceres' order).
+  std::vector<int> parameter_at_;               // Per column block: its parameter block.
+  std::vector<const double*> pass_parameters_;  // Per parameter block: its value in a pass.
   std::vector<double> jacobian_;
   Eigen::VectorXd residual_, gradient_, rhs_;  // rhs_: J^T r for the step.
   // J^T J + D^2, lower block triangle by rows, read as the upper triangle of
@@ -315,6 +316,12 @@ void Minimizer::BuildNormalPattern() {
 
 bool Minimizer::Evaluate(const Eigen::VectorXd& state, bool jacobian, double* cost) {
   if (jacobian) gradient_.setZero();
+  pass_parameters_.resize(user_x_.size());
+  for (size_t p = 0; p < user_x_.size(); ++p) {
+    pass_parameters_[p] =
+        free_of_[p] < 0 ? user_x_[p].data() : state.data() + 3 * column_of_[free_of_[p]];
+  }
+  residuals_.BeginPass(pass_parameters_.data(), jacobian);
   double sum = 0.0;
   double scratch[3];
   bool ok = true;

@@ -52,9 +52,15 @@ struct LmResidualBlock {
 // `block` at `parameters` (one pointer per parameter block), its residuals
 // and, when `jacobians` is not null, each Jacobian whose entry is not null
 // (residuals x 3, row-major). False if it cannot be evaluated there.
+// BeginPass is called before each pass over the blocks, with every
+// parameter block's value in that pass (parameters[p] for each of the
+// problem's parameter blocks p) and whether the pass wants the Jacobians:
+// for residuals that compute what several blocks need at once. Nothing by
+// default.
 class LmResiduals {
  public:
   virtual ~LmResiduals() = default;
+  virtual void BeginPass(double const* const* /*parameters*/, bool /*jacobians*/) const {}
   virtual bool Evaluate(int block, double const* const* parameters, double* residuals,
                         double** jacobians) const = 0;
 };
