@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <sstream>
 
 #include "eva/common/error.h"
@@ -24,13 +23,10 @@ double OctileDistance(const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
   return std::sqrt(3.0) * d1 + std::sqrt(2.0) * (d2 - d1) + (d3 - d2);
 }
 
-struct OpenEntry {
-  double f;
-  double g;
-  int64_t index;
-  // Smallest f first; among equal f, the largest g.
-  bool operator<(const OpenEntry& o) const { return f != o.f ? f > o.f : g < o.g; }
-};
+// A voxel's state in a search (the low two bits of its tag), and the
+// number of rounds the tag's other 30 bits count.
+enum State : uint32_t { kBlocked, kUnseen, kOpen, kClosed };
+constexpr uint32_t kRounds = uint32_t{1} << 30;
 
 std::string Point(const Eigen::Vector3d& p) {
   std::ostringstream s;
@@ -125,12 +121,10 @@ AStarSearch::AStarSearch(const Esdf& esdf, const AStarOptions& options)
   stride_y_ = pd.x();
   stride_z_ = static_cast<int64_t>(pd.x()) * pd.y();
   const int64_t n = stride_z_ * pd.z();
-  stamp_.assign(n, 0);
+  tag_.assign(n, 0);
   // Read only where stamped: left uninitialized (no page is touched, let
   // alone zeroed, before a search reaches it).
-  state_.reset(new uint8_t[n]);
-  g_.reset(new double[n]);
-  parent_.reset(new int64_t[n]);
+  node_.reset(new Node[n]);
 }
 
 AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,
@@ -176,8 +170,8 @@ AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vect
     return fail(AStarStatus::kGoalBlocked, blocked_message("goal", goal_m, goal));
   }
 
-  if (++round_ == 0) {  // Stamps wrapped around: forget them all once.
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+  if (++round_ == kRounds) {  // Stamps wrapped around: forget them all once.
+    std::fill(tag_.begin(), tag_.end(), 0);
     round_ = 1;
   }
   const int64_t sy = stride_y_, sz = stride_z_;
@@ -189,16 +183,16 @@ AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vect
     const int64_t rest = index - k * sz;
     return Eigen::Vector3i(static_cast<int>(rest % sy) - 1, static_cast<int>(rest / sy) - 1, k - 1);
   };
-  enum State : uint8_t { kBlocked, kUnseen, kOpen, kClosed };
   // The state of voxel v (padded index i) in this search, classified on
-  // first touch.
-  const auto state = [&](int64_t i, const Eigen::Vector3i& v) -> uint8_t& {
-    if (stamp_[i] != round_) {
-      stamp_[i] = round_;
-      state_[i] = IsTraversable(esdf, v, options) ? kUnseen : kBlocked;
+  // first touch, and a change of it.
+  const uint32_t stamp = round_ << 2;
+  const auto state = [&](int64_t i, const Eigen::Vector3i& v) {
+    if ((tag_[i] & ~3u) != stamp) {
+      tag_[i] = stamp | (IsTraversable(esdf, v, options) ? kUnseen : kBlocked);
     }
-    return state_[i];
+    return tag_[i] & 3u;
   };
+  const auto set_state = [&](int64_t i, uint32_t s) { tag_[i] = stamp | s; };
   struct Neighbour {
     int64_t offset;
     double cost;
@@ -215,19 +209,26 @@ AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vect
                                Eigen::Vector3i(dx, dy, dz)};
       }
 
-  std::priority_queue<OpenEntry> open;
+  // The open list: std::priority_queue's operations on a heap kept
+  // between searches (its capacity stays).
+  std::vector<OpenEntry>& open = open_;
+  open.clear();
+  const auto push = [&](const OpenEntry& e) {
+    open.push_back(e);
+    std::push_heap(open.begin(), open.end());
+  };
   const int64_t start_index = padded(start), goal_index = padded(goal);
-  state(start_index, start) = kOpen;
-  g_[start_index] = 0.0;
-  parent_[start_index] = -1;
-  open.push({options.heuristic_weight * OctileDistance(start, goal), 0.0, start_index});
+  state(start_index, start);
+  set_state(start_index, kOpen);
+  node_[start_index] = {0.0, -1};
+  push({options.heuristic_weight * OctileDistance(start, goal), 0.0, start_index});
   bool found = false;
   while (!open.empty()) {
-    const OpenEntry top = open.top();
-    open.pop();
-    uint8_t& top_state = state_[top.index];  // Stamped when pushed.
-    if (top_state == kClosed) continue;
-    top_state = kClosed;
+    std::pop_heap(open.begin(), open.end());
+    const OpenEntry top = open.back();
+    open.pop_back();
+    if ((tag_[top.index] & 3u) == kClosed) continue;  // Stamped when pushed.
+    set_state(top.index, kClosed);
     if (top.index == goal_index) {
       found = true;
       break;
@@ -243,14 +244,13 @@ AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vect
     for (const Neighbour& nb : neighbours) {
       const int64_t wi = top.index + nb.offset;
       const Eigen::Vector3i w = top_voxel + nb.step;
-      uint8_t& ws = state(wi, w);
+      const uint32_t ws = state(wi, w);
       if (ws == kBlocked || ws == kClosed) continue;
       const double gw = top.g + nb.cost;
-      if (ws == kOpen && gw >= g_[wi]) continue;
-      ws = kOpen;
-      g_[wi] = gw;
-      parent_[wi] = top.index;
-      open.push({gw + options.heuristic_weight * OctileDistance(w, goal), gw, wi});
+      if (ws == kOpen && gw >= node_[wi].g) continue;
+      set_state(wi, kOpen);
+      node_[wi] = {gw, top.index};
+      push({gw + options.heuristic_weight * OctileDistance(w, goal), gw, wi});
     }
   }
   if (!found) {
@@ -259,7 +259,7 @@ AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vect
         << " keeps the clearance of " << options.clearance_m << " m";
     return fail(AStarStatus::kNoPath, msg.str());
   }
-  for (int64_t i = goal_index; i >= 0; i = parent_[i]) path->push_back(unpadded(i));
+  for (int64_t i = goal_index; i >= 0; i = node_[i].parent) path->push_back(unpadded(i));
   std::reverse(path->begin(), path->end());
   for (size_t i = 1; i < path->size(); ++i) {
     summary.path_length_m +=

@@ -62,8 +62,10 @@ struct AStarSummary {
 // A search that keeps its per-voxel buffers between calls, so that repeated
 // searches on one map (the replanning loop) do not pay for allocating and
 // faulting in memory each time: stamps mark what the current search has
-// touched, nothing is cleared. Holds a reference to the Esdf, which must
-// outlive it; the field may change between searches (nothing is cached).
+// touched, nothing is cleared. A voxel's stamp and state share one word and
+// its cost and parent one record, so a visit reads two places in memory,
+// not four. Holds a reference to the Esdf, which must outlive it; the field
+// may change between searches (nothing is cached).
 class AStarSearch {
  public:
   AStarSearch(const Esdf& esdf, const AStarOptions& options);
@@ -79,11 +81,24 @@ class AStarSearch {
   const Esdf* esdf_;
   AStarOptions options_;
   int64_t stride_y_ = 0, stride_z_ = 0;  // Of the grid padded by one voxel.
+  // Per voxel of the padded grid: its round (stamp) times 4 plus its state
+  // in that round; the state and the voxel's node are valid where the
+  // stamp is round_.
   uint32_t round_ = 0;
-  std::vector<uint32_t> stamp_;  // state_, g_, parent_ are valid where stamp_ == round_.
-  std::unique_ptr<uint8_t[]> state_;
-  std::unique_ptr<double[]> g_;
-  std::unique_ptr<int64_t[]> parent_;
+  std::vector<uint32_t> tag_;
+  struct Node {
+    double g;        // Cost from the start (m / resolution).
+    int64_t parent;  // Padded index of the parent, -1 at the start.
+  };
+  std::unique_ptr<Node[]> node_;
+  struct OpenEntry {
+    double f;
+    double g;
+    int64_t index;
+    // Smallest f first; among equal f, the largest g.
+    bool operator<(const OpenEntry& o) const { return f != o.f ? f > o.f : g < o.g; }
+  };
+  std::vector<OpenEntry> open_;  // A heap of the open voxels (Find's).
 };
 
 // One search with a fresh AStarSearch.
