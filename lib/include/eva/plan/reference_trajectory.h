@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <vector>
 
 namespace eva {
@@ -35,7 +36,25 @@ class ReferenceTrajectory {
   struct Point {
     Eigen::Vector3d position_m, derivative_mps;
   };
-  Point At(double theta_s) const;
+  // Inline: the MPCC's tracking term asks for it at every knot of every
+  // evaluation.
+  Point At(double theta_s) const {
+    Point point{knots_.front(), Eigen::Vector3d::Zero()};
+    if (knots_.size() == 1 || !(theta_s >= 0.0 && theta_s <= duration_s())) {
+      if (theta_s > duration_s()) point.position_m = knots_.back();
+      return point;
+    }
+    const double u = theta_s / dt_s_;
+    const size_t i = std::min(static_cast<size_t>(u), knots_.size() - 2);
+    const Eigen::Vector3d step = knots_[i + 1] - knots_[i];
+    point.derivative_mps = step / dt_s_;
+    if (theta_s == duration_s()) {
+      point.position_m = knots_.back();  // Exactly, not by interpolation.
+    } else if (theta_s > 0.0) {
+      point.position_m = knots_[i] + (u - static_cast<double>(i)) * step;
+    }
+    return point;
+  }
   double LengthM() const;
 
   // The progress of the point of rho nearest to p_m (ties: the smallest
