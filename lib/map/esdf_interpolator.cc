@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "eva/common/avx2_clone.h"
 #include "eva/common/enum_names.h"
@@ -11,21 +12,43 @@
 namespace eva {
 namespace {
 
-// Position u along one axis, in voxel-centre units (u = 0 at the first
-// centre), split into a cell index and a fraction t in [0, 1].
-struct AxisCell {
-  int index = 0;
-  double t = 0.0;
+// A vector of kLanes Scalars (GCC's vector extension): doubles for the
+// layers or points side by side, ints for the points' cells.
+template <typename Scalar, int kLanes>
+struct VectorOf {
+  typedef Scalar type __attribute__((vector_size(sizeof(Scalar) * kLanes)));
 };
+template <int kLanes>
+using Doubles = typename VectorOf<double, kLanes>::type;
 
-// u >= 0 (Project clamps it onto the grid), so truncation is its floor (and
-// needs no call to floor() on the baseline x86-64 instruction set).
-AxisCell LocateAxis(double u, int n) {
-  AxisCell c;
-  if (n <= 1) return c;
-  c.index = std::min(static_cast<int>(u), n - 2);
-  c.t = u - c.index;
-  return c;
+// The points a T holds: 1 for a double, else one per lane.
+template <typename T>
+constexpr int kLanesOf = sizeof(T) / sizeof(double);
+
+// Position u along an axis of n centres, in voxel-centre units (u = 0 at the
+// first centre; a double, or a vector of points' positions, lane by lane by
+// the same operations), split into a cell index (returned: an int, or a
+// vector of ints) and a fraction *t in [0, 1]. u >= 0 (OntoCentres clamps
+// it onto the grid), so truncation is its floor (and needs no call to
+// floor() on the baseline x86-64 instruction set).
+template <typename T>
+[[gnu::always_inline]] inline auto LocateAxis(const T& u, int n, T* t) {
+  using Ints = std::conditional_t<kLanesOf<T> == 1, int, typename VectorOf<int, kLanesOf<T>>::type>;
+  if (n <= 1) {
+    *t = T{};
+    return Ints{};
+  }
+  const Ints last = Ints{} + (n - 2);
+  if constexpr (kLanesOf<T> == 1) {
+    const Ints index = last < static_cast<Ints>(u) ? last : static_cast<Ints>(u);  // std::min's.
+    *t = u - index;
+    return index;
+  } else {
+    Ints index = __builtin_convertvector(u, Ints);
+    index = last < index ? last : index;
+    *t = u - __builtin_convertvector(index, T);
+    return index;
+  }
 }
 
 // Catmull-Rom weights for samples at offsets -1, 0, 1, 2 and, when asked
@@ -88,14 +111,16 @@ inline void AxisOffsets(int cell, int n, int64_t stride, int64_t offsets[4]) {
 [[gnu::always_inline]] inline TricubicStencil Stencil(const GridSpec& spec,
                                                       const Eigen::Vector3d& u) {
   const int nx = spec.dims.x(), ny = spec.dims.y(), nz = spec.dims.z();
-  const AxisCell cx = LocateAxis(u.x(), nx), cy = LocateAxis(u.y(), ny), cz = LocateAxis(u.z(), nz);
+  double tx, ty, tz;
+  const int ix = LocateAxis(u.x(), nx, &tx), iy = LocateAxis(u.y(), ny, &ty),
+            iz = LocateAxis(u.z(), nz, &tz);
   TricubicStencil k;
-  k.wx = CatmullRom(cx.t);
-  k.wy = CatmullRom(cy.t);
-  k.wz = CatmullRom(cz.t);
-  AxisOffsets(cx.index, nx, 1, k.ox);
-  AxisOffsets(cy.index, ny, nx, k.oy);
-  AxisOffsets(cz.index, nz, static_cast<int64_t>(nx) * ny, k.oz);
+  k.wx = CatmullRom(tx);
+  k.wy = CatmullRom(ty);
+  k.wz = CatmullRom(tz);
+  AxisOffsets(ix, nx, 1, k.ox);
+  AxisOffsets(iy, ny, nx, k.oy);
+  AxisOffsets(iz, nz, static_cast<int64_t>(nx) * ny, k.oz);
   return k;
 }
 
@@ -152,15 +177,6 @@ template <bool kDerivatives, typename T>
     sums->hyz += wz.dw[c] * y.b01;
   }
 }
-
-// A vector of kLanes Scalars (GCC's vector extension): doubles for the
-// layers or points side by side, ints for the points' cells.
-template <typename Scalar, int kLanes>
-struct VectorOf {
-  typedef Scalar type __attribute__((vector_size(sizeof(Scalar) * kLanes)));
-};
-template <int kLanes>
-using Doubles = typename VectorOf<double, kLanes>::type;
 
 // The contraction over x, then y, then z, with the stencil's four z layers
 // kLanes at a time side by side, one lane each (GCC's vector extension).
@@ -293,57 +309,42 @@ std::string InterpolationName(Interpolation interpolation) {
 
 namespace {
 
-// p_m in voxel-centre units, projected onto the box of the grid's centres (a
-// NaN coordinate goes to the first centre instead of propagating); with
-// kFlags, which axes were projected and whether p_m lies inside the grid.
+// Coordinate x along axis a (metres in), in voxel-centre units, projected
+// onto the grid's centres (a NaN goes to the first centre instead of
+// propagating): a double, or a vector of points' coordinates, lane by lane
+// by the same operations. Sets `projected` where x was projected, and
+// clears `inside` where it lies outside the grid (bools for a double, masks
+// for a vector).
+template <typename T, typename Mask>
+[[gnu::always_inline]] inline void OntoAxisCentres(const GridSpec& spec, int a, T* x,
+                                                   Mask* projected, Mask* inside) {
+  const T zero{};
+  const T hi = zero + (spec.dims[a] - 1.0);
+  T u = (*x - spec.origin_m[a]) / spec.resolution_m - 0.5;
+  u = u == u ? u : zero;  // NaN to the first centre.
+  *projected = !(u >= 0.0 && u <= hi);
+  *inside = *inside && u >= -0.5 && u < hi + 0.5;
+  *x = u < zero ? zero : (hi < u ? hi : u);  // std::clamp's comparisons.
+}
+
+// p_m in voxel-centre units, projected onto the box of the grid's centres;
+// with kFlags, which axes were projected and whether p_m lies inside the
+// grid.
 template <bool kFlags>
 [[gnu::always_inline]] inline Eigen::Vector3d OntoCentres(const GridSpec& spec,
                                                           const Eigen::Vector3d& p_m,
                                                           bool clamped[3], bool* in_bounds) {
-  Eigen::Vector3d u = (p_m - spec.origin_m) / spec.resolution_m - Eigen::Vector3d::Constant(0.5);
-  if constexpr (kFlags) *in_bounds = true;
+  Eigen::Vector3d u;
+  bool inside = true;
   for (int a = 0; a < 3; ++a) {
-    const double hi = spec.dims[a] - 1.0;
-    const double ua = std::isnan(u[a]) ? 0.0 : u[a];
-    if constexpr (kFlags) {
-      clamped[a] = !(ua >= 0.0 && ua <= hi);
-      *in_bounds = *in_bounds && ua >= -0.5 && ua < hi + 0.5;
-    }
-    u[a] = std::clamp(ua, 0.0, hi);
+    double x = p_m[a];
+    bool projected;
+    OntoAxisCentres(spec, a, &x, &projected, &inside);
+    u[a] = x;
+    if constexpr (kFlags) clamped[a] = projected;
   }
+  if constexpr (kFlags) *in_bounds = inside;
   return u;
-}
-
-// OntoCentres along axis a for a vector of points' coordinates x (metres in,
-// voxel-centre units out), lane by lane by OntoCentres' operations: sets
-// in `projected` the lanes that were projected, and clears in `inside` those
-// outside the grid.
-template <typename Vector, typename Mask>
-[[gnu::always_inline]] inline void OntoAxisCentres(const GridSpec& spec, int a, Vector* x,
-                                                   Mask* projected, Mask* inside) {
-  const Vector zero{};
-  const Vector hi = zero + (spec.dims[a] - 1.0);
-  Vector u = (*x - spec.origin_m[a]) / spec.resolution_m - 0.5;
-  u = u == u ? u : zero;  // NaN to the first centre.
-  *projected = ~((u >= 0.0) & (u <= hi));
-  *inside &= (u >= -0.5) & (u < hi + 0.5);
-  *x = u < zero ? zero : (hi < u ? hi : u);  // std::clamp's comparisons.
-}
-
-// LocateAxis for a vector of coordinates: the cells' indices, and the
-// fractions into *t.
-template <typename Vector>
-[[gnu::always_inline]] inline auto LocateAxis(const Vector& u, int n, Vector* t) {
-  using Ints = typename VectorOf<int, sizeof(Vector) / sizeof(double)>::type;
-  if (n <= 1) {
-    *t = Vector{};
-    return Ints{};
-  }
-  Ints index = __builtin_convertvector(u, Ints);  // u >= 0: truncation is the floor.
-  const Ints last = Ints{} + (n - 2);
-  index = last < index ? last : index;  // std::min's comparison.
-  *t = u - __builtin_convertvector(index, Vector);
-  return index;
 }
 
 // The sample from its sums (voxel units): the value,
@@ -496,9 +497,6 @@ struct TrilinearCell {
   T c[2][2][2];
   T far[3][2][2];
 };
-
-template <typename T>
-constexpr int kLanesOf = sizeof(T) / sizeof(double);
 
 inline void SetLane(double* v, int, double x) { *v = x; }
 template <typename V>
@@ -703,11 +701,7 @@ DistanceSample EsdfInterpolator::EvaluateTrilinear(const Eigen::Vector3d& u,
   const GridSpec& spec = esdf_->spec();
   int index[3];
   double t[3];
-  for (int a = 0; a < 3; ++a) {
-    const AxisCell cell = LocateAxis(u[a], spec.dims[a]);
-    index[a] = cell.index;
-    t[a] = cell.t;
-  }
+  for (int a = 0; a < 3; ++a) index[a] = LocateAxis(u[a], spec.dims[a], &t[a]);
   const float* f = esdf_->values().data();
   int64_t o[1][3][3];
   FieldSums sums;
