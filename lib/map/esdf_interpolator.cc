@@ -498,9 +498,12 @@ struct TrilinearCell {
   T far[3][2][2];
 };
 
-inline void SetLane(double* v, int, double x) { *v = x; }
+// Always inlined: as out-of-line functions the vector widths' bodies are
+// the same instructions, which GCC folds into one, and -Warray-bounds then
+// measures a two-lane cell with the four-lane type.
+[[gnu::always_inline]] inline void SetLane(double* v, int, double x) { *v = x; }
 template <typename V>
-inline void SetLane(V* v, int l, double x) {
+[[gnu::always_inline]] inline void SetLane(V* v, int l, double x) {
   (*v)[l] = x;
 }
 
