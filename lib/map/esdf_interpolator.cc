@@ -397,8 +397,8 @@ inline bool AnyBelow(const V& v, int valid, double limit) {
 }
 
 // Up to kLanes points of a batch, projected onto the grid's centres and
-// located in their cells, one lane each (OntoCentres' and LocateAxis'
-// operations, lane by lane). A partial group (valid < kLanes) repeats its
+// located in their cells, one lane each (the single query's
+// OntoAxisCentres and LocateAxis, on vectors). A partial group (valid < kLanes) repeats its
 // last point in the lanes left over.
 template <int kLanes>
 struct PointGroup {

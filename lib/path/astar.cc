@@ -218,8 +218,7 @@ AStarSummary AStarSearch::Find(const Eigen::Vector3d& start_m, const Eigen::Vect
     std::push_heap(open.begin(), open.end());
   };
   const int64_t start_index = padded(start), goal_index = padded(goal);
-  state(start_index, start);
-  set_state(start_index, kOpen);
+  set_state(start_index, kOpen);  // Traversable: checked above.
   node_[start_index] = {0.0, -1};
   push({options.heuristic_weight * OctileDistance(start, goal), 0.0, start_index});
   bool found = false;

@@ -37,7 +37,8 @@
 // current values). Thread-safety: Evaluate and Distance are const and keep
 // no state, so any number of threads may query one interpolator while no
 // thread updates the Esdf. Cost (esdf_bench, README): a tricubic query with
-// the Hessian about 60-80 ns on an AVX2 machine, the value alone 40-50 ns.
+// the Hessian along a path 62-172 ns on this project's 2-core AVX2 VM, the
+// value alone 38-80 ns, as the VM's speed varied from day to day.
 #pragma once
 
 #include <Eigen/Core>
