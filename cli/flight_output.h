@@ -4,7 +4,7 @@
 //                 solve time and status (converged, iteration_limit,
 //                 no_descent, failure)
 //   reference.csv every reference, one row per knot
-//   summary.json  FlightSummaryJson
+//   summary.json  FlightSummaryJson (eva/sim/flight_summary_json.h)
 //   flight.bag    optional: the flight as nav_msgs/Odometry
 //   flight.mcap   optional: the flight (nav_msgs/msg/Odometry, /eva/odometry)
 //                 and every plan (nav_msgs/msg/Path, /eva/plan), ROS 2 MCAP
@@ -25,7 +25,6 @@ struct FlightFiles {
 };
 
 std::vector<std::string> FlightFileNames(const FlightFiles& files);
-nlohmann::json FlightSummaryJson(const FlightSummary& summary);
 // Writes the files into `dir` (which must exist).
 void WriteFlightDirectory(const std::string& dir, const FlightLog& log, const FlightFiles& files,
                           bool overwrite, const nlohmann::json& extra_summary);

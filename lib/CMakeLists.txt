@@ -6,7 +6,8 @@
 #   eva_path    A*, guide paths, routes
 #   eva_plan    the reference, the Low-level MPC, the High-level MPCC, SDDM
 #   eva_log     trajectories and the log formats
-#   eva_sim     vehicles, sensing, the receding-horizon flight, planners
+#   eva_sim     vehicles, sensing, the receding-horizon flight, planners, its
+#               summary as JSON
 #   eva_eval    comparisons, suites, benchmarks
 # Layer names and their order are also in scripts/check_layers.py.
 function(eva_add_layer layer)
@@ -65,7 +66,9 @@ eva_add_layer(log
 eva_add_layer(sim
   SOURCES sim/ideal_vehicle.cc sim/quadrotor_vehicle.cc sim/sensing.cc sim/trajectory_metrics.cc
           sim/flight.cc sim/flight_config.cc sim/planner_registry.cc sim/original_profile.cc
-  LAYERS common map path plan log)
+          sim/flight_summary_json.cc
+  LAYERS common map path plan log
+  PUBLIC_DEPS nlohmann_json::nlohmann_json)
 
 eva_add_layer(eval
   SOURCES eval/flight_time_bound.cc eval/trajectory_association.cc

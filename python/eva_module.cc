@@ -28,6 +28,7 @@
 #include "eva/plan/reference_planner.h"
 #include "eva/sim/flight.h"
 #include "eva/sim/flight_config.h"
+#include "eva/sim/flight_summary_json.h"
 #include "eva/sim/planner_registry.h"
 
 namespace py = pybind11;
@@ -362,30 +363,9 @@ py::array PointsArray(const std::vector<Eigen::Vector3d>& points) {
   return a;
 }
 
+// summary.json's object (FlightSummaryJson) as a dict.
 py::dict FlightSummaryDict(const FlightSummary& s) {
-  py::dict d;
-  d["outcome"] = FlightOutcomeName(s.outcome);
-  d["message"] = s.message;
-  d["flight_time_s"] = s.flight_time_s;
-  d["path_length_m"] = s.path_length_m;
-  d["mean_speed_mps"] = s.mean_speed_mps;
-  d["max_speed_mps"] = s.max_speed_mps;
-  d["min_clearance_m"] = s.min_clearance_m;
-  d["max_acc_mps2"] = s.max_acc_mps2;
-  d["jerk_integral"] = s.jerk_integral;
-  d["tracking_rms_m"] = s.tracking_rms_m;
-  d["tracking_max_m"] = s.tracking_max_m;
-  d["mpcc_solves"] = s.mpcc_solves;
-  d["mpcc_failures"] = s.mpcc_failures;
-  d["replans"] = s.replans;
-  d["collision_replans"] = s.collision_replans;
-  d["reference_failures"] = s.reference_failures;
-  d["plan_resets"] = s.plan_resets;
-  d["route_length_m"] = s.route_length_m;
-  d["route_progress_m"] = s.route_progress_m;
-  d["route_coverage_m"] = s.route_coverage_m;
-  d["sim_wall_s"] = s.sim_wall_s;
-  return d;
+  return py::module_::import("json").attr("loads")(FlightSummaryJson(s).dump());
 }
 
 struct Flight {

@@ -112,10 +112,15 @@ class FlyTest(unittest.TestCase):
                              mpcc={"use_easa": False})
             with open(os.path.join(out, "summary.json")) as f:
                 summary = json.load(f)
+            # One writer for both; eva fly adds the run's description.
+            description = {"map", "map_bounds", "start", "goal", "planner", "profile", "overridden",
+                           "use_easa", "sensing", "unknown_is_occupied", "vehicle", "seed"}
+            self.assertEqual(set(flight.summary), set(summary) - description)
+            timings = ("sim_wall_s", "sensing_ms", "reference_ms", "realtime_factor",
+                       "mpcc_solve_ms")
             for key, value in flight.summary.items():
-                if key in ("sim_wall_s", "message") or key not in summary:
-                    continue
-                self.assertEqual(value, summary[key], key)
+                if key not in timings:
+                    self.assertEqual(value, summary[key], key)
             header, rows = read_csv(os.path.join(out, "flight.csv"))
             t = flight.trajectory
             self.assertEqual(len(t), len(rows))
