@@ -9,6 +9,7 @@
 // do); --json prints one object on stdout instead. convert reads IN as
 // `eva compare` reads a log and writes OUT in its format (TUM, eva CSV,
 // EuRoC, ROS1 bag or MCAP, by extension or --out-format).
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -104,9 +105,16 @@ void PrintInfo(const LogInfo& info) {
   }
   std::printf("%s: %s, %.3f s from %.3f to %.3f s\n", info.path.c_str(), info.format.c_str(),
               info.end_s - info.start_s, info.start_s, info.end_s);
-  std::printf("%-32s %-42s %9s %9s %12s\n", "topic", "type", "count", "rate Hz", "span s");
+  // Columns as wide as their longest entry (ROS topic and type names run long).
+  int topic_width = 5, type_width = 4;
   for (const LogTopicInfo& t : info.topics) {
-    std::printf("%-32s %-42s %9lld %9.2f %12.3f\n", t.name.c_str(),
+    topic_width = std::max(topic_width, static_cast<int>(t.name.size()));
+    type_width = std::max(type_width, static_cast<int>(t.type.size()));
+  }
+  std::printf("%-*s %-*s %9s %9s %12s\n", topic_width, "topic", type_width, "type", "count",
+              "rate Hz", "span s");
+  for (const LogTopicInfo& t : info.topics) {
+    std::printf("%-*s %-*s %9lld %9.2f %12.3f\n", topic_width, t.name.c_str(), type_width,
                 t.type.empty() ? "-" : t.type.c_str(), static_cast<long long>(t.count), t.RateHz(),
                 t.last_s - t.first_s);
   }

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
 #include "cli_test_util.h"
 #include "eva/log/trajectory_io.h"
@@ -57,6 +58,30 @@ TEST(CliLogTest, InfoOfABagListsTopicsAndTfTransforms) {
   for (const char* f : {"ulog (.ulg)", "mcap (.mcap)", "bag2 (.db3 or a folder)"}) {
     EXPECT_NE(formats.out.find(f), std::string::npos) << formats.out;
   }
+}
+
+// RotorS' topic names run past any fixed width: every row's type starts in
+// the header's "type" column.
+TEST(CliLogTest, InfoTableColumnsHoldTheLongestTopic) {
+  const std::string dir = test::ScratchDir("cli_log_info_widths");
+  const auto r =
+      RunEva(dir, "log info '" + SourcePath("datasets/logs/rotors_waypoint_example.bag") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  size_t type_column = std::string::npos;
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("topic ", 0) == 0) type_column = line.find(" type ") + 1;
+    if (line.rfind("/", 0) != 0 || type_column == std::string::npos) continue;
+    ++rows;
+    ASSERT_GT(line.size(), type_column) << line;
+    EXPECT_EQ(line[type_column - 1], ' ') << line;
+    EXPECT_NE(line[type_column], ' ') << line;
+  }
+  EXPECT_EQ(rows, 5) << r.out;
+  EXPECT_NE(r.out.find("/asymmetric_quadrotor/command/trajectory_position_yaw "),
+            std::string::npos);
 }
 
 TEST(CliLogTest, ConversionsRoundTripByteForByte) {
