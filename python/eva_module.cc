@@ -816,7 +816,9 @@ PYBIND11_MODULE(eva, m) {
   py::class_<Flight>(m, "Flight", "A simulated flight.")
       .def_readonly("trajectory", &Flight::trajectory,
                     "What was flown: a structured array t, p, v, a, q (x, y, z, w).")
-      .def_readonly("summary", &Flight::summary, "The flight's summary, as summary.json.")
+      .def_readonly("summary", &Flight::summary,
+                    "The flight's summary: eva fly's summary.json without its description of\n"
+                    "the run (map, start, goal, planner, ...).")
       .def_readonly("plans", &Flight::plans, "Every local plan: t, knots (N, 3), solve_ms, status.")
       .def_readonly("references", &Flight::references, "Every reference: t, knots (K, 3).");
   m.def("fly", &FlyPy, py::arg("scenario_or_map"), py::arg("start") = py::none(),
