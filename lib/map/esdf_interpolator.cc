@@ -398,8 +398,8 @@ inline bool AnyBelow(const V& v, int valid, double limit) {
 
 // Up to kLanes points of a batch, projected onto the grid's centres and
 // located in their cells, one lane each (the single query's
-// OntoAxisCentres and LocateAxis, on vectors). A partial group (valid < kLanes) repeats its
-// last point in the lanes left over.
+// OntoAxisCentres and LocateAxis, on vectors). A partial group (valid <
+// kLanes) repeats its last point in the lanes left over.
 template <int kLanes>
 struct PointGroup {
   using Vector = Doubles<kLanes>;
