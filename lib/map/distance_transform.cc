@@ -325,7 +325,9 @@ void SquaredDistanceToOccupiedIn(const GridSpec& spec, const uint8_t* occupancy,
         int64_t{box[a1]} * seeds[a2] * seeds[a3] + int64_t{box[a1]} * box[a2] * seeds[a3] + count;
     if (best_cost < 0 || cost < best_cost) best_cost = cost, best = axes;
   } while (std::next_permutation(axes.begin(), axes.end()));
-  const auto [a1, a2, a3] = best;
+  // Plain variables, not a structured binding: lambdas capture them (C++17,
+  // and clang 14, the fuzz build's compiler, refuse to capture bindings).
+  const int a1 = best[0], a2 = best[1], a3 = best[2];
   const int64_t stride[3] = {1, box.x(), static_cast<int64_t>(box.x()) * box.y()};
   const int64_t grid_stride[3] = {1, spec.dims.x(),
                                   static_cast<int64_t>(spec.dims.x()) * spec.dims.y()};

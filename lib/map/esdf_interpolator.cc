@@ -252,19 +252,18 @@ template <int kLanes, bool kDerivatives, bool kInteriorX>
       if constexpr (kInteriorX && kLanes == 4) {
         // Each point's four samples in one load, transposed into the lanes.
         using Floats = float __attribute__((vector_size(16)));
-        using Mask = int __attribute__((vector_size(16)));
         Floats r[4];
         for (int l = 0; l < 4; ++l) {
           std::memcpy(&r[l], f + k.oz[l][c] + k.oy[l][b] + k.ox[l][0], sizeof(Floats));
         }
-        const Floats t0 = __builtin_shuffle(r[0], r[1], Mask{0, 4, 1, 5});
-        const Floats t1 = __builtin_shuffle(r[0], r[1], Mask{2, 6, 3, 7});
-        const Floats t2 = __builtin_shuffle(r[2], r[3], Mask{0, 4, 1, 5});
-        const Floats t3 = __builtin_shuffle(r[2], r[3], Mask{2, 6, 3, 7});
-        s[0] = __builtin_convertvector(__builtin_shuffle(t0, t2, Mask{0, 1, 4, 5}), Vector);
-        s[1] = __builtin_convertvector(__builtin_shuffle(t0, t2, Mask{2, 3, 6, 7}), Vector);
-        s[2] = __builtin_convertvector(__builtin_shuffle(t1, t3, Mask{0, 1, 4, 5}), Vector);
-        s[3] = __builtin_convertvector(__builtin_shuffle(t1, t3, Mask{2, 3, 6, 7}), Vector);
+        const Floats t0 = __builtin_shufflevector(r[0], r[1], 0, 4, 1, 5);
+        const Floats t1 = __builtin_shufflevector(r[0], r[1], 2, 6, 3, 7);
+        const Floats t2 = __builtin_shufflevector(r[2], r[3], 0, 4, 1, 5);
+        const Floats t3 = __builtin_shufflevector(r[2], r[3], 2, 6, 3, 7);
+        s[0] = __builtin_convertvector(__builtin_shufflevector(t0, t2, 0, 1, 4, 5), Vector);
+        s[1] = __builtin_convertvector(__builtin_shufflevector(t0, t2, 2, 3, 6, 7), Vector);
+        s[2] = __builtin_convertvector(__builtin_shufflevector(t1, t3, 0, 1, 4, 5), Vector);
+        s[3] = __builtin_convertvector(__builtin_shufflevector(t1, t3, 2, 3, 6, 7), Vector);
       } else {
         for (int l = 0; l < kLanes; ++l) {
           const float* row = f + k.oz[l][c] + k.oy[l][b];
