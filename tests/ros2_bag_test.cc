@@ -209,9 +209,80 @@ TEST(Ros2Bag, MalformedBagsAreErrorsNamingTheFileAndTheProblem) {
   std::ofstream(cut, std::ios::binary)
       << test::Slurp(SourcePath(kMcap)).substr(0, fs::file_size(SourcePath(kMcap)) / 2);
   ExpectError(cut, "/odom", "cut.mcap");
+  // A folder whose recording was not closed: its storage files, no metadata.
+  const std::string unclosed = dir + "/unclosed";
+  fs::create_directories(unclosed);
+  fs::copy_file(SourcePath(kMcap), unclosed + "/unclosed_0.mcap");
+  ExpectError(unclosed, "/odom",
+              "without metadata.yaml is not a ROS 2 bag (rosbag2 writes it when it closes a "
+              "recording: read the folder's storage files one by one, e.g. " +
+                  unclosed + "/unclosed_0.mcap)");
   ExpectError(SourcePath(kTfBag), "/tf:odom.nowhere", "no TF frame 'nowhere'");
   ExpectError(SourcePath(kTfBag), "/tf:base_footprint.base_link", "holds no dynamic transform");
   ExpectError(SourcePath(kMcap), "/cmd_vel", "no topic '/cmd_vel'");
+}
+
+// Reads the first `bytes` of `from` into `to` (a recording cut short).
+void WritePrefix(const std::string& from, const std::string& to, size_t bytes) {
+  std::ofstream(to, std::ios::binary) << test::Slurp(from).substr(0, bytes);
+}
+
+TEST(Ros2Bag, AnMcapFileCutShortIsReadUpToTheCutWithSkipBadRows) {
+  const std::string dir = ScratchDir("ros2_cut");
+  const std::string mcap = SourcePath(kMcap);
+  const Trajectory whole = Read(mcap, "/odom");
+  TrajectoryReadOptions skip;
+  skip.topic = "/odom";
+  skip.derive_missing = false;
+  skip.skip_bad_rows = true;
+  // What is read of a cut file: what the independent decoder reads of it, a
+  // prefix of the whole file's messages, and one bad row naming the cut.
+  const auto read_cut = [&](const std::string& cut) {
+    SCOPED_TRACE(cut);
+    ExpectError(cut, "/odom", "truncated MCAP file");
+    TrajectoryReadSummary summary;
+    const Trajectory read = ReadTrajectory(cut, skip, &summary);
+    EXPECT_EQ(summary.bad_rows, 1);
+    EXPECT_NE(summary.bad_row_messages.at(0).find("cut short"), std::string::npos);
+    ExpectSame(read, Reference(cut, "/odom", "odometry", dir), true, 1e-9);
+    EXPECT_LE(read.size(), whole.size());
+    for (size_t i = 0; i < std::min(read.size(), whole.size()); ++i) {
+      EXPECT_EQ(read.samples[i].t_s, whole.samples[i].t_s) << i;
+      EXPECT_EQ(read.samples[i].position_m, whole.samples[i].position_m) << i;
+    }
+    bool said = false;
+    for (const auto& [key, value] : ReadLogInfo(cut).info) said = said || key == "truncated";
+    EXPECT_TRUE(said);
+    return read.size();
+  };
+  // rosbag2 wrote every message into one zstd chunk (bytes 58 to 362517),
+  // followed by message indexes and the summary: cuts in the chunk read its
+  // messages up to the cut (more the later the cut), cuts after it all.
+  size_t previous = 0;
+  for (const size_t bytes : {50000, 180000, 300000, 400000, 504000}) {
+    const std::string cut = dir + "/cut" + std::to_string(bytes) + ".mcap";
+    WritePrefix(mcap, cut, bytes);
+    const size_t read = read_cut(cut);
+    if (bytes < 362517) {
+      EXPECT_GT(read, previous) << bytes;
+      EXPECT_LT(read, whole.size()) << bytes;
+    } else {
+      EXPECT_EQ(read, whole.size()) << bytes;
+    }
+    previous = read;
+  }
+  // lz4 and uncompressed chunks cut in their middle.
+  for (const char* compression : {"lz4", "none"}) {
+    SCOPED_TRACE(compression);
+    const std::string path = dir + "/" + std::string(compression) + ".mcap";
+    ASSERT_EQ(test::RunPython("recompress_mcap.py", "'" + mcap + "' '" + path + "' " + compression),
+              0);
+    const std::string cut = dir + "/" + std::string(compression) + "_cut.mcap";
+    WritePrefix(path, cut, fs::file_size(path) / 2);
+    const size_t read = read_cut(cut);
+    EXPECT_GT(read, whole.size() / 4);
+    EXPECT_LT(read, whole.size());
+  }
 }
 
 TEST(Ros2Bag, CdrMessagesShorterThanTheirTypeAreErrors) {

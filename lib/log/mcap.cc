@@ -34,18 +34,28 @@ uint32_t Crc32(std::string_view bytes) {
 
 std::string String(ByteReader* r) { return std::string(r->Bytes(r->U32())); }
 
+// The u64 at `at` of `data`, which holds at least at + 8 bytes.
+uint64_t ReadLittleEndian64(std::string_view data, size_t at) {
+  uint64_t v;
+  std::memcpy(&v, data.data() + at, sizeof(v));
+  return v;  // Little-endian hosts, as ByteReader.
+}
+
 }  // namespace
 
-McapReader::McapReader(const std::string& path) : path_(path) {
+McapReader::McapReader(const std::string& path, bool keep_truncated) : path_(path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open the MCAP file");
   bytes_.assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes_.size() < 2 * sizeof(kMagic) + kRecordPrefix + kFooterRecord ||
-      std::memcmp(bytes_.data(), kMagic, sizeof(kMagic)) != 0) {
+  if (bytes_.size() < sizeof(kMagic) || std::memcmp(bytes_.data(), kMagic, sizeof(kMagic)) != 0) {
     throw Error(path + ": not an MCAP file (no MCAP magic at its start)");
   }
-  if (std::memcmp(bytes_.data() + bytes_.size() - sizeof(kMagic), kMagic, sizeof(kMagic)) != 0) {
-    throw Error(path + ": truncated MCAP file (no magic at its end)");
+  const bool complete =
+      bytes_.size() >= 2 * sizeof(kMagic) + kRecordPrefix + kFooterRecord &&
+      std::memcmp(bytes_.data() + bytes_.size() - sizeof(kMagic), kMagic, sizeof(kMagic)) == 0;
+  if (!complete && !keep_truncated) {
+    throw Error(path + ": truncated MCAP file (no magic at its end: the recording was cut short; " +
+                "--skip-bad-rows reads the messages before the cut)");
   }
   ByteReader r(bytes_, path);
   r.Seek(sizeof(kMagic));
@@ -53,6 +63,13 @@ McapReader::McapReader(const std::string& path) : path_(path) {
   const uint64_t header_length = r.U64();
   r.Bytes(header_length);
   const size_t data_begin = r.position();
+  if (!complete) {
+    // No footer, so no summary: the records are scanned up to the first one
+    // cut short.
+    data_end_ = bytes_.size();
+    truncated_at_ = Walk(bytes_, data_begin, data_end_, path_, nullptr, nullptr, true);
+    return;
+  }
   data_end_ = bytes_.size() - sizeof(kMagic) - kFooterRecord;
   ReadSummary();
   if (chunks_.empty() || channels_.empty()) {
@@ -113,33 +130,59 @@ void McapReader::ReadSummary() {
   std::sort(chunks_.begin(), chunks_.end());
 }
 
-std::string McapReader::Chunk(std::string_view record, const std::string& where) const {
+std::string McapReader::Chunk(std::string_view record, const std::string& where,
+                              bool cut_short) const {
   ByteReader c(record, where);
-  c.U64();  // Message start and end times.
-  c.U64();
-  const uint64_t size = c.U64();
-  const uint32_t crc = c.U32();
-  const std::string compression = String(&c);
-  const std::string_view records = c.Bytes(c.U64());
-  if (size > (uint64_t{1} << 32) ||
-      size > 1000 * static_cast<uint64_t>(records.size()) + (1 << 20)) {
-    throw Error(where + ": an impossible uncompressed size of " + std::to_string(size) +
-                " bytes for " + std::to_string(records.size()) + " compressed");
+  uint64_t size = 0, length = 0;
+  uint32_t crc = 0;
+  std::string compression;
+  try {
+    c.U64();  // Message start and end times.
+    c.U64();
+    size = c.U64();
+    crc = c.U32();
+    compression = String(&c);
+    length = c.U64();
+  } catch (const Error&) {
+    if (cut_short) return "";  // Cut within its fields: nothing to read.
+    throw;
   }
+  const std::string_view records =
+      c.Bytes(cut_short ? std::min<uint64_t>(length, c.left()) : length);
+  if (size > (uint64_t{1} << 32) || size > 1000 * length + (1 << 20)) {
+    throw Error(where + ": an impossible uncompressed size of " + std::to_string(size) +
+                " bytes for " + std::to_string(length) + " compressed");
+  }
+  // Cut short, the records decompress as far as their bytes go (the
+  // decompressors stop at the last whole block) and the CRC cannot be
+  // checked.
   std::string out;
   if (compression.empty()) {
-    if (records.size() != size) throw Error(where + ": its size does not match its records");
-    out.assign(records);
+    if (!cut_short && records.size() != size) {
+      throw Error(where + ": its size does not match its records");
+    }
+    out.assign(records.substr(0, static_cast<size_t>(size)));
   } else if (compression == "zstd") {
     out.resize(static_cast<size_t>(size));
-    const size_t n = ZSTD_decompress(out.data(), out.size(), records.data(), records.size());
-    if (ZSTD_isError(n) || n != size) {
+    const std::unique_ptr<ZSTD_DStream, decltype(&ZSTD_freeDStream)> stream(ZSTD_createDStream(),
+                                                                            ZSTD_freeDStream);
+    if (stream == nullptr) throw Error(where + ": cannot create a zstd decompression stream");
+    ZSTD_inBuffer in{records.data(), records.size(), 0};
+    ZSTD_outBuffer to{out.data(), out.size(), 0};
+    size_t rc = 0;
+    do {
+      const size_t consumed = in.pos, produced = to.pos;
+      rc = ZSTD_decompressStream(stream.get(), &to, &in);
+      if (ZSTD_isError(rc) || (in.pos == consumed && to.pos == produced)) break;
+    } while (rc != 0);  // 0: the frame decoded and checked whole.
+    if (!cut_short && (ZSTD_isError(rc) || to.pos != size)) {
       throw Error(where + ": the zstd chunk does not decompress (" +
-                  (ZSTD_isError(n)
-                       ? std::string(ZSTD_getErrorName(n))
-                       : "to " + std::to_string(n) + " of " + std::to_string(size) + " bytes") +
+                  (ZSTD_isError(rc) ? std::string(ZSTD_getErrorName(rc))
+                                    : "to " + std::to_string(to.pos) + " of " +
+                                          std::to_string(size) + " bytes") +
                   ")");
     }
+    out.resize(to.pos);
   } else if (compression == "lz4") {
     out.resize(static_cast<size_t>(size));
     LZ4F_dctx* raw = nullptr;
@@ -154,6 +197,7 @@ std::string McapReader::Chunk(std::string_view record, const std::string& where)
       const size_t hint = LZ4F_decompress(context.get(), out.data() + produced, &dst,
                                           records.data() + consumed, &src, nullptr);
       if (LZ4F_isError(hint)) {
+        if (cut_short) break;
         throw Error(where + ": the lz4 chunk does not decompress (" +
                     std::string(LZ4F_getErrorName(hint)) + ")");
       }
@@ -161,26 +205,41 @@ std::string McapReader::Chunk(std::string_view record, const std::string& where)
       produced += dst;
       consumed += src;
     }
-    if (produced != size) {
+    if (!cut_short && produced != size) {
       throw Error(where + ": the lz4 chunk decompresses to " + std::to_string(produced) +
                   " bytes, not " + std::to_string(size));
     }
+    out.resize(produced);
   } else {
     throw Error(where + ": unknown chunk compression '" + compression + "' (none, lz4, zstd)");
   }
-  if (crc != 0 && Crc32(out) != crc) {
+  if (!cut_short && crc != 0 && Crc32(out) != crc) {
     throw Error(where + ": the chunk's CRC does not match its records");
   }
   return out;
 }
 
-void McapReader::Walk(std::string_view data, size_t begin, size_t end, const std::string& where,
-                      const std::set<uint16_t>* channels,
-                      const std::function<void(const McapMessage&)>* visit) {
+size_t McapReader::Walk(std::string_view data, size_t begin, size_t end, const std::string& where,
+                        const std::set<uint16_t>* channels,
+                        const std::function<void(const McapMessage&)>* visit, bool cut_ends) {
   ByteReader r(reinterpret_cast<const uint8_t*>(data.data()), end, where);
   r.Seek(begin);
   while (!r.done()) {
     const size_t at = r.position();
+    if (cut_ends &&
+        (r.left() < kRecordPrefix || ReadLittleEndian64(data, at + 1) > r.left() - kRecordPrefix)) {
+      // The record cut short ends the walk; of a chunk, the records whole
+      // before the cut are read.
+      if (r.left() > kRecordPrefix && static_cast<uint8_t>(data[at]) == kChunk) {
+        const std::string cut_where =
+            where + ": chunk at byte " + std::to_string(at) + " (cut short)";
+        const std::string records =
+            Chunk(data.substr(at + kRecordPrefix, r.left() - kRecordPrefix), cut_where, true);
+        Walk(records, 0, records.size(), cut_where, channels, visit, true);
+        truncated_in_chunk_ = true;
+      }
+      return at;
+    }
     if (r.left() < kRecordPrefix) r.Fail("a truncated record");
     const uint8_t opcode = r.U8();
     const uint64_t length = r.U64();
@@ -228,7 +287,7 @@ void McapReader::Walk(std::string_view data, size_t begin, size_t end, const std
         break;
       }
       case kChunk: {
-        const std::string records = Chunk(c.Bytes(length), record_where + " (chunk)");
+        const std::string records = Chunk(c.Bytes(length), record_where + " (chunk)", false);
         Walk(records, 0, records.size(), record_where + " (chunk)", channels, visit);
         break;
       }
@@ -237,12 +296,13 @@ void McapReader::Walk(std::string_view data, size_t begin, size_t end, const std
         if (crc != 0 && Crc32(std::string_view(bytes_.data(), at)) != crc) {
           throw Error(path_ + ": the data section's CRC does not match");
         }
-        return;  // The summary follows.
+        return end;  // The summary follows.
       }
       default:
         break;  // Message indexes, attachments, metadata, private records.
     }
   }
+  return end;
 }
 
 std::map<uint16_t, int64_t> McapReader::MessageCounts() {
@@ -255,7 +315,7 @@ std::map<uint16_t, int64_t> McapReader::MessageCounts() {
 void McapReader::ForEachMessage(const std::set<uint16_t>& channels,
                                 const std::function<void(const McapMessage&)>& visit) {
   if (chunks_.empty()) {
-    Walk(bytes_, sizeof(kMagic), data_end_, path_, &channels, &visit);
+    Walk(bytes_, sizeof(kMagic), data_end_, path_, &channels, &visit, truncated());
     return;
   }
   for (const auto& [offset, length] : chunks_) {

@@ -2,15 +2,18 @@
 // reader and a writer of the published specification.
 //
 // Reading: the leading and trailing magic, the header and the footer are
-// checked; with a summary section holding Chunk Index records, the chunks
-// are read through it (each must lie inside the file and be a Chunk record
-// of the length the index gives), otherwise the data section is scanned
-// record by record up to Data End. Chunks are stored, lz4 (frame format,
-// Debian's liblz4) or zstd (Debian's libzstd) compressed; every CRC present
-// (a chunk's uncompressed records, the data section, the summary) is checked.
-// A record longer than what is left of the file or of its chunk, an
-// unknown compression, a chunk that does not decompress to its stated size,
-// or a CRC that does not match is an eva::Error naming the file and the byte.
+// checked; a file without the trailing magic (a recording cut short: its
+// writer killed, the disk full) is an error, or with keep_truncated its
+// records are scanned from the start up to the first one cut short, and
+// truncated() says so (of a chunk cut short, the records its bytes hold
+// whole are read: zstd and lz4 decompress block by block). With a summary section holding Chunk
+// Index records, the chunks are read through it (each must lie inside the file and be a Chunk
+// record of the length the index gives), otherwise the data section is scanned record by record up
+// to Data End. Chunks are stored, lz4 (frame format, Debian's liblz4) or zstd (Debian's libzstd)
+// compressed; every CRC present (a chunk's uncompressed records, the data section, the summary) is
+// checked. A record longer than what is left of the file or of its chunk, an unknown compression, a
+// chunk that does not decompress to its stated size, or a CRC that does not match is an eva::Error
+// naming the file and the byte.
 //
 // Writing: an unchunked file (profile ros2, CDR messages) with a summary
 // section of its schemas, channels and statistics, CRCs filled in.
@@ -43,10 +46,18 @@ struct McapMessage {
 class McapReader {
  public:
   // Reads the file and its channels (from the summary, else the scan).
-  explicit McapReader(const std::string& path);
+  explicit McapReader(const std::string& path, bool keep_truncated = false);
 
   const std::string& path() const { return path_; }
   const std::map<uint16_t, McapChannel>& channels() const { return channels_; }
+  // With keep_truncated: whether the file was cut short, where its first
+  // record cut short starts (its size when only the summary was lost),
+  // whether that record is a chunk (whose records before the cut are read),
+  // and the file's size.
+  bool truncated() const { return truncated_at_ != 0; }
+  size_t truncated_at() const { return truncated_at_; }
+  bool truncated_in_chunk() const { return truncated_in_chunk_; }
+  size_t size() const { return bytes_.size(); }
   // Messages per channel (the statistics record's, else counted).
   std::map<uint16_t, int64_t> MessageCounts();
   // Every message of `channels` (all when empty), chunk by chunk in file
@@ -58,11 +69,16 @@ class McapReader {
   void ReadSummary();
   // The records of [begin, end) of `data` (the file, or a chunk's records);
   // chunks are opened and walked; messages go to visit (when not null).
-  void Walk(std::string_view data, size_t begin, size_t end, const std::string& where,
-            const std::set<uint16_t>* channels,
-            const std::function<void(const McapMessage&)>* visit);
-  // A chunk record's records, decompressed and checked.
-  std::string Chunk(std::string_view record, const std::string& where) const;
+  // With cut_ends, a record cut short ends the walk (a chunk's records
+  // whole before the cut are walked first). Returns where the walk ended:
+  // the record cut short, else `end`.
+  size_t Walk(std::string_view data, size_t begin, size_t end, const std::string& where,
+              const std::set<uint16_t>* channels,
+              const std::function<void(const McapMessage&)>* visit, bool cut_ends = false);
+  // A chunk record's records, decompressed and checked; `cut_short`: the
+  // record up to the end of the file, its records decompressed as far as
+  // they go (unchecked).
+  std::string Chunk(std::string_view record, const std::string& where, bool cut_short) const;
 
   std::string path_;
   std::string bytes_;
@@ -70,7 +86,9 @@ class McapReader {
   std::map<uint16_t, std::pair<std::string, std::string>> schemas_;  // Name, encoding.
   std::vector<std::pair<uint64_t, uint64_t>> chunks_;  // Offset, length (from the index).
   std::map<uint16_t, int64_t> statistics_counts_;
-  size_t data_end_ = 0;  // Where the data section ends (its Data End record).
+  size_t data_end_ = 0;      // Where the data section ends (its Data End record).
+  size_t truncated_at_ = 0;  // 0: a complete file.
+  bool truncated_in_chunk_ = false;
 };
 
 // A ROS 2 topic to write: its name and message type, and the schema text

@@ -22,6 +22,9 @@ struct Ros2Bag::Storage {
   virtual void ForEach(
       const std::set<std::string>& topics,
       const std::function<void(const std::string&, int64_t, std::string_view)>& visit) = 0;
+  virtual const std::string& path() const = 0;
+  // "" for a complete file, else where it was cut short.
+  virtual std::string Truncation() const { return ""; }
 };
 
 namespace {
@@ -55,6 +58,7 @@ class SqliteStorage : public Ros2Bag::Storage {
     });
   }
   std::vector<Ros2Topic> Topics() override { return topics_; }
+  const std::string& path() const override { return path_; }
 
   void ForEach(
       const std::set<std::string>& topics,
@@ -106,7 +110,7 @@ class SqliteStorage : public Ros2Bag::Storage {
 
 class McapStorage : public Ros2Bag::Storage {
  public:
-  explicit McapStorage(const std::string& path) : mcap_(path) {}
+  McapStorage(const std::string& path, bool keep_truncated) : mcap_(path, keep_truncated) {}
 
   std::vector<Ros2Topic> Topics() override {
     std::vector<Ros2Topic> topics;
@@ -137,27 +141,55 @@ class McapStorage : public Ros2Bag::Storage {
                      [](const Copy& a, const Copy& b) { return a.t < b.t; });
     for (const Copy& m : messages) visit(mcap_.channels().at(m.channel).topic, m.t, m.data);
   }
+  std::string Truncation() const override {
+    if (!mcap_.truncated()) return "";
+    const std::string size = std::to_string(mcap_.size());
+    if (mcap_.truncated_at() == mcap_.size()) {
+      return "cut short after its data (" + size + " bytes; its summary is lost)";
+    }
+    const std::string at = std::to_string(mcap_.truncated_at());
+    if (mcap_.truncated_in_chunk()) {
+      return "cut short in the chunk at byte " + at + " of " + size +
+             " (its messages before the cut are read, what follows is lost)";
+    }
+    return "cut short at byte " + at + " of " + size + " (what follows is lost)";
+  }
+  const std::string& path() const override { return mcap_.path(); }
 
  private:
   McapReader mcap_;
 };
 
 // MCAP by its magic bytes, else sqlite3.
-std::unique_ptr<Ros2Bag::Storage> Open(const std::string& path) {
+std::unique_ptr<Ros2Bag::Storage> Open(const std::string& path, bool keep_truncated) {
   std::ifstream in(path, std::ios::binary);
   char head[5] = {};
   in.read(head, sizeof(head));
-  if (std::string(head, 5) == "\x89MCAP") return std::make_unique<McapStorage>(path);
+  if (std::string(head, 5) == "\x89MCAP") {
+    return std::make_unique<McapStorage>(path, keep_truncated);
+  }
   return std::make_unique<SqliteStorage>(path);
 }
 
 }  // namespace
 
-Ros2Bag::Ros2Bag(const std::string& path) : path_(path) {
+Ros2Bag::Ros2Bag(const std::string& path, bool keep_truncated) : path_(path) {
   if (fs::is_directory(path)) {
     const std::string metadata = (fs::path(path) / "metadata.yaml").string();
     if (!fs::is_regular_file(metadata)) {
-      throw Error(path + ": a folder without metadata.yaml is not a ROS 2 bag");
+      // rosbag2 writes metadata.yaml when it closes the bag: a recording
+      // that was not closed has its storage files only.
+      std::vector<std::string> files;
+      for (const auto& entry : fs::directory_iterator(path)) {
+        const std::string extension = entry.path().extension().string();
+        if (extension == ".mcap" || extension == ".db3") files.push_back(entry.path().string());
+      }
+      std::sort(files.begin(), files.end());
+      throw Error(path + ": a folder without metadata.yaml is not a ROS 2 bag" +
+                  (files.empty() ? std::string()
+                                 : " (rosbag2 writes it when it closes a recording: read the "
+                                   "folder's storage files one by one, e.g. " +
+                                       files.front() + ")"));
     }
     YAML::Node info;
     try {
@@ -175,11 +207,11 @@ Ros2Bag::Ros2Bag(const std::string& path) : path_(path) {
       if (name.empty() || !fs::is_regular_file(full)) {
         throw Error(metadata + ": names the file '" + name + "', which is missing");
       }
-      files_.push_back(Open(full));
+      files_.push_back(Open(full, keep_truncated));
     }
     if (files_.empty()) throw Error(metadata + ": names no file");
   } else {
-    files_.push_back(Open(path));
+    files_.push_back(Open(path, keep_truncated));
   }
   for (const auto& f : files_) {
     for (const Ros2Topic& t : f->Topics()) topics_[t.name] = t;
@@ -187,6 +219,17 @@ Ros2Bag::Ros2Bag(const std::string& path) : path_(path) {
 }
 
 Ros2Bag::~Ros2Bag() = default;
+
+std::vector<std::string> Ros2Bag::Truncations() const {
+  std::vector<std::string> out;
+  for (const auto& f : files_) {
+    const std::string t = f->Truncation();
+    if (t.empty()) continue;
+    // A folder's files are named; a single file is the bag.
+    out.push_back(f->path() == path_ ? t : fs::path(f->path()).filename().string() + " " + t);
+  }
+  return out;
+}
 
 void Ros2Bag::ForEachMessage(
     const std::set<std::string>& topics,
@@ -213,8 +256,10 @@ namespace {
 
 // The transforms of /tf and /tf_static (with or without their slash); none:
 // an empty recording, or with `required` an error.
+// *messages (when not null): the TF messages read.
 TfRecording ReadTfRecording(const std::string& path, Ros2Bag& bag,
-                            const std::map<std::string, std::string>& types, bool required) {
+                            const std::map<std::string, std::string>& types, bool required,
+                            int64_t* messages = nullptr) {
   TfRecording tf;
   const std::vector<std::string> names = TfTopics(path, types, required);
   const std::set<std::string> tf_topics(names.begin(), names.end());
@@ -228,7 +273,14 @@ TfRecording ReadTfRecording(const std::string& path, Ros2Bag& bag,
       (fixed ? tf.fixed : tf.dynamic).push_back(t);
     }
   });
+  if (messages != nullptr) *messages = index;
   return tf;
+}
+
+// Each file of the bag cut short: a bad row after the `read` messages read
+// (the bag is open, so skip_bad_rows is set).
+void RejectTruncations(const Ros2Bag& bag, int64_t read, RowValidator* validator) {
+  for (const std::string& t : bag.Truncations()) validator->Reject(read + 1, t);
 }
 
 std::map<std::string, std::string> TopicTypes(const Ros2Bag& bag) {
@@ -240,8 +292,9 @@ std::map<std::string, std::string> TopicTypes(const Ros2Bag& bag) {
 }  // namespace
 
 LogInfo Ros2BagInfo(const std::string& path) {
-  Ros2Bag bag(path);
+  Ros2Bag bag(path, /*keep_truncated=*/true);
   LogInfo info;
+  for (const std::string& t : bag.Truncations()) info.info.emplace_back("truncated", t);
   info.topics = bag.TopicInfo();
   bool first = true;
   for (const LogTopicInfo& t : info.topics) {
@@ -256,10 +309,18 @@ LogInfo Ros2BagInfo(const std::string& path) {
 
 Trajectory ReadRos2Bag(const std::string& path, const TrajectoryReadOptions& options,
                        RowValidator* validator, TrajectoryReadSummary* summary) {
-  Ros2Bag bag(path);
+  // A file cut short is an error, or with skip_bad_rows a bad row after the
+  // messages read before the cut.
+  Ros2Bag bag(path, options.skip_bad_rows);
   const std::map<std::string, std::string> types = TopicTypes(bag);
   return ReadBagTrajectory(
-      path, types, options.topic, summary, [&] { return ReadTfRecording(path, bag, types, true); },
+      path, types, options.topic, summary,
+      [&] {
+        int64_t messages = 0;
+        TfRecording tf = ReadTfRecording(path, bag, types, true, &messages);
+        RejectTruncations(bag, messages, validator);
+        return tf;
+      },
       [&](const std::string& topic, const std::string& type) {
         std::vector<LoggedPose> poses;
         int64_t index = 0;
@@ -272,6 +333,7 @@ Trajectory ReadRos2Bag(const std::string& path, const TrajectoryReadOptions& opt
             validator->Reject(index, e.what());
           }
         });
+        RejectTruncations(bag, index, validator);
         return PoseTrajectory(std::move(poses), type, validator);
       });
 }

@@ -29,8 +29,9 @@ struct Ros2Topic {
 class Ros2Bag {
  public:
   // Throws eva::Error naming the file: not a bag, a missing file, no
-  // `messages` table, ...
-  explicit Ros2Bag(const std::string& path);
+  // `messages` table, an MCAP file cut short (unless keep_truncated:
+  // mcap.h), ...
+  explicit Ros2Bag(const std::string& path, bool keep_truncated = false);
   ~Ros2Bag();
 
   const std::map<std::string, Ros2Topic>& topics() const { return topics_; }
@@ -40,6 +41,8 @@ class Ros2Bag {
                                                std::string_view)>& visit);
   // Per topic: count, first and last log times.
   std::vector<LogTopicInfo> TopicInfo();
+  // With keep_truncated: one line per file cut short, naming it and where.
+  std::vector<std::string> Truncations() const;
 
   struct Storage;  // One .db3 or .mcap file (ros2_bag.cc).
 

@@ -7,6 +7,11 @@ nav_msgs/msg/Odometry and geometry_msgs/msg/PoseWithCovarianceStamped.
 
 usage: ros2_reference.py BAG TOPIC odometry|pose OUT.csv
 
+An MCAP file cut short (a recording whose writer was killed) is read up to
+its first record cut short; of a chunk cut short, the records whole in what
+its compressed bytes decompress to (streaming decompressors, which stop at
+the last whole block).
+
 Writes the topic's messages in log-time order as CSV with the header's stamp,
 the pose and, for odometry, the twist's linear velocity rotated from the
 child frame into the world: t,x,y,z,qx,qy,qz,qw,vx,vy,vz.
@@ -30,11 +35,15 @@ def mcap_messages(path, topic):
         o = 0
         while o + 9 <= len(b):
             op, n = struct.unpack_from("<BQ", b, o)
-            yield op, b[o + 9:o + 9 + n]
+            if o + 9 + n > len(b):  # Cut short: a chunk's whole records, then the end.
+                if op == 0x06:
+                    yield op, b[o + 9:], True
+                return
+            yield op, b[o + 9:o + 9 + n], False
             o += 9 + n
 
     def visit(b):
-        for op, body in records(b):
+        for op, body, cut in records(b):
             if op == 0x04:  # Channel
                 cid, _ = struct.unpack_from("<HH", body, 0)
                 name, _ = string(body, 4)
@@ -44,16 +53,24 @@ def mcap_messages(path, topic):
                 if channels.get(cid) == topic:
                     out.append((log_time, body[22:]))
             elif op == 0x06:  # Chunk
+                if cut and len(body) < 40:
+                    return True
                 _, _, size, _ = struct.unpack_from("<QQQI", body, 0)
                 compression, o = string(body, 28)
                 n, = struct.unpack_from("<Q", body, o)
                 raw = body[o + 8:o + 8 + n]
                 if compression == "zstd":
                     import zstandard
-                    raw = zstandard.ZstdDecompressor().decompress(raw, max_output_size=size)
+                    if cut:
+                        raw = zstandard.ZstdDecompressor().decompressobj().decompress(raw)
+                    else:
+                        raw = zstandard.ZstdDecompressor().decompress(raw, max_output_size=size)
                 elif compression == "lz4":
                     import lz4.frame
-                    raw = lz4.frame.decompress(raw)
+                    if cut:
+                        raw = lz4.frame.LZ4FrameDecompressor().decompress(raw)
+                    else:
+                        raw = lz4.frame.decompress(raw)
                 visit(raw)
             elif op == 0x0F:  # Data End: the summary section follows
                 return True
