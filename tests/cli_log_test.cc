@@ -3,11 +3,13 @@
 // python3 rosbag reading eva's ROS1 bag, and compare and replan on ULog logs.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 
 #include "cli_test_util.h"
+#include "corrupt_logs.h"
 #include "eva/log/trajectory_io.h"
 #include "test_util.h"
 
@@ -82,6 +84,40 @@ TEST(CliLogTest, InfoTableColumnsHoldTheLongestTopic) {
   EXPECT_EQ(rows, 5) << r.out;
   EXPECT_NE(r.out.find("/asymmetric_quadrotor/command/trajectory_position_yaw "),
             std::string::npos);
+}
+
+// Recordings cut short: an MCAP file cut in its chunk, a ROS1 bag never
+// closed. `log info` reads what they hold and says so; reading a trajectory
+// from one is an error that points at --skip-bad-rows, which reads the
+// messages before the cut.
+TEST(CliLogTest, RecordingsCutShortReadUpToTheCutWithSkipBadRows) {
+  const std::string dir = test::ScratchDir("cli_log_cut");
+  const std::string mcap = test::Slurp(SourcePath("tests/data/logs/evo_nav2_turtlebot.mcap"));
+  std::ofstream(dir + "/cut.mcap", std::ios::binary) << mcap.substr(0, 180000);
+  ASSERT_EQ(test::RunPython("unclosed_bag.py", "'" + dir + "/unclosed.bag' lz4"), 0);
+  struct Case {
+    std::string file, topic, said;
+  };
+  for (const Case& c : {Case{"cut.mcap", "/odom", "cut short in the chunk at byte 58"},
+                        Case{"unclosed.bag", "/odom", "no index"}}) {
+    SCOPED_TRACE(c.file);
+    const auto info = RunEva(dir, "log info " + c.file);
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    EXPECT_NE(info.out.find("\ntruncated: " + c.said), std::string::npos) << info.out;
+    const auto json = RunEva(dir, "log info " + c.file + " --json");
+    ASSERT_EQ(json.exit_code, 0) << json.err;
+    const std::string truncated = nlohmann::json::parse(json.out)["info"]["truncated"];
+    EXPECT_EQ(truncated.rfind(c.said, 0), 0u) << truncated;
+    const std::string convert = "log convert " + c.file + " " + c.file + ".tum --topic " + c.topic;
+    const auto refused = RunEva(dir, convert);
+    EXPECT_EQ(refused.exit_code, 2);
+    EXPECT_NE(refused.err.find(c.file), std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find("--skip-bad-rows"), std::string::npos) << refused.err;
+    const auto read = RunEva(dir, convert + " --skip-bad-rows");
+    ASSERT_EQ(read.exit_code, 0) << read.err;
+    EXPECT_NE(read.err.find("1 bad rows skipped"), std::string::npos) << read.err;
+    EXPECT_GT(ReadTrajectory(dir + "/" + c.file + ".tum").size(), 150u);
+  }
 }
 
 TEST(CliLogTest, ConversionsRoundTripByteForByte) {

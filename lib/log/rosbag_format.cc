@@ -1,5 +1,4 @@
 // ROS1 bags through Debian's rosbag_storage (no ROS master, no roscpp).
-#include <bzlib.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -7,21 +6,25 @@
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <roslz4/lz4s.h>
 #include <tf2_msgs/TFMessage.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <cstdlib>
+#include <filesystem>
 #include <map>
 
 #include "eva/common/error.h"
 #include "log/log_formats.h"
 #include "log/pose_messages.h"
+#include "log/rosbag_file.h"
 #include "log/topic_name.h"
 
 namespace eva::internal {
 namespace {
+
+namespace fs = std::filesystem;
 
 constexpr char kOdometry[] = "nav_msgs/Odometry";
 constexpr char kPose[] = "geometry_msgs/PoseStamped";
@@ -41,233 +44,51 @@ double StampOf(const ros::Time& header, const ros::Time& received) {
 
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
-// Checks the records rosbag_storage reads (format 2.0: "#ROSBAG V2.0\n",
-// records of [u32 header length][header][u32 data length][data]; the file
-// header gives index_pos, conn_count and chunk_count; at index_pos come the
-// connection and chunk-info records; each chunk info points to a chunk,
-// followed by one index record per connection in it) before it does:
-// rosbag_storage trusts every length and offset it reads, so a corrupt one
-// made it ask for gigabytes or read past its buffers (found by fuzz_rosbag).
-// Every length read must fit in the file (or in its chunk); a chunk is
-// decompressed as rosbag would (none, bz2, lz4) to its stated size, at most
-// kMaxChunkBytes, and walked record by record; every index entry must point
-// at the start of a record of its chunk. Real bags may hold unused bytes
-// between top-level records, so the file itself is not walked end to end.
-constexpr uint64_t kMaxHeaderBytes = 64u << 20;
-constexpr uint64_t kMaxChunkBytes = 1u << 30;
-
-uint64_t ReadLittleEndian(const std::string& bytes, size_t at, int width) {
-  uint64_t v = 0;
-  for (int i = width - 1; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
-  return v;
-}
-
-// What records are read from: the file, or a chunk's bytes in memory.
-class ByteSource {
+// A bag open for reading, after CheckBag: the file itself or, for a bag
+// without a usable index opened with `recover`, a copy with its index
+// rebuilt (ReindexBag) in a temporary file, removed with this. Throws
+// eva::Error naming the bag.
+class OpenBag {
  public:
-  ByteSource(std::ifstream* file, uint64_t size) : file_(file), size_(size) {}
-  // `chunk_at`: where the chunk's record is in the file.
-  ByteSource(const std::string* bytes, uint64_t chunk_at)
-      : bytes_(bytes), size_(bytes->size()), chunk_at_(chunk_at) {}
-  uint64_t size() const { return size_; }
-  // Where byte `at` is, for messages.
-  std::string Place(uint64_t at) const {
-    const std::string place = "record at byte " + std::to_string(at);
-    if (bytes_ == nullptr) return place;
-    return place + " of the chunk at byte " + std::to_string(chunk_at_) + ", uncompressed";
+  OpenBag(const std::string& path, bool recover) {
+    std::string read_from = path;
+    if (!CheckBag(path)) {
+      if (!recover) {
+        throw Error(path +
+                    ": a ROS1 bag without a usable index (a recording that was not closed, or a "
+                    "file cut short); --skip-bad-rows reads its whole chunks, as `rosbag "
+                    "reindex` would");
+      }
+      std::string name = (fs::temp_directory_path() / "eva-reindexed-XXXXXX").string();
+      const int fd = mkstemp(name.data());
+      if (fd < 0) throw Error(path + ": cannot create a temporary file for its reindexed copy");
+      close(fd);
+      copy_ = name;
+      recovery_ = ReindexBag(path, copy_).Describe();
+      read_from = copy_;
+    }
+    try {
+      bag_.open(read_from, rosbag::bagmode::Read);
+    } catch (const std::exception& e) {
+      throw Error(path + ": not a readable ROS1 bag (" + std::string(e.what()) + ")");
+    }
   }
-  // Bytes [at, at + n), which the caller has checked lie within size().
-  std::string Bytes(uint64_t at, uint64_t n) const {
-    if (bytes_ != nullptr) return bytes_->substr(at, n);
-    std::string out(n, '\0');
-    file_->seekg(static_cast<std::streamoff>(at));
-    file_->read(&out[0], static_cast<std::streamsize>(n));
-    return out;
+  ~OpenBag() {
+    bag_.close();
+    if (!copy_.empty()) fs::remove(copy_);
   }
+  OpenBag(const OpenBag&) = delete;
+  OpenBag& operator=(const OpenBag&) = delete;
+
+  rosbag::Bag& bag() { return bag_; }
+  // "" when the bag was read as it is, else what ReindexBag kept.
+  const std::string& recovery() const { return recovery_; }
 
  private:
-  std::ifstream* file_ = nullptr;
-  const std::string* bytes_ = nullptr;
-  uint64_t size_ = 0;
-  uint64_t chunk_at_ = 0;
+  std::string copy_;
+  std::string recovery_;
+  rosbag::Bag bag_;
 };
-
-class BagChecker {
- public:
-  explicit BagChecker(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-    in_.seekg(0, std::ios::end);
-    file_size_ = static_cast<uint64_t>(in_.tellg());
-  }
-
-  void Check() {
-    const ByteSource file(&in_, file_size_);
-    if (file_size_ < 13 || file.Bytes(0, 13) != "#ROSBAG V2.0\n") {
-      throw Error(path_ + ": not a ROS1 bag (no '#ROSBAG V2.0' line)");
-    }
-    const Record header = Read(file, 13, file_size_);
-    const uint64_t index_pos = Number(header, "index_pos", 8);
-    const uint64_t connections = Number(header, "conn_count", 4);
-    const uint64_t chunks = Number(header, "chunk_count", 4);
-    uint64_t at = index_pos;
-    for (uint64_t k = 0; k < connections + chunks; ++k) {
-      const Record r = Read(file, at, file_size_);
-      if (k >= connections) {
-        // The chunk, then one index record per connection in it.
-        std::vector<uint64_t> record_starts;
-        uint64_t index = CheckChunk(file, Number(r, "chunk_pos", 8), &record_starts);
-        const uint64_t indexed = Number(r, "count", 4);
-        for (uint64_t c = 0; c < indexed; ++c) {
-          const Record entries = Read(file, index, file_size_);
-          CheckIndexEntries(file, entries, record_starts);
-          index = entries.end;
-        }
-      }
-      at = r.end;
-    }
-  }
-
- private:
-  struct Record {
-    std::string place;  // ByteSource::Place of its start.
-    uint64_t at = 0, data_at = 0, data_length = 0, end = 0;
-    std::map<std::string, std::string> fields;
-  };
-
-  [[noreturn]] void Fail(const std::string& place, const std::string& why) const {
-    throw Error(path_ + ": not a readable ROS1 bag (" + place + ": " + why + ")");
-  }
-
-  // The record at `at` of `source`, which must end by `end`.
-  Record Read(const ByteSource& source, uint64_t at, uint64_t end) const {
-    Record r;
-    r.place = source.Place(at);
-    r.at = at;
-    if (at > end || end - at < 8) Fail(r.place, "truncated");
-    const uint64_t header_length = ReadLittleEndian(source.Bytes(at, 4), 0, 4);
-    if (header_length > end - at - 8 || header_length > kMaxHeaderBytes) {
-      Fail(r.place, "header length " + std::to_string(header_length) + " beyond the data");
-    }
-    const std::string header = source.Bytes(at + 4, header_length);
-    r.data_at = at + 8 + header_length;
-    r.data_length = ReadLittleEndian(source.Bytes(at + 4 + header_length, 4), 0, 4);
-    if (r.data_length > end - r.data_at) {
-      Fail(r.place, "data length " + std::to_string(r.data_length) + " beyond the data");
-    }
-    r.end = r.data_at + r.data_length;
-    r.fields = Fields(r.place, header);
-    const auto op = r.fields.find("op");
-    if (op != r.fields.end() && op->second == std::string(1, '\x07')) {
-      // A connection record's data is a header too (topic, type, ...).
-      if (r.data_length > kMaxHeaderBytes) Fail(r.place, "connection header too long");
-      Fields(r.place, source.Bytes(r.data_at, r.data_length));
-    }
-    return r;
-  }
-
-  // The [u32 length][name=value] fields of a header, which they must fill
-  // exactly (ros::Header::parse trusts every length it reads).
-  std::map<std::string, std::string> Fields(const std::string& place,
-                                            const std::string& header) const {
-    std::map<std::string, std::string> fields;
-    size_t f = 0;
-    while (f + 4 <= header.size()) {
-      const uint64_t length = ReadLittleEndian(header, f, 4);
-      if (length > header.size() - f - 4) Fail(place, "header field beyond the header");
-      const std::string field = header.substr(f + 4, length);
-      const size_t eq = field.find('=');
-      if (eq != std::string::npos) fields[field.substr(0, eq)] = field.substr(eq + 1);
-      f += 4 + length;
-    }
-    if (f != header.size()) Fail(place, "header fields do not fill the header");
-    return fields;
-  }
-
-  uint64_t Number(const Record& r, const std::string& name, int width) const {
-    const auto it = r.fields.find(name);
-    if (it == r.fields.end() || it->second.size() != static_cast<size_t>(width)) {
-      Fail(r.place, "no " + name + " field");
-    }
-    return ReadLittleEndian(it->second, 0, width);
-  }
-
-  // An index record's entries (u64 time, u32 offset) must each point at a
-  // record of its chunk (rosbag parses a message record at each offset).
-  void CheckIndexEntries(const ByteSource& file, const Record& r,
-                         const std::vector<uint64_t>& record_starts) const {
-    const uint64_t count = Number(r, "count", 4);
-    if (r.data_length != count * 12) Fail(r.place, "index entries do not fill the record");
-    const std::string data = file.Bytes(r.data_at, r.data_length);
-    for (uint64_t e = 0; e < count; ++e) {
-      if (!std::binary_search(record_starts.begin(), record_starts.end(),
-                              ReadLittleEndian(data, e * 12 + 8, 4))) {
-        Fail(r.place, "index entry not at a record of its chunk");
-      }
-    }
-  }
-
-  // A chunk's bytes, uncompressed, as rosbag reads them.
-  std::string ChunkBytes(const ByteSource& file, const Record& chunk) const {
-    const auto compression = chunk.fields.find("compression");
-    if (compression == chunk.fields.end()) Fail(chunk.place, "chunk without compression");
-    const uint64_t size = Number(chunk, "size", 4);
-    std::string data = file.Bytes(chunk.data_at, chunk.data_length);
-    if (compression->second == "none") {
-      if (size != chunk.data_length) Fail(chunk.place, "chunk size differs from its data");
-      return data;
-    }
-    if (size > kMaxChunkBytes) {
-      Fail(chunk.place, "chunk of " + std::to_string(size) + " bytes uncompressed");
-    }
-    std::string out(size, '\0');
-    unsigned int out_size = static_cast<unsigned int>(size);
-    bool ok = false;
-    if (compression->second == "bz2") {
-      ok = BZ2_bzBuffToBuffDecompress(&out[0], &out_size, &data[0],
-                                      static_cast<unsigned int>(data.size()), 0, 0) == BZ_OK;
-    } else if (compression->second == "lz4") {
-      ok = roslz4_buffToBuffDecompress(&data[0], static_cast<unsigned int>(data.size()), &out[0],
-                                       &out_size) == ROSLZ4_OK;
-    } else {
-      Fail(chunk.place, "unknown chunk compression '" + compression->second + "'");
-    }
-    if (!ok || out_size != size) {
-      Fail(chunk.place, compression->second + " chunk that does not decompress to its size");
-    }
-    return out;
-  }
-
-  // Walks the chunk at `at`; *record_starts: the offsets of its records (in
-  // its uncompressed bytes), increasing. Returns where its index records start.
-  uint64_t CheckChunk(const ByteSource& file, uint64_t at,
-                      std::vector<uint64_t>* record_starts) const {
-    const Record chunk = Read(file, at, file_size_);
-    const std::string bytes = ChunkBytes(file, chunk);
-    const ByteSource inner(&bytes, at);
-    for (uint64_t offset = 0; offset < bytes.size();) {
-      record_starts->push_back(offset);
-      offset = Read(inner, offset, bytes.size()).end;
-    }
-    return chunk.end;
-  }
-
-  std::string path_;
-  mutable std::ifstream in_;
-  uint64_t file_size_ = 0;
-};
-
-}  // namespace
-
-namespace {
-
-// Opens a bag after checking it (BagChecker); throws eva::Error naming it.
-void Open(const std::string& path, rosbag::Bag* bag) {
-  BagChecker(path).Check();
-  try {
-    bag->open(path, rosbag::bagmode::Read);
-  } catch (const std::exception& e) {
-    throw Error(path + ": not a readable ROS1 bag (" + std::string(e.what()) + ")");
-  }
-}
 
 // Runs `read` on an open bag, turning rosbag's exceptions into eva::Error.
 template <typename Read>
@@ -332,12 +153,15 @@ std::map<std::string, std::string> Topics(rosbag::Bag& bag) {
 
 // The transforms of /tf and /tf_static (either name with or without its
 // slash); none: an empty recording, or with `required` an error.
+// *messages (when not null): the TF messages read.
 TfRecording ReadTfRecording(const std::string& path, rosbag::Bag& bag,
-                            const std::map<std::string, std::string>& types, bool required) {
+                            const std::map<std::string, std::string>& types, bool required,
+                            int64_t* messages = nullptr) {
   TfRecording tf;
   const std::vector<std::string> topics = TfTopics(path, types, required);
   if (topics.empty()) return tf;
   rosbag::View view(bag, rosbag::TopicQuery(topics));
+  if (messages != nullptr) *messages = static_cast<int64_t>(view.size());
   for (const rosbag::MessageInstance& m : view) {
     const auto msg = m.instantiate<tf2_msgs::TFMessage>();
     if (!msg) continue;
@@ -393,13 +217,23 @@ void AddTwistTopic(rosbag::Bag& bag, const std::map<std::string, std::string>& t
 
 Trajectory ReadBag(const std::string& path, const TrajectoryReadOptions& options,
                    RowValidator* validator, TrajectoryReadSummary* summary) {
-  rosbag::Bag bag;
-  Open(path, &bag);
+  // A bag without a usable index is an error, or with skip_bad_rows a bad
+  // row after the messages of its whole chunks.
+  OpenBag open(path, options.skip_bad_rows);
+  rosbag::Bag& bag = open.bag();
+  const auto reject_recovery = [&](int64_t read) {
+    if (!open.recovery().empty()) validator->Reject(read + 1, open.recovery());
+  };
   return Guard(path, [&] {
     const std::map<std::string, std::string> types = Topics(bag);
-    Trajectory trajectory = ReadBagTrajectory(
+    return ReadBagTrajectory(
         path, types, options.topic, summary,
-        [&] { return ReadTfRecording(path, bag, types, true); },
+        [&] {
+          int64_t messages = 0;
+          TfRecording tf = ReadTfRecording(path, bag, types, true, &messages);
+          reject_recovery(messages);
+          return tf;
+        },
         [&](const std::string& topic, const std::string& type) {
           std::vector<LoggedPose> poses;
           rosbag::View view(bag, rosbag::TopicQuery(topic));
@@ -413,20 +247,20 @@ Trajectory ReadBag(const std::string& path, const TrajectoryReadOptions& options
               validator->Reject(index, "cannot decode the message");
             }
           }
+          reject_recovery(index);
           Trajectory t = PoseTrajectory(std::move(poses), type, validator);
           if (type == kPose) AddTwistTopic(bag, types, topic, &t, summary);
           return t;
         });
-    bag.close();
-    return trajectory;
   });
 }
 
 LogInfo BagInfo(const std::string& path) {
-  rosbag::Bag bag;
-  Open(path, &bag);
+  OpenBag open(path, /*recover=*/true);
+  rosbag::Bag& bag = open.bag();
   return Guard(path, [&] {
     LogInfo info;
+    if (!open.recovery().empty()) info.info.emplace_back("truncated", open.recovery());
     bool first = true;
     for (const auto& [name, type] : Topics(bag)) {
       rosbag::View view(bag, rosbag::TopicQuery(name));

@@ -28,11 +28,14 @@
 // Bad rows (wrong number of fields, non-numbers, NaN or infinity,
 // timestamps that go backwards, undecodable messages) stop the read with an
 // eva::Error that names the file and line (or message), or with
-// skip_bad_rows are skipped and counted. A row with the same stamp as the
-// previous one is dropped (the first stands) and counted in
-// duplicate_stamps, as evo reads such files. Missing velocities and
-// accelerations are derived by the smoothing differentiator when
-// derive_missing is set (the summary says so).
+// skip_bad_rows are skipped and counted. So is a recording cut short (a
+// ULog or MCAP file without its end, a ROS1 bag without a usable index):
+// with skip_bad_rows what it holds before the cut is read (of a bag, its
+// whole chunks, as `rosbag reindex` keeps them) and the cut is one bad row.
+// A row with the same stamp as the previous one is dropped (the first
+// stands) and counted in duplicate_stamps, as evo reads such files. Missing
+// velocities and accelerations are derived by the smoothing differentiator
+// when derive_missing is set (the summary says so).
 #pragma once
 
 #include <string>
