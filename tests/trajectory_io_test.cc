@@ -65,6 +65,30 @@ TEST(TrajectoryIo, RoundTripsEveryFormat) {
   }
 }
 
+// Text logs as spreadsheets and Windows write them: a UTF-8 byte order mark
+// before the header, CRLF line ends. Each reads as the plain file does (the
+// format detected from the header too).
+TEST(TrajectoryIo, TextLogsWithAByteOrderMarkAndCrlfReadAsPlainOnes) {
+  const std::string dir = ScratchDir("trajectory_bom");
+  const Trajectory helix = Helix(50);
+  for (const auto& [file, format] : std::vector<std::pair<std::string, std::string>>{
+           {"a.csv", "csv"}, {"a.tum", "tum"}, {"a_euroc.csv", "euroc"}}) {
+    SCOPED_TRACE(file);
+    const std::string plain = dir + "/" + file;
+    WriteTrajectory(plain, helix, format, false);
+    std::string text = test::Slurp(plain);
+    for (size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 2)) {
+      text.insert(at, "\r");
+    }
+    const std::string windows = dir + "/windows_" + file;
+    WriteText(windows, "\xEF\xBB\xBF" + text);
+    TrajectoryReadSummary summary;
+    const Trajectory read = ReadTrajectory(windows, {}, &summary);
+    EXPECT_EQ(summary.format, format);
+    ExpectSame(read, ReadTrajectory(plain), true, true, 1e-12);
+  }
+}
+
 TEST(TrajectoryIo, ReadsTheEurocGroundTruth) {
   TrajectoryReadSummary summary;
   const Trajectory t =

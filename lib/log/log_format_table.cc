@@ -40,7 +40,8 @@ std::string Lower(std::string s) {
 bool IsEurocCsv(const std::string& path) {
   std::ifstream in(path);
   std::string line;
-  while (std::getline(in, line)) {
+  for (bool first = true; std::getline(in, line); first = false) {
+    if (first) StripByteOrderMark(&line);
     if (line.find("p_RS_R_x") != std::string::npos || line.rfind("#timestamp", 0) == 0) {
       return true;
     }

@@ -46,11 +46,15 @@ const LogFormat& FindLogFormat(const std::string& name);
 const LogFormat& DetectLogFormat(const std::string& path);
 
 // Calls `row(line_number, raw_line, fields)` for every line of a text file
-// that has fields (comments and blank lines skipped). Throws eva::Error when
+// that has fields (comments and blank lines skipped), a UTF-8 byte order
+// mark at its start removed (spreadsheets write one). Throws eva::Error when
 // the file cannot be opened.
 void ForEachTextRow(
     const std::string& path,
     const std::function<void(int64_t, const std::string&, const std::vector<std::string>&)>& row);
+
+// Removes a UTF-8 byte order mark from the start of `first_line`.
+void StripByteOrderMark(std::string* first_line);
 
 // Parses fields[first .. first + count) as finite numbers into out; on
 // failure rejects the row (naming the field) and returns false.

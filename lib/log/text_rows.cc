@@ -13,10 +13,15 @@ void ForEachTextRow(
   if (!in) throw Error(path + ": cannot open the log file");
   std::string line;
   for (int64_t number = 1; std::getline(in, line); ++number) {
+    if (number == 1) StripByteOrderMark(&line);
     const std::vector<std::string> fields = SplitFields(line);
     if (!fields.empty()) row(number, line, fields);
   }
   if (in.bad()) throw Error(path + ": read error");
+}
+
+void StripByteOrderMark(std::string* first_line) {
+  if (first_line->rfind("\xEF\xBB\xBF", 0) == 0) first_line->erase(0, 3);
 }
 
 bool ParseRowNumbers(const std::vector<std::string>& fields, size_t first, size_t count,
