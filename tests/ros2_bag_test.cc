@@ -209,6 +209,17 @@ TEST(Ros2Bag, MalformedBagsAreErrorsNamingTheFileAndTheProblem) {
   std::ofstream(cut, std::ios::binary)
       << test::Slurp(SourcePath(kMcap)).substr(0, fs::file_size(SourcePath(kMcap)) / 2);
   ExpectError(cut, "/odom", "cut.mcap");
+  // fuzz_mcap: a chunk cut short declaring 4 GB of records, of which 150
+  // bytes are there; it asked for the 4 GB (an out-of-memory under the fuzzer).
+  const std::string huge = SourcePath("tests/fuzz/regressions/mcap/cut_chunk_huge_length.mcap");
+  bool said = false;
+  for (const auto& [key, value] : ReadLogInfo(huge).info) {
+    said = said || (key == "truncated" && value.find("cut short in the chunk at byte 32") == 0);
+  }
+  EXPECT_TRUE(said);
+  TrajectoryReadOptions skip;
+  skip.skip_bad_rows = true;
+  EXPECT_THROW(ReadTrajectory(huge, skip), Error);  // It holds no message.
   // A folder whose recording was not closed: its storage files, no metadata.
   const std::string unclosed = dir + "/unclosed";
   fs::create_directories(unclosed);

@@ -149,10 +149,16 @@ std::string McapReader::Chunk(std::string_view record, const std::string& where,
   }
   const std::string_view records =
       c.Bytes(cut_short ? std::min<uint64_t>(length, c.left()) : length);
-  if (size > (uint64_t{1} << 32) || size > 1000 * length + (1 << 20)) {
+  // What the compressed bytes there are can hold (not the length a chunk
+  // cut short declares: fuzz_mcap asked for 4 GB so). Cut short, the
+  // records are decompressed up to it.
+  const uint64_t most = std::min<uint64_t>(
+      uint64_t{1} << 32, 1000 * static_cast<uint64_t>(records.size()) + (1 << 20));
+  if (!cut_short && size > most) {
     throw Error(where + ": an impossible uncompressed size of " + std::to_string(size) +
-                " bytes for " + std::to_string(length) + " compressed");
+                " bytes for " + std::to_string(records.size()) + " compressed");
   }
+  const size_t capacity = static_cast<size_t>(std::min(size, most));
   // Cut short, the records decompress as far as their bytes go (the
   // decompressors stop at the last whole block) and the CRC cannot be
   // checked.
@@ -161,9 +167,9 @@ std::string McapReader::Chunk(std::string_view record, const std::string& where,
     if (!cut_short && records.size() != size) {
       throw Error(where + ": its size does not match its records");
     }
-    out.assign(records.substr(0, static_cast<size_t>(size)));
+    out.assign(records.substr(0, capacity));
   } else if (compression == "zstd") {
-    out.resize(static_cast<size_t>(size));
+    out.resize(capacity);
     const std::unique_ptr<ZSTD_DStream, decltype(&ZSTD_freeDStream)> stream(ZSTD_createDStream(),
                                                                             ZSTD_freeDStream);
     if (stream == nullptr) throw Error(where + ": cannot create a zstd decompression stream");
@@ -184,7 +190,7 @@ std::string McapReader::Chunk(std::string_view record, const std::string& where,
     }
     out.resize(to.pos);
   } else if (compression == "lz4") {
-    out.resize(static_cast<size_t>(size));
+    out.resize(capacity);
     LZ4F_dctx* raw = nullptr;
     if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) {
       throw Error(where + ": cannot create an lz4 decompression context");
