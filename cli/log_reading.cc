@@ -22,6 +22,11 @@ Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions
     std::cerr << "eva: warning: " << path << ": " << s.unset_samples << " samples of '" << s.topic
               << "' have no position (NaN: not set by PX4) and are left out\n";
   }
+  if (s.nanosecond_stamps) {
+    std::cerr << "eva: warning: " << path
+              << ": its time stamps are nanoseconds since the Unix epoch (as ORB-SLAM3 writes "
+                 "TUM files), read as such\n";
+  }
   if (s.bad_rows > 0) {
     std::cerr << "eva: warning: " << path << ": " << s.bad_rows
               << " bad rows skipped (first: " << s.bad_row_messages.front() << ")\n";
@@ -33,6 +38,7 @@ Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions
            {"bad_rows", s.bad_rows},
            {"duplicate_stamps", s.duplicate_stamps},
            {"unset_samples", s.unset_samples},
+           {"time_unit", s.nanosecond_stamps ? "ns" : "s"},
            {"velocity", t.velocity_source}};
   if (!s.topic.empty()) (*info)["topic"] = s.topic;
   if (!s.frame.empty()) (*info)["frame"] = s.frame;

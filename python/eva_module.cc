@@ -271,6 +271,7 @@ py::object ReadLogPy(const std::string& path, const std::string& format, const s
   meta["rows"] = summary.rows;
   meta["duplicate_stamps"] = summary.duplicate_stamps;
   meta["unset_samples"] = summary.unset_samples;
+  meta["nanosecond_stamps"] = summary.nanosecond_stamps;
   meta["velocity_source"] = t.velocity_source;
   meta["has_orientation"] = t.has_orientation;
   return py::make_tuple(TrajectoryArray(t), meta);

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "cli_test_util.h"
 #include "eva/common/error.h"
@@ -86,6 +87,59 @@ TEST(TrajectoryIo, TextLogsWithAByteOrderMarkAndCrlfReadAsPlainOnes) {
     const Trajectory read = ReadTrajectory(windows, {}, &summary);
     EXPECT_EQ(summary.format, format);
     ExpectSame(read, ReadTrajectory(plain), true, true, 1e-12);
+  }
+}
+
+// Nanosecond stamps in a TUM or eva CSV file (ORB-SLAM3 writes its EuRoC
+// trajectories so): read as nanoseconds since the epoch, to the same
+// seconds as the EuRoC reader's; a row in the other unit is a bad row.
+TEST(TrajectoryIo, NanosecondStampsInTumAndCsvFilesReadAsEurocStamps) {
+  const std::string dir = ScratchDir("trajectory_ns");
+  const Trajectory euroc = ReadTrajectory(SourcePath("datasets/logs/euroc_V102_groundtruth.csv"));
+  std::string tum, csv = "t,x,y,z\n";
+  int rows = 0;
+  std::ifstream in(SourcePath("datasets/logs/euroc_V102_groundtruth.csv"));
+  for (std::string l; std::getline(in, l) && rows < 300;) {
+    if (l.empty() || l[0] == '#') continue;
+    ++rows;
+    std::vector<std::string> f;
+    std::stringstream fields(l);
+    for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+    const std::string fraction = rows % 2 == 0 ? ".000000" : "";  // ORB-SLAM3 writes "%.6f".
+    tum += f[0] + fraction + " " + f[1] + " " + f[2] + " " + f[3] + " " + f[5] + " " + f[6] + " " +
+           f[7] + " " + f[4] + "\n";
+    csv += f[0] + "," + f[1] + "," + f[2] + "," + f[3] + "\n";
+  }
+  WriteText(dir + "/ns.tum", tum);
+  WriteText(dir + "/ns.csv", csv);
+  for (const char* file : {"ns.tum", "ns.csv"}) {
+    SCOPED_TRACE(file);
+    TrajectoryReadSummary summary;
+    const Trajectory read = ReadTrajectory(dir + "/" + file, {}, &summary);
+    EXPECT_TRUE(summary.nanosecond_stamps);
+    ASSERT_EQ(read.size(), 300u);
+    for (size_t i = 0; i < read.size(); ++i) {
+      EXPECT_EQ(read.samples[i].t_s, euroc.samples[i].t_s) << i;
+      EXPECT_EQ(read.samples[i].position_m, euroc.samples[i].position_m) << i;
+    }
+  }
+  TrajectoryReadSummary seconds;
+  ReadTrajectory(SourcePath("datasets/flights/forest-0.16-seed1/flight.csv"), {}, &seconds);
+  EXPECT_FALSE(seconds.nanosecond_stamps);
+  // A row in seconds among nanoseconds, and the other way round.
+  WriteText(dir + "/mixed.tum",
+            tum.substr(0, tum.find('\n') + 1) + "1403715524.95 0 0 0 0 0 0 1\n");
+  WriteText(dir + "/mixed2.tum", "0.5 0 0 0 0 0 0 1\n" + tum);
+  for (const auto& [file, why] : std::vector<std::pair<std::string, std::string>>{
+           {"mixed.tum", "mixed.tum:2: the time stamp '1403715524.95' is not in nanoseconds"},
+           {"mixed2.tum",
+            "mixed2.tum:2: the time stamp '1403715524907143168' is in nanoseconds"}}) {
+    try {
+      ReadTrajectory(dir + "/" + file);
+      ADD_FAILURE() << file;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
   }
 }
 

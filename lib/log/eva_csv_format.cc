@@ -73,7 +73,8 @@ Trajectory ReadEvaCsv(const std::string& path, RowValidator* validator) {
       return ParseRowNumbers(f, static_cast<size_t>(col), 1, line, validator, out);
     };
     TrajectorySample s;
-    if (!number(t_col, &s.t_s)) return;
+    long double stamp = 0.0L;
+    if (!validator->ParseStamp(line, f[static_cast<size_t>(t_col)], &stamp, &s.t_s)) return;
     for (int a = 0; a < 3; ++a) {
       if (!number(p_col[a], &s.position_m[a])) return;
       if (trajectory.has_velocity && !number(v_col[a], &s.velocity_mps[a])) return;
@@ -95,7 +96,7 @@ Trajectory ReadEvaCsv(const std::string& path, RowValidator* validator) {
       if (!number(yaw_col, &yaw)) return;
       s.orientation = OrientationFromYaw(yaw);
     }
-    if (!validator->AcceptStamp(line, s.t_s, s.t_s)) return;
+    if (!validator->AcceptStamp(line, stamp, s.t_s)) return;
     trajectory.samples.push_back(s);
   });
   if (header.empty()) throw Error(validator->Where(1) + ": the file is empty");

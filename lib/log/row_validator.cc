@@ -1,6 +1,9 @@
 #include "log/row_validator.h"
 
+#include <cstdlib>
+
 #include "eva/common/error.h"
+#include "eva/common/text_fields.h"
 
 namespace eva::internal {
 
@@ -27,6 +30,32 @@ bool RowValidator::AcceptStamp(int64_t row, long double stamp, double seconds) {
   last_s_ = seconds;
   last_raw_ = stamp;
   ++summary_->rows;
+  return true;
+}
+
+bool RowValidator::ParseStamp(int64_t row, const std::string& field, long double* stamp,
+                              double* seconds) {
+  double value = 0.0;
+  if (!ParseFiniteNumber(field, &value)) {
+    Reject(row, "the time stamp '" + field + "' is not a finite number");
+    return false;
+  }
+  // 2000-01-01 and 2100-01-01 in nanoseconds since the Unix epoch.
+  const bool nanoseconds = value >= 946684800e9 && value < 4102444800e9;
+  if (stamp_unit_ == StampUnit::kUnknown) {
+    stamp_unit_ = nanoseconds ? StampUnit::kNanoseconds : StampUnit::kSeconds;
+    summary_->nanosecond_stamps = nanoseconds;
+  }
+  if (nanoseconds != (stamp_unit_ == StampUnit::kNanoseconds)) {
+    Reject(row, "the time stamp '" + field + "' is " +
+                    (nanoseconds ? "in nanoseconds, the file's in seconds"
+                                 : "not in nanoseconds since the epoch, as the file's first"));
+    return false;
+  }
+  // Nanoseconds exactly (19 digits fit a long double's 64-bit mantissa), in
+  // seconds as the EuRoC reader converts its integer nanoseconds.
+  *stamp = nanoseconds ? std::strtold(field.c_str(), nullptr) : value;
+  *seconds = nanoseconds ? static_cast<double>(*stamp) * 1e-9 : value;
   return true;
 }
 

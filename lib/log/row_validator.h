@@ -25,6 +25,14 @@ class RowValidator {
   // Stamps are compared as given (nanosecond integers are exact in long
   // double); `seconds` is for the message.
   bool AcceptStamp(int64_t row, long double stamp, double seconds);
+  // The time stamp of a text log's row from its field (for AcceptStamp: the
+  // raw value, and seconds): seconds, or nanoseconds since the Unix epoch
+  // when the file's first stamp is one (a stamp of 9.46e17 to 4.1e18, the
+  // years 2000 to 2100 in nanoseconds, which as seconds would be beyond the
+  // year 10^10), as ORB-SLAM3 writes its TUM-like trajectories; then the
+  // summary's nanosecond_stamps is set. False, with the row rejected, when
+  // the field is not a finite number or its unit is not the file's.
+  bool ParseStamp(int64_t row, const std::string& field, long double* stamp, double* seconds);
   std::string Where(int64_t row) const {
     return path_ + ":" + (unit_ == "line" ? "" : unit_ + " ") + std::to_string(row);
   }
@@ -34,6 +42,7 @@ class RowValidator {
   bool skip_;
   TrajectoryReadSummary* summary_;
   bool has_last_ = false;
+  enum class StampUnit { kUnknown, kSeconds, kNanoseconds } stamp_unit_ = StampUnit::kUnknown;
   double last_s_ = 0.0;
   long double last_raw_ = 0.0L;
 };

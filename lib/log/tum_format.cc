@@ -17,14 +17,16 @@ Trajectory ReadTum(const std::string& path, RowValidator* validator) {
           line, "expected 8 fields (t x y z qx qy qz qw), found " + std::to_string(f.size()));
       return;
     }
+    long double stamp = 0.0L;
     double v[8];
-    if (!ParseRowNumbers(f, 0, 8, line, validator, v)) return;
+    if (!validator->ParseStamp(line, f[0], &stamp, &v[0])) return;
+    if (!ParseRowNumbers(f, 1, 7, line, validator, v + 1)) return;
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (q.norm() < 1e-6) {
       validator->Reject(line, "the quaternion is zero");
       return;
     }
-    if (!validator->AcceptStamp(line, v[0], v[0])) return;
+    if (!validator->AcceptStamp(line, stamp, v[0])) return;
     TrajectorySample s;
     s.t_s = v[0];
     s.position_m = Eigen::Vector3d(v[1], v[2], v[3]);

@@ -32,7 +32,9 @@
 // ULog or MCAP file without its end, a ROS1 bag without a usable index):
 // with skip_bad_rows what it holds before the cut is read (of a bag, its
 // whole chunks, as `rosbag reindex` keeps them) and the cut is one bad row.
-// A row with the same stamp as the previous one is dropped (the first
+// TUM and eva CSV stamps are seconds, or nanoseconds since the Unix epoch
+// when the first one is (ORB-SLAM3 writes such TUM files; the summary says
+// so). A row with the same stamp as the previous one is dropped (the first
 // stands) and counted in duplicate_stamps, as evo reads such files. Missing
 // velocities and accelerations are derived by the smoothing differentiator
 // when derive_missing is set (the summary says so).
@@ -74,6 +76,8 @@ struct TrajectoryReadSummary {
   int64_t bad_rows = 0;          // Skipped with skip_bad_rows.
   int64_t duplicate_stamps = 0;  // Rows dropped for repeating a stamp.
   int64_t unset_samples = 0;     // ULog: samples with a NaN position (PX4's "not set"), dropped.
+  // TUM, eva CSV: the stamps were nanoseconds since the Unix epoch (read as such).
+  bool nanosecond_stamps = false;
   std::vector<std::string> bad_row_messages;  // The first 10, "file:line: why".
 };
 
