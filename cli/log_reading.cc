@@ -29,7 +29,8 @@ Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions
   }
   if (s.bad_rows > 0) {
     std::cerr << "eva: warning: " << path << ": " << s.bad_rows
-              << " bad rows skipped (first: " << s.bad_row_messages.front() << ")\n";
+              << (s.bad_rows == 1 ? " bad row skipped (" : " bad rows skipped (first: ")
+              << s.bad_row_messages.front() << ")\n";
   }
   *info = {{"path", path},
            {"format", s.format},

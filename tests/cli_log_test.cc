@@ -115,7 +115,8 @@ TEST(CliLogTest, RecordingsCutShortReadUpToTheCutWithSkipBadRows) {
     EXPECT_NE(refused.err.find("--skip-bad-rows"), std::string::npos) << refused.err;
     const auto read = RunEva(dir, convert + " --skip-bad-rows");
     ASSERT_EQ(read.exit_code, 0) << read.err;
-    EXPECT_NE(read.err.find("1 bad rows skipped"), std::string::npos) << read.err;
+    EXPECT_NE(read.err.find(": 1 bad row skipped (" + c.file + ":message "), std::string::npos)
+        << read.err;
     EXPECT_GT(ReadTrajectory(dir + "/" + c.file + ".tum").size(), 150u);
   }
 }
