@@ -251,11 +251,12 @@ Trajectory TrajectoryFromArray(const py::array& a) {
 }
 
 py::object ReadLogPy(const std::string& path, const std::string& format, const std::string& topic,
-                     const std::string& frame) {
+                     const std::string& frame, bool skip_bad_rows) {
   TrajectoryReadOptions o;
   o.format = format;
   o.topic = topic;
   o.frame = frame;
+  o.skip_bad_rows = skip_bad_rows;
   TrajectoryReadSummary summary;
   Trajectory t;
   {
@@ -269,6 +270,8 @@ py::object ReadLogPy(const std::string& path, const std::string& format, const s
   meta["message_type"] = summary.message_type;
   meta["frame"] = summary.frame;
   meta["rows"] = summary.rows;
+  meta["bad_rows"] = summary.bad_rows;
+  meta["bad_row_messages"] = summary.bad_row_messages;
   meta["duplicate_stamps"] = summary.duplicate_stamps;
   meta["unset_samples"] = summary.unset_samples;
   meta["nanosecond_stamps"] = summary.nanosecond_stamps;
@@ -835,10 +838,14 @@ PYBIND11_MODULE(eva, m) {
         "vehicle={'kind': 'quadrotor', 'seed': 3}, flight={...}; an unknown key raises with the\n"
         "known ones. The GIL is released while flying.");
   m.def("read_log", &ReadLogPy, py::arg("path"), py::arg("format") = "auto", py::arg("topic") = "",
-        py::arg("frame") = "enu",
-        "read_log(path, format='auto', topic='', frame='enu') -> (trajectory, metadata)\n\n"
+        py::arg("frame") = "enu", py::arg("skip_bad_rows") = false,
+        "read_log(path, format='auto', topic='', frame='enu', skip_bad_rows=False)\n"
+        "    -> (trajectory, metadata)\n\n"
         "A logged flight (eva CSV, TUM, EuRoC, ROS1 bag, ROS 2 bag or MCAP, PX4 ULog) as a\n"
-        "structured array t, p, v, a, q, and what was read (format, topic, rows, ...).");
+        "structured array t, p, v, a, q, and what was read (format, topic, rows, bad_rows,\n"
+        "bad_row_messages, ...). A bad row, or a recording cut short, raises eva.Error;\n"
+        "with skip_bad_rows they are skipped and counted (of a recording cut short, what\n"
+        "it holds before the cut is read), as eva's --skip-bad-rows.");
   m.def(
       "write_log",
       [](const py::array& trajectory, const std::string& path, const std::string& format,

@@ -337,6 +337,24 @@ class LogTest(unittest.TestCase):
                                    result["position_error_m"]["rmse"], places=12)
             self.assertLess(result["position_error_m"]["rmse"], 0.03)
 
+    def test_read_log_skips_bad_rows_as_the_cli(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(data("tests/data/logs/evo_nav2_turtlebot.mcap"), "rb") as f:
+                head = f.read(180000)
+            cut = os.path.join(tmp, "cut.mcap")
+            with open(cut, "wb") as f:
+                f.write(head)
+            with self.assertRaisesRegex(eva.Error, "cut.mcap: truncated MCAP file"):
+                eva.read_log(cut, topic="/odom")
+            trajectory, meta = eva.read_log(cut, topic="/odom", skip_bad_rows=True)
+            self.assertEqual(meta["bad_rows"], 1)
+            self.assertIn("cut short in the chunk", meta["bad_row_messages"][0])
+            converted = os.path.join(tmp, "cut.csv")
+            run_eva("log", "convert", cut, converted, "--topic", "/odom", "--skip-bad-rows")
+            _, rows = read_csv(converted)
+            self.assertEqual(len(trajectory), len(rows))
+            self.assertGreater(len(trajectory), 1000)
+
     def test_bad_trajectories_raise(self):
         with self.assertRaisesRegex(eva.Error, "times must increase"):
             eva.compare(np.array([[0, 0, 0, 0], [0, 1, 0, 0]]), np.array([[0, 0, 0, 0], [1, 1, 0, 0]]))
