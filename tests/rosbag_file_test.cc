@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -84,6 +85,10 @@ Trajectory Reindexed(const std::string& bag, const std::string& topic) {
 
 TEST(RosbagFile, AnUnclosedRecordingReadsAsRosbagReindexRebuildsIt) {
   const std::string dir = test::ScratchDir("rosbag_unclosed");
+  // The reindexed copies go to TMPDIR, and are removed after reading.
+  const std::string tmp = dir + "/tmp";
+  fs::create_directories(tmp);
+  setenv("TMPDIR", tmp.c_str(), 1);
   for (const char* compression : {"none", "bz2", "lz4"}) {
     SCOPED_TRACE(compression);
     const std::string bag = dir + "/" + compression + ".bag";
@@ -98,6 +103,16 @@ TEST(RosbagFile, AnUnclosedRecordingReadsAsRosbagReindexRebuildsIt) {
     EXPECT_LT(read.size(), 200u);
     EXPECT_LT((read.samples[7].position_m - Eigen::Vector3d(0.7, 0.98, 1.0)).norm(), 1e-12);
   }
+  EXPECT_TRUE(fs::is_empty(tmp));
+  setenv("TMPDIR", (dir + "/nowhere").c_str(), 1);
+  try {
+    Read(dir + "/none.bag", "/odom", true);
+    ADD_FAILURE() << "no error without a temporary folder";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("(TMPDIR sets where it is written)"), std::string::npos)
+        << e.what();
+  }
+  unsetenv("TMPDIR");
 }
 
 // rosbag_storage's C++ writer (what `rosbag record` writes with) killed

@@ -199,7 +199,10 @@ class BagFile {
     out.replace(kMagicBytes, header_record.size(), header_record);
     std::ofstream f(out_path, std::ios::binary);
     f.write(out.data(), static_cast<std::streamsize>(out.size()));
-    if (!f.flush()) throw Error(out_path + ": cannot write the reindexed bag");
+    if (!f.flush()) {
+      throw Error(out_path + ": cannot write the reindexed copy of " + path_ + " (" +
+                  std::to_string(out.size()) + " bytes)");
+    }
     return recovery;
   }
 

@@ -46,8 +46,8 @@ bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 // A bag open for reading, after CheckBag: the file itself or, for a bag
 // without a usable index opened with `recover`, a copy with its index
-// rebuilt (ReindexBag) in a temporary file, removed with this. Throws
-// eva::Error naming the bag.
+// rebuilt (ReindexBag) in a temporary file (as large as the bag, in TMPDIR),
+// removed with this. Throws eva::Error naming the bag.
 class OpenBag {
  public:
   OpenBag(const std::string& path, bool recover) {
@@ -59,13 +59,25 @@ class OpenBag {
                     "file cut short); --skip-bad-rows reads its whole chunks, as `rosbag "
                     "reindex` would");
       }
-      std::string name = (fs::temp_directory_path() / "eva-reindexed-XXXXXX").string();
-      const int fd = mkstemp(name.data());
-      if (fd < 0) throw Error(path + ": cannot create a temporary file for its reindexed copy");
+      std::error_code error;
+      const fs::path folder = fs::temp_directory_path(error);
+      std::string name = (folder / "eva-reindexed-XXXXXX").string();
+      const int fd = error ? -1 : mkstemp(name.data());
+      if (fd < 0) {
+        throw Error(path + ": cannot create a temporary file for its reindexed copy in '" +
+                    (error ? std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "")
+                           : folder.string()) +
+                    "' (TMPDIR sets where it is written)");
+      }
       close(fd);
-      copy_ = name;
-      recovery_ = ReindexBag(path, copy_).Describe();
-      read_from = copy_;
+      copy_.path = name;
+      try {
+        recovery_ = ReindexBag(path, copy_.path).Describe();
+      } catch (const Error& e) {
+        throw Error(std::string(e.what()) + " (the copy is as large as " + path +
+                    "; TMPDIR sets where it is written)");
+      }
+      read_from = copy_.path;
     }
     try {
       bag_.open(read_from, rosbag::bagmode::Read);
@@ -73,10 +85,7 @@ class OpenBag {
       throw Error(path + ": not a readable ROS1 bag (" + std::string(e.what()) + ")");
     }
   }
-  ~OpenBag() {
-    bag_.close();
-    if (!copy_.empty()) fs::remove(copy_);
-  }
+  ~OpenBag() { bag_.close(); }
   OpenBag(const OpenBag&) = delete;
   OpenBag& operator=(const OpenBag&) = delete;
 
@@ -85,7 +94,14 @@ class OpenBag {
   const std::string& recovery() const { return recovery_; }
 
  private:
-  std::string copy_;
+  // Removed when the bag is closed, or when the constructor throws.
+  struct TemporaryFile {
+    std::string path;
+    ~TemporaryFile() {
+      if (!path.empty()) fs::remove(path);
+    }
+  };
+  TemporaryFile copy_;  // Before bag_, which is closed first.
   std::string recovery_;
   rosbag::Bag bag_;
 };
