@@ -104,6 +104,15 @@ TEST(RosbagFile, AnUnclosedRecordingReadsAsRosbagReindexRebuildsIt) {
     EXPECT_LT((read.samples[7].position_m - Eigen::Vector3d(0.7, 0.98, 1.0)).norm(), 1e-12);
   }
   EXPECT_TRUE(fs::is_empty(tmp));
+  // fuzz_rosbag: a bag whose reindexed copy rosbag cannot open (a connection
+  // header without '='): an error, and the copy removed all the same.
+  try {
+    ReadLogInfo(test::SourcePath("tests/fuzz/regressions/rosbag/unreadable_reindexed_copy.bag"));
+    ADD_FAILURE() << "no error for the unreadable copy";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a readable ROS1 bag"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_empty(tmp));
   setenv("TMPDIR", (dir + "/nowhere").c_str(), 1);
   try {
     Read(dir + "/none.bag", "/odom", true);
