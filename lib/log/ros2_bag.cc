@@ -180,9 +180,10 @@ Ros2Bag::Ros2Bag(const std::string& path, bool keep_truncated) : path_(path) {
       // rosbag2 writes metadata.yaml when it closes the bag: a recording
       // that was not closed has its storage files only.
       std::vector<std::string> files;
-      for (const auto& entry : fs::directory_iterator(path)) {
-        const std::string extension = entry.path().extension().string();
-        if (extension == ".mcap" || extension == ".db3") files.push_back(entry.path().string());
+      std::error_code error;  // An unreadable folder lists none.
+      for (fs::directory_iterator it(path, error), end; !error && it != end; it.increment(error)) {
+        const std::string extension = it->path().extension().string();
+        if (extension == ".mcap" || extension == ".db3") files.push_back(it->path().string());
       }
       std::sort(files.begin(), files.end());
       throw Error(path + ": a folder without metadata.yaml is not a ROS 2 bag" +

@@ -98,7 +98,8 @@ class OpenBag {
   struct TemporaryFile {
     std::string path;
     ~TemporaryFile() {
-      if (!path.empty()) fs::remove(path);
+      std::error_code ignored;  // Never throws (a destructor).
+      if (!path.empty()) fs::remove(path, ignored);
     }
   };
   TemporaryFile copy_;  // Before bag_, which is closed first.
