@@ -140,9 +140,9 @@ class BagFile {
     recovery.lost_from = file_size_;
     std::vector<Chunk> chunks;
     bool in_old_index = false;  // Past the chunks, in the index of a bag cut short.
-    for (uint64_t at = header.end; at < file_size_;) {
+    uint64_t at = header.end;
+    while (at < file_size_ && Fits(file, at, file_size_)) {
       try {
-        if (!Fits(file, at, file_size_)) throw Error("cut short");
         const Record r = Read(file, at, file_size_);
         const std::string op = Op(r);
         if (op == std::string(1, kOpConnection)) {
@@ -150,17 +150,17 @@ class BagFile {
         } else if (op == std::string(1, kOpChunkInfo)) {
           in_old_index = true;
         } else if (op == std::string(1, kOpChunk)) {
-          if (Number(r, "size", 4) == 0) throw Error("a chunk never finished");
+          if (Number(r, "size", 4) == 0) break;  // A chunk never finished.
           chunks.push_back(ReadChunk(file, r));
         }
         at = r.end;
       } catch (const Error&) {
-        // What is whole ends here: the old index of a bag cut short holds
-        // no message.
-        if (!in_old_index) recovery.lost_from = at;
-        break;
+        break;  // A record that does not parse, a chunk that does not decompress.
       }
     }
+    // What is whole ends at `at`: the old index of a bag cut short holds no
+    // message.
+    if (at < file_size_ && !in_old_index) recovery.lost_from = at;
     // The bag: the header, each chunk as it was followed by the index
     // records of its messages on the connections known, then the index: the
     // connections and the chunk infos, at index_pos.

@@ -64,9 +64,9 @@ class OpenBag {
       std::string name = (folder / "eva-reindexed-XXXXXX").string();
       const int fd = error ? -1 : mkstemp(name.data());
       if (fd < 0) {
+        const char* tmpdir = std::getenv("TMPDIR");
         throw Error(path + ": cannot create a temporary file for its reindexed copy in '" +
-                    (error ? std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "")
-                           : folder.string()) +
+                    (error ? std::string(tmpdir != nullptr ? tmpdir : "") : folder.string()) +
                     "' (TMPDIR sets where it is written)");
       }
       close(fd);
