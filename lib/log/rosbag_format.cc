@@ -7,24 +7,21 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <tf2_msgs/TFMessage.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
 #include <map>
+#include <memory>
 
 #include "eva/common/error.h"
 #include "log/log_formats.h"
 #include "log/pose_messages.h"
 #include "log/rosbag_file.h"
+#include "log/temporary_file.h"
 #include "log/topic_name.h"
 
 namespace eva::internal {
 namespace {
-
-namespace fs = std::filesystem;
 
 constexpr char kOdometry[] = "nav_msgs/Odometry";
 constexpr char kPose[] = "geometry_msgs/PoseStamped";
@@ -59,25 +56,14 @@ class OpenBag {
                     "file cut short); --skip-bad-rows reads its whole chunks, as `rosbag "
                     "reindex` would");
       }
-      std::error_code error;
-      const fs::path folder = fs::temp_directory_path(error);
-      std::string name = (folder / "eva-reindexed-XXXXXX").string();
-      const int fd = error ? -1 : mkstemp(name.data());
-      if (fd < 0) {
-        const char* tmpdir = std::getenv("TMPDIR");
-        throw Error(path + ": cannot create a temporary file for its reindexed copy in '" +
-                    (error ? std::string(tmpdir != nullptr ? tmpdir : "") : folder.string()) +
-                    "' (TMPDIR sets where it is written)");
-      }
-      close(fd);
-      copy_.path = name;
+      copy_ = std::make_unique<TemporaryFile>("eva-reindexed", path, "its reindexed copy");
       try {
-        recovery_ = ReindexBag(path, copy_.path).Describe();
+        recovery_ = ReindexBag(path, copy_->path()).Describe();
       } catch (const Error& e) {
         throw Error(std::string(e.what()) + " (the copy is as large as " + path +
                     "; TMPDIR sets where it is written)");
       }
-      read_from = copy_.path;
+      read_from = copy_->path();
     }
     try {
       bag_.open(read_from, rosbag::bagmode::Read);
@@ -95,14 +81,7 @@ class OpenBag {
 
  private:
   // Removed when the bag is closed, or when the constructor throws.
-  struct TemporaryFile {
-    std::string path;
-    ~TemporaryFile() {
-      std::error_code ignored;  // Never throws (a destructor).
-      if (!path.empty()) fs::remove(path, ignored);
-    }
-  };
-  TemporaryFile copy_;  // Before bag_, which is closed first.
+  std::unique_ptr<TemporaryFile> copy_;  // Before bag_, which is closed first.
   std::string recovery_;
   rosbag::Bag bag_;
 };
