@@ -57,7 +57,7 @@ TEST(CliLogTest, InfoOfABagListsTopicsAndTfTransforms) {
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_TRUE(std::regex_search(text.out, std::regex("\nodom +base_footprint +517\n"))) << text.out;
   const auto formats = RunEva(dir, "log formats");
-  for (const char* f : {"ulog (.ulg)", "mcap (.mcap)", "bag2 (.db3 or a folder)"}) {
+  for (const char* f : {"ulog (.ulg)", "mcap (.mcap)", "bag2 (.db3 .zstd or a folder)"}) {
     EXPECT_NE(formats.out.find(f), std::string::npos) << formats.out;
   }
 }
@@ -119,6 +119,35 @@ TEST(CliLogTest, RecordingsCutShortReadUpToTheCutWithSkipBadRows) {
         << read.err;
     EXPECT_GT(ReadTrajectory(dir + "/" + c.file + ".tum").size(), 150u);
   }
+}
+
+TEST(CliLogTest, BagsRosbag2CompressedConvertAsTheOriginal) {
+  const std::string dir = test::ScratchDir("cli_log_zstd");
+  const std::string folder = SourcePath("tests/data/logs/evo_tf_example");
+  const std::string tf = " --topic /tf:odom.base_link";
+  ASSERT_EQ(RunEva(dir, "log convert '" + folder + "' plain.tum" + tf).exit_code, 0);
+  for (const std::string mode : {"file", "message"}) {
+    SCOPED_TRACE(mode);
+    ASSERT_EQ(test::RunPython("compress_ros2_bag.py",
+                              "'" + folder + "' '" + dir + "/" + mode + "' " + mode),
+              0);
+    const auto json = RunEva(dir, "log info " + mode + " --json");
+    ASSERT_EQ(json.exit_code, 0) << json.err;
+    const std::string compression = nlohmann::json::parse(json.out)["info"]["compression"];
+    EXPECT_EQ(compression.rfind("zstd, each " + mode, 0), 0u) << compression;
+    const auto convert = RunEva(dir, "log convert " + mode + " " + mode + ".tum" + tf);
+    ASSERT_EQ(convert.exit_code, 0) << convert.err;
+    EXPECT_EQ(test::Slurp(dir + "/" + mode + ".tum"), test::Slurp(dir + "/plain.tum"));
+  }
+  // A format rosbag2 does not write: exit 2, naming the field.
+  std::string metadata = test::Slurp(dir + "/file/metadata.yaml");
+  metadata.replace(metadata.find("compression_format: zstd"), 24, "compression_format: bz2");
+  std::ofstream(dir + "/file/metadata.yaml") << metadata;
+  const auto refused = RunEva(dir, "log convert file refused.tum" + tf);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("metadata.yaml: compression_format 'bz2' is not supported"),
+            std::string::npos)
+      << refused.err;
 }
 
 TEST(CliLogTest, ConversionsRoundTripByteForByte) {

@@ -3,8 +3,11 @@
 // decoder (tests/data/ros2_reference.py, Python), TF chains against the same
 // recording as a ROS1 bag (read by Debian's rosbag_storage), MCAP chunks
 // recompressed with lz4 and without a summary by tests/data/recompress_mcap.py,
-// eva's own MCAP read back by the Python decoder, and malformed files.
+// eva's own MCAP read back by the Python decoder, bags compressed as rosbag2
+// compresses them (tests/data/compress_ros2_bag.py), and malformed files.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <zstd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -294,6 +297,108 @@ TEST(Ros2Bag, AnMcapFileCutShortIsReadUpToTheCutWithSkipBadRows) {
     EXPECT_GT(read, whole.size() / 4);
     EXPECT_LT(read, whole.size());
   }
+}
+
+// The key's value in the bag's log info, "" without it.
+std::string InfoValue(const std::string& path, const std::string& key) {
+  for (const auto& [k, value] : ReadLogInfo(path).info) {
+    if (k == key) return value;
+  }
+  return "";
+}
+
+// Runs `sql` on the sqlite3 file at `path`.
+void ExecuteSql(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+      << sqlite3_errmsg(db);
+  sqlite3_close(db);
+}
+
+// Replaces `from` by `to` in the file at `path`.
+void ReplaceInFile(const std::string& path, const std::string& from, const std::string& to) {
+  std::string text = test::Slurp(path);
+  const size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  std::ofstream(path) << text.replace(at, from.size(), to);
+}
+
+TEST(Ros2Bag, BagsRosbag2CompressedWithZstdReadAsTheUncompressedOnes) {
+  const std::string dir = ScratchDir("ros2_zstd");
+  // The decompressed copies go to TMPDIR, and are removed with the bag.
+  const std::string tmp = dir + "/tmp";
+  fs::create_directories(tmp);
+  setenv("TMPDIR", tmp.c_str(), 1);
+  const auto compress = [&](const std::string& folder, const std::string& mode,
+                            const std::string& name) {
+    const std::string out = dir + "/" + name;
+    EXPECT_EQ(test::RunPython("compress_ros2_bag.py", "'" + folder + "' '" + out + "' " + mode), 0);
+    return out;
+  };
+  const std::string tf = "/tf:odom.base_link";
+  const Trajectory plain = Read(SourcePath(kTfFolder), tf);
+  ASSERT_EQ(plain.size(), 517u);
+  EXPECT_EQ(InfoValue(SourcePath(kTfFolder), "compression"), "");
+  const std::string by_file = compress(SourcePath(kTfFolder), "file", "by_file");
+  const std::string by_message = compress(SourcePath(kTfFolder), "message", "by_message");
+  // The folders, the compressed file alone, and the .db3 of compressed
+  // messages alone (no metadata.yaml says so: its messages do).
+  for (const std::string& path :
+       {by_file, by_file + "/tf_example.db3.zstd", by_message, by_message + "/tf_example.db3"}) {
+    SCOPED_TRACE(path);
+    TrajectoryReadSummary summary;
+    ExpectSame(Read(path, tf, &summary), plain, false, 0.0);
+    EXPECT_EQ(summary.format, "bag2");
+    EXPECT_EQ(InfoValue(path, "compression"), path.find("by_file") != std::string::npos
+                                                  ? "zstd, each file (1 of 1 decompressed into "
+                                                    "TMPDIR)"
+                                                  : "zstd, each message");
+  }
+  EXPECT_TRUE(fs::is_empty(tmp));
+  // An MCAP bag compressed file by file: its odometry, bit for bit.
+  const std::string mcap_folder = dir + "/turtlebot";
+  fs::create_directories(mcap_folder);
+  fs::copy_file(SourcePath(kMcap), mcap_folder + "/turtlebot_0.mcap");
+  std::ofstream(mcap_folder + "/metadata.yaml")
+      << "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: mcap\n"
+         "  relative_file_paths:\n  - turtlebot_0.mcap\n  compression_format: ''\n"
+         "  compression_mode: ''\n";
+  const std::string mcap_by_file = compress(mcap_folder, "file", "turtlebot_by_file");
+  ExpectSame(Read(mcap_by_file, "/odom"), Read(SourcePath(kMcap), "/odom"), true, 0.0);
+  EXPECT_TRUE(fs::is_empty(tmp));
+
+  // A compressed file cut short, and a message whose frame is cut short.
+  const std::string cut = dir + "/cut.db3.zstd";
+  const std::string zstd_file = by_file + "/tf_example.db3.zstd";
+  WritePrefix(zstd_file, cut, fs::file_size(zstd_file) / 2);
+  ExpectError(cut, tf, "cut short (its zstd data end inside a frame)");
+  EXPECT_TRUE(fs::is_empty(tmp));
+  // zstd data that expand far more than a bag does (64 MiB of zeros in 2
+  // KiB) are not decompressed to the end.
+  const std::string zeros(64 << 20, '\0');
+  std::string bomb(ZSTD_compressBound(zeros.size()), '\0');
+  bomb.resize(ZSTD_compress(bomb.data(), bomb.size(), zeros.data(), zeros.size(), 3));
+  ASSERT_LT(bomb.size(), 16384u);
+  std::ofstream(dir + "/zeros.db3.zstd", std::ios::binary) << bomb;
+  ExpectError(dir + "/zeros.db3.zstd", tf, "decompresses to more than");
+  EXPECT_TRUE(fs::is_empty(tmp));
+  const std::string cut_message = compress(SourcePath(kTfFolder), "message", "cut_message");
+  ExecuteSql(cut_message + "/tf_example.db3",
+             "UPDATE messages SET data = substr(data, 1, length(data) - 4) WHERE id = 10");
+  ExpectError(cut_message, tf, "tf_example.db3: /tf message 9: cut short");
+  // metadata.yaml's compression fields.
+  const std::string lz4 = compress(SourcePath(kTfFolder), "file", "lz4");
+  ReplaceInFile(lz4 + "/metadata.yaml", "compression_format: zstd", "compression_format: lz4");
+  ExpectError(lz4, tf, "metadata.yaml: compression_format 'lz4' is not supported");
+  ReplaceInFile(lz4 + "/metadata.yaml", "compression_mode: FILE", "compression_mode: whole");
+  ExpectError(lz4, tf, "metadata.yaml: compression_mode 'whole' is none of NONE, FILE and MESSAGE");
+  // No temporary file without TMPDIR's folder: an error naming it.
+  setenv("TMPDIR", (dir + "/nowhere").c_str(), 1);
+  ExpectError(by_file, tf,
+              "tf_example.db3.zstd: cannot create a temporary file for its decompressed copy in '" +
+                  dir + "/nowhere' (TMPDIR sets where it is written)");
+  unsetenv("TMPDIR");
 }
 
 TEST(Ros2Bag, CdrMessagesShorterThanTheirTypeAreErrors) {

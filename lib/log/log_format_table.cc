@@ -87,8 +87,9 @@ const std::vector<LogFormat>& LogFormatTable() {
        nullptr},
       {"bag", "ROS1 bag", {".bag"}, "#ROSBAG", false, true, ReadBag, WriteBag, BagInfo, nullptr},
       {"bag2",
-       "ROS 2 bag: a folder with metadata.yaml, or a sqlite3 .db3 file",
-       {".db3"},
+       "ROS 2 bag: a folder with metadata.yaml, a sqlite3 .db3 file, or a storage file rosbag2 "
+       "compressed (.db3.zstd, .mcap.zstd)",
+       {".db3", ".zstd"},
        std::string("SQLite format 3\0", 16),
        true,
        true,

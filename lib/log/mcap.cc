@@ -43,21 +43,23 @@ uint64_t ReadLittleEndian64(std::string_view data, size_t at) {
 
 }  // namespace
 
-McapReader::McapReader(const std::string& path, bool keep_truncated) : path_(path) {
+McapReader::McapReader(const std::string& path, bool keep_truncated, const std::string& name)
+    : path_(name.empty() ? path : name) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the MCAP file");
+  if (!in) throw Error(path_ + ": cannot open the MCAP file");
   bytes_.assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes_.size() < sizeof(kMagic) || std::memcmp(bytes_.data(), kMagic, sizeof(kMagic)) != 0) {
-    throw Error(path + ": not an MCAP file (no MCAP magic at its start)");
+    throw Error(path_ + ": not an MCAP file (no MCAP magic at its start)");
   }
   const bool complete =
       bytes_.size() >= 2 * sizeof(kMagic) + kRecordPrefix + kFooterRecord &&
       std::memcmp(bytes_.data() + bytes_.size() - sizeof(kMagic), kMagic, sizeof(kMagic)) == 0;
   if (!complete && !keep_truncated) {
-    throw Error(path + ": truncated MCAP file (no magic at its end: the recording was cut short; " +
+    throw Error(path_ +
+                ": truncated MCAP file (no magic at its end: the recording was cut short; " +
                 "--skip-bad-rows reads the messages before the cut)");
   }
-  ByteReader r(bytes_, path);
+  ByteReader r(bytes_, path_);
   r.Seek(sizeof(kMagic));
   if (r.U8() != kHeader) r.Fail("the first record is not the Header");
   const uint64_t header_length = r.U64();

@@ -46,7 +46,10 @@ struct McapMessage {
 class McapReader {
  public:
   // Reads the file and its channels (from the summary, else the scan).
-  explicit McapReader(const std::string& path, bool keep_truncated = false);
+  // Errors and path() name the file by `name` (a decompressed copy's
+  // original), or by `path` when it is empty.
+  explicit McapReader(const std::string& path, bool keep_truncated = false,
+                      const std::string& name = "");
 
   const std::string& path() const { return path_; }
   const std::map<uint16_t, McapChannel>& channels() const { return channels_; }

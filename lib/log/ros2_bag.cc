@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 
@@ -12,6 +13,7 @@
 #include "log/mcap.h"
 #include "log/pose_messages.h"
 #include "log/topic_name.h"
+#include "log/zstd_decompression.h"
 
 namespace eva::internal {
 
@@ -33,22 +35,24 @@ namespace fs = std::filesystem;
 
 class SqliteStorage : public Ros2Bag::Storage {
  public:
-  explicit SqliteStorage(const std::string& path) : path_(path), db_(nullptr, sqlite3_close) {
+  // Errors name the file `name`.
+  SqliteStorage(const std::string& path, const std::string& name)
+      : path_(name), db_(nullptr, sqlite3_close) {
     sqlite3* db = nullptr;
     const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
     db_.reset(db);
     if (rc != SQLITE_OK) {
-      throw Error(path + ": not a readable sqlite3 file (" +
+      throw Error(path_ + ": not a readable sqlite3 file (" +
                   (db != nullptr ? sqlite3_errmsg(db) : "cannot open") + ")");
     }
     bool has_topics = false, has_messages = false;
     Query("SELECT name FROM sqlite_master WHERE type = 'table'", [&](sqlite3_stmt* s) {
-      const std::string name = Text(s, 0);
-      has_topics = has_topics || name == "topics";
-      has_messages = has_messages || name == "messages";
+      const std::string table = Text(s, 0);
+      has_topics = has_topics || table == "topics";
+      has_messages = has_messages || table == "messages";
     });
     if (!has_topics || !has_messages) {
-      throw Error(path + ": not a ROS 2 bag: the sqlite3 file has no '" +
+      throw Error(path_ + ": not a ROS 2 bag: the sqlite3 file has no '" +
                   std::string(has_messages ? "topics" : "messages") + "' table");
     }
     Query("SELECT id, name, type, serialization_format FROM topics", [&](sqlite3_stmt* s) {
@@ -110,7 +114,8 @@ class SqliteStorage : public Ros2Bag::Storage {
 
 class McapStorage : public Ros2Bag::Storage {
  public:
-  McapStorage(const std::string& path, bool keep_truncated) : mcap_(path, keep_truncated) {}
+  McapStorage(const std::string& path, bool keep_truncated, const std::string& name)
+      : mcap_(path, keep_truncated, name) {}
 
   std::vector<Ros2Topic> Topics() override {
     std::vector<Ros2Topic> topics;
@@ -160,18 +165,73 @@ class McapStorage : public Ros2Bag::Storage {
   McapReader mcap_;
 };
 
-// MCAP by its magic bytes, else sqlite3.
-std::unique_ptr<Ros2Bag::Storage> Open(const std::string& path, bool keep_truncated) {
+// The first bytes of the file at `path` (fewer when it is shorter).
+std::string Head(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char head[5] = {};
   in.read(head, sizeof(head));
-  if (std::string(head, 5) == "\x89MCAP") {
-    return std::make_unique<McapStorage>(path, keep_truncated);
+  return std::string(head, static_cast<size_t>(in.gcount()));
+}
+
+// MCAP by its magic bytes, else sqlite3; errors name `name`.
+std::unique_ptr<Ros2Bag::Storage> Open(const std::string& path, bool keep_truncated,
+                                       const std::string& name) {
+  if (Head(path) == "\x89MCAP") return std::make_unique<McapStorage>(path, keep_truncated, name);
+  return std::make_unique<SqliteStorage>(path, name);
+}
+
+// A message's data decompresses to at most this (1 GiB: rosbag2's messages,
+// point clouds and images included, are far smaller).
+constexpr uint64_t kMaxMessageBytes = uint64_t{1} << 30;
+
+// A storage file decompresses to at most this many times its size, plus 1
+// MiB: bags compress by far less (sqlite3 and MCAP files of pose messages a
+// few times); zstd data that expand by more are not a bag (fuzz inputs).
+constexpr uint64_t kMaxFileExpansion = 4096;
+
+// metadata.yaml's compression fields, checked as rosbag2 reads them (the
+// mode in any case); returns the mode in upper case.
+std::string CompressionMode(const YAML::Node& info, const std::string& metadata) {
+  const auto field = [&](const char* key) {
+    const YAML::Node node = info[key];
+    if (node && !node.IsScalar()) throw Error(metadata + ": " + key + " is not a string");
+    return node ? node.as<std::string>() : std::string();
+  };
+  std::string mode = field("compression_mode");
+  std::transform(mode.begin(), mode.end(), mode.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  if (mode != "" && mode != "NONE" && mode != "FILE" && mode != "MESSAGE") {
+    throw Error(metadata + ": compression_mode '" + field("compression_mode") +
+                "' is none of NONE, FILE and MESSAGE");
   }
-  return std::make_unique<SqliteStorage>(path);
+  const std::string format = field("compression_format");
+  if (mode != "" && mode != "NONE" && format != "zstd") {
+    throw Error(metadata + ": compression_format '" + format +
+                "' is not supported (eva reads rosbag2's zstd compression)");
+  }
+  return mode == "NONE" ? "" : mode;
 }
 
 }  // namespace
+
+void Ros2Bag::OpenFile(const std::string& path, bool keep_truncated) {
+  if (!IsZstd(Head(path))) {
+    files_.push_back(Open(path, keep_truncated, path));
+    return;
+  }
+  // Compressed whole (compression_mode FILE): read from a decompressed copy.
+  const std::string hint =
+      " (the copy is as large as the decompressed file; TMPDIR sets where "
+      "it is written)";
+  decompressed_.push_back(
+      std::make_unique<TemporaryFile>("eva-decompressed", path, "its decompressed copy"));
+  std::error_code error;  // An unreadable file fails below, naming it.
+  const uintmax_t size = fs::file_size(path, error);
+  zstd_.DecompressFile(path, decompressed_.back()->path(), hint,
+                       kMaxFileExpansion * (error ? 0 : size) + (1 << 20));
+  files_.push_back(Open(decompressed_.back()->path(), keep_truncated, path));
+  ++compressed_files_;
+}
 
 Ros2Bag::Ros2Bag(const std::string& path, bool keep_truncated) : path_(path) {
   if (fs::is_directory(path)) {
@@ -202,17 +262,18 @@ Ros2Bag::Ros2Bag(const std::string& path, bool keep_truncated) : path_(path) {
         !info["relative_file_paths"].IsSequence()) {
       throw Error(metadata + ": no rosbag2_bagfile_information.relative_file_paths");
     }
+    metadata_compression_mode_ = CompressionMode(info, metadata);
     for (const YAML::Node& file : info["relative_file_paths"]) {
       const std::string name = file.IsScalar() ? file.as<std::string>() : std::string();
       const std::string full = (fs::path(path) / name).string();
       if (name.empty() || !fs::is_regular_file(full)) {
         throw Error(metadata + ": names the file '" + name + "', which is missing");
       }
-      files_.push_back(Open(full, keep_truncated));
+      OpenFile(full, keep_truncated);
     }
     if (files_.empty()) throw Error(metadata + ": names no file");
   } else {
-    files_.push_back(Open(path, keep_truncated));
+    OpenFile(path, keep_truncated);
   }
   for (const auto& f : files_) {
     for (const Ros2Topic& t : f->Topics()) topics_[t.name] = t;
@@ -232,16 +293,45 @@ std::vector<std::string> Ros2Bag::Truncations() const {
   return out;
 }
 
-void Ros2Bag::ForEachMessage(
+std::string Ros2Bag::Compression() const {
+  if (compressed_files_ > 0) {
+    return "zstd, each file (" + std::to_string(compressed_files_) + " of " +
+           std::to_string(files_.size()) + " decompressed into TMPDIR)";
+  }
+  if (metadata_compression_mode_ == "MESSAGE" || compressed_messages_ > 0) {
+    return "zstd, each message";
+  }
+  return "";
+}
+
+void Ros2Bag::ForEachStoredMessage(
     const std::set<std::string>& topics,
     const std::function<void(const std::string&, int64_t, std::string_view)>& visit) {
   for (const auto& f : files_) f->ForEach(topics, visit);
 }
 
+void Ros2Bag::ForEachMessage(
+    const std::set<std::string>& topics,
+    const std::function<void(const std::string&, int64_t, std::string_view)>& visit) {
+  for (const auto& f : files_) {
+    std::map<std::string, int64_t> read;  // Per topic, in this file.
+    f->ForEach(topics, [&](const std::string& topic, int64_t t_ns, std::string_view data) {
+      const int64_t index = ++read[topic];
+      // Compressed one by one (compression_mode MESSAGE): a CDR message
+      // starts with 0, a zstd frame with its magic.
+      if (!IsZstd(data)) return visit(topic, t_ns, data);
+      const std::string where = f->path() + ": " + topic + " message " + std::to_string(index);
+      visit(topic, t_ns, zstd_.Decompress(data, where, kMaxMessageBytes));
+    });
+  }
+}
+
 std::vector<LogTopicInfo> Ros2Bag::TopicInfo() {
   std::map<std::string, LogTopicInfo> info;
   for (const auto& [name, t] : topics_) info[name] = {name, t.type, -1, 0, 0, 0.0, 0.0};
-  ForEachMessage({}, [&](const std::string& topic, int64_t t_ns, std::string_view) {
+  compressed_messages_ = 0;
+  ForEachStoredMessage({}, [&](const std::string& topic, int64_t t_ns, std::string_view data) {
+    compressed_messages_ += IsZstd(data);
     LogTopicInfo& i = info[topic];
     const double t = 1e-9 * static_cast<double>(t_ns);
     if (i.count == 0 || t < i.first_s) i.first_s = t;
@@ -297,6 +387,7 @@ LogInfo Ros2BagInfo(const std::string& path) {
   LogInfo info;
   for (const std::string& t : bag.Truncations()) info.info.emplace_back("truncated", t);
   info.topics = bag.TopicInfo();
+  if (!bag.Compression().empty()) info.info.emplace_back("compression", bag.Compression());
   bool first = true;
   for (const LogTopicInfo& t : info.topics) {
     if (t.count == 0) continue;

@@ -3,6 +3,14 @@
 // Debian's libsqlite3: its `topics` and `messages` tables) or a single MCAP
 // file (mcap.h). Messages are CDR (cdr.h); the trajectory follows the rules
 // of pose_messages.h, TF included.
+//
+// Bags rosbag2 compressed (zstd_decompression.h) are read too, recognised by
+// their data, with or without metadata.yaml: a storage file compressed whole
+// ("<file>.db3.zstd", compression_mode FILE) is decompressed into a
+// temporary file in TMPDIR (TemporaryFile), removed with the bag; messages
+// compressed one by one (MESSAGE) are decompressed as they are read.
+// metadata.yaml's compression_mode must be "", NONE, FILE or MESSAGE, and
+// its compression_format "" or zstd.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +25,8 @@
 #include "eva/log/log_info.h"
 #include "eva/log/trajectory_io.h"
 #include "log/row_validator.h"
+#include "log/temporary_file.h"
+#include "log/zstd_decompression.h"
 
 namespace eva::internal {
 
@@ -35,20 +45,42 @@ class Ros2Bag {
   ~Ros2Bag();
 
   const std::map<std::string, Ros2Topic>& topics() const { return topics_; }
-  // Every message of `topics` in order of log time (nanoseconds).
+  // Every message of `topics` in order of log time (nanoseconds), its data
+  // decompressed where rosbag2 compressed it. Throws eva::Error naming the
+  // file and the message when that data does not decompress.
   void ForEachMessage(const std::set<std::string>& topics,
                       const std::function<void(const std::string& topic, int64_t log_time_ns,
                                                std::string_view)>& visit);
-  // Per topic: count, first and last log times.
+  // Per topic: count, first and last log times (and, for Compression, the
+  // messages compressed).
   std::vector<LogTopicInfo> TopicInfo();
   // With keep_truncated: one line per file cut short, naming it and where.
   std::vector<std::string> Truncations() const;
+  // "" for a bag stored as it is, else how rosbag2 compressed it: "zstd,
+  // each file (2 of 2 decompressed into TMPDIR)", "zstd, each message" (by
+  // metadata.yaml, or by the messages TopicInfo saw).
+  std::string Compression() const;
 
   struct Storage;  // One .db3 or .mcap file (ros2_bag.cc).
 
  private:
+  // Opens the storage file at `path`, decompressed first when it is zstd.
+  void OpenFile(const std::string& path, bool keep_truncated);
+  // Every message of `topics` as stored (ForEachMessage, before
+  // decompression).
+  void ForEachStoredMessage(
+      const std::set<std::string>& topics,
+      const std::function<void(const std::string&, int64_t, std::string_view)>& visit);
+
   std::string path_;
+  std::string metadata_compression_mode_;  // metadata.yaml's, upper case.
+  int compressed_files_ = 0;
+  int64_t compressed_messages_ = 0;
+  // Decompressed copies of the files compressed whole; destroyed after
+  // files_, which reads them.
+  std::vector<std::unique_ptr<TemporaryFile>> decompressed_;
   std::vector<std::unique_ptr<Storage>> files_;
+  ZstdDecompressor zstd_;
   std::map<std::string, Ros2Topic> topics_;
 };
 
