@@ -7,6 +7,7 @@
 // compresses them (tests/data/compress_ros2_bag.py), and malformed files.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/resource.h>
 #include <zstd.h>
 
 #include <filesystem>
@@ -213,13 +214,21 @@ TEST(Ros2Bag, MalformedBagsAreErrorsNamingTheFileAndTheProblem) {
       << test::Slurp(SourcePath(kMcap)).substr(0, fs::file_size(SourcePath(kMcap)) / 2);
   ExpectError(cut, "/odom", "cut.mcap");
   // fuzz_mcap: a chunk cut short declaring 4 GB of records, of which 150
-  // bytes are there; it asked for the 4 GB (an out-of-memory under the fuzzer).
+  // bytes are there; it asked for the 4 GB (an out-of-memory under the
+  // fuzzer): the process's peak memory must not grow by them.
   const std::string huge = SourcePath("tests/fuzz/regressions/mcap/cut_chunk_huge_length.mcap");
+  const auto peak_kib = [] {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<int64_t>(usage.ru_maxrss);  // KiB on Linux.
+  };
+  const int64_t peak_before_kib = peak_kib();
   bool said = false;
   for (const auto& [key, value] : ReadLogInfo(huge).info) {
     said = said || (key == "truncated" && value.find("cut short in the chunk at byte 32") == 0);
   }
   EXPECT_TRUE(said);
+  EXPECT_LT(peak_kib() - peak_before_kib, 64 << 10);
   TrajectoryReadOptions skip;
   skip.skip_bad_rows = true;
   EXPECT_THROW(ReadTrajectory(huge, skip), Error);  // It holds no message.
