@@ -18,8 +18,8 @@ packages=(
   pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
   libnav-msgs-dev libgeometry-msgs-dev libstd-msgs-dev libtf2-msgs-dev
   python3-rosbag python3-nav-msgs python3-geometry-msgs python3-std-msgs python3-tf2-msgs
-  # plots
-  python3-matplotlib python3-numpy python3-yaml
+  # plots; pandas writes the CSV dialects the tests read (as users export logs)
+  python3-matplotlib python3-numpy python3-yaml python3-pandas
   # libFuzzer and the sanitizers' runtime (scripts/fuzz.sh)
   clang libclang-rt-14-dev
   # a one-node Slurm cluster for sweeps and the cluster test (scripts/slurm/local_cluster.sh)

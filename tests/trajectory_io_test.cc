@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli_test_util.h"
+#include "corrupt_logs.h"
 #include "eva/common/error.h"
 #include "test_util.h"
 
@@ -87,6 +88,63 @@ TEST(TrajectoryIo, TextLogsWithAByteOrderMarkAndCrlfReadAsPlainOnes) {
     const Trajectory read = ReadTrajectory(windows, {}, &summary);
     EXPECT_EQ(summary.format, format);
     ExpectSame(read, ReadTrajectory(plain), true, true, 1e-12);
+  }
+}
+
+// The dialects users export CSV logs in, written by pandas: each reads as
+// eva's own CSV, bit for bit (the units' to rounding: pandas multiplied
+// them, eva divides).
+TEST(TrajectoryIo, CsvDialectsOfSpreadsheetsRAndPandasReadAsEvasCsv) {
+  const std::string dir = ScratchDir("trajectory_csv_dialects");
+  const std::string flight = SourcePath("datasets/flights/forest-0.16-seed1/flight.csv");
+  const Trajectory plain = ReadTrajectory(flight);
+  ASSERT_GT(plain.size(), 1000u);
+  for (const std::string dialect : {"semicolon", "quoted", "tabs", "units"}) {
+    SCOPED_TRACE(dialect);
+    const std::string path = dir + "/" + dialect + ".csv";
+    ASSERT_EQ(test::RunPython("export_csv.py", "'" + flight + "' '" + path + "' " + dialect), 0);
+    TrajectoryReadSummary summary;
+    const Trajectory read = ReadTrajectory(path, {}, &summary);
+    EXPECT_EQ(summary.format, "csv");
+    EXPECT_EQ(read.velocity_source, "logged");
+    EXPECT_EQ(read.acceleration_source, "logged");
+    ASSERT_EQ(read.size(), plain.size());
+    if (dialect == "units") {
+      ExpectSame(read, plain, true, true, 1e-12);
+      continue;
+    }
+    for (size_t i = 0; i < read.size(); ++i) {
+      ASSERT_EQ(read.samples[i].t_s, plain.samples[i].t_s) << i;
+      ASSERT_EQ(read.samples[i].position_m, plain.samples[i].position_m) << i;
+      ASSERT_EQ(read.samples[i].velocity_mps, plain.samples[i].velocity_mps) << i;
+      ASSERT_EQ(read.samples[i].orientation.coeffs(), plain.samples[i].orientation.coeffs()) << i;
+    }
+  }
+  // Units eva converts, and ones it refuses, naming the column.
+  WriteText(dir + "/ns.csv", "t (ns),X,Y,Z,yaw [deg]\n1000000000,0,0,0,90\n1500000000,1,0,0,90\n");
+  TrajectoryReadOptions as_logged;
+  as_logged.derive_missing = false;
+  const Trajectory ns = ReadTrajectory(dir + "/ns.csv", as_logged);
+  ASSERT_EQ(ns.size(), 2u);
+  EXPECT_EQ(ns.samples[1].t_s, 1.5);
+  EXPECT_NEAR(ns.samples[1].orientation.angularDistance(OrientationFromYaw(M_PI / 2)), 0.0, 1e-12);
+  WriteText(dir + "/feet.csv", "t,x [ft],y,z\n0,0,0,0\n");
+  try {
+    ReadTrajectory(dir + "/feet.csv");
+    FAIL() << "feet read";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), (dir + "/feet.csv:1: column 'x [ft]': eva reads a position in m, cm, "
+                                  "mm, not in 'ft'")
+                               .c_str());
+  }
+  // PX4's CSVs (pyulog's ulog2csv) name their microseconds 'timestamp'.
+  WriteText(dir + "/px4.csv", "timestamp,x,y,z\n1000000,0,0,0\n");
+  try {
+    ReadTrajectory(dir + "/px4.csv");
+    FAIL() << "timestamp read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("name the 'timestamp' column 't [us]'"), std::string::npos)
+        << e.what();
   }
 }
 

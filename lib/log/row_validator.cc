@@ -34,11 +34,18 @@ bool RowValidator::AcceptStamp(int64_t row, long double stamp, double seconds) {
 }
 
 bool RowValidator::ParseStamp(int64_t row, const std::string& field, long double* stamp,
-                              double* seconds) {
+                              double* seconds, double unit_s) {
   double value = 0.0;
   if (!ParseFiniteNumber(field, &value)) {
     Reject(row, "the time stamp '" + field + "' is not a finite number");
     return false;
+  }
+  if (unit_s > 0.0) {
+    // Integers exactly (up to 19 digits), converted as the EuRoC reader
+    // converts its nanoseconds.
+    *stamp = std::strtold(field.c_str(), nullptr);
+    *seconds = static_cast<double>(*stamp) * unit_s;
+    return true;
   }
   // 2000-01-01 and 2100-01-01 in nanoseconds since the Unix epoch.
   const bool nanoseconds = value >= 946684800e9 && value < 4102444800e9;

@@ -31,8 +31,11 @@ class RowValidator {
   // years 2000 to 2100 in nanoseconds, which as seconds would be beyond the
   // year 10^10), as ORB-SLAM3 writes its TUM-like trajectories; then the
   // summary's nanosecond_stamps is set. False, with the row rejected, when
-  // the field is not a finite number or its unit is not the file's.
-  bool ParseStamp(int64_t row, const std::string& field, long double* stamp, double* seconds);
+  // the field is not a finite number or its unit is not the file's. With
+  // unit_s > 0 the file's unit is given (a header's "t [ms]": 1e-3), and
+  // the seconds are the field times unit_s.
+  bool ParseStamp(int64_t row, const std::string& field, long double* stamp, double* seconds,
+                  double unit_s = 0.0);
   std::string Where(int64_t row) const {
     return path_ + ":" + (unit_ == "line" ? "" : unit_ + " ") + std::to_string(row);
   }
