@@ -178,13 +178,33 @@ template <bool kDerivatives, typename T>
   }
 }
 
+// Four rows of four consecutive floats, rows[l][0..3], transposed into four
+// vectors of doubles: s[a][l] = rows[l][a]. Four loads and eight shuffles
+// instead of sixteen loads into lanes; the values are the same.
+template <typename Vector>
+[[gnu::always_inline]] inline void TransposeRows(const float* const rows[4], Vector s[4]) {
+  using Floats = float __attribute__((vector_size(16)));
+  Floats r[4];
+  for (int l = 0; l < 4; ++l) std::memcpy(&r[l], rows[l], sizeof(Floats));
+  const Floats t0 = __builtin_shufflevector(r[0], r[1], 0, 4, 1, 5);
+  const Floats t1 = __builtin_shufflevector(r[0], r[1], 2, 6, 3, 7);
+  const Floats t2 = __builtin_shufflevector(r[2], r[3], 0, 4, 1, 5);
+  const Floats t3 = __builtin_shufflevector(r[2], r[3], 2, 6, 3, 7);
+  s[0] = __builtin_convertvector(__builtin_shufflevector(t0, t2, 0, 1, 4, 5), Vector);
+  s[1] = __builtin_convertvector(__builtin_shufflevector(t0, t2, 2, 3, 6, 7), Vector);
+  s[2] = __builtin_convertvector(__builtin_shufflevector(t1, t3, 0, 1, 4, 5), Vector);
+  s[3] = __builtin_convertvector(__builtin_shufflevector(t1, t3, 2, 3, 6, 7), Vector);
+}
+
 // The contraction over x, then y, then z, with the stencil's four z layers
 // kLanes at a time side by side, one lane each (GCC's vector extension).
 // Each lane runs the scalar contraction over x and y in its order, and each
 // sum adds the layers' terms in order from the lowest, so the results are
 // the scalar loops' to the bit at any kLanes. Only the value without
-// kDerivatives (the derivative weights are then not read).
-template <int kLanes, bool kDerivatives>
+// kDerivatives (the derivative weights are then not read). kInteriorX: the
+// four x samples are consecutive (none clamped at the border), so with four
+// lanes each row of a layer is one load (TransposeRows).
+template <int kLanes, bool kDerivatives, bool kInteriorX = false>
 inline FieldSums Contract(const float* f, const TricubicStencil& k) {
   using Layers = Doubles<kLanes>;
   const CubicWeights &wx = k.wx, &wy = k.wy, &wz = k.wz;
@@ -193,8 +213,16 @@ inline FieldSums Contract(const float* f, const TricubicStencil& k) {
     LayerSums<Layers> y;
     for (int b = 0; b < 4; ++b) {
       Layers s[4];  // s[a]: the samples at x offset a of row b, per layer.
-      for (int a = 0; a < 4; ++a) {
-        for (int l = 0; l < kLanes; ++l) s[a][l] = f[k.oz[first + l] + k.oy[b] + k.ox[a]];
+      if constexpr (kInteriorX && kLanes == 4) {
+        const float* const rows[4] = {f + k.oz[0] + k.oy[b] + k.ox[0],
+                                      f + k.oz[1] + k.oy[b] + k.ox[0],
+                                      f + k.oz[2] + k.oy[b] + k.ox[0],
+                                      f + k.oz[3] + k.oy[b] + k.ox[0]};
+        TransposeRows(rows, s);
+      } else {
+        for (int a = 0; a < 4; ++a) {
+          for (int l = 0; l < kLanes; ++l) s[a][l] = f[k.oz[first + l] + k.oy[b] + k.ox[a]];
+        }
       }
       AddRow<kDerivatives>(wx, wy, b, s, &y);
     }
@@ -208,7 +236,10 @@ inline FieldSums Contract(const float* f, const TricubicStencil& k) {
 // 1.75x slower than the scalar loops with the Hessian).
 template <bool kDerivatives>
 inline FieldSums ContractLayers(const float* f, const TricubicStencil& k) {
-  if (EVA_AVX2_CLONES_ON && __builtin_cpu_supports("avx2")) return Contract<4, kDerivatives>(f, k);
+  if (EVA_AVX2_CLONES_ON && __builtin_cpu_supports("avx2")) {
+    return k.ox[3] == k.ox[0] + 3 ? Contract<4, kDerivatives, true>(f, k)
+                                  : Contract<4, kDerivatives>(f, k);
+  }
   return Contract<2, kDerivatives>(f, k);
 }
 
@@ -251,19 +282,11 @@ template <int kLanes, bool kDerivatives, bool kInteriorX>
       Vector s[4];  // s[a]: the samples at x offset a of row b of layer c, per point.
       if constexpr (kInteriorX && kLanes == 4) {
         // Each point's four samples in one load, transposed into the lanes.
-        using Floats = float __attribute__((vector_size(16)));
-        Floats r[4];
-        for (int l = 0; l < 4; ++l) {
-          std::memcpy(&r[l], f + k.oz[l][c] + k.oy[l][b] + k.ox[l][0], sizeof(Floats));
-        }
-        const Floats t0 = __builtin_shufflevector(r[0], r[1], 0, 4, 1, 5);
-        const Floats t1 = __builtin_shufflevector(r[0], r[1], 2, 6, 3, 7);
-        const Floats t2 = __builtin_shufflevector(r[2], r[3], 0, 4, 1, 5);
-        const Floats t3 = __builtin_shufflevector(r[2], r[3], 2, 6, 3, 7);
-        s[0] = __builtin_convertvector(__builtin_shufflevector(t0, t2, 0, 1, 4, 5), Vector);
-        s[1] = __builtin_convertvector(__builtin_shufflevector(t0, t2, 2, 3, 6, 7), Vector);
-        s[2] = __builtin_convertvector(__builtin_shufflevector(t1, t3, 0, 1, 4, 5), Vector);
-        s[3] = __builtin_convertvector(__builtin_shufflevector(t1, t3, 2, 3, 6, 7), Vector);
+        const float* const rows[4] = {f + k.oz[0][c] + k.oy[0][b] + k.ox[0][0],
+                                      f + k.oz[1][c] + k.oy[1][b] + k.ox[1][0],
+                                      f + k.oz[2][c] + k.oy[2][b] + k.ox[2][0],
+                                      f + k.oz[3][c] + k.oy[3][b] + k.ox[3][0]};
+        TransposeRows(rows, s);
       } else {
         for (int l = 0; l < kLanes; ++l) {
           const float* row = f + k.oz[l][c] + k.oy[l][b];
