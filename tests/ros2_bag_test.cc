@@ -374,8 +374,19 @@ TEST(Ros2Bag, BagsRosbag2CompressedWithZstdReadAsTheUncompressedOnes) {
          "  relative_file_paths:\n  - turtlebot_0.mcap\n  compression_format: ''\n"
          "  compression_mode: ''\n";
   const std::string mcap_by_file = compress(mcap_folder, "file", "turtlebot_by_file");
-  ExpectSame(Read(mcap_by_file, "/odom"), Read(SourcePath(kMcap), "/odom"), true, 0.0);
+  const Trajectory odometry = Read(SourcePath(kMcap), "/odom");
+  ExpectSame(Read(mcap_by_file, "/odom"), odometry, true, 0.0);
   EXPECT_TRUE(fs::is_empty(tmp));
+  // And message by message (in a zstd chunk, or in an uncompressed one).
+  for (const char* layout : {"zstd", "none"}) {
+    SCOPED_TRACE(layout);
+    const std::string path = dir + "/messages.mcap";
+    ASSERT_EQ(test::RunPython("recompress_mcap.py", "'" + SourcePath(kMcap) + "' '" + path + "' " +
+                                                        std::string(layout) + " --zstd-messages"),
+              0);
+    ExpectSame(Read(path, "/odom"), odometry, true, 0.0);
+    EXPECT_EQ(InfoValue(path, "compression"), "zstd, each message");
+  }
 
   // A compressed file cut short, and a message whose frame is cut short.
   const std::string cut = dir + "/cut.db3.zstd";
