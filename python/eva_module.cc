@@ -17,6 +17,7 @@
 #include "eva/eval/suite_results.h"
 #include "eva/eval/suite_runner.h"
 #include "eva/eval/trajectory_comparison.h"
+#include "eva/log/log_info_json.h"
 #include "eva/log/trajectory_io.h"
 #include "eva/map/esdf.h"
 #include "eva/map/esdf_interpolator.h"
@@ -278,6 +279,16 @@ py::object ReadLogPy(const std::string& path, const std::string& format, const s
   meta["velocity_source"] = t.velocity_source;
   meta["has_orientation"] = t.has_orientation;
   return py::make_tuple(TrajectoryArray(t), meta);
+}
+
+// What a log holds, as `eva log info --json` prints it (LogInfoJson).
+py::object LogInfoPy(const std::string& path, const std::string& format) {
+  LogInfo info;
+  {
+    py::gil_scoped_release release;
+    info = ReadLogInfo(path, format);
+  }
+  return py::module_::import("json").attr("loads")(LogInfoJson(info).dump());
 }
 
 py::dict StatsDict(const SampleStatistics& s) {
@@ -846,6 +857,13 @@ PYBIND11_MODULE(eva, m) {
         "bad_row_messages, ...). A bad row, or a recording cut short, raises eva.Error;\n"
         "with skip_bad_rows they are skipped and counted (of a recording cut short, what\n"
         "it holds before the cut is read), as eva's --skip-bad-rows.");
+  m.def("log_info", &LogInfoPy, py::arg("path"), py::arg("format") = "auto",
+        "log_info(path, format='auto') -> dict\n\n"
+        "What a log holds, as `eva log info --json` prints it: format, start_s, end_s,\n"
+        "duration_s, topics (name, type, count, first_s, last_s, rate_hz), info (a ULog's\n"
+        "info messages; a bag's truncated, compression), tf (a bag's transforms, each with\n"
+        "the topic read_log takes for it) and, for ULog, dropouts, messages, parameters.\n"
+        "A recording cut short is read up to the cut, as the CLI reads it.");
   m.def(
       "write_log",
       [](const py::array& trajectory, const std::string& path, const std::string& format,

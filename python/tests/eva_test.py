@@ -337,6 +337,17 @@ class LogTest(unittest.TestCase):
                                    result["position_error_m"]["rmse"], places=12)
             self.assertLess(result["position_error_m"]["rmse"], 0.03)
 
+    def test_log_info_is_what_eva_log_info_prints(self):
+        logs = [path for path, _ in self.LOGS] + ["tests/data/logs/px4_sample.ulg",
+                                                  "tests/data/logs/evo_tf_example"]
+        for path in logs:
+            with self.subTest(path=path):
+                info = eva.log_info(data(path))
+                self.assertEqual(info, json.loads(run_eva("log", "info", data(path), "--json")))
+                self.assertGreater(len(info["topics"]), 0)
+        with self.assertRaisesRegex(eva.Error, "no_such.ulg"):
+            eva.log_info("no_such.ulg")
+
     def test_read_log_skips_bad_rows_as_the_cli(self):
         with tempfile.TemporaryDirectory() as tmp:
             with open(data("tests/data/logs/evo_nav2_turtlebot.mcap"), "rb") as f:
