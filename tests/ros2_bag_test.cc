@@ -145,6 +145,26 @@ TEST(Ros2Bag, TfFromTheSqliteBagIsTheTfOfTheRos1Bag) {
   EXPECT_TRUE(info.tf_edges[0].fixed);
 }
 
+// tf1 wrote frame ids with a leading slash, which tf2 drops: a bag whose /tf
+// says "/odom" -> "/base_footprint" and whose /tf_static says
+// "base_footprint" -> "base_link" (tests/data/slash_tf_frames.py) holds one
+// tree, read as the bag without the slashes.
+TEST(Ros2Bag, TfFrameIdsWithALeadingSlashAreTheFramesWithout) {
+  const std::string dir = ScratchDir("tf_slashes");
+  const std::string bag = dir + "/slashes.bag";
+  ASSERT_EQ(test::RunPython("slash_tf_frames.py", "'" + SourcePath(kTfBag) + "' '" + bag + "'"), 0);
+  const Trajectory plain = Read(SourcePath(kTfBag), "/tf:odom.base_link");
+  ASSERT_EQ(plain.size(), 517u);
+  for (const char* topic : {"/tf:odom.base_link", "/tf:/odom./base_link"}) {
+    SCOPED_TRACE(topic);
+    ExpectSame(Read(bag, topic), plain, false, 0.0);
+  }
+  const LogInfo info = ReadLogInfo(bag);
+  ASSERT_EQ(info.tf_edges.size(), 2u);
+  EXPECT_EQ(info.tf_edges[1].parent, "odom");
+  EXPECT_EQ(info.tf_edges[1].child, "base_footprint");
+}
+
 // map -> base_link: the dynamic map -> odom (AMCL, about 10 Hz) interpolated
 // at the stamps of the dynamic odom -> base_link (about 27 Hz).
 TEST(Ros2Bag, ATfChainOfTwoDynamicTransformsInterpolatesTheFirst) {

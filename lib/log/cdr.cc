@@ -149,8 +149,8 @@ std::vector<FrameTransform> DecodeCdrTfMessage(std::string_view data, const std:
   std::vector<FrameTransform> transforms(n);
   for (FrameTransform& t : transforms) {
     t.stamp_s = r.Stamp();
-    t.parent = r.String();
-    t.child = r.String();
+    t.parent = TfFrameId(r.String());
+    t.child = TfFrameId(r.String());
     t.translation = r.Vector3();
     t.rotation = r.Quaternion();
   }

@@ -51,9 +51,14 @@ bool ParseTfTopic(const std::string& topic, std::string* parent, std::string* ch
   const std::string frames = GlobalTopicName(topic).substr(4);
   const size_t dot = frames.find('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == frames.size()) return false;
-  *parent = frames.substr(0, dot);
-  *child = frames.substr(dot + 1);
-  return true;
+  *parent = TfFrameId(frames.substr(0, dot));
+  *child = TfFrameId(frames.substr(dot + 1));
+  return !parent->empty() && !child->empty();
+}
+
+std::string TfFrameId(const std::string& frame_id) {
+  const size_t first = frame_id.find_first_not_of('/');
+  return first == std::string::npos ? "" : frame_id.substr(first);
 }
 
 std::string TopicList(const std::map<std::string, std::string>& topics) {

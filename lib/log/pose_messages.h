@@ -45,8 +45,12 @@ std::string Ros1TypeName(const std::string& type);
 bool IsPoseType(const std::string& type);
 
 // A requested topic of the form "/tf:PARENT.CHILD" (or "tf:..."): the two
-// frames. False for other topics.
+// frames (TfFrameId's). False for other topics.
 bool ParseTfTopic(const std::string& topic, std::string* parent, std::string* child);
+
+// A TF frame id as tf2 takes it: without leading slashes ("/base_link" is
+// "base_link"; tf1's bags, the TUM RGB-D dataset's among them, write them).
+std::string TfFrameId(const std::string& frame_id);
 
 // The topic to read from `topics` (name -> type, ROS1 names) as the rules
 // above choose it; the name as the bag spells it. Throws eva::Error naming

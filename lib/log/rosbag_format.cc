@@ -165,8 +165,8 @@ TfRecording ReadTfRecording(const std::string& path, rosbag::Bag& bag,
     for (const geometry_msgs::TransformStamped& t : msg->transforms) {
       FrameTransform f;
       f.stamp_s = t.header.stamp.toSec();
-      f.parent = t.header.frame_id;
-      f.child = t.child_frame_id;
+      f.parent = TfFrameId(t.header.frame_id);
+      f.child = TfFrameId(t.child_frame_id);
       const auto& x = t.transform;
       f.translation = Eigen::Vector3d(x.translation.x, x.translation.y, x.translation.z);
       f.rotation = Eigen::Quaterniond(x.rotation.w, x.rotation.x, x.rotation.y, x.rotation.z);
