@@ -146,9 +146,10 @@ TEST(Ros2Bag, TfFromTheSqliteBagIsTheTfOfTheRos1Bag) {
 }
 
 // tf1 wrote frame ids with a leading slash, which tf2 drops: a bag whose /tf
-// says "/odom" -> "/base_footprint" and whose /tf_static says
-// "base_footprint" -> "base_link" (tests/data/slash_tf_frames.py) holds one
-// tree, read as the bag without the slashes.
+// (tf1's tf/tfMessage) says "/odom" -> "/base_footprint" and whose
+// /tf_static says "base_footprint" -> "base_link"
+// (tests/data/slash_tf_frames.py) holds one tree, read as the bag without
+// the slashes.
 TEST(Ros2Bag, TfFrameIdsWithALeadingSlashAreTheFramesWithout) {
   const std::string dir = ScratchDir("tf_slashes");
   const std::string bag = dir + "/slashes.bag";
@@ -160,6 +161,7 @@ TEST(Ros2Bag, TfFrameIdsWithALeadingSlashAreTheFramesWithout) {
     ExpectSame(Read(bag, topic), plain, false, 0.0);
   }
   const LogInfo info = ReadLogInfo(bag);
+  ASSERT_EQ(info.topics.at(0).type, "tf/tfMessage");
   ASSERT_EQ(info.tf_edges.size(), 2u);
   EXPECT_EQ(info.tf_edges[1].parent, "odom");
   EXPECT_EQ(info.tf_edges[1].child, "base_footprint");
