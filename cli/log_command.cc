@@ -124,7 +124,8 @@ void AddLog(CLI::App* parent) {
   convert->add_option("--format", c->format, "Format of IN (default: from the file)");
   convert->add_option("--out-format", c->out_format, "Format of OUT (default: its extension)");
   convert->add_option("--topic", c->topic, "Topic of IN (bags, MCAP, ULog)");
-  convert->add_option("--frame", c->frame, "ULog: enu (default) or ned");
+  convert->add_option("--frame", c->frame,
+                      "PX4 logs (ULog, px4_msgs topics): enu (default) or ned");
   convert->add_flag("--skip-bad-rows", c->skip_bad_rows, "Skip and count malformed rows");
   convert->add_flag("--force", c->force, "Overwrite OUT");
   convert->callback([c] {

@@ -238,7 +238,8 @@ void AddReplan(CLI::App* parent, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--topic", args->topic,
                   "Topic (bags, MCAP: a topic or /tf:PARENT.CHILD; ULog: NAME[:INSTANCE])");
-  cmd->add_option("--frame", args->frame, "ULog logs: enu (default, converted from NED) or ned")
+  cmd->add_option("--frame", args->frame,
+                  "PX4 logs (ULog, px4_msgs topics): enu (default, converted from NED) or ned")
       ->capture_default_str();
   cmd->add_option("--route", args->route,
                   "References along the logged path (log) or by A* to its last point (goal)")

@@ -210,6 +210,28 @@ TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
   EXPECT_NE(bench.err.find("needs a log that moves"), std::string::npos) << bench.err;
   EXPECT_NE(bench.err.find("678 given"), std::string::npos) << bench.err;
 
+  // The same local position as PX4's ROS 2 bridge publishes it
+  // (px4_msgs/VehicleOdometry in a ROS 2 bag, the velocity in the body
+  // frame): compared with the ULog, the same flight.
+  ASSERT_EQ(RunEva(dir, "log convert '" + SourcePath(kUlog) + "' ned.csv --frame ned").exit_code,
+            0);
+  ASSERT_EQ(test::RunPython("write_px4_odometry_bag.py",
+                            "'" + dir + "/ned.csv' '" + dir + "/px4.db3' body"),
+            0);
+  const auto info = RunEva(dir, "log info px4.db3");
+  EXPECT_TRUE(std::regex_search(
+      info.out, std::regex("\n/fmu/out/vehicle_odometry +px4_msgs/VehicleOdometry +678 ")))
+      << info.out;
+  const auto bridge =
+      RunEva(dir, "compare '" + SourcePath(kUlog) + "' px4.db3 --align none --out bridge --json");
+  ASSERT_EQ(bridge.exit_code, 0) << bridge.err;
+  const auto b = nlohmann::json::parse(bridge.out);
+  EXPECT_EQ(b["est"]["topic"], "/fmu/out/vehicle_odometry");
+  EXPECT_EQ(b["est"]["frame"], "enu");
+  EXPECT_EQ(b["association"]["matched"], 678);
+  EXPECT_LT(b["position_error_m"]["max"].get<double>(), 1e-5);
+  EXPECT_LT(b["speed_error_mps"]["max"].get<double>(), 1e-5);
+
   // A flight written from the format (tests/data/write_test_ulog.py): the
   // setpoints against what was flown (the writer makes them equal where set).
   ASSERT_EQ(std::system(("/usr/bin/python3 '" + SourcePath("tests/data/write_test_ulog.py") +
@@ -237,7 +259,10 @@ TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
       RunEva(dir, "compare '" + SourcePath("datasets/flights/forest-0.16-seed1/flight.csv") +
                       "' flight.ulg --frame ned --out ned");
   EXPECT_EQ(ned.exit_code, 2);
-  EXPECT_NE(ned.err.find("--frame applies to ULog files"), std::string::npos) << ned.err;
+  EXPECT_NE(ned.err.find("--frame applies to PX4's logs (ULog files, px4_msgs topics of ROS 2 "
+                         "bags: NED); this is read as csv"),
+            std::string::npos)
+      << ned.err;
 }
 
 }  // namespace

@@ -443,6 +443,68 @@ TEST(Ros2Bag, BagsRosbag2CompressedWithZstdReadAsTheUncompressedOnes) {
   unsetenv("TMPDIR");
 }
 
+// PX4's odometry over its ROS 2 bridge: the shipped ULog's
+// vehicle_local_position (with vehicle_attitude) as px4_msgs VehicleOdometry
+// messages in a ROS 2 bag (tests/data/write_px4_odometry_bag.py, its own CDR
+// encoder), read as the ULog itself is: PX4's stamps and frames converted to
+// ENU, or kept with frame "ned".
+TEST(Ros2Bag, Px4VehicleOdometryReadsAsTheSameFlightsUlog) {
+  const std::string dir = ScratchDir("ros2_px4");
+  const std::string ulog = SourcePath("tests/data/logs/px4_sample.ulg");
+  TrajectoryReadOptions ned;
+  ned.derive_missing = false;
+  ned.frame = "ned";
+  const Trajectory raw = ReadTrajectory(ulog, ned);
+  ASSERT_GT(raw.size(), 600u);
+  ASSERT_TRUE(raw.has_velocity);
+  WriteTrajectory(dir + "/samples.csv", raw, "csv", false);
+  TrajectoryReadOptions as_logged;
+  as_logged.derive_missing = false;
+  const Trajectory enu = ReadTrajectory(ulog, as_logged);
+  for (const char* velocity_frame : {"ned", "body"}) {
+    SCOPED_TRACE(velocity_frame);
+    const std::string bag = dir + "/" + velocity_frame + ".db3";
+    ASSERT_EQ(test::RunPython("write_px4_odometry_bag.py",
+                              "'" + dir + "/samples.csv' '" + bag + "' " + velocity_frame + " 11"),
+              0);
+    for (const bool keep_ned : {false, true}) {
+      SCOPED_TRACE(keep_ned ? "ned" : "enu");
+      TrajectoryReadOptions options = keep_ned ? ned : as_logged;
+      TrajectoryReadSummary summary;
+      const Trajectory read = ReadTrajectory(bag, options, &summary);
+      EXPECT_EQ(summary.topic, "/fmu/out/vehicle_odometry");
+      EXPECT_EQ(summary.message_type, "px4_msgs/VehicleOdometry");
+      EXPECT_EQ(summary.frame, keep_ned ? "ned" : "enu");
+      EXPECT_EQ(summary.unset_samples, 1);
+      EXPECT_EQ(read.velocity_source, "logged");
+      const Trajectory& expected = keep_ned ? raw : enu;
+      ASSERT_EQ(read.size(), expected.size());
+      for (size_t i = 0; i < read.size(); ++i) {
+        const TrajectorySample &a = read.samples[i], &b = expected.samples[i];
+        ASSERT_EQ(a.t_s, b.t_s) << i;  // PX4's clock, not the bag's.
+        ASSERT_LT((a.position_m - b.position_m).norm(), 1e-5 * (1 + b.position_m.norm())) << i;
+        ASSERT_LT(a.orientation.angularDistance(b.orientation), 1e-6) << i;
+        ASSERT_LT((a.velocity_mps - b.velocity_mps).norm(), 1e-5 * (1 + b.velocity_mps.norm()))
+            << i;
+      }
+    }
+  }
+  // Other topics are in the frames they were recorded in.
+  TrajectoryReadOptions mcap_ned = ned;
+  mcap_ned.topic = "/odom";
+  try {
+    ReadTrajectory(SourcePath(kMcap), mcap_ned);
+    FAIL() << "frame ned on nav_msgs/Odometry";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--frame applies to PX4's logs"), std::string::npos)
+        << e.what();
+  }
+  // The layout of an older PX4 (larger): bad rows naming it.
+  const std::string old_layout = dir + "/ned.db3";
+  ExecuteSql(old_layout, "UPDATE messages SET data = data || zeroblob(64) WHERE id = 5");
+  ExpectError(old_layout, "", "the message of an older PX4");
+}
+
 TEST(Ros2Bag, CdrMessagesShorterThanTheirTypeAreErrors) {
   // A real odometry message, as eva encodes it, cut at every length.
   internal::StampedPose pose;

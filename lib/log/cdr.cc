@@ -48,6 +48,8 @@ class CdrReader {
   void Skip(size_t doubles) {
     for (size_t k = 0; k < doubles; ++k) F64();
   }
+  size_t left() const { return r_.left(); }
+  [[noreturn]] void Fail(const std::string& why) { r_.Fail(why); }
   uint32_t Count(size_t element_bytes) {
     const uint32_t n = U32();
     if (static_cast<uint64_t>(n) * element_bytes > r_.left()) {
@@ -116,9 +118,56 @@ void Pose(CdrWriter* w, const StampedPose& p) {
 
 }  // namespace
 
+namespace {
+
+// px4_msgs/msg/VehicleOdometry as PX4 v1.14 and later define it: timestamp,
+// timestamp_sample (uint64, us), pose_frame (uint8), position[3], q[4]
+// (float32, w first), velocity_frame (uint8), velocity[3],
+// angular_velocity[3] and three variances[3] (float32), reset_counter
+// (uint8), quality (int8). In PX4's frames; a velocity in the body frame is
+// rotated into the local frame, and an unknown velocity frame is none.
+PoseMessage DecodePx4Odometry(CdrReader* r) {
+  constexpr uint8_t kBodyFrd = 3;
+  PoseMessage m;
+  const uint64_t timestamp_us = r->Read<uint64_t>();
+  r->Read<uint64_t>();  // timestamp_sample.
+  const uint8_t pose_frame = r->Read<uint8_t>();
+  float p[3], q[4], v[3];
+  for (float& x : p) x = r->Read<float>();
+  for (float& x : q) x = r->Read<float>();
+  const uint8_t velocity_frame = r->Read<uint8_t>();
+  for (float& x : v) x = r->Read<float>();
+  for (int k = 0; k < 12; ++k) r->Read<float>();  // Angular velocity, variances.
+  r->Read<uint8_t>();                             // reset_counter.
+  r->Read<int8_t>();                              // quality.
+  // Up to the padding of an 8-byte alignment after the last field.
+  if (r->left() >= 8) {
+    r->Fail("longer than px4_msgs/msg/VehicleOdometry of PX4 v1.14 and later (" +
+            std::to_string(r->left()) +
+            " bytes more): the message of an older PX4, whose layout eva does not read");
+  }
+  if (pose_frame != 1 && pose_frame != 2) {
+    r->Fail("pose_frame " + std::to_string(pose_frame) + " is neither NED (1) nor FRD (2)");
+  }
+  m.stamp_s = 1e-6 * static_cast<double>(timestamp_us);
+  m.position_m = Eigen::Vector3d(p[0], p[1], p[2]);
+  m.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+  m.velocity_mps = Eigen::Vector3d(v[0], v[1], v[2]);
+  m.has_velocity = velocity_frame >= 1 && velocity_frame <= kBodyFrd && m.velocity_mps.allFinite();
+  m.velocity_in_world = true;
+  if (!m.has_velocity) m.velocity_mps.setZero();
+  if (m.has_velocity && velocity_frame == kBodyFrd) {
+    m.velocity_mps = m.orientation.normalized() * m.velocity_mps;
+  }
+  return m;
+}
+
+}  // namespace
+
 PoseMessage DecodeCdrPose(std::string_view data, const std::string& type,
                           const std::string& where) {
   CdrReader r(data, where + " (" + type + ")");
+  if (type == kPx4Odometry) return DecodePx4Odometry(&r);
   PoseMessage m;
   m.stamp_s = r.Stamp();
   m.frame_id = r.String();

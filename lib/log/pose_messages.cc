@@ -12,7 +12,7 @@ namespace {
 
 constexpr const char* kPoseTypes[] = {"nav_msgs/Odometry", "geometry_msgs/PoseStamped",
                                       "geometry_msgs/PoseWithCovarianceStamped",
-                                      "geometry_msgs/TransformStamped"};
+                                      "geometry_msgs/TransformStamped", kPx4Odometry};
 
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
@@ -78,12 +78,12 @@ std::string ChooseTrajectoryTopic(const std::string& path,
     if (!IsPoseType(it->second)) {
       throw Error(path + ": topic '" + it->first + "' holds " + it->second +
                   ", not one eva reads a trajectory from (nav_msgs/Odometry, "
-                  "geometry_msgs/PoseStamped, PoseWithCovarianceStamped, TransformStamped, or "
-                  "TF as /tf:PARENT.CHILD)");
+                  "geometry_msgs/PoseStamped, PoseWithCovarianceStamped, TransformStamped, "
+                  "px4_msgs/VehicleOdometry, or TF as /tf:PARENT.CHILD)");
     }
     return it->first;
   }
-  for (const char* wanted : {kPoseTypes[0], kPoseTypes[1], kPoseTypes[2]}) {
+  for (const char* wanted : {kPoseTypes[0], kPoseTypes[1], kPoseTypes[2], kPx4Odometry}) {
     std::vector<std::string> found;
     for (const auto& [name, type] : topics) {
       if (type == wanted) found.push_back(name);
@@ -97,8 +97,8 @@ std::string ChooseTrajectoryTopic(const std::string& path,
     if (found.size() == 1) return found[0];
   }
   throw Error(path +
-              ": no nav_msgs/Odometry, geometry_msgs/PoseStamped or PoseWithCovarianceStamped "
-              "topic; it has " +
+              ": no nav_msgs/Odometry, geometry_msgs/PoseStamped, PoseWithCovarianceStamped or "
+              "px4_msgs/VehicleOdometry topic; it has " +
               TopicList(topics) + " (TF: --topic /tf:PARENT.CHILD)");
 }
 
@@ -111,7 +111,10 @@ Trajectory PoseTrajectory(std::vector<LoggedPose> poses, const std::string& type
                    [&](const LoggedPose& a, const LoggedPose& b) { return stamp(a) < stamp(b); });
   Trajectory trajectory;
   trajectory.has_orientation = true;
-  if (type == "nav_msgs/Odometry") {
+  if (type == "nav_msgs/Odometry" ||
+      (type == kPx4Odometry && std::all_of(poses.begin(), poses.end(), [](const LoggedPose& p) {
+         return p.pose.has_velocity;
+       }))) {
     trajectory.has_velocity = true;
     trajectory.velocity_source = "logged";
   }
@@ -131,7 +134,9 @@ Trajectory PoseTrajectory(std::vector<LoggedPose> poses, const std::string& type
       continue;
     }
     s.orientation = q.normalized();
-    if (m.has_velocity) s.velocity_mps = s.orientation * m.velocity_mps;
+    if (trajectory.has_velocity) {
+      s.velocity_mps = m.velocity_in_world ? m.velocity_mps : s.orientation * m.velocity_mps;
+    }
     if (!validator->AcceptStamp(p.index, s.t_s, s.t_s)) continue;
     trajectory.samples.push_back(s);
   }

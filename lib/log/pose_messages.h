@@ -10,11 +10,18 @@
 //                                            same namespace gives the velocity)
 //   geometry_msgs/PoseWithCovarianceStamped  pose
 //   geometry_msgs/TransformStamped           translation and rotation
+//   px4_msgs/VehicleOdometry                 PX4's odometry over its ROS 2
+//                                            bridge (PX4 v1.14 on): position,
+//                                            attitude and velocity in PX4's
+//                                            frames (px4_frames.h), stamped
+//                                            with its timestamp (us, PX4's
+//                                            clock, as in its ULog files)
 //   tf2_msgs/TFMessage                       through "/tf:PARENT.CHILD"
 // Topic rules: the topic asked for, with or without its leading slash (ROS
 // resolves both to the same global name); else the only Odometry topic, else
-// the only PoseStamped, else the only PoseWithCovarianceStamped; several, or
-// none, is an error listing what the bag has.
+// the only PoseStamped, else the only PoseWithCovarianceStamped, else the
+// only px4_msgs VehicleOdometry; several, or none, is an error listing what
+// the bag has.
 //
 // TF (evo's syntax "/tf:PARENT.CHILD"): the transforms of /tf and /tf_static
 // form a tree; the chain from PARENT to CHILD goes up from each to their
@@ -40,6 +47,8 @@ namespace eva::internal {
 
 // "pkg/msg/Type" -> "pkg/Type".
 std::string Ros1TypeName(const std::string& type);
+
+inline constexpr char kPx4Odometry[] = "px4_msgs/VehicleOdometry";
 
 // A type a trajectory can be read from (not TFMessage).
 bool IsPoseType(const std::string& type);
@@ -68,7 +77,8 @@ struct PoseMessage {
   std::string frame_id, child_frame_id;
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
-  bool has_velocity = false;  // Odometry: twist.linear in the child frame.
+  bool has_velocity = false;       // Odometry: twist.linear in the child frame.
+  bool velocity_in_world = false;  // The velocity in the pose's frame instead.
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
 };
 
@@ -83,7 +93,8 @@ struct LoggedPose {
 // The trajectory of a topic's messages of `type`, ordered by their stamps
 // (the header's, else the log time; stable), under the bad-row policy:
 // non-finite values and zero quaternions are rejected, repeated stamps
-// dropped. Odometry's twist is rotated into the world.
+// dropped. Odometry's twist is rotated into the world. The trajectory has
+// velocities for Odometry, and for VehicleOdometry when every message has.
 Trajectory PoseTrajectory(std::vector<LoggedPose> poses, const std::string& type,
                           RowValidator* validator);
 

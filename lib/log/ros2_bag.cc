@@ -12,6 +12,7 @@
 #include "log/cdr.h"
 #include "log/mcap.h"
 #include "log/pose_messages.h"
+#include "log/px4_frames.h"
 #include "log/topic_name.h"
 #include "log/zstd_decompression.h"
 
@@ -405,22 +406,49 @@ Trajectory ReadRos2Bag(const std::string& path, const TrajectoryReadOptions& opt
   // messages read before the cut.
   Ros2Bag bag(path, options.skip_bad_rows);
   const std::map<std::string, std::string> types = TopicTypes(bag);
+  // Frames other than ENU are PX4's, which only its own topics are in.
+  const auto check_frame = [&](const std::string& type) {
+    if (options.frame != "enu" && type != kPx4Odometry) {
+      throw Error(path + ": --frame applies to PX4's logs (ULog files, px4_msgs topics: NED); " +
+                  "the trajectory is read from " + type);
+    }
+  };
   return ReadBagTrajectory(
       path, types, options.topic, summary,
       [&] {
+        check_frame("tf2_msgs/TFMessage");
         int64_t messages = 0;
         TfRecording tf = ReadTfRecording(path, bag, types, true, &messages);
         RejectTruncations(bag, messages, validator);
         return tf;
       },
       [&](const std::string& topic, const std::string& type) {
+        // PX4's odometry: in its frames, converted as its ULog files are
+        // (with frame "ned" kept); a NaN position (not set yet) is left out
+        // and counted, as in ULog files.
+        check_frame(type);
+        const bool px4 = type == kPx4Odometry;
+        if (px4) summary->frame = options.frame;
         std::vector<LoggedPose> poses;
         int64_t index = 0;
         bag.ForEachMessage({topic}, [&](const std::string&, int64_t t_ns, std::string_view data) {
           ++index;
           try {
-            poses.push_back({DecodeCdrPose(data, type, path + ": message " + std::to_string(index)),
-                             1e-9 * static_cast<double>(t_ns), index});
+            LoggedPose logged{
+                DecodeCdrPose(data, type, path + ": message " + std::to_string(index)),
+                1e-9 * static_cast<double>(t_ns), index};
+            PoseMessage& m = logged.pose;
+            if (px4 && m.position_m.hasNaN()) {
+              ++summary->unset_samples;
+              return;
+            }
+            // (A non-finite or zero attitude is left for PoseTrajectory to
+            // reject.)
+            if (px4 && options.frame == "enu" && m.orientation.coeffs().allFinite() &&
+                m.orientation.norm() >= 1e-6) {
+              Px4NedToEnu(&m.position_m, &m.velocity_mps, &m.orientation);
+            }
+            poses.push_back(std::move(logged));
           } catch (const Error& e) {
             validator->Reject(index, e.what());
           }

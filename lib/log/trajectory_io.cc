@@ -62,9 +62,10 @@ Trajectory ReadTrajectory(const std::string& path, const TrajectoryReadOptions& 
     throw Error(path + ": --topic applies to bags, MCAP and ULog files; this is read as " +
                 summary.format);
   }
-  if (options.frame != "enu" && summary.format != "ulog") {
-    throw Error(path + ": --frame applies to ULog files (PX4's NED); this is read as " +
-                summary.format);
+  if (options.frame != "enu" && summary.format != "ulog" && summary.format != "bag2" &&
+      summary.format != "mcap") {
+    throw Error(path + ": --frame applies to PX4's logs (ULog files, px4_msgs topics of ROS 2 " +
+                "bags: NED); this is read as " + summary.format);
   }
   internal::RowValidator validator(path, format.has_topics ? "message" : "line",
                                    options.skip_bad_rows, &summary);

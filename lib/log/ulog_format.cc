@@ -9,9 +9,8 @@
 //
 // Frames: PX4's local frame is NED (x north, y east, z down) and its body
 // frame FRD; eva's world is ENU and its body frame FLU. With frame "enu"
-// (default) p_enu = (y_n, x_n, -z_n), the same for velocities, and the
-// attitude R_enu_flu = P R_ned_frd B with P that swap and B = diag(1, -1,
-// -1); with "ned" everything stays as PX4 logs it. vehicle_odometry's
+// (default) they are converted (px4_frames.h); with "ned" everything stays
+// as PX4 logs it. vehicle_odometry's
 // velocity in the body frame (velocity_frame 3) is rotated into the local
 // frame first.
 #include <cmath>
@@ -19,6 +18,7 @@
 
 #include "eva/common/error.h"
 #include "log/log_formats.h"
+#include "log/px4_frames.h"
 #include "log/ulog.h"
 
 namespace eva::internal {
@@ -125,8 +125,6 @@ Trajectory ReadUlogTrajectory(const std::string& path, const TrajectoryReadOptio
   AttitudeTrack attitude(own_attitude ? nullptr : FindUlogSeries(file, "vehicle_attitude", 0));
   const UlogField* velocity_frame = s->Field("velocity_frame");
   const bool enu = options.frame == "enu";
-  const Eigen::Matrix3d P = (Eigen::Matrix3d() << 0, 1, 0, 1, 0, 0, 0, 0, -1).finished();
-  const Eigen::Matrix3d B = Eigen::Vector3d(1, -1, -1).asDiagonal();
   summary->topic = name + ":" + std::to_string(instance);
   summary->message_type = "ulog";
   summary->frame = options.frame;
@@ -178,11 +176,7 @@ Trajectory ReadUlogTrajectory(const std::string& path, const TrajectoryReadOptio
     att.normalize();
     Eigen::Vector3d world_vel = vel;
     if (velocity_frame != nullptr && s->Value(i, *velocity_frame) == 3) world_vel = att * vel;
-    if (enu) {
-      position = P * position;
-      world_vel = P * world_vel;
-      att = Eigen::Quaterniond(P * att.toRotationMatrix() * B).normalized();
-    }
+    if (enu) Px4NedToEnu(&position, &world_vel, &att);
     sample.position_m = position;
     sample.velocity_mps = world_vel;
     sample.orientation = att;

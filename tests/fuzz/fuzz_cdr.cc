@@ -9,7 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   for (const char* type :
        {"nav_msgs/Odometry", "geometry_msgs/PoseStamped", "geometry_msgs/PoseWithCovarianceStamped",
-        "geometry_msgs/TransformStamped"}) {
+        "geometry_msgs/TransformStamped", eva::internal::kPx4Odometry}) {
     try {
       eva::internal::DecodeCdrPose(bytes, type, "fuzz");
     } catch (const eva::Error&) {
