@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -145,6 +146,41 @@ TEST(TrajectoryIo, CsvDialectsOfSpreadsheetsRAndPandasReadAsEvasCsv) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("name the 'timestamp' column 't [us]'"), std::string::npos)
         << e.what();
+  }
+}
+
+// Text logs compressed by gzip (Debian's gzip) read as the files themselves,
+// by their data and their extension under ".gz"; gzip data cut short are an
+// error that says so.
+TEST(TrajectoryIo, GzipCompressedTextLogsReadAsThePlainOnes) {
+  const std::string dir = ScratchDir("trajectory_gzip");
+  const Trajectory helix = Helix(200);
+  WriteTrajectory(dir + "/helix.tum", helix, "tum", false);
+  const std::string euroc = SourcePath("datasets/logs/euroc_V102_groundtruth.csv");
+  for (const std::string& plain :
+       {euroc, SourcePath("datasets/flights/forest-0.16-seed1/flight.csv"), dir + "/helix.tum"}) {
+    SCOPED_TRACE(plain);
+    const std::string gz = dir + "/" + std::filesystem::path(plain).filename().string() + ".gz";
+    ASSERT_EQ(std::system(("gzip -c '" + plain + "' > '" + gz + "'").c_str()), 0);
+    TrajectoryReadSummary plain_summary, gz_summary;
+    const Trajectory a = ReadTrajectory(plain, {}, &plain_summary);
+    const Trajectory b = ReadTrajectory(gz, {}, &gz_summary);
+    EXPECT_EQ(gz_summary.format, plain_summary.format);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a.samples[i].t_s, b.samples[i].t_s) << i;
+      ASSERT_EQ(a.samples[i].position_m, b.samples[i].position_m) << i;
+      ASSERT_EQ(a.samples[i].velocity_mps, b.samples[i].velocity_mps) << i;
+    }
+  }
+  const std::string gz = dir + "/euroc_V102_groundtruth.csv.gz";
+  const std::string cut = dir + "/cut.csv.gz";
+  WriteText(cut, test::Slurp(gz).substr(0, std::filesystem::file_size(gz) / 2));
+  try {
+    ReadTrajectory(cut);
+    FAIL() << "a cut gzip file read";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), (cut + ": cut short (its gzip data end early)").c_str());
   }
 }
 

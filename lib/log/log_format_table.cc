@@ -38,19 +38,24 @@ std::string Lower(std::string s) {
 }  // namespace
 
 bool IsEurocCsv(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  for (bool first = true; std::getline(in, line); first = false) {
-    if (first) StripByteOrderMark(&line);
-    if (line.find("p_RS_R_x") != std::string::npos || line.rfind("#timestamp", 0) == 0) {
-      return true;
-    }
-    const std::vector<std::string> f = SplitFields(line);
-    if (f.empty()) continue;
-    int64_t stamp = 0;
-    return f.size() >= 8 && ParseInteger(f[0], &stamp) && stamp > 100'000'000'000'000'000LL;
+  bool euroc = false;
+  try {
+    ForEachTextLine(path, [&](int64_t number, std::string* line) {
+      if (number == 1) StripByteOrderMark(line);
+      if (line->find("p_RS_R_x") != std::string::npos || line->rfind("#timestamp", 0) == 0) {
+        euroc = true;
+        return false;
+      }
+      const std::vector<std::string> f = SplitFields(*line);
+      if (f.empty()) return true;
+      int64_t stamp = 0;
+      euroc = f.size() >= 8 && ParseInteger(f[0], &stamp) && stamp > 100'000'000'000'000'000LL;
+      return false;
+    });
+  } catch (const Error&) {
+    return false;  // The reader of the format chosen says what is wrong.
   }
-  return false;
+  return euroc;
 }
 
 const std::vector<LogFormat>& LogFormatTable() {
@@ -137,7 +142,9 @@ const LogFormat& DetectLogFormat(const std::string& path) {
       if (f.directory) return f;
     }
   }
-  const std::string ext = Lower(fs::path(path).extension().string());
+  // "groundtruth.txt.gz": the extension under gzip's.
+  std::string ext = Lower(fs::path(path).extension().string());
+  if (ext == ".gz") ext = Lower(fs::path(path).stem().extension().string());
   for (const LogFormat& f : table) {
     if (std::find(f.extensions.begin(), f.extensions.end(), ext) != f.extensions.end() &&
         (f.claims == nullptr || f.claims(path))) {

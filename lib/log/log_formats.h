@@ -45,10 +45,16 @@ const LogFormat& FindLogFormat(const std::string& name);
 // eva::Error naming the file and the formats otherwise.
 const LogFormat& DetectLogFormat(const std::string& path);
 
+// Calls `line_fn(line_number, line)` for every line of a text file, plain
+// or gzip-compressed (by its data: "groundtruth.txt.gz"), without its '\n',
+// until it returns false. Throws eva::Error when the file cannot be opened
+// or read, or its gzip data are cut short or corrupt.
+void ForEachTextLine(const std::string& path,
+                     const std::function<bool(int64_t, std::string*)>& line_fn);
+
 // Calls `row(line_number, raw_line, fields)` for every line of a text file
-// that has fields (comments and blank lines skipped), a UTF-8 byte order
-// mark at its start removed (spreadsheets write one). Throws eva::Error when
-// the file cannot be opened.
+// (ForEachTextLine's) that has fields (comments and blank lines skipped), a
+// UTF-8 byte order mark at its start removed (spreadsheets write one).
 void ForEachTextRow(
     const std::string& path,
     const std::function<void(int64_t, const std::string&, const std::vector<std::string>&)>& row);
