@@ -443,6 +443,32 @@ TEST(Ros2Bag, BagsRosbag2CompressedWithZstdReadAsTheUncompressedOnes) {
   unsetenv("TMPDIR");
 }
 
+// A bag in WAL journal mode (rosbag2's "resilient" preset): read without
+// leaving -wal and -shm files beside it, and with the messages a -wal file
+// left by a recorder that died still holds.
+TEST(Ros2Bag, WalModeBagsAreReadWithoutLeavingFilesAndWithTheirWal) {
+  const std::string dir = ScratchDir("ros2_wal");
+  const std::string closed = dir + "/closed/tf.db3", unclosed = dir + "/unclosed/tf.db3";
+  fs::create_directories(dir + "/closed");
+  fs::create_directories(dir + "/unclosed");
+  const std::string db3 = SourcePath(kTfFolder + "/tf_example.db3");
+  ASSERT_EQ(test::RunPython("wal_bag.py", "'" + db3 + "' '" + closed + "'"), 0);
+  ASSERT_EQ(test::RunPython("wal_bag.py", "'" + db3 + "' '" + unclosed + "' 10"), 0);
+  ASSERT_TRUE(fs::exists(unclosed + "-wal"));
+  const auto count = [](const std::string& path) {
+    for (const LogTopicInfo& t : ReadLogInfo(path).topics) {
+      if (t.name == "/tf") return t.count;
+    }
+    return int64_t{-1};
+  };
+  EXPECT_EQ(count(closed), 517);
+  EXPECT_EQ(Read(closed, "/tf:odom.base_link").size(), 517u);
+  int files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir + "/closed")) ++files;
+  EXPECT_EQ(files, 1);  // tf.db3 alone.
+  EXPECT_EQ(count(unclosed), 527);
+}
+
 // PX4's odometry over its ROS 2 bridge: the shipped ULog's
 // vehicle_local_position (with vehicle_attitude) as px4_msgs VehicleOdometry
 // messages in a ROS 2 bag (tests/data/write_px4_odometry_bag.py, its own CDR

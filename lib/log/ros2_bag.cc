@@ -34,13 +34,36 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The URI sqlite3 opens the file at `path` with for reading. A bag in WAL
+// mode (rosbag2's "resilient" preset) opened read-only would leave its -wal
+// and -shm files beside it, in the user's folder: without a -wal file there
+// is nothing but the file to read, and it is opened immutable, which writes
+// nothing. With one (a recording not closed, its last messages still
+// there), it is opened as it is, to read them.
+std::string ReadOnlyUri(const std::string& path) {
+  std::string uri = "file:";
+  for (const char c : path) {
+    if (c == '%' || c == '?' || c == '#') {
+      static constexpr char kHex[] = "0123456789ABCDEF";
+      uri += '%';
+      uri += kHex[static_cast<unsigned char>(c) >> 4];
+      uri += kHex[static_cast<unsigned char>(c) & 15];
+    } else {
+      uri += c;
+    }
+  }
+  std::error_code error;
+  return fs::exists(path + "-wal", error) ? uri + "?mode=ro" : uri + "?immutable=1";
+}
+
 class SqliteStorage : public Ros2Bag::Storage {
  public:
   // Errors name the file `name`.
   SqliteStorage(const std::string& path, const std::string& name)
       : path_(name), db_(nullptr, sqlite3_close) {
     sqlite3* db = nullptr;
-    const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+    const int rc = sqlite3_open_v2(ReadOnlyUri(path).c_str(), &db,
+                                   SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
     db_.reset(db);
     if (rc != SQLITE_OK) {
       throw Error(path_ + ": not a readable sqlite3 file (" +
