@@ -23,47 +23,33 @@ struct UnitFactor {
   double factor;  // To eva's unit.
 };
 
+// What a quantity is called in messages, and the units eva reads it in.
+struct QuantityUnits {
+  const char* what;
+  std::vector<UnitFactor> units;
+};
+
 // The factor from a column's unit to eva's (s, m, m/s, m/s^2, rad); for
 // time, 0 for seconds (ParseStamp's own reading, nanoseconds since the epoch
 // included). Throws eva::Error naming the column for a unit eva does not
 // read.
 double FactorOf(Quantity quantity, const CsvColumn& column, const std::string& where) {
-  static const std::vector<UnitFactor> kTime = {{"", 0.0},    {"s", 0.0},        {"ms", 1e-3},
-                                                {"us", 1e-6}, {"\u00b5s", 1e-6}, {"ns", 1e-9}};
-  static const std::vector<UnitFactor> kLength = {
-      {"", 1.0}, {"m", 1.0}, {"cm", 1e-2}, {"mm", 1e-3}};
-  static const std::vector<UnitFactor> kVelocity = {{"", 1.0}, {"m/s", 1.0}};
-  static const std::vector<UnitFactor> kAcceleration = {
-      {"", 1.0}, {"m/s^2", 1.0}, {"m/s2", 1.0}, {"m/s\u00b2", 1.0}};
-  static const std::vector<UnitFactor> kAngle = {{"", 1.0}, {"rad", 1.0}, {"deg", M_PI / 180.0}};
-  static const std::vector<UnitFactor> kNone = {{"", 1.0}};
-  const std::vector<UnitFactor>* table = &kNone;
-  const char* what = "a quaternion component (no unit)";
-  switch (quantity) {
-    case Quantity::kTime:
-      table = &kTime, what = "a time";
-      break;
-    case Quantity::kLength:
-      table = &kLength, what = "a position";
-      break;
-    case Quantity::kVelocity:
-      table = &kVelocity, what = "a velocity";
-      break;
-    case Quantity::kAcceleration:
-      table = &kAcceleration, what = "an acceleration";
-      break;
-    case Quantity::kAngle:
-      table = &kAngle, what = "an angle";
-      break;
-    case Quantity::kQuaternion:
-      break;
-  }
+  static const QuantityUnits kQuantities[] = {
+      // In the order of Quantity.
+      {"a time",
+       {{"", 0.0}, {"s", 0.0}, {"ms", 1e-3}, {"us", 1e-6}, {"\u00b5s", 1e-6}, {"ns", 1e-9}}},
+      {"a position", {{"", 1.0}, {"m", 1.0}, {"cm", 1e-2}, {"mm", 1e-3}}},
+      {"a velocity", {{"", 1.0}, {"m/s", 1.0}}},
+      {"an acceleration", {{"", 1.0}, {"m/s^2", 1.0}, {"m/s2", 1.0}, {"m/s\u00b2", 1.0}}},
+      {"an angle", {{"", 1.0}, {"rad", 1.0}, {"deg", M_PI / 180.0}}},
+      {"a quaternion component (no unit)", {{"", 1.0}}}};
+  const QuantityUnits& q = kQuantities[static_cast<int>(quantity)];
   std::string units;
-  for (const UnitFactor& u : *table) {
+  for (const UnitFactor& u : q.units) {
     if (column.unit == u.unit) return u.factor;
     if (*u.unit != '\0') units += std::string(units.empty() ? "" : ", ") + u.unit;
   }
-  throw Error(where + ": column '" + column.name + " [" + column.unit + "]': eva reads " + what +
+  throw Error(where + ": column '" + column.name + " [" + column.unit + "]': eva reads " + q.what +
               (units.empty() ? "" : " in " + units) + ", not in '" + column.unit + "'");
 }
 
