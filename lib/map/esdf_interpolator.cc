@@ -214,10 +214,9 @@ inline FieldSums Contract(const float* f, const TricubicStencil& k) {
     for (int b = 0; b < 4; ++b) {
       Layers s[4];  // s[a]: the samples at x offset a of row b, per layer.
       if constexpr (kInteriorX && kLanes == 4) {
-        const float* const rows[4] = {f + k.oz[0] + k.oy[b] + k.ox[0],
-                                      f + k.oz[1] + k.oy[b] + k.ox[0],
-                                      f + k.oz[2] + k.oy[b] + k.ox[0],
-                                      f + k.oz[3] + k.oy[b] + k.ox[0]};
+        const float* const rows[4] = {
+            f + k.oz[0] + k.oy[b] + k.ox[0], f + k.oz[1] + k.oy[b] + k.ox[0],
+            f + k.oz[2] + k.oy[b] + k.ox[0], f + k.oz[3] + k.oy[b] + k.ox[0]};
         TransposeRows(rows, s);
       } else {
         for (int a = 0; a < 4; ++a) {
@@ -282,10 +281,9 @@ template <int kLanes, bool kDerivatives, bool kInteriorX>
       Vector s[4];  // s[a]: the samples at x offset a of row b of layer c, per point.
       if constexpr (kInteriorX && kLanes == 4) {
         // Each point's four samples in one load, transposed into the lanes.
-        const float* const rows[4] = {f + k.oz[0][c] + k.oy[0][b] + k.ox[0][0],
-                                      f + k.oz[1][c] + k.oy[1][b] + k.ox[1][0],
-                                      f + k.oz[2][c] + k.oy[2][b] + k.ox[2][0],
-                                      f + k.oz[3][c] + k.oy[3][b] + k.ox[3][0]};
+        const float* const rows[4] = {
+            f + k.oz[0][c] + k.oy[0][b] + k.ox[0][0], f + k.oz[1][c] + k.oy[1][b] + k.ox[1][0],
+            f + k.oz[2][c] + k.oy[2][b] + k.ox[2][0], f + k.oz[3][c] + k.oy[3][b] + k.ox[3][0]};
         TransposeRows(rows, s);
       } else {
         for (int l = 0; l < kLanes; ++l) {
