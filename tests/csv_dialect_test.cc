@@ -31,7 +31,7 @@ TEST(CsvDialect, FieldsSplitAsTheirWritersQuoteThem) {
   EXPECT_EQ(comma.Split("\"#1\",2"), (Fields{"#1", "2"}));
   EXPECT_TRUE(comma.Split("# only a comment").empty());
   const CsvDialect semicolon = CsvDialect::OfHeader("t;x");
-  EXPECT_EQ(semicolon.Split("0,25;-1,5;\"a,b\""), (Fields{"0.25", "-1.5", "a,b"}));
+  EXPECT_EQ(semicolon.Split("0,25;-1,5;\"2,5e-3\""), (Fields{"0.25", "-1.5", "2.5e-3"}));
   // Whitespace: TUM's rows, any of the delimiters too.
   EXPECT_EQ(CsvDialect::OfHeader("t x").Split("1  2,3\t4"), (Fields{"1", "2", "3", "4"}));
 }

@@ -100,7 +100,7 @@ TEST(TrajectoryIo, CsvDialectsOfSpreadsheetsRAndPandasReadAsEvasCsv) {
   const std::string flight = SourcePath("datasets/flights/forest-0.16-seed1/flight.csv");
   const Trajectory plain = ReadTrajectory(flight);
   ASSERT_GT(plain.size(), 1000u);
-  for (const std::string dialect : {"semicolon", "quoted", "tabs", "units"}) {
+  for (const std::string dialect : {"semicolon", "semicolon_quoted", "quoted", "tabs", "units"}) {
     SCOPED_TRACE(dialect);
     const std::string path = dir + "/" + dialect + ".csv";
     ASSERT_EQ(test::RunPython("export_csv.py", "'" + flight + "' '" + path + "' " + dialect), 0);

@@ -36,7 +36,7 @@ std::vector<std::string> CsvDialect::Split(const std::string& line) const {
   bool quoted = false, was_quoted = false, comment = false;
   const auto end_field = [&] {
     std::string f = was_quoted ? field : Trimmed(field);
-    if (decimal_comma && !was_quoted) std::replace(f.begin(), f.end(), ',', '.');
+    if (decimal_comma) std::replace(f.begin(), f.end(), ',', '.');
     fields.push_back(std::move(f));
     field.clear();
     was_quoted = false;

@@ -4,9 +4,10 @@
 // - The delimiter: the first of ',', ';' and tab in the header outside
 //   quotes; with none, runs of whitespace (and any of the three) separate
 //   fields, as in TUM files.
-// - With ';', a comma in a field is its decimal separator ("0,25"): the
-//   export of spreadsheets in locales that write decimals so (LibreOffice,
-//   Excel in most of Europe; pandas' to_csv(sep=";", decimal=",")).
+// - With ';', a comma in a field, quoted or not, is its decimal separator
+//   ("0,25"): the export of spreadsheets in locales that write decimals so
+//   (LibreOffice, Excel in most of Europe; pandas' to_csv(sep=";",
+//   decimal=","), which quotes them with QUOTE_ALL).
 // - Fields may be double-quoted ("t"; a quote inside doubled), as R's
 //   write.csv and Python's csv module with QUOTE_NONNUMERIC write them;
 //   unquoted fields are trimmed of spaces; '#' outside quotes starts a
