@@ -14,10 +14,7 @@ namespace {
 // A .csv of waypoints: a header with x, y and z and no time column, or a
 // first row of exactly three numbers.
 bool IsWaypointsCsv(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  if (ext != ".csv") return false;
+  if (LowerCase(std::filesystem::path(path).extension().string()) != ".csv") return false;
   std::ifstream in(path);
   std::string line;
   while (std::getline(in, line)) {

@@ -1,5 +1,6 @@
 #include "eva/common/text_fields.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -38,6 +39,11 @@ bool ParseInteger(const std::string& text, int64_t* value) {
   if (end != text.c_str() + text.size() || errno == ERANGE) return false;
   *value = static_cast<int64_t>(v);
   return true;
+}
+
+std::string LowerCase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
 }
 
 }  // namespace eva

@@ -15,7 +15,7 @@ Trajectory ReadEuroc(const std::string& path, RowValidator* validator) {
   Trajectory trajectory;
   trajectory.has_orientation = true;
   size_t width = 0;
-  ForEachTextRow(path, [&](int64_t line, const std::string&, const std::vector<std::string>& f) {
+  ForEachTextRow(path, [&](int64_t line, const std::vector<std::string>& f) {
     if (width == 0) {
       if (f.size() < 8) {
         validator->Reject(line, "expected at least 8 fields (timestamp, p, q), found " +

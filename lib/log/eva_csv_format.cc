@@ -3,7 +3,6 @@
 // carry their unit ("t [ms]", "x (mm)"), converted to eva's. Written
 // columns: t, x, y, z, then vx vy vz, ax ay az and qx qy qz qw when present.
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -60,10 +59,7 @@ struct Columns {
   // Index of the column named `name` (in any case), or -1.
   int Index(const std::string& name) const {
     for (size_t i = 0; i < header->size(); ++i) {
-      std::string lower = (*header)[i].name;
-      std::transform(lower.begin(), lower.end(), lower.begin(),
-                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-      if (lower == name) return static_cast<int>(i);
+      if (LowerCase((*header)[i].name) == name) return static_cast<int>(i);
     }
     return -1;
   }
@@ -87,12 +83,15 @@ Trajectory ReadEvaCsv(const std::string& path, RowValidator* validator) {
   std::vector<CsvColumn> header;
   int t_col = -1, p_col[3], v_col[3], a_col[3], q_col[4], yaw_col = -1;
   double t_unit = 0.0, p_factor[3], v_factor[3], a_factor[3], q_factor[4], yaw_factor = 1.0;
-  ForEachTextRow(path, [&](int64_t line, const std::string& text, const std::vector<std::string>&) {
+  // Each line split once, in the dialect its header shows.
+  ForEachTextLine(path, [&](int64_t line, std::string* text) {
+    if (line == 1) StripByteOrderMark(text);
     if (header.empty()) {
-      dialect = CsvDialect::OfHeader(text);
-      const std::vector<std::string> names = dialect.Split(text);
+      dialect = CsvDialect::OfHeader(*text);
+      const std::vector<std::string> names = dialect.Split(*text);
+      if (names.empty()) return true;  // Blank, or a comment.
       double probe;
-      if (names.empty() || ParseFiniteNumber(names[0], &probe)) {
+      if (ParseFiniteNumber(names[0], &probe)) {
         throw Error(validator->Where(line) +
                     ": eva's CSV needs a header row naming the columns (t, x, y, z, ...); "
                     "for other layouts give --format tum or euroc");
@@ -132,13 +131,14 @@ Trajectory ReadEvaCsv(const std::string& path, RowValidator* validator) {
       if (!trajectory.has_orientation && yaw_col >= 0) trajectory.has_orientation = true;
       if (trajectory.has_velocity) trajectory.velocity_source = "logged";
       if (trajectory.has_acceleration) trajectory.acceleration_source = "logged";
-      return;
+      return true;
     }
-    const std::vector<std::string> f = dialect.Split(text);
+    const std::vector<std::string> f = dialect.Split(*text);
+    if (f.empty()) return true;
     if (f.size() != header.size()) {
       validator->Reject(line, "expected " + std::to_string(header.size()) +
                                   " fields as the header, found " + std::to_string(f.size()));
-      return;
+      return true;
     }
     // The number of column col in eva's unit.
     const auto number = [&](int col, double factor, double* out) {
@@ -149,33 +149,35 @@ Trajectory ReadEvaCsv(const std::string& path, RowValidator* validator) {
     TrajectorySample s;
     long double stamp = 0.0L;
     if (!validator->ParseStamp(line, f[static_cast<size_t>(t_col)], &stamp, &s.t_s, t_unit)) {
-      return;
+      return true;
     }
     for (int a = 0; a < 3; ++a) {
-      if (!number(p_col[a], p_factor[a], &s.position_m[a])) return;
-      if (trajectory.has_velocity && !number(v_col[a], v_factor[a], &s.velocity_mps[a])) return;
+      if (!number(p_col[a], p_factor[a], &s.position_m[a])) return true;
+      if (trajectory.has_velocity && !number(v_col[a], v_factor[a], &s.velocity_mps[a]))
+        return true;
       if (trajectory.has_acceleration && !number(a_col[a], a_factor[a], &s.acceleration_mps2[a])) {
-        return;
+        return true;
       }
     }
     if (q_col[0] >= 0 && q_col[1] >= 0 && q_col[2] >= 0 && q_col[3] >= 0) {
       double q[4];
       for (int a = 0; a < 4; ++a) {
-        if (!number(q_col[a], q_factor[a], &q[a])) return;
+        if (!number(q_col[a], q_factor[a], &q[a])) return true;
       }
       const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
       if (quat.norm() < 1e-6) {
         validator->Reject(line, "the quaternion is zero");
-        return;
+        return true;
       }
       s.orientation = quat.normalized();
     } else if (yaw_col >= 0) {
       double yaw;
-      if (!number(yaw_col, yaw_factor, &yaw)) return;
+      if (!number(yaw_col, yaw_factor, &yaw)) return true;
       s.orientation = OrientationFromYaw(yaw);
     }
-    if (!validator->AcceptStamp(line, stamp, s.t_s)) return;
+    if (!validator->AcceptStamp(line, stamp, s.t_s)) return true;
     trajectory.samples.push_back(s);
+    return true;
   });
   if (header.empty()) throw Error(validator->Where(1) + ": the file is empty");
   return trajectory;

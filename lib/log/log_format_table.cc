@@ -30,11 +30,6 @@ void OdometryMcap(const std::string& path, const Trajectory& trajectory, const s
   WriteMcap(path, trajectory, topic, {});
 }
 
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
 }  // namespace
 
 bool IsEurocCsv(const std::string& path) {
@@ -143,8 +138,8 @@ const LogFormat& DetectLogFormat(const std::string& path) {
     }
   }
   // "groundtruth.txt.gz": the extension under gzip's.
-  std::string ext = Lower(fs::path(path).extension().string());
-  if (ext == ".gz") ext = Lower(fs::path(path).stem().extension().string());
+  std::string ext = LowerCase(fs::path(path).extension().string());
+  if (ext == ".gz") ext = LowerCase(fs::path(path).stem().extension().string());
   for (const LogFormat& f : table) {
     if (std::find(f.extensions.begin(), f.extensions.end(), ext) != f.extensions.end() &&
         (f.claims == nullptr || f.claims(path))) {

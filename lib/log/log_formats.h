@@ -52,12 +52,12 @@ const LogFormat& DetectLogFormat(const std::string& path);
 void ForEachTextLine(const std::string& path,
                      const std::function<bool(int64_t, std::string*)>& line_fn);
 
-// Calls `row(line_number, raw_line, fields)` for every line of a text file
-// (ForEachTextLine's) that has fields (comments and blank lines skipped), a
-// UTF-8 byte order mark at its start removed (spreadsheets write one).
-void ForEachTextRow(
-    const std::string& path,
-    const std::function<void(int64_t, const std::string&, const std::vector<std::string>&)>& row);
+// Calls `row(line_number, fields)` for every line of a text file
+// (ForEachTextLine's) that has fields (SplitFields'; comments and blank
+// lines skipped), a UTF-8 byte order mark at its start removed (spreadsheets
+// write one).
+void ForEachTextRow(const std::string& path,
+                    const std::function<void(int64_t, const std::vector<std::string>&)>& row);
 
 // Removes a UTF-8 byte order mark from the start of `first_line`.
 void StripByteOrderMark(std::string* first_line);

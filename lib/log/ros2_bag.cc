@@ -4,11 +4,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <fstream>
 
 #include "eva/common/error.h"
+#include "eva/common/text_fields.h"
 #include "log/cdr.h"
 #include "log/mcap.h"
 #include "log/pose_messages.h"
@@ -214,26 +214,24 @@ constexpr uint64_t kMaxMessageBytes = uint64_t{1} << 30;
 constexpr uint64_t kMaxFileExpansion = 4096;
 
 // metadata.yaml's compression fields, checked as rosbag2 reads them (the
-// mode in any case); returns the mode in upper case.
+// mode in any case); returns the mode in lower case, "" for none.
 std::string CompressionMode(const YAML::Node& info, const std::string& metadata) {
   const auto field = [&](const char* key) {
     const YAML::Node node = info[key];
     if (node && !node.IsScalar()) throw Error(metadata + ": " + key + " is not a string");
     return node ? node.as<std::string>() : std::string();
   };
-  std::string mode = field("compression_mode");
-  std::transform(mode.begin(), mode.end(), mode.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
-  if (mode != "" && mode != "NONE" && mode != "FILE" && mode != "MESSAGE") {
+  const std::string mode = LowerCase(field("compression_mode"));
+  if (mode != "" && mode != "none" && mode != "file" && mode != "message") {
     throw Error(metadata + ": compression_mode '" + field("compression_mode") +
                 "' is none of NONE, FILE and MESSAGE");
   }
   const std::string format = field("compression_format");
-  if (mode != "" && mode != "NONE" && format != "zstd") {
+  if (mode != "" && mode != "none" && format != "zstd") {
     throw Error(metadata + ": compression_format '" + format +
                 "' is not supported (eva reads rosbag2's zstd compression)");
   }
-  return mode == "NONE" ? "" : mode;
+  return mode == "none" ? "" : mode;
 }
 
 }  // namespace
@@ -322,7 +320,7 @@ std::string Ros2Bag::Compression() const {
     return "zstd, each file (" + std::to_string(compressed_files_) + " of " +
            std::to_string(files_.size()) + " decompressed into TMPDIR)";
   }
-  if (metadata_compression_mode_ == "MESSAGE" || compressed_messages_ > 0) {
+  if (metadata_compression_mode_ == "message" || compressed_messages_ > 0) {
     return "zstd, each message";
   }
   return "";
@@ -338,13 +336,14 @@ void Ros2Bag::ForEachMessage(
     const std::set<std::string>& topics,
     const std::function<void(const std::string&, int64_t, std::string_view)>& visit) {
   for (const auto& f : files_) {
-    std::map<std::string, int64_t> read;  // Per topic, in this file.
+    // Compressed messages per topic, in this file: all of a topic's in
+    // compression_mode MESSAGE, so each message's number.
+    std::map<std::string, int64_t> compressed;
     f->ForEach(topics, [&](const std::string& topic, int64_t t_ns, std::string_view data) {
-      const int64_t index = ++read[topic];
-      // Compressed one by one (compression_mode MESSAGE): a CDR message
-      // starts with 0, a zstd frame with its magic.
+      // A CDR message starts with 0, a zstd frame with its magic.
       if (!IsZstd(data)) return visit(topic, t_ns, data);
-      const std::string where = f->path() + ": " + topic + " message " + std::to_string(index);
+      const std::string where =
+          f->path() + ": " + topic + " message " + std::to_string(++compressed[topic]);
       visit(topic, t_ns, zstd_.Decompress(data, where, kMaxMessageBytes));
     });
   }

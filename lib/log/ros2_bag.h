@@ -73,7 +73,7 @@ class Ros2Bag {
       const std::function<void(const std::string&, int64_t, std::string_view)>& visit);
 
   std::string path_;
-  std::string metadata_compression_mode_;  // metadata.yaml's, upper case.
+  std::string metadata_compression_mode_;  // metadata.yaml's, lower case.
   int compressed_files_ = 0;
   int64_t compressed_messages_ = 0;
   // Decompressed copies of the files compressed whole; destroyed after

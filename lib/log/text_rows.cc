@@ -38,13 +38,12 @@ void ForEachTextLine(const std::string& path,
   if (more && !line.empty()) line_fn(number, &line);  // The last line, without a newline.
 }
 
-void ForEachTextRow(
-    const std::string& path,
-    const std::function<void(int64_t, const std::string&, const std::vector<std::string>&)>& row) {
+void ForEachTextRow(const std::string& path,
+                    const std::function<void(int64_t, const std::vector<std::string>&)>& row) {
   ForEachTextLine(path, [&](int64_t number, std::string* line) {
     if (number == 1) StripByteOrderMark(line);
     const std::vector<std::string> fields = SplitFields(*line);
-    if (!fields.empty()) row(number, *line, fields);
+    if (!fields.empty()) row(number, fields);
     return true;
   });
 }

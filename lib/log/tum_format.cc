@@ -11,7 +11,7 @@ namespace eva::internal {
 Trajectory ReadTum(const std::string& path, RowValidator* validator) {
   Trajectory trajectory;
   trajectory.has_orientation = true;
-  ForEachTextRow(path, [&](int64_t line, const std::string&, const std::vector<std::string>& f) {
+  ForEachTextRow(path, [&](int64_t line, const std::vector<std::string>& f) {
     if (f.size() != 8) {
       validator->Reject(
           line, "expected 8 fields (t x y z qx qy qz qw), found " + std::to_string(f.size()));

@@ -1,6 +1,5 @@
 #include "log/zstd_decompression.h"
 
-#include <algorithm>
 #include <cstring>
 #include <fstream>
 
@@ -25,8 +24,8 @@ ZstdDecompressor::ZstdDecompressor()
   if (stream_ == nullptr) throw Error("cannot create a zstd decompression stream");
 }
 
-template <typename Read, typename Write>
-void ZstdDecompressor::Run(Read&& read, Write&& write, const std::string& where,
+template <typename Next, typename Write>
+void ZstdDecompressor::Run(Next&& next, Write&& write, const std::string& where,
                            uint64_t max_bytes) {
   ZSTD_DCtx_reset(stream_.get(), ZSTD_reset_session_only);
   uint64_t written = 0;
@@ -45,12 +44,10 @@ void ZstdDecompressor::Run(Read&& read, Write&& write, const std::string& where,
   };
   size_t rc = 0;  // 0: the last frame is whole and flushed.
   bool any = false;
-  for (size_t size; (size = read()) > 0;) {
-    if (!any && !IsZstd({in_.data(), size})) {
-      throw Error(where + ": not zstd data (no zstd magic at its start)");
-    }
+  for (std::string_view chunk; !(chunk = next()).empty();) {
+    if (!any && !IsZstd(chunk)) throw Error(where + ": not zstd data (no zstd magic at its start)");
     any = true;
-    ZSTD_inBuffer in{in_.data(), size, 0};
+    ZSTD_inBuffer in{chunk.data(), chunk.size(), 0};
     while (in.pos < in.size) rc = step(&in).first;
   }
   if (!any) throw Error(where + ": empty, not zstd data");
@@ -76,7 +73,7 @@ void ZstdDecompressor::DecompressFile(const std::string& path, const std::string
       [&] {
         in.read(in_.data(), static_cast<std::streamsize>(in_.size()));
         if (in.bad()) throw Error(path + ": a read error");
-        return static_cast<size_t>(in.gcount());
+        return std::string_view(in_.data(), static_cast<size_t>(in.gcount()));
       },
       [&](const char* bytes, size_t size) {
         if (!out.write(bytes, static_cast<std::streamsize>(size))) throw Error(unwritable);
@@ -88,13 +85,11 @@ void ZstdDecompressor::DecompressFile(const std::string& path, const std::string
 std::string ZstdDecompressor::Decompress(std::string_view data, const std::string& where,
                                          uint64_t max_bytes) {
   std::string out;
-  size_t at = 0;
   Run(
-      [&] {
-        const size_t n = std::min(in_.size(), data.size() - at);
-        std::memcpy(in_.data(), data.data() + at, n);
-        at += n;
-        return n;
+      [&] {  // All of it at once, then nothing.
+        const std::string_view chunk = data;
+        data = {};
+        return chunk;
       },
       [&](const char* bytes, size_t size) { out.append(bytes, size); }, where, max_bytes);
   return out;

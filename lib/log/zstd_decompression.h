@@ -40,13 +40,13 @@ class ZstdDecompressor {
   std::string Decompress(std::string_view data, const std::string& where, uint64_t max_bytes);
 
  private:
-  // Decompresses the bytes `read` puts into in_ (returning how many; 0 at
-  // the end), handing each block produced to `write`; at most max_bytes.
-  template <typename Read, typename Write>
-  void Run(Read&& read, Write&& write, const std::string& where, uint64_t max_bytes);
+  // Decompresses the chunks of input `next` returns (empty at the end),
+  // handing each block produced to `write`; at most max_bytes.
+  template <typename Next, typename Write>
+  void Run(Next&& next, Write&& write, const std::string& where, uint64_t max_bytes);
 
   std::unique_ptr<ZSTD_DStream, size_t (*)(ZSTD_DStream*)> stream_;
-  std::vector<char> in_, out_;
+  std::vector<char> in_, out_;  // A file's input, the output of a block.
 };
 
 }  // namespace eva::internal

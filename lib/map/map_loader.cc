@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "eva/common/error.h"
+#include "eva/common/text_fields.h"
 #include "eva/map/mesh_loader.h"
 #include "eva/map/obstacle_geometry.h"
 #include "eva/map/octomap_loader.h"
@@ -18,10 +19,7 @@ namespace {
 constexpr double kDefaultResolutionM = 0.1;
 
 std::string LowerExtension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext;
+  return LowerCase(std::filesystem::path(path).extension().string());
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "eva/common/error.h"
+#include "eva/common/text_fields.h"
 
 namespace eva {
 
@@ -23,9 +24,7 @@ namespace {
 // ".ply" for "ply", ".PLY" or ".ply".
 std::string LowerExtension(std::string ext) {
   if (ext.empty() || ext[0] != '.') ext = "." + ext;
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext;
+  return LowerCase(ext);
 }
 
 // assimp 5.2's PLY reader loops forever on a header without end_header, so

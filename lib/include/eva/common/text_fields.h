@@ -21,4 +21,8 @@ bool ParseFiniteNumber(const std::string& text, double* value);
 // True when the whole of `text` is a decimal integer that fits in int64.
 bool ParseInteger(const std::string& text, int64_t* value);
 
+// `text` with its ASCII letters in lower case: for names and extensions
+// matched in any case.
+std::string LowerCase(std::string text);
+
 }  // namespace eva
