@@ -4,14 +4,19 @@
 // recording as a ROS1 bag (read by Debian's rosbag_storage), MCAP chunks
 // recompressed with lz4 and without a summary by tests/data/recompress_mcap.py,
 // eva's own MCAP read back by the Python decoder, bags compressed as rosbag2
-// compresses them (tests/data/compress_ros2_bag.py), and malformed files.
+// compresses them (tests/data/compress_ros2_bag.py), bags with a camera topic
+// added (tests/data/add_bulk_topic.py), and malformed files.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <zstd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iostream>
 
 #include "cli_test_util.h"
 #include "corrupt_logs.h"
@@ -529,6 +534,103 @@ TEST(Ros2Bag, Px4VehicleOdometryReadsAsTheSameFlightsUlog) {
   const std::string old_layout = dir + "/ned.db3";
   ExecuteSql(old_layout, "UPDATE messages SET data = data || zeroblob(64) WHERE id = 5");
   ExpectError(old_layout, "", "the message of an older PX4");
+}
+
+// The bytes of data memory this process uses (VmData: its heap and private
+// writable mappings, which RLIMIT_DATA limits; not files mapped read-only).
+size_t DataMemoryBytes() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmData:", 0) == 0) return std::stoull(line.substr(7)) << 10;  // kB.
+  }
+  return 0;
+}
+
+// Whether `run` returns, without throwing, in a child process whose data
+// memory may grow by at most `headroom_bytes` (an allocation beyond is
+// std::bad_alloc).
+bool RunsWithinDataMemory(size_t headroom_bytes, const std::function<void()>& run) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const rlim_t limit = DataMemoryBytes() + headroom_bytes;
+    const rlimit data{limit, limit};
+    if (setrlimit(RLIMIT_DATA, &data) != 0) _exit(2);
+    try {
+      run();
+    } catch (...) {
+      _exit(1);
+    }
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+// Recordings hold more than poses: here 96 MB of a camera's images on
+// /camera/image_raw (tests/data/add_bulk_topic.py), in MCAP chunks shared
+// with the other topics (as rosbag2 writes them) or of their own, and 8 MB
+// in a sqlite3 bag. Their poses read as from the bags without them. An MCAP
+// file is mapped, not copied into memory (it was: 1.3 GB of memory to read a
+// 630 MB file), and chunks of the camera alone are not read when a pose
+// topic is: one damaged there does not matter, while log info, which reads
+// every chunk, finds it.
+TEST(Ros2Bag, BagsWithACameraTopicReadTheirPosesAsWithout) {
+  const std::string dir = ScratchDir("ros2_bulky");
+  const std::string mixed = dir + "/mixed.mcap", split = dir + "/split.mcap";
+  const std::string db3 = dir + "/tf.db3";
+  ASSERT_EQ(test::RunPython("add_bulk_topic.py", "'" + SourcePath(kMcap) + "' " + mixed + " 96"),
+            0);
+  ASSERT_EQ(test::RunPython("add_bulk_topic.py",
+                            "'" + SourcePath(kMcap) + "' " + split + " 8 --chunk-per-topic"),
+            0);
+  ASSERT_EQ(test::RunPython("add_bulk_topic.py",
+                            "'" + SourcePath(kTfFolder + "/tf_example.db3") + "' " + db3 + " 8"),
+            0);
+  const auto count = [](const std::string& path, const std::string& topic) {
+    for (const LogTopicInfo& t : ReadLogInfo(path).topics) {
+      if (t.name == topic) return t.count;
+    }
+    return int64_t{-1};
+  };
+  const Trajectory odom = Read(SourcePath(kMcap), "/odom");
+  for (const std::string& path : {mixed, split}) {
+    SCOPED_TRACE(path);
+    ExpectSame(Read(path, "/odom"), odom, true, 0.0);
+    EXPECT_EQ(count(path, "/odom"), 2639);
+  }
+  EXPECT_EQ(count(mixed, "/camera/image_raw"), 384);  // 96 MB of 256 KB images.
+  EXPECT_EQ(count(split, "/camera/image_raw"), 32);
+  ExpectSame(Read(split, "/odom"), Reference(split, "/odom", "odometry", dir), true, 1e-9);
+  ExpectSame(Read(db3, "/tf:odom.base_link"),
+             Read(SourcePath(kTfFolder + "/tf_example.db3"), "/tf:odom.base_link"), false, 0.0);
+  EXPECT_EQ(count(db3, "/camera/image_raw"), 32);
+  EXPECT_EQ(count(db3, "/tf"), 517);
+
+#if defined(__SANITIZE_ADDRESS__)
+  std::cerr << "the memory limit is not checked under AddressSanitizer (its shadow memory)\n";
+#else
+  constexpr size_t kHeadroom = size_t{32} << 20;
+  // The limit holds: the file's bytes do not fit under it.
+  EXPECT_FALSE(RunsWithinDataMemory(kHeadroom, [&] {
+    const std::string bytes(fs::file_size(mixed), '\0');
+    if (bytes.empty()) throw Error("empty");
+  }));
+  EXPECT_TRUE(RunsWithinDataMemory(kHeadroom, [&] {
+    if (Read(mixed, "/odom").size() != 2639) throw Error("not the odometry");
+  }));
+  EXPECT_TRUE(RunsWithinDataMemory(kHeadroom, [&] { ReadLogInfo(mixed); }));
+#endif
+
+  // One pixel damaged in a chunk of images alone: its CRC no longer matches.
+  std::string bytes = test::Slurp(split);
+  const size_t image = bytes.find(std::string("\x07\0\0\0camera\0", 11));
+  ASSERT_NE(image, std::string::npos);
+  bytes[image + 1000] = static_cast<char>(bytes[image + 1000] ^ 1);
+  const std::string damaged = dir + "/damaged.mcap";
+  std::ofstream(damaged, std::ios::binary) << bytes;
+  ExpectSame(Read(damaged, "/odom"), odom, true, 0.0);
+  EXPECT_THROW(ReadLogInfo(damaged), Error);
 }
 
 TEST(Ros2Bag, CdrMessagesShorterThanTheirTypeAreErrors) {

@@ -6,8 +6,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <memory>
 
 #include "eva/common/error.h"
@@ -44,10 +42,9 @@ uint64_t ReadLittleEndian64(std::string_view data, size_t at) {
 }  // namespace
 
 McapReader::McapReader(const std::string& path, bool keep_truncated, const std::string& name)
-    : path_(name.empty() ? path : name) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path_ + ": cannot open the MCAP file");
-  bytes_.assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    : path_(name.empty() ? path : name), file_(path) {
+  if (!file_.ok()) throw Error(path_ + ": cannot open the MCAP file");
+  bytes_ = file_.bytes();
   if (bytes_.size() < sizeof(kMagic) || std::memcmp(bytes_.data(), kMagic, sizeof(kMagic)) != 0) {
     throw Error(path_ + ": not an MCAP file (no MCAP magic at its start)");
   }
@@ -113,11 +110,21 @@ void McapReader::ReadSummary() {
     } else if (opcode == kChunkIndex) {
       c.U64();  // Message start and end times.
       c.U64();
-      const uint64_t offset = c.U64(), chunk_length = c.U64();
-      if (offset > data_end_ || chunk_length > data_end_ - offset || chunk_length < kRecordPrefix) {
+      IndexedChunk chunk;
+      chunk.offset = c.U64();
+      chunk.length = c.U64();
+      if (chunk.offset > data_end_ || chunk.length > data_end_ - chunk.offset ||
+          chunk.length < kRecordPrefix) {
         c.Fail("a chunk index pointing outside the data section");
       }
-      chunks_.emplace_back(offset, chunk_length);
+      // Its message index offsets: a channel's where the chunk holds its
+      // messages (none when the writer wrote no message indexes).
+      ByteReader offsets(c.Bytes(c.U32()), c.what());
+      while (!offsets.done()) {
+        chunk.channels.push_back(offsets.U16());
+        offsets.U64();
+      }
+      chunks_.push_back(std::move(chunk));
     } else if (opcode == kStatistics) {
       c.U64();
       c.U16();
@@ -129,11 +136,12 @@ void McapReader::ReadSummary() {
       }
     }
   }
-  std::sort(chunks_.begin(), chunks_.end());
+  std::sort(chunks_.begin(), chunks_.end(),
+            [](const IndexedChunk& a, const IndexedChunk& b) { return a.offset < b.offset; });
 }
 
-std::string McapReader::Chunk(std::string_view record, const std::string& where,
-                              bool cut_short) const {
+std::string_view McapReader::Chunk(std::string_view record, const std::string& where,
+                                   bool cut_short, std::string* storage) const {
   ByteReader c(record, where);
   uint64_t size = 0, length = 0;
   uint32_t crc = 0;
@@ -164,12 +172,13 @@ std::string McapReader::Chunk(std::string_view record, const std::string& where,
   // Cut short, the records decompress as far as their bytes go (the
   // decompressors stop at the last whole block) and the CRC cannot be
   // checked.
-  std::string out;
+  std::string& out = *storage;
+  std::string_view result;
   if (compression.empty()) {
     if (!cut_short && records.size() != size) {
       throw Error(where + ": its size does not match its records");
     }
-    out.assign(records.substr(0, capacity));
+    result = records.substr(0, capacity);  // In place: not copied.
   } else if (compression == "zstd") {
     out.resize(capacity);
     const std::unique_ptr<ZSTD_DStream, decltype(&ZSTD_freeDStream)> stream(ZSTD_createDStream(),
@@ -191,6 +200,7 @@ std::string McapReader::Chunk(std::string_view record, const std::string& where,
                   ")");
     }
     out.resize(to.pos);
+    result = out;
   } else if (compression == "lz4") {
     out.resize(capacity);
     LZ4F_dctx* raw = nullptr;
@@ -218,13 +228,14 @@ std::string McapReader::Chunk(std::string_view record, const std::string& where,
                   " bytes, not " + std::to_string(size));
     }
     out.resize(produced);
+    result = out;
   } else {
     throw Error(where + ": unknown chunk compression '" + compression + "' (none, lz4, zstd)");
   }
-  if (!cut_short && crc != 0 && Crc32(out) != crc) {
+  if (!cut_short && crc != 0 && Crc32(result) != crc) {
     throw Error(where + ": the chunk's CRC does not match its records");
   }
-  return out;
+  return result;
 }
 
 size_t McapReader::Walk(std::string_view data, size_t begin, size_t end, const std::string& where,
@@ -241,8 +252,9 @@ size_t McapReader::Walk(std::string_view data, size_t begin, size_t end, const s
       if (r.left() > kRecordPrefix && static_cast<uint8_t>(data[at]) == kChunk) {
         const std::string cut_where =
             where + ": chunk at byte " + std::to_string(at) + " (cut short)";
-        const std::string records =
-            Chunk(data.substr(at + kRecordPrefix, r.left() - kRecordPrefix), cut_where, true);
+        std::string storage;
+        const std::string_view records = Chunk(
+            data.substr(at + kRecordPrefix, r.left() - kRecordPrefix), cut_where, true, &storage);
         Walk(records, 0, records.size(), cut_where, channels, visit, true);
         truncated_in_chunk_ = true;
       }
@@ -295,7 +307,9 @@ size_t McapReader::Walk(std::string_view data, size_t begin, size_t end, const s
         break;
       }
       case kChunk: {
-        const std::string records = Chunk(c.Bytes(length), record_where + " (chunk)", false);
+        std::string storage;
+        const std::string_view records =
+            Chunk(c.Bytes(length), record_where + " (chunk)", false, &storage);
         Walk(records, 0, records.size(), record_where + " (chunk)", channels, visit);
         break;
       }
@@ -326,7 +340,15 @@ void McapReader::ForEachMessage(const std::set<uint16_t>& channels,
     Walk(bytes_, sizeof(kMagic), data_end_, path_, &channels, &visit, truncated());
     return;
   }
-  for (const auto& [offset, length] : chunks_) {
+  for (const IndexedChunk& chunk : chunks_) {
+    // A chunk whose index lists its channels, none of them wanted, is
+    // skipped unread (a camera's chunks, when a pose topic is read).
+    if (!channels.empty() && !chunk.channels.empty() &&
+        std::none_of(chunk.channels.begin(), chunk.channels.end(),
+                     [&](uint16_t id) { return channels.count(id) != 0; })) {
+      continue;
+    }
+    const uint64_t offset = chunk.offset, length = chunk.length;
     ByteReader r(bytes_, path_);
     r.Seek(static_cast<size_t>(offset));
     if (r.U8() != kChunk || r.U64() + kRecordPrefix != length) {

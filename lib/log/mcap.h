@@ -1,19 +1,24 @@
 // MCAP files (mcap.dev, format version 0), internal to the log layer: a
 // reader and a writer of the published specification.
 //
-// Reading: the leading and trailing magic, the header and the footer are
-// checked; a file without the trailing magic (a recording cut short: its
-// writer killed, the disk full) is an error, or with keep_truncated its
-// records are scanned from the start up to the first one cut short, and
-// truncated() says so (of a chunk cut short, the records its bytes hold
-// whole are read: zstd and lz4 decompress block by block). With a summary section holding Chunk
-// Index records, the chunks are read through it (each must lie inside the file and be a Chunk
-// record of the length the index gives), otherwise the data section is scanned record by record up
-// to Data End. Chunks are stored, lz4 (frame format, Debian's liblz4) or zstd (Debian's libzstd)
-// compressed; every CRC present (a chunk's uncompressed records, the data section, the summary) is
-// checked. A record longer than what is left of the file or of its chunk, an unknown compression, a
-// chunk that does not decompress to its stated size, or a CRC that does not match is an eva::Error
-// naming the file and the byte.
+// Reading: the file is mapped, not copied (mapped_file.h). The leading and
+// trailing magic, the header and the footer are checked; a file without the
+// trailing magic (a recording cut short: its writer killed, the disk full)
+// is an error, or with keep_truncated its records are scanned from the
+// start up to the first one cut short, and truncated() says so (of a chunk
+// cut short, the records its bytes hold whole are read: zstd and lz4
+// decompress block by block). With a summary section holding Chunk Index
+// records, the chunks are read through it (each must lie inside the file
+// and be a Chunk record of the length the index gives), and a chunk whose
+// index names its channels, none of them asked for, is skipped unread;
+// otherwise the data section is scanned record by record up to Data End.
+// Chunks are stored (and read where they lie), lz4 (frame format, Debian's
+// liblz4) or zstd (Debian's libzstd) compressed; every CRC present over
+// what is read (a chunk's uncompressed records, the data section when
+// scanned, the summary) is checked. A record longer than what is left of
+// the file or of its chunk, an unknown compression, a chunk that does not
+// decompress to its stated size, or a CRC that does not match is an
+// eva::Error naming the file and the byte.
 //
 // Writing: an unchunked file (profile ros2, CDR messages) with a summary
 // section of its schemas, channels and statistics, CRCs filled in.
@@ -26,6 +31,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "log/mapped_file.h"
 
 namespace eva::internal {
 
@@ -81,13 +88,21 @@ class McapReader {
   // A chunk record's records, decompressed and checked; `cut_short`: the
   // record up to the end of the file, its records decompressed as far as
   // they go (unchecked).
-  std::string Chunk(std::string_view record, const std::string& where, bool cut_short) const;
+  // Returns the records: in the file when the chunk is stored
+  // uncompressed, else decompressed into *storage.
+  std::string_view Chunk(std::string_view record, const std::string& where, bool cut_short,
+                         std::string* storage) const;
 
   std::string path_;
-  std::string bytes_;
+  MappedFile file_;
+  std::string_view bytes_;  // file_'s.
   std::map<uint16_t, McapChannel> channels_;
   std::map<uint16_t, std::pair<std::string, std::string>> schemas_;  // Name, encoding.
-  std::vector<std::pair<uint64_t, uint64_t>> chunks_;  // Offset, length (from the index).
+  struct IndexedChunk {
+    uint64_t offset = 0, length = 0;
+    std::vector<uint16_t> channels;  // Its messages' (empty: not known).
+  };
+  std::vector<IndexedChunk> chunks_;  // From the summary's chunk indexes.
   std::map<uint16_t, int64_t> statistics_counts_;
   size_t data_end_ = 0;      // Where the data section ends (its Data End record).
   size_t truncated_at_ = 0;  // 0: a complete file.

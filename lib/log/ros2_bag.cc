@@ -18,13 +18,34 @@
 
 namespace eva::internal {
 
+// A topic's messages in one storage file.
+struct StoredTopicStats {
+  int64_t count = 0;
+  int64_t first_ns = 0, last_ns = 0;  // Log times.
+  bool compressed = false;            // Its first message is a zstd frame.
+};
+
 struct Ros2Bag::Storage {
   virtual ~Storage() = default;
   virtual std::vector<Ros2Topic> Topics() = 0;
-  // In order of log time.
+  // The messages of `topics` (all when empty), in order of log time, or in
+  // the order stored when !in_time_order.
   virtual void ForEach(
-      const std::set<std::string>& topics,
+      const std::set<std::string>& topics, bool in_time_order,
       const std::function<void(const std::string&, int64_t, std::string_view)>& visit) = 0;
+  // Per topic with messages: their count, log times and compression; this
+  // default reads every message.
+  virtual std::map<std::string, StoredTopicStats> Stats() {
+    std::map<std::string, StoredTopicStats> stats;
+    ForEach({}, false, [&](const std::string& topic, int64_t t_ns, std::string_view data) {
+      StoredTopicStats& s = stats[topic];
+      if (s.count == 0) s.compressed = IsZstd(data);
+      s.first_ns = s.count == 0 ? t_ns : std::min(s.first_ns, t_ns);
+      s.last_ns = s.count == 0 ? t_ns : std::max(s.last_ns, t_ns);
+      ++s.count;
+    });
+    return stats;
+  }
   virtual const std::string& path() const = 0;
   // "" for a complete file, else where it was cut short.
   virtual std::string Truncation() const { return ""; }
@@ -89,24 +110,61 @@ class SqliteStorage : public Ros2Bag::Storage {
   const std::string& path() const override { return path_; }
 
   void ForEach(
-      const std::set<std::string>& topics,
+      const std::set<std::string>& topics, bool in_time_order,
       const std::function<void(const std::string&, int64_t, std::string_view)>& visit) override {
-    Query("SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id",
+    // The other topics' rows are filtered out by sqlite, which then never
+    // reads their data (a camera's images, when a pose topic is read).
+    std::string where;
+    if (!topics.empty()) {
+      for (const auto& [id, name] : ids_) {
+        if (topics.count(name) != 0) where += (where.empty() ? "" : ", ") + std::to_string(id);
+      }
+      if (where.empty()) return;
+      where = " WHERE topic_id IN (" + where + ")";
+    }
+    Query("SELECT topic_id, timestamp, data FROM messages" + where +
+              (in_time_order ? " ORDER BY timestamp, id" : ""),
           [&](sqlite3_stmt* s) {
-            const auto it = ids_.find(sqlite3_column_int64(s, 0));
-            if (it == ids_.end()) {
-              throw Error(path_ + ": a message of topic id " +
-                          std::to_string(sqlite3_column_int64(s, 0)) + ", which no topic has");
-            }
-            if (!topics.empty() && topics.count(it->second) == 0) return;
+            const std::string& topic = TopicOf(sqlite3_column_int64(s, 0));
             const void* blob = sqlite3_column_blob(s, 2);
             const int size = sqlite3_column_bytes(s, 2);
-            visit(it->second, sqlite3_column_int64(s, 1),
+            visit(topic, sqlite3_column_int64(s, 1),
                   std::string_view(static_cast<const char*>(blob), blob ? size : 0));
           });
   }
 
+  // By sqlite's aggregates, which read no message's data but each topic's
+  // first.
+  std::map<std::string, StoredTopicStats> Stats() override {
+    std::map<std::string, StoredTopicStats> stats;
+    Query(
+        "SELECT topic_id, count(*), min(timestamp), max(timestamp) FROM messages GROUP BY topic_id",
+        [&](sqlite3_stmt* s) {
+          StoredTopicStats& t = stats[TopicOf(sqlite3_column_int64(s, 0))];
+          t.count = sqlite3_column_int64(s, 1);
+          t.first_ns = sqlite3_column_int64(s, 2);
+          t.last_ns = sqlite3_column_int64(s, 3);
+        });
+    Query(
+        "SELECT topic_id, data FROM messages WHERE id IN "
+        "(SELECT min(id) FROM messages GROUP BY topic_id)",
+        [&](sqlite3_stmt* s) {
+          const void* blob = sqlite3_column_blob(s, 1);
+          const int size = sqlite3_column_bytes(s, 1);
+          stats[TopicOf(sqlite3_column_int64(s, 0))].compressed =
+              IsZstd(std::string_view(static_cast<const char*>(blob), blob ? size : 0));
+        });
+    return stats;
+  }
+
  private:
+  const std::string& TopicOf(int64_t id) const {
+    const auto it = ids_.find(id);
+    if (it == ids_.end()) {
+      throw Error(path_ + ": a message of topic id " + std::to_string(id) + ", which no topic has");
+    }
+    return it->second;
+  }
   static std::string Text(sqlite3_stmt* s, int column) {
     const unsigned char* t = sqlite3_column_text(s, column);
     return t != nullptr ? reinterpret_cast<const char*>(t) : "";
@@ -150,13 +208,21 @@ class McapStorage : public Ros2Bag::Storage {
   }
 
   void ForEach(
-      const std::set<std::string>& topics,
+      const std::set<std::string>& topics, bool in_time_order,
       const std::function<void(const std::string&, int64_t, std::string_view)>& visit) override {
     std::set<uint16_t> ids;
     for (const auto& [id, c] : mcap_.channels()) {
       if (topics.empty() || topics.count(c.topic) != 0) ids.insert(id);
     }
     if (ids.empty()) return;
+    if (!in_time_order) {
+      mcap_.ForEachMessage(ids, [&](const McapMessage& m) {
+        visit(mcap_.channels().at(m.channel_id).topic, static_cast<int64_t>(m.log_time_ns), m.data);
+      });
+      return;
+    }
+    // Chunks may overlap in time: the messages asked for (a pose topic's,
+    // small) are copied and sorted.
     struct Copy {
       uint16_t channel;
       int64_t t;
@@ -320,16 +386,10 @@ std::string Ros2Bag::Compression() const {
     return "zstd, each file (" + std::to_string(compressed_files_) + " of " +
            std::to_string(files_.size()) + " decompressed into TMPDIR)";
   }
-  if (metadata_compression_mode_ == "message" || compressed_messages_ > 0) {
+  if (metadata_compression_mode_ == "message" || compressed_messages_) {
     return "zstd, each message";
   }
   return "";
-}
-
-void Ros2Bag::ForEachStoredMessage(
-    const std::set<std::string>& topics,
-    const std::function<void(const std::string&, int64_t, std::string_view)>& visit) {
-  for (const auto& f : files_) f->ForEach(topics, visit);
 }
 
 void Ros2Bag::ForEachMessage(
@@ -339,7 +399,7 @@ void Ros2Bag::ForEachMessage(
     // Compressed messages per topic, in this file: all of a topic's in
     // compression_mode MESSAGE, so each message's number.
     std::map<std::string, int64_t> compressed;
-    f->ForEach(topics, [&](const std::string& topic, int64_t t_ns, std::string_view data) {
+    f->ForEach(topics, true, [&](const std::string& topic, int64_t t_ns, std::string_view data) {
       // A CDR message starts with 0, a zstd frame with its magic.
       if (!IsZstd(data)) return visit(topic, t_ns, data);
       const std::string where =
@@ -352,15 +412,18 @@ void Ros2Bag::ForEachMessage(
 std::vector<LogTopicInfo> Ros2Bag::TopicInfo() {
   std::map<std::string, LogTopicInfo> info;
   for (const auto& [name, t] : topics_) info[name] = {name, t.type, -1, 0, 0, 0.0, 0.0};
-  compressed_messages_ = 0;
-  ForEachStoredMessage({}, [&](const std::string& topic, int64_t t_ns, std::string_view data) {
-    compressed_messages_ += IsZstd(data);
-    LogTopicInfo& i = info[topic];
-    const double t = 1e-9 * static_cast<double>(t_ns);
-    if (i.count == 0 || t < i.first_s) i.first_s = t;
-    if (i.count == 0 || t > i.last_s) i.last_s = t;
-    ++i.count;
-  });
+  compressed_messages_ = false;
+  for (const auto& f : files_) {
+    for (const auto& [topic, s] : f->Stats()) {
+      compressed_messages_ = compressed_messages_ || s.compressed;
+      LogTopicInfo& i = info[topic];
+      const double first = 1e-9 * static_cast<double>(s.first_ns);
+      const double last = 1e-9 * static_cast<double>(s.last_ns);
+      if (i.count == 0 || first < i.first_s) i.first_s = first;
+      if (i.count == 0 || last > i.last_s) i.last_s = last;
+      i.count += s.count;
+    }
+  }
   std::vector<LogTopicInfo> out;
   for (auto& [name, i] : info) out.push_back(i);
   return out;

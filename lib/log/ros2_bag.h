@@ -51,8 +51,9 @@ class Ros2Bag {
   void ForEachMessage(const std::set<std::string>& topics,
                       const std::function<void(const std::string& topic, int64_t log_time_ns,
                                                std::string_view)>& visit);
-  // Per topic: count, first and last log times (and, for Compression, the
-  // messages compressed).
+  // Per topic: count, first and last log times (and, for Compression,
+  // whether messages are compressed). Reads no message data of a sqlite3
+  // file but each topic's first.
   std::vector<LogTopicInfo> TopicInfo();
   // With keep_truncated: one line per file cut short, naming it and where.
   std::vector<std::string> Truncations() const;
@@ -66,16 +67,10 @@ class Ros2Bag {
  private:
   // Opens the storage file at `path`, decompressed first when it is zstd.
   void OpenFile(const std::string& path, bool keep_truncated);
-  // Every message of `topics` as stored (ForEachMessage, before
-  // decompression).
-  void ForEachStoredMessage(
-      const std::set<std::string>& topics,
-      const std::function<void(const std::string&, int64_t, std::string_view)>& visit);
-
   std::string path_;
   std::string metadata_compression_mode_;  // metadata.yaml's, lower case.
   int compressed_files_ = 0;
-  int64_t compressed_messages_ = 0;
+  bool compressed_messages_ = false;  // Seen by TopicInfo.
   // Decompressed copies of the files compressed whole; destroyed after
   // files_, which reads them.
   std::vector<std::unique_ptr<TemporaryFile>> decompressed_;

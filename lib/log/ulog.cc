@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <functional>
-#include <iterator>
 #include <sstream>
 
 #include "eva/common/error.h"
 #include "log/byte_reader.h"
+#include "log/mapped_file.h"
 
 namespace eva::internal {
 namespace {
@@ -57,8 +56,9 @@ std::string Trimmed(std::string_view s) {
 
 class UlogParser {
  public:
-  UlogParser(const std::string& path, std::string bytes, bool keep_truncated)
-      : path_(path), bytes_(std::move(bytes)), keep_truncated_(keep_truncated) {}
+  // `bytes` must outlive the parser.
+  UlogParser(const std::string& path, std::string_view bytes, bool keep_truncated)
+      : path_(path), bytes_(bytes), keep_truncated_(keep_truncated) {}
 
   UlogFile Parse() {
     ByteReader r(bytes_, path_);
@@ -383,7 +383,7 @@ class UlogParser {
   };
 
   const std::string path_;
-  const std::string bytes_;
+  const std::string_view bytes_;
   const bool keep_truncated_;
   UlogFile file_;
   Formats formats_;
@@ -411,10 +411,9 @@ uint64_t UlogSeries::Timestamp(size_t i) const {
 }
 
 UlogFile ReadUlog(const std::string& path, bool keep_truncated) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the ULog file");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return UlogParser(path, std::move(bytes), keep_truncated).Parse();
+  const MappedFile file(path);
+  if (!file.ok()) throw Error(path + ": cannot open the ULog file");
+  return UlogParser(path, file.bytes(), keep_truncated).Parse();
 }
 
 const UlogSeries* FindUlogSeries(const UlogFile& file, const std::string& name, int multi_id) {
