@@ -127,12 +127,9 @@ void AddCompare(CLI::App* parent) {
   cmd->add_option("--format", args->format, "Format of both logs (auto, " + FormatNames() + ")");
   cmd->add_option("--ref-format", args->ref_format, "Format of REF");
   cmd->add_option("--est-format", args->est_format, "Format of EST");
-  cmd->add_option("--ref-topic", args->ref_topic,
-                  "Topic of REF (bags, MCAP: a topic or /tf:PARENT.CHILD; ULog: NAME[:INSTANCE])");
+  cmd->add_option("--ref-topic", args->ref_topic, std::string(kTopicHelp) + " of REF");
   cmd->add_option("--est-topic", args->est_topic, "Topic of EST");
-  cmd->add_option("--frame", args->frame,
-                  "PX4 logs (ULog, px4_msgs topics): enu (default, converted from NED) or ned")
-      ->capture_default_str();
+  cmd->add_option("--frame", args->frame, kFrameHelp)->capture_default_str();
   cmd->add_option("--align", args->align, "none, origin, se3 (Umeyama) or posyaw (4 DoF)")
       ->capture_default_str();
   cmd->add_option("--max-dt", args->options.association.max_dt_s,

@@ -1,6 +1,6 @@
 // eva log: what a flight log holds, and converting between formats.
 //   eva log info FILE [--format F] [--json]
-//   eva log convert IN OUT [--format F] [--out-format F] [--topic T] [--frame enu|ned]
+//   eva log convert IN OUT [--format F] [--out-format F] [--topic T] [--frame enu|ned|motive]
 //                   [--skip-bad-rows] [--force]
 //   eva log formats
 // info prints, for any format, the topics or messages with their type,
@@ -123,9 +123,8 @@ void AddLog(CLI::App* parent) {
   convert->add_option("out", c->out, "Flight log to write (.tum, .csv, .bag, .mcap)")->required();
   convert->add_option("--format", c->format, "Format of IN (default: from the file)");
   convert->add_option("--out-format", c->out_format, "Format of OUT (default: its extension)");
-  convert->add_option("--topic", c->topic, "Topic of IN (bags, MCAP, ULog)");
-  convert->add_option("--frame", c->frame,
-                      "PX4 logs (ULog, px4_msgs topics): enu (default) or ned");
+  convert->add_option("--topic", c->topic, std::string(kTopicHelp) + " of IN");
+  convert->add_option("--frame", c->frame, kFrameHelp);
   convert->add_flag("--skip-bad-rows", c->skip_bad_rows, "Skip and count malformed rows");
   convert->add_flag("--force", c->force, "Overwrite OUT");
   convert->callback([c] {

@@ -20,7 +20,7 @@ Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions
   }
   if (s.unset_samples > 0) {
     std::cerr << "eva: warning: " << path << ": " << s.unset_samples << " samples of '" << s.topic
-              << "' have no position (NaN: not set by PX4) and are left out\n";
+              << "' have no position (PX4's NaN: not set; Motive: not tracked) and are left out\n";
   }
   if (s.nanosecond_stamps) {
     std::cerr << "eva: warning: " << path

@@ -12,6 +12,13 @@ namespace eva::cli {
 
 // "csv, tum, ..." (LogFormatNames()), for help strings.
 std::string FormatNames();
+// The help of --topic and --frame, for the commands that read logs.
+constexpr char kTopicHelp[] =
+    "Topic (bags, MCAP: a topic or /tf:PARENT.CHILD; ULog: NAME[:INSTANCE]; Motive: a rigid "
+    "body)";
+constexpr char kFrameHelp[] =
+    "PX4 logs (ULog, px4_msgs topics): enu (default, converted from NED) or ned; Motive "
+    "exports: enu (default, converted from Y up) or motive (as exported)";
 
 // `info` receives {path, format, samples, duration_s, bad_rows,
 // duplicate_stamps, unset_samples, velocity[, topic, frame]}.

@@ -236,11 +236,8 @@ void AddReplan(CLI::App* parent, int* exit_code) {
   cmd->add_option("--log", args->log, "Logged flight (see eva log formats)")->required();
   cmd->add_option("--format", args->format, "Log format (auto, " + FormatNames() + ")")
       ->capture_default_str();
-  cmd->add_option("--topic", args->topic,
-                  "Topic (bags, MCAP: a topic or /tf:PARENT.CHILD; ULog: NAME[:INSTANCE])");
-  cmd->add_option("--frame", args->frame,
-                  "PX4 logs (ULog, px4_msgs topics): enu (default, converted from NED) or ned")
-      ->capture_default_str();
+  cmd->add_option("--topic", args->topic, kTopicHelp);
+  cmd->add_option("--frame", args->frame, kFrameHelp)->capture_default_str();
   cmd->add_option("--route", args->route,
                   "References along the logged path (log) or by A* to its last point (goal)")
       ->capture_default_str();

@@ -86,6 +86,7 @@ add_dependencies(cli_plan_test eva_cli)
 
 eva_add_test(trajectory_io_test)
 eva_add_test(csv_dialect_test)
+eva_add_test(motive_format_test)
 eva_add_test(rosbag_file_test)
 target_link_libraries(rosbag_file_test PRIVATE eva_rosbag)
 eva_add_test(ulog_test)

@@ -192,6 +192,36 @@ TEST(CliLogTest, ConversionsRoundTripByteForByte) {
   EXPECT_NE(ulog.err.find("cannot tell the log format to write"), std::string::npos) << ulog.err;
 }
 
+// A motion-capture export as ground truth: a rigid body of OptiTrack
+// Motive's CSV (the frames it was not tracked in left out) compared with
+// its own conversion.
+TEST(CliLogTest, CompareReadsARigidBodyOfAMotiveExport) {
+  const std::string dir = test::ScratchDir("cli_log_motive");
+  const std::string motive = "'" + SourcePath("tests/data/logs/motive_pathviewr_example.csv") + "'";
+  const auto convert = RunEva(dir, "log convert " + motive + " gt.tum --topic device03");
+  ASSERT_EQ(convert.exit_code, 0) << convert.err;
+  EXPECT_NE(convert.err.find("2 samples of 'device03' have no position"), std::string::npos)
+      << convert.err;
+  const auto c = RunEva(dir, "compare " + motive + " gt.tum --ref-topic device03 --out c --json");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const auto j = nlohmann::json::parse(c.out);
+  EXPECT_EQ(j["ref"]["format"], "motive");
+  EXPECT_EQ(j["ref"]["topic"], "device03");
+  EXPECT_EQ(j["ref"]["frame"], "enu");
+  EXPECT_EQ(j["ref"]["unset_samples"], 2);
+  EXPECT_EQ(j["association"]["matched"], 932);
+  EXPECT_LT(j["position_error_m"]["max"].get<double>(), 1e-8);
+  const auto several = RunEva(dir, "compare " + motive + " gt.tum --out s");
+  EXPECT_EQ(several.exit_code, 2);
+  EXPECT_NE(several.err.find("3 rigid bodies (device02, device03, device05): name one with "
+                             "--topic"),
+            std::string::npos)
+      << several.err;
+  const auto info = RunEva(dir, "log info " + motive);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_TRUE(std::regex_search(info.out, std::regex("\ndevice05 +Rigid Body +748 "))) << info.out;
+}
+
 TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
   const std::string dir = test::ScratchDir("cli_log_ulog");
   // The real log's local position: 678 samples, in ENU.
@@ -247,7 +277,7 @@ TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
   EXPECT_EQ(s["ref"]["unset_samples"], 3);
   EXPECT_EQ(s["association"]["matched"], 22);
   EXPECT_LT(s["position_error_m"]["max"].get<double>(), 1e-6);
-  EXPECT_NE(sp.err.find("have no position (NaN: not set by PX4)"), std::string::npos) << sp.err;
+  EXPECT_NE(sp.err.find("have no position (PX4's NaN: not set"), std::string::npos) << sp.err;
   // Replanned on a map; --frame ned is refused for other formats.
   const auto replan = RunEva(dir, "replan --map '" + SourcePath("maps/kr_indoor_lab.pcd") +
                                       "' --log flight.ulg --every 10 --out replan");
@@ -260,7 +290,7 @@ TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
                       "' flight.ulg --frame ned --out ned");
   EXPECT_EQ(ned.exit_code, 2);
   EXPECT_NE(ned.err.find("--frame applies to PX4's logs (ULog files, px4_msgs topics of ROS 2 "
-                         "bags: NED); this is read as csv"),
+                         "bags: NED) and Motive exports (Y up); this is read as csv"),
             std::string::npos)
       << ned.err;
 }

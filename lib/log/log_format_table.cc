@@ -55,6 +55,16 @@ bool IsEurocCsv(const std::string& path) {
 
 const std::vector<LogFormat>& LogFormatTable() {
   static const std::vector<LogFormat> table = {
+      {"motive",
+       "OptiTrack Motive CSV export (a rigid body's position and quaternion; Y up)",
+       {".csv"},
+       "",
+       false,
+       true,
+       ReadMotive,
+       nullptr,
+       MotiveInfo,
+       IsMotiveCsv},
       {"euroc",
        "EuRoC MAV ground truth CSV (ns time stamps, p, q w first, v)",
        {".csv"},

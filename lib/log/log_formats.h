@@ -79,6 +79,10 @@ Trajectory ReadUlogTrajectory(const std::string& path, const TrajectoryReadOptio
                               RowValidator* validator, TrajectoryReadSummary* summary);
 LogInfo UlogInfo(const std::string& path);
 LogInfo Ros2BagInfo(const std::string& path);
+Trajectory ReadMotive(const std::string& path, const TrajectoryReadOptions& options,
+                      RowValidator* validator, TrajectoryReadSummary* summary);
+LogInfo MotiveInfo(const std::string& path);
+bool IsMotiveCsv(const std::string& path);
 
 void WriteEvaCsv(const std::string& path, const Trajectory& trajectory);
 void WriteTum(const std::string& path, const Trajectory& trajectory);

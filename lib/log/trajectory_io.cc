@@ -59,15 +59,17 @@ Trajectory ReadTrajectory(const std::string& path, const TrajectoryReadOptions& 
     throw Error(path + ": a folder, not a " + std::string(format.name) + " log");
   }
   if (!format.has_topics && !options.topic.empty()) {
-    throw Error(path + ": --topic applies to bags, MCAP and ULog files; this is read as " +
-                summary.format);
+    throw Error(path + ": --topic applies to bags, MCAP, ULog files and Motive exports; this is " +
+                "read as " + summary.format);
   }
   if (options.frame != "enu" && summary.format != "ulog" && summary.format != "bag2" &&
-      summary.format != "mcap") {
+      summary.format != "mcap" && summary.format != "motive") {
     throw Error(path + ": --frame applies to PX4's logs (ULog files, px4_msgs topics of ROS 2 " +
-                "bags: NED); this is read as " + summary.format);
+                "bags: NED) and Motive exports (Y up); this is read as " + summary.format);
   }
-  internal::RowValidator validator(path, format.has_topics ? "message" : "line",
+  // The text formats (those without magic bytes) have lines, the others
+  // messages.
+  internal::RowValidator validator(path, format.magic.empty() ? "line" : "message",
                                    options.skip_bad_rows, &summary);
   Trajectory trajectory = format.read(path, options, &validator, &summary);
   if (trajectory.size() < 2) {

@@ -58,8 +58,11 @@ std::string LogFormatExtension(const std::string& name);
 
 struct TrajectoryReadOptions {
   std::string format = "auto";  // A name of LogFormatNames(), or auto.
-  std::string topic;            // Formats with topics (bag, bag2, mcap, ulog); empty: default.
-  std::string frame = "enu";    // ULog: enu (converted from PX4's NED) or ned.
+  // Formats with topics (bag, bag2, mcap, ulog; motive: a rigid body); empty: default.
+  std::string topic;
+  // PX4's logs (ulog, px4_msgs topics of bag2 and mcap): enu (converted from
+  // PX4's NED) or ned; motive: enu (converted from Motive's Y up) or motive.
+  std::string frame = "enu";
   bool skip_bad_rows = false;
   bool derive_missing = true;  // Velocity and acceleration by DifferentiateTrajectory.
   DifferentiatorOptions differentiator;
@@ -71,11 +74,13 @@ struct TrajectoryReadSummary {
   std::string topic;             // Bags, MCAP, ULog: the topic read.
   std::string message_type;      // Its type.
   std::string velocity_topic;    // ROS1 bags: the TwistStamped topic used, if any.
-  std::string frame;             // ULog: enu or ned.
+  std::string frame;             // PX4's logs: enu or ned; motive: enu or motive.
   int64_t rows = 0;              // Rows or messages accepted (TF: the chain's poses).
   int64_t bad_rows = 0;          // Skipped with skip_bad_rows.
   int64_t duplicate_stamps = 0;  // Rows dropped for repeating a stamp.
-  int64_t unset_samples = 0;     // ULog: samples with a NaN position (PX4's "not set"), dropped.
+  // Samples without a position, dropped: PX4's NaN ("not set"), Motive's
+  // frames where the rigid body was not tracked.
+  int64_t unset_samples = 0;
   // TUM, eva CSV: the stamps were nanoseconds since the Unix epoch (read as such).
   bool nanosecond_stamps = false;
   std::vector<std::string> bad_row_messages;  // The first 10, "file:line: why".
@@ -84,8 +89,8 @@ struct TrajectoryReadSummary {
 // Throws eva::Error for a missing, unreadable or malformed file, with the
 // file and line; for a topic it does not have (listing those it has); for a
 // --topic given to a format without topics, or a frame other than enu to a
-// format other than ULog; and for a log with fewer than
-// two samples.
+// format that has none (all but PX4's logs and Motive's); and for a log with
+// fewer than two samples.
 Trajectory ReadTrajectory(const std::string& path, const TrajectoryReadOptions& options = {},
                           TrajectoryReadSummary* summary = nullptr);
 
