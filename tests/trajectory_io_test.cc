@@ -263,6 +263,46 @@ TEST(TrajectoryIo, ReadsTheEurocGroundTruth) {
   EXPECT_LT(worst, 0.1);  // m/s, on a flight up to about 1.5 m/s.
 }
 
+// EuRoC's Machine Hall sequences have their ground truth from a laser
+// tracker, position alone (mav0/leica0/data.csv, "#timestamp [ns],p_RS_R_x
+// [m],p_RS_R_y [m],p_RS_R_z [m]"): the shipped ground truth cut to those
+// four columns reads as its positions, without an attitude.
+TEST(TrajectoryIo, EurocLaserTrackerPositionsReadWithoutAttitude) {
+  const std::string dir = ScratchDir("euroc_leica");
+  const std::string full = SourcePath("datasets/logs/euroc_V102_groundtruth.csv");
+  std::ifstream in(full);
+  std::ofstream out(dir + "/data.csv");
+  out << "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m]\r\n";  // The dataset's CRLF.
+  std::string line;
+  std::getline(in, line);  // Its header.
+  while (std::getline(in, line)) {
+    size_t end = 0;
+    for (int field = 0; field < 4; ++field) end = line.find(',', end + 1);
+    out << line.substr(0, end) << "\r\n";
+  }
+  out.close();
+  TrajectoryReadSummary summary;
+  const Trajectory leica = ReadTrajectory(dir + "/data.csv", {}, &summary);
+  const Trajectory truth = ReadTrajectory(full);
+  EXPECT_EQ(summary.format, "euroc");
+  EXPECT_FALSE(leica.has_orientation);
+  ASSERT_EQ(leica.size(), truth.size());
+  for (size_t i = 0; i < leica.size(); ++i) {
+    EXPECT_EQ(leica.samples[i].t_s, truth.samples[i].t_s);
+    EXPECT_EQ(leica.samples[i].position_m, truth.samples[i].position_m);
+  }
+  std::ofstream(dir + "/five.csv") << "#timestamp [ns],x,y,z,w\n1403715524907143168,1,2,3,4\n";
+  try {
+    ReadTrajectory(dir + "/five.csv");
+    FAIL() << "five fields";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("five.csv:2: expected 4 fields (timestamp, p: leica0) or "
+                                         "at least 8 (timestamp, p, q), found 5"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(TrajectoryIo, ReadsTheRotorsBag) {
   TrajectoryReadSummary summary;
   const Trajectory t =

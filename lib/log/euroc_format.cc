@@ -1,7 +1,9 @@
 // EuRoC MAV ground truth CSV: "#timestamp, p_RS_R_x [m], p_RS_R_y [m],
-// p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z []" and, in the state
-// estimate files, v_RS_R_{x,y,z} [m s^-1] followed by gyro and accelerometer
-// biases. Time stamps are integer nanoseconds.
+// p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z []" (vicon0) and, in
+// the state estimate files, v_RS_R_{x,y,z} [m s^-1] followed by gyro and
+// accelerometer biases; or the position alone (leica0, the laser tracker of
+// the Machine Hall sequences: "#timestamp [ns],p_RS_R_x [m],p_RS_R_y
+// [m],p_RS_R_z [m]"). Time stamps are integer nanoseconds.
 #include <cinttypes>
 #include <cstdio>
 
@@ -13,16 +15,18 @@ namespace eva::internal {
 
 Trajectory ReadEuroc(const std::string& path, RowValidator* validator) {
   Trajectory trajectory;
-  trajectory.has_orientation = true;
   size_t width = 0;
   ForEachTextRow(path, [&](int64_t line, const std::vector<std::string>& f) {
     if (width == 0) {
-      if (f.size() < 8) {
-        validator->Reject(line, "expected at least 8 fields (timestamp, p, q), found " +
-                                    std::to_string(f.size()));
+      if (f.size() != 4 && f.size() < 8) {
+        validator->Reject(line,
+                          "expected 4 fields (timestamp, p: leica0) or at least 8 (timestamp, p, "
+                          "q), found " +
+                              std::to_string(f.size()));
         return;
       }
       width = f.size();
+      trajectory.has_orientation = width >= 8;
       trajectory.has_velocity = width >= 11;
       if (trajectory.has_velocity) trajectory.velocity_source = "logged";
     }
@@ -36,8 +40,9 @@ Trajectory ReadEuroc(const std::string& path, RowValidator* validator) {
       validator->Reject(line, "the time stamp '" + f[0] + "' is not an integer (nanoseconds)");
       return;
     }
-    double v[10];
-    if (!ParseRowNumbers(f, 1, trajectory.has_velocity ? 10 : 7, line, validator, v)) return;
+    double v[10] = {0, 0, 0, 1, 0, 0, 0};  // Without q: the identity.
+    const size_t numbers = trajectory.has_velocity ? 10 : trajectory.has_orientation ? 7 : 3;
+    if (!ParseRowNumbers(f, 1, numbers, line, validator, v)) return;
     const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
     if (q.norm() < 1e-6) {
       validator->Reject(line, "the quaternion is zero");
