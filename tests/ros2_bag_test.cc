@@ -5,7 +5,8 @@
 // recompressed with lz4 and without a summary by tests/data/recompress_mcap.py,
 // eva's own MCAP read back by the Python decoder, bags compressed as rosbag2
 // compresses them (tests/data/compress_ros2_bag.py), bags with a camera topic
-// added (tests/data/add_bulk_topic.py), and malformed files.
+// added (tests/data/add_bulk_topic.py), ROS1 bags converted to MCAP
+// (tests/data/bag_to_mcap.py), and malformed files.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/resource.h>
@@ -631,6 +632,74 @@ TEST(Ros2Bag, BagsWithACameraTopicReadTheirPosesAsWithout) {
   std::ofstream(damaged, std::ios::binary) << bytes;
   ExpectSame(Read(damaged, "/odom"), odom, true, 0.0);
   EXPECT_THROW(ReadLogInfo(damaged), Error);
+}
+
+// MCAP files converted from ROS1 bags (`mcap convert`, Foxglove): ros1
+// messages, as rospy serialized them (tests/data/bag_to_mcap.py copies a
+// bag's raw messages into MCAP), read as Debian's rosbag_storage reads the
+// bag itself: poses with the velocity of their TwistStamped topic,
+// odometry with its twist, and TF chains. Other encodings are refused by
+// name.
+TEST(Ros2Bag, McapConvertedFromRos1BagsReadsAsTheBags) {
+  const std::string dir = ScratchDir("ros2_ros1_mcap");
+  const std::string written = dir + "/written.bag";
+  ASSERT_EQ(test::RunPython("write_test_bag.py", "'" + written + "'"), 0);
+  struct Case {
+    std::string bag, topic;
+    bool velocity;
+  };
+  for (const Case& c :
+       {Case{SourcePath("datasets/logs/rotors_waypoint_example.bag"), "/ground_truth/pose", true},
+        Case{written, "/vicon/odom", true}, Case{written, "/uav/pose", true},
+        Case{SourcePath(kTfBag), "/tf:odom.base_link", false}}) {
+    SCOPED_TRACE(c.bag + " " + c.topic);
+    const std::string mcap = dir + "/" + fs::path(c.bag).stem().string() + ".mcap";
+    ASSERT_EQ(test::RunPython("bag_to_mcap.py", "'" + c.bag + "' '" + mcap + "'"), 0);
+    TrajectoryReadSummary from_bag, from_mcap;
+    const Trajectory bag = Read(c.bag, c.topic, &from_bag);
+    const Trajectory converted = Read(mcap, c.topic, &from_mcap);
+    EXPECT_EQ(from_mcap.format, "mcap");
+    EXPECT_EQ(from_mcap.message_type, from_bag.message_type);
+    EXPECT_EQ(from_mcap.velocity_topic, from_bag.velocity_topic);
+    EXPECT_EQ(converted.has_velocity, c.velocity);
+    ExpectSame(converted, bag, c.velocity, 0.0);
+    std::map<std::string, std::string> info;
+    for (const auto& [key, value] : ReadLogInfo(mcap).info) info[key] = value;
+    EXPECT_EQ(info["message encodings other than cdr"], "ros1");
+  }
+  // A PoseStamped's twist topic is that of its namespace.
+  TrajectoryReadSummary summary;
+  Read(dir + "/written.mcap", "/uav/pose", &summary);
+  EXPECT_EQ(summary.velocity_topic, "/uav/twist");
+  // The same channels said to be JSON (Foxglove's other encodings).
+  std::string bytes = test::Slurp(dir + "/written.mcap");
+  const std::string ros1("\x04\0\0\0ros1", 8), json("\x04\0\0\0json", 8);
+  for (size_t at = bytes.find(ros1); at != std::string::npos; at = bytes.find(ros1, at)) {
+    bytes.replace(at, ros1.size(), json);
+  }
+  std::ofstream(dir + "/json.mcap", std::ios::binary) << bytes;
+  ExpectError(dir + "/json.mcap", "/vicon/odom",
+              "json.mcap: the messages of /vicon/odom are encoded 'json'; eva reads cdr (ROS 2) "
+              "and ros1 (a bag converted to MCAP)");
+}
+
+// geometry_msgs/msg/TwistStamped in CDR, encoded by hand: stamp 12.5 s,
+// frame_id "map", linear (1, -2, 3), angular (0, 0, 0.5); the doubles start
+// at offset 16 from the header, aligned.
+TEST(Ros2Bag, CdrTwistStampedDecodes) {
+  std::string m("\0\1\0\0", 4);
+  const auto put = [&m](const void* p, size_t n) { m.append(static_cast<const char*>(p), n); };
+  const int32_t sec = 12;
+  const uint32_t nanosec = 500000000, length = 4;
+  put(&sec, 4);
+  put(&nanosec, 4);
+  put(&length, 4);
+  m += std::string("map\0", 4);
+  for (const double v : {1.0, -2.0, 3.0, 0.0, 0.0, 0.5}) put(&v, 8);
+  const internal::StampedVelocity v = internal::DecodeCdrTwist(m, "test");
+  EXPECT_EQ(v.stamp_s, 12.5);
+  EXPECT_EQ(v.velocity_mps, Eigen::Vector3d(1, -2, 3));
+  EXPECT_THROW(internal::DecodeCdrTwist(m.substr(0, m.size() - 8), "test"), Error);
 }
 
 TEST(Ros2Bag, CdrMessagesShorterThanTheirTypeAreErrors) {

@@ -10,7 +10,9 @@ namespace {
 
 class CdrReader {
  public:
-  CdrReader(std::string_view data, const std::string& where) : r_(data, where) {
+  CdrReader(std::string_view data, MessageEncoding encoding, const std::string& where)
+      : r_(data, where), ros1_(encoding == MessageEncoding::kRos1) {
+    if (ros1_) return;  // No header.
     if (data.size() < 4) r_.Fail("shorter than its CDR header");
     const uint8_t kind = r_.U8(), little = r_.U8();
     r_.Skip(2);  // Options.
@@ -32,11 +34,19 @@ class CdrReader {
     if (!s.empty() && s.back() == '\0') s.pop_back();
     return s;
   }
-  double Stamp() {
+  // A std_msgs/Header's stamp (ROS1's Header starts with its seq; its
+  // seconds are unsigned).
+  double HeaderStamp() {
+    if (ros1_) {
+      Read<uint32_t>();  // seq.
+      const uint32_t sec = Read<uint32_t>();
+      return sec + 1e-9 * Read<uint32_t>();
+    }
     const int32_t sec = Read<int32_t>();
     const uint32_t nanosec = Read<uint32_t>();
     return sec + 1e-9 * nanosec;
   }
+  bool ros1() const { return ros1_; }
   Eigen::Vector3d Vector3() {
     const double x = F64(), y = F64(), z = F64();
     return {x, y, z};
@@ -61,10 +71,12 @@ class CdrReader {
 
  private:
   void Align(size_t n) {
+    if (ros1_) return;  // ROS1's fields are packed.
     const size_t offset = (r_.position() - 4) % n;
     if (offset != 0) r_.Skip(n - offset);
   }
   ByteReader r_;
+  bool ros1_;
 };
 
 class CdrWriter {
@@ -164,12 +176,15 @@ PoseMessage DecodePx4Odometry(CdrReader* r) {
 
 }  // namespace
 
-PoseMessage DecodeCdrPose(std::string_view data, const std::string& type,
-                          const std::string& where) {
-  CdrReader r(data, where + " (" + type + ")");
-  if (type == kPx4Odometry) return DecodePx4Odometry(&r);
+PoseMessage DecodeCdrPose(std::string_view data, const std::string& type, const std::string& where,
+                          MessageEncoding encoding) {
+  CdrReader r(data, encoding, where + " (" + type + ")");
+  if (type == kPx4Odometry) {
+    if (r.ros1()) r.Fail("px4_msgs are ROS 2 messages, not ros1-encoded ones");
+    return DecodePx4Odometry(&r);
+  }
   PoseMessage m;
-  m.stamp_s = r.Stamp();
+  m.stamp_s = r.HeaderStamp();
   m.frame_id = r.String();
   if (type == "nav_msgs/Odometry" || type == "geometry_msgs/TransformStamped") {
     m.child_frame_id = r.String();
@@ -191,13 +206,25 @@ PoseMessage DecodeCdrPose(std::string_view data, const std::string& type,
   return m;
 }
 
-std::vector<FrameTransform> DecodeCdrTfMessage(std::string_view data, const std::string& where) {
-  CdrReader r(data, where + " (tf2_msgs/TFMessage)");
+StampedVelocity DecodeCdrTwist(std::string_view data, const std::string& where,
+                               MessageEncoding encoding) {
+  CdrReader r(data, encoding, where + " (" + std::string(kTwistStamped) + ")");
+  StampedVelocity v;
+  v.stamp_s = r.HeaderStamp();
+  r.String();  // frame_id.
+  v.velocity_mps = r.Vector3();
+  r.Vector3();  // Angular.
+  return v;
+}
+
+std::vector<FrameTransform> DecodeCdrTfMessage(std::string_view data, const std::string& where,
+                                               MessageEncoding encoding) {
+  CdrReader r(data, encoding, where + " (tf2_msgs/TFMessage)");
   // Each TransformStamped holds at least 8 + 4 + 4 + 56 bytes.
   const uint32_t n = r.Count(72);
   std::vector<FrameTransform> transforms(n);
   for (FrameTransform& t : transforms) {
-    t.stamp_s = r.Stamp();
+    t.stamp_s = r.HeaderStamp();
     t.parent = TfFrameId(r.String());
     t.child = TfFrameId(r.String());
     t.translation = r.Vector3();

@@ -41,6 +41,43 @@ std::string Ros1TypeName(const std::string& type) {
   return at == std::string::npos ? type : type.substr(0, at) + "/" + type.substr(at + 5);
 }
 
+std::string TwistTopicFor(const std::map<std::string, std::string>& topics,
+                          const std::string& pose_topic) {
+  const auto namespace_of = [](const std::string& topic) {
+    const size_t slash = topic.rfind('/');
+    return slash == std::string::npos ? std::string() : topic.substr(0, slash);
+  };
+  std::string found;
+  for (const auto& [name, type] : topics) {
+    if (type != kTwistStamped || namespace_of(name) != namespace_of(pose_topic)) continue;
+    if (!found.empty()) return "";  // Several: none is the pose's.
+    found = name;
+  }
+  return found;
+}
+
+bool AddTwistVelocities(std::vector<StampedVelocity> twists, Trajectory* trajectory) {
+  twists.erase(std::remove_if(twists.begin(), twists.end(),
+                              [](const StampedVelocity& v) { return !v.velocity_mps.allFinite(); }),
+               twists.end());
+  std::sort(twists.begin(), twists.end(), [](const StampedVelocity& a, const StampedVelocity& b) {
+    return a.stamp_s < b.stamp_s;
+  });
+  if (trajectory->samples.empty()) return false;
+  std::vector<Eigen::Vector3d> matched;
+  for (const TrajectorySample& s : trajectory->samples) {
+    const auto lo =
+        std::lower_bound(twists.begin(), twists.end(), s.t_s - 1e-3,
+                         [](const StampedVelocity& v, double t) { return v.stamp_s < t; });
+    if (lo == twists.end() || lo->stamp_s > s.t_s + 1e-3) return false;
+    matched.push_back(lo->velocity_mps);
+  }
+  for (size_t k = 0; k < matched.size(); ++k) trajectory->samples[k].velocity_mps = matched[k];
+  trajectory->has_velocity = true;
+  trajectory->velocity_source = "logged";
+  return true;
+}
+
 bool IsPoseType(const std::string& type) {
   return std::find(std::begin(kPoseTypes), std::end(kPoseTypes), type) != std::end(kPoseTypes);
 }

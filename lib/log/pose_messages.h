@@ -98,6 +98,26 @@ struct LoggedPose {
 Trajectory PoseTrajectory(std::vector<LoggedPose> poses, const std::string& type,
                           RowValidator* validator);
 
+inline constexpr char kPoseStamped[] = "geometry_msgs/PoseStamped";
+inline constexpr char kTwistStamped[] = "geometry_msgs/TwistStamped";
+
+// The TwistStamped topic of `topics` (name -> type) in the namespace of
+// `pose_topic` ("/mavros/local_position/velocity_local" for
+// "/mavros/local_position/pose"), when there is exactly one; else "".
+std::string TwistTopicFor(const std::map<std::string, std::string>& topics,
+                          const std::string& pose_topic);
+
+// A TwistStamped's stamp (the header's, else the log time) and linear part.
+struct StampedVelocity {
+  double stamp_s = 0.0;
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
+};
+
+// PoseStamped's velocity: sets every sample's from the twist within 1 ms of
+// its stamp (non-finite twists ignored), when each has one; returns whether
+// it did (else the trajectory is left as it is).
+bool AddTwistVelocities(std::vector<StampedVelocity> twists, Trajectory* trajectory);
+
 // A stamped transform between two frames (TransformStamped).
 struct FrameTransform {
   double stamp_s = 0.0;

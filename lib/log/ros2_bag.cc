@@ -431,6 +431,18 @@ std::vector<LogTopicInfo> Ros2Bag::TopicInfo() {
 
 namespace {
 
+// How `topic`'s messages are encoded: CDR (ROS 2; a sqlite3 bag's "cdr"),
+// or ROS1's serialization (an MCAP file converted from a ROS1 bag). Other
+// encodings (protobuf, JSON: Foxglove's) are an eva::Error naming the topic.
+MessageEncoding EncodingOf(const std::string& path, const Ros2Bag& bag, const std::string& topic) {
+  const auto it = bag.topics().find(topic);
+  const std::string encoding = it == bag.topics().end() ? "" : it->second.serialization;
+  if (encoding == "cdr" || encoding.empty()) return MessageEncoding::kCdr;
+  if (encoding == "ros1") return MessageEncoding::kRos1;
+  throw Error(path + ": the messages of " + topic + " are encoded '" + encoding +
+              "'; eva reads cdr (ROS 2) and ros1 (a bag converted to MCAP)");
+}
+
 // The transforms of /tf and /tf_static (with or without their slash); none:
 // an empty recording, or with `required` an error.
 // *messages (when not null): the TF messages read.
@@ -441,12 +453,20 @@ TfRecording ReadTfRecording(const std::string& path, Ros2Bag& bag,
   const std::vector<std::string> names = TfTopics(path, types, required);
   const std::set<std::string> tf_topics(names.begin(), names.end());
   if (tf_topics.empty()) return tf;
+  std::map<std::string, MessageEncoding> encodings;
+  try {
+    for (const std::string& topic : tf_topics) encodings[topic] = EncodingOf(path, bag, topic);
+  } catch (const Error&) {
+    if (required) throw;
+    return tf;  // For log info: a TF eva cannot decode is not listed.
+  }
   int64_t index = 0;
   bag.ForEachMessage(tf_topics, [&](const std::string& topic, int64_t, std::string_view data) {
     ++index;
     const bool fixed = GlobalTopicName(topic) == "/tf_static";
     for (const FrameTransform& t :
-         DecodeCdrTfMessage(data, path + ": " + topic + " message " + std::to_string(index))) {
+         DecodeCdrTfMessage(data, path + ": " + topic + " message " + std::to_string(index),
+                            encodings.at(topic))) {
       (fixed ? tf.fixed : tf.dynamic).push_back(t);
     }
   });
@@ -474,6 +494,15 @@ LogInfo Ros2BagInfo(const std::string& path) {
   for (const std::string& t : bag.Truncations()) info.info.emplace_back("truncated", t);
   info.topics = bag.TopicInfo();
   if (!bag.Compression().empty()) info.info.emplace_back("compression", bag.Compression());
+  std::set<std::string> encodings;
+  for (const auto& [name, t] : bag.topics()) {
+    if (t.serialization != "cdr" && !t.serialization.empty()) encodings.insert(t.serialization);
+  }
+  if (!encodings.empty()) {
+    std::string list;
+    for (const std::string& e : encodings) list += (list.empty() ? "" : ", ") + e;
+    info.info.emplace_back("message encodings other than cdr", list);
+  }
   bool first = true;
   for (const LogTopicInfo& t : info.topics) {
     if (t.count == 0) continue;
@@ -512,6 +541,7 @@ Trajectory ReadRos2Bag(const std::string& path, const TrajectoryReadOptions& opt
         // (with frame "ned" kept); a NaN position (not set yet) is left out
         // and counted, as in ULog files.
         check_frame(type);
+        const MessageEncoding encoding = EncodingOf(path, bag, topic);
         const bool px4 = type == kPx4Odometry;
         if (px4) summary->frame = options.frame;
         std::vector<LoggedPose> poses;
@@ -520,7 +550,7 @@ Trajectory ReadRos2Bag(const std::string& path, const TrajectoryReadOptions& opt
           ++index;
           try {
             LoggedPose logged{
-                DecodeCdrPose(data, type, path + ": message " + std::to_string(index)),
+                DecodeCdrPose(data, type, path + ": message " + std::to_string(index), encoding),
                 1e-9 * static_cast<double>(t_ns), index};
             PoseMessage& m = logged.pose;
             if (px4 && m.position_m.hasNaN()) {
@@ -539,7 +569,27 @@ Trajectory ReadRos2Bag(const std::string& path, const TrajectoryReadOptions& opt
           }
         });
         RejectTruncations(bag, index, validator);
-        return PoseTrajectory(std::move(poses), type, validator);
+        Trajectory trajectory = PoseTrajectory(std::move(poses), type, validator);
+        const std::string twist = type == kPoseStamped ? TwistTopicFor(types, topic) : "";
+        if (!twist.empty()) {
+          const MessageEncoding twist_encoding = EncodingOf(path, bag, twist);
+          std::vector<StampedVelocity> twists;
+          int64_t number = 0;
+          bag.ForEachMessage({twist}, [&](const std::string&, int64_t t_ns, std::string_view data) {
+            try {
+              StampedVelocity v =
+                  DecodeCdrTwist(data, path + ": " + twist + " message " + std::to_string(++number),
+                                 twist_encoding);
+              if (v.stamp_s == 0.0) v.stamp_s = 1e-9 * static_cast<double>(t_ns);
+              twists.push_back(v);
+            } catch (const Error&) {
+              // As a non-finite twist: ignored (the velocity is then derived
+              // unless every pose has another).
+            }
+          });
+          if (AddTwistVelocities(std::move(twists), &trajectory)) summary->velocity_topic = twist;
+        }
+        return trajectory;
       });
 }
 

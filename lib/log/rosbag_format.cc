@@ -24,22 +24,13 @@ namespace eva::internal {
 namespace {
 
 constexpr char kOdometry[] = "nav_msgs/Odometry";
-constexpr char kPose[] = "geometry_msgs/PoseStamped";
 constexpr char kPoseWithCovariance[] = "geometry_msgs/PoseWithCovarianceStamped";
-constexpr char kTwist[] = "geometry_msgs/TwistStamped";
-
-std::string Namespace(const std::string& topic) {
-  const auto slash = topic.rfind('/');
-  return slash == std::string::npos ? "" : topic.substr(0, slash);
-}
 
 // The stamp of a message: its header's, or the bag's receive time when the
 // header has none.
 double StampOf(const ros::Time& header, const ros::Time& received) {
   return header.isZero() ? received.toSec() : header.toSec();
 }
-
-bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 // A bag open for reading, after CheckBag: the file itself or, for a bag
 // without a usable index opened with `recover`, a copy with its index
@@ -119,7 +110,7 @@ bool Decode(const rosbag::MessageInstance& instance, const std::string& type, Po
     const auto& l = msg->twist.twist.linear;
     m->velocity_mps = Eigen::Vector3d(l.x, l.y, l.z);  // The child (body) frame.
     m->has_velocity = true;
-  } else if (type == kPose) {
+  } else if (type == kPoseStamped) {
     const auto msg = instance.instantiate<geometry_msgs::PoseStamped>();
     if (!msg) return false;
     m->stamp_s = msg->header.stamp.toSec();
@@ -176,37 +167,22 @@ TfRecording ReadTfRecording(const std::string& path, rosbag::Bag& bag,
   return tf;
 }
 
-// PoseStamped: the velocity of a TwistStamped topic in the same namespace,
-// when it has one at every pose's stamp (within 1 ms).
+// PoseStamped: the velocity of a TwistStamped topic in the same namespace
+// (AddTwistVelocities).
 void AddTwistTopic(rosbag::Bag& bag, const std::map<std::string, std::string>& types,
                    const std::string& chosen, Trajectory* trajectory,
                    TrajectoryReadSummary* summary) {
-  std::vector<std::string> twists;
-  for (const auto& [name, type] : types) {
-    if (type == kTwist && Namespace(name) == Namespace(chosen)) twists.push_back(name);
-  }
-  if (twists.size() != 1 || trajectory->samples.empty()) return;
-  std::vector<std::pair<double, Eigen::Vector3d>> v;
-  rosbag::View twist_view(bag, rosbag::TopicQuery(twists[0]));
+  const std::string twist = TwistTopicFor(types, chosen);
+  if (twist.empty()) return;
+  std::vector<StampedVelocity> v;
+  rosbag::View twist_view(bag, rosbag::TopicQuery(twist));
   for (const rosbag::MessageInstance& m : twist_view) {
     const auto msg = m.instantiate<geometry_msgs::TwistStamped>();
     if (!msg) continue;
     const auto& l = msg->twist.linear;
-    const Eigen::Vector3d vel(l.x, l.y, l.z);
-    if (Finite(vel)) v.emplace_back(StampOf(msg->header.stamp, m.getTime()), vel);
+    v.push_back({StampOf(msg->header.stamp, m.getTime()), Eigen::Vector3d(l.x, l.y, l.z)});
   }
-  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<Eigen::Vector3d> matched;
-  for (const TrajectorySample& s : trajectory->samples) {
-    const auto lo = std::lower_bound(v.begin(), v.end(), s.t_s - 1e-3,
-                                     [](const auto& a, double t) { return a.first < t; });
-    if (lo == v.end() || lo->first > s.t_s + 1e-3) return;
-    matched.push_back(lo->second);
-  }
-  for (size_t k = 0; k < matched.size(); ++k) trajectory->samples[k].velocity_mps = matched[k];
-  trajectory->has_velocity = true;
-  trajectory->velocity_source = "logged";
-  summary->velocity_topic = twists[0];
+  if (AddTwistVelocities(std::move(v), trajectory)) summary->velocity_topic = twist;
 }
 
 }  // namespace
@@ -245,7 +221,7 @@ Trajectory ReadBag(const std::string& path, const TrajectoryReadOptions& options
           }
           reject_recovery(index);
           Trajectory t = PoseTrajectory(std::move(poses), type, validator);
-          if (type == kPose) AddTwistTopic(bag, types, topic, &t, summary);
+          if (type == kPoseStamped) AddTwistTopic(bag, types, topic, &t, summary);
           return t;
         });
   });

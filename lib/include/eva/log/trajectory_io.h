@@ -73,7 +73,7 @@ struct TrajectoryReadSummary {
   std::string format;            // The format actually read.
   std::string topic;             // Bags, MCAP, ULog: the topic read.
   std::string message_type;      // Its type.
-  std::string velocity_topic;    // ROS1 bags: the TwistStamped topic used, if any.
+  std::string velocity_topic;    // Bags, MCAP: the TwistStamped topic used, if any.
   std::string frame;             // PX4's logs: enu or ned; motive: enu or motive.
   int64_t rows = 0;              // Rows or messages accepted (TF: the chain's poses).
   int64_t bad_rows = 0;          // Skipped with skip_bad_rows.
