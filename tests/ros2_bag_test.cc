@@ -683,10 +683,11 @@ TEST(Ros2Bag, McapConvertedFromRos1BagsReadsAsTheBags) {
               "and ros1 (a bag converted to MCAP)");
 }
 
-// geometry_msgs/msg/TwistStamped in CDR, encoded by hand: stamp 12.5 s,
+// geometry_msgs/msg/TwistStamped (and PointStamped) in CDR, encoded by
+// hand: stamp 12.5 s,
 // frame_id "map", linear (1, -2, 3), angular (0, 0, 0.5); the doubles start
 // at offset 16 from the header, aligned.
-TEST(Ros2Bag, CdrTwistStampedDecodes) {
+TEST(Ros2Bag, CdrTwistAndPointStampedDecode) {
   std::string m("\0\1\0\0", 4);
   const auto put = [&m](const void* p, size_t n) { m.append(static_cast<const char*>(p), n); };
   const int32_t sec = 12;
@@ -699,6 +700,12 @@ TEST(Ros2Bag, CdrTwistStampedDecodes) {
   const internal::StampedVelocity v = internal::DecodeCdrTwist(m, "test");
   EXPECT_EQ(v.stamp_s, 12.5);
   EXPECT_EQ(v.velocity_mps, Eigen::Vector3d(1, -2, 3));
+  // A PointStamped is laid out as the start of it.
+  const internal::PoseMessage point =
+      internal::DecodeCdrPose(m, "geometry_msgs/PointStamped", "test");
+  EXPECT_EQ(point.stamp_s, 12.5);
+  EXPECT_EQ(point.frame_id, "map");
+  EXPECT_EQ(point.position_m, Eigen::Vector3d(1, -2, 3));
   EXPECT_THROW(internal::DecodeCdrTwist(m.substr(0, m.size() - 8), "test"), Error);
 }
 

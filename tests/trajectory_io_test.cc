@@ -303,6 +303,31 @@ TEST(TrajectoryIo, EurocLaserTrackerPositionsReadWithoutAttitude) {
   }
 }
 
+// EuRoC's Machine Hall bags hold the laser tracker's position as
+// /leica/position, geometry_msgs/PointStamped: the shipped ground truth's
+// first 500 positions so (tests/data/write_leica_bag.py, Debian's python3
+// rosbag), and the same bag converted to MCAP, read as the CSV's positions.
+TEST(TrajectoryIo, PointStampedTopicsReadAsPositionsWithoutAttitude) {
+  const std::string dir = ScratchDir("leica_bag");
+  const std::string euroc = SourcePath("datasets/logs/euroc_V102_groundtruth.csv");
+  ASSERT_EQ(test::RunPython("write_leica_bag.py", "'" + euroc + "' " + dir + "/leica.bag"), 0);
+  ASSERT_EQ(test::RunPython("bag_to_mcap.py", dir + "/leica.bag " + dir + "/leica.mcap"), 0);
+  const Trajectory truth = ReadTrajectory(euroc);
+  for (const std::string name : {"leica.bag", "leica.mcap"}) {
+    SCOPED_TRACE(name);
+    TrajectoryReadSummary summary;
+    const Trajectory t = ReadTrajectory(dir + "/" + name, {}, &summary);
+    EXPECT_EQ(summary.topic, "/leica/position");  // The only one eva reads.
+    EXPECT_EQ(summary.message_type, "geometry_msgs/PointStamped");
+    EXPECT_FALSE(t.has_orientation);
+    ASSERT_EQ(t.size(), 500u);
+    for (size_t i = 0; i < t.size(); ++i) {
+      EXPECT_NEAR(t.samples[i].t_s, truth.samples[i].t_s, 1e-6);  // ROS time's seconds.
+      EXPECT_EQ(t.samples[i].position_m, truth.samples[i].position_m);
+    }
+  }
+}
+
 TEST(TrajectoryIo, ReadsTheRotorsBag) {
   TrajectoryReadSummary summary;
   const Trajectory t =

@@ -194,6 +194,10 @@ PoseMessage DecodeCdrPose(std::string_view data, const std::string& type, const 
     m.orientation = r.Quaternion();
     return m;
   }
+  if (type == kPointStamped) {
+    m.position_m = r.Vector3();
+    return m;
+  }
   m.position_m = r.Vector3();
   m.orientation = r.Quaternion();
   if (type == "geometry_msgs/PoseStamped") return m;

@@ -10,9 +10,12 @@
 namespace eva::internal {
 namespace {
 
-constexpr const char* kPoseTypes[] = {"nav_msgs/Odometry", "geometry_msgs/PoseStamped",
+constexpr const char* kPoseTypes[] = {"nav_msgs/Odometry",
+                                      "geometry_msgs/PoseStamped",
                                       "geometry_msgs/PoseWithCovarianceStamped",
-                                      "geometry_msgs/TransformStamped", kPx4Odometry};
+                                      "geometry_msgs/TransformStamped",
+                                      kPx4Odometry,
+                                      kPointStamped};
 
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
@@ -116,11 +119,12 @@ std::string ChooseTrajectoryTopic(const std::string& path,
       throw Error(path + ": topic '" + it->first + "' holds " + it->second +
                   ", not one eva reads a trajectory from (nav_msgs/Odometry, "
                   "geometry_msgs/PoseStamped, PoseWithCovarianceStamped, TransformStamped, "
-                  "px4_msgs/VehicleOdometry, or TF as /tf:PARENT.CHILD)");
+                  "PointStamped, px4_msgs/VehicleOdometry, or TF as /tf:PARENT.CHILD)");
     }
     return it->first;
   }
-  for (const char* wanted : {kPoseTypes[0], kPoseTypes[1], kPoseTypes[2], kPx4Odometry}) {
+  for (const char* wanted :
+       {kPoseTypes[0], kPoseTypes[1], kPoseTypes[2], kPx4Odometry, kPointStamped}) {
     std::vector<std::string> found;
     for (const auto& [name, type] : topics) {
       if (type == wanted) found.push_back(name);
@@ -134,8 +138,8 @@ std::string ChooseTrajectoryTopic(const std::string& path,
     if (found.size() == 1) return found[0];
   }
   throw Error(path +
-              ": no nav_msgs/Odometry, geometry_msgs/PoseStamped, PoseWithCovarianceStamped or "
-              "px4_msgs/VehicleOdometry topic; it has " +
+              ": no nav_msgs/Odometry, geometry_msgs/PoseStamped, PoseWithCovarianceStamped, "
+              "px4_msgs/VehicleOdometry or geometry_msgs/PointStamped topic; it has " +
               TopicList(topics) + " (TF: --topic /tf:PARENT.CHILD)");
 }
 
@@ -147,7 +151,7 @@ Trajectory PoseTrajectory(std::vector<LoggedPose> poses, const std::string& type
   std::stable_sort(poses.begin(), poses.end(),
                    [&](const LoggedPose& a, const LoggedPose& b) { return stamp(a) < stamp(b); });
   Trajectory trajectory;
-  trajectory.has_orientation = true;
+  trajectory.has_orientation = type != kPointStamped;  // Whose orientation is the identity.
   if (type == "nav_msgs/Odometry" ||
       (type == kPx4Odometry && std::all_of(poses.begin(), poses.end(), [](const LoggedPose& p) {
          return p.pose.has_velocity;

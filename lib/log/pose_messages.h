@@ -16,12 +16,15 @@
 //                                            frames (px4_frames.h), stamped
 //                                            with its timestamp (us, PX4's
 //                                            clock, as in its ULog files)
+//   geometry_msgs/PointStamped               position alone, no attitude (a
+//                                            laser tracker's: EuRoC's
+//                                            /leica/position)
 //   tf2_msgs/TFMessage                       through "/tf:PARENT.CHILD"
 // Topic rules: the topic asked for, with or without its leading slash (ROS
 // resolves both to the same global name); else the only Odometry topic, else
 // the only PoseStamped, else the only PoseWithCovarianceStamped, else the
-// only px4_msgs VehicleOdometry; several, or none, is an error listing what
-// the bag has.
+// only px4_msgs VehicleOdometry, else the only PointStamped; several, or
+// none, is an error listing what the bag has.
 //
 // TF (evo's syntax "/tf:PARENT.CHILD"): the transforms of /tf and /tf_static
 // form a tree; the chain from PARENT to CHILD goes up from each to their
@@ -49,6 +52,7 @@ namespace eva::internal {
 std::string Ros1TypeName(const std::string& type);
 
 inline constexpr char kPx4Odometry[] = "px4_msgs/VehicleOdometry";
+inline constexpr char kPointStamped[] = "geometry_msgs/PointStamped";
 
 // A type a trajectory can be read from (not TFMessage).
 bool IsPoseType(const std::string& type);

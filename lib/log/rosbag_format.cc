@@ -1,4 +1,5 @@
 // ROS1 bags through Debian's rosbag_storage (no ROS master, no roscpp).
+#include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -115,6 +116,11 @@ bool Decode(const rosbag::MessageInstance& instance, const std::string& type, Po
     if (!msg) return false;
     m->stamp_s = msg->header.stamp.toSec();
     SetPose(msg->pose, m);
+  } else if (type == kPointStamped) {
+    const auto msg = instance.instantiate<geometry_msgs::PointStamped>();
+    if (!msg) return false;
+    m->stamp_s = msg->header.stamp.toSec();
+    m->position_m = Eigen::Vector3d(msg->point.x, msg->point.y, msg->point.z);
   } else if (type == kPoseWithCovariance) {
     const auto msg = instance.instantiate<geometry_msgs::PoseWithCovarianceStamped>();
     if (!msg) return false;

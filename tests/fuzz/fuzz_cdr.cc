@@ -10,9 +10,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using eva::internal::MessageEncoding;
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   for (const MessageEncoding encoding : {MessageEncoding::kCdr, MessageEncoding::kRos1}) {
-    for (const char* type : {"nav_msgs/Odometry", "geometry_msgs/PoseStamped",
-                             "geometry_msgs/PoseWithCovarianceStamped",
-                             "geometry_msgs/TransformStamped", eva::internal::kPx4Odometry}) {
+    for (const char* type :
+         {"nav_msgs/Odometry", "geometry_msgs/PoseStamped",
+          "geometry_msgs/PoseWithCovarianceStamped", "geometry_msgs/TransformStamped",
+          eva::internal::kPx4Odometry, eva::internal::kPointStamped}) {
       try {
         eva::internal::DecodeCdrPose(bytes, type, "fuzz", encoding);
       } catch (const eva::Error&) {
