@@ -852,9 +852,12 @@ PYBIND11_MODULE(eva, m) {
         py::arg("frame") = "enu", py::arg("skip_bad_rows") = false,
         "read_log(path, format='auto', topic='', frame='enu', skip_bad_rows=False)\n"
         "    -> (trajectory, metadata)\n\n"
-        "A logged flight (eva CSV, TUM, EuRoC, ROS1 bag, ROS 2 bag or MCAP, PX4 ULog) as a\n"
-        "structured array t, p, v, a, q, and what was read (format, topic, rows, bad_rows,\n"
-        "bad_row_messages, ...). A bad row, or a recording cut short, raises eva.Error;\n"
+        "A logged flight (eva CSV, TUM, EuRoC, ROS1 bag, ROS 2 bag or MCAP, PX4 ULog,\n"
+        "OptiTrack Motive CSV) as a structured array t, p, v, a, q, and what was read\n"
+        "(format, topic, rows, bad_rows, bad_row_messages, ...). topic: a bag's topic or\n"
+        "'/tf:PARENT.CHILD', a ULog's 'NAME[:INSTANCE]', a Motive rigid body; frame: 'enu',\n"
+        "or 'ned' (PX4's logs) or 'motive' (Motive's axes as exported). A bad row, or a\n"
+        "recording cut short, raises eva.Error;\n"
         "with skip_bad_rows they are skipped and counted (of a recording cut short, what\n"
         "it holds before the cut is read), as eva's --skip-bad-rows.");
   m.def("log_info", &LogInfoPy, py::arg("path"), py::arg("format") = "auto",

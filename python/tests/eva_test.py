@@ -285,6 +285,7 @@ class LogTest(unittest.TestCase):
         ("tests/data/logs/px4_sample.ulg", ""),
         ("tests/data/logs/evo_nav2_turtlebot.mcap", ""),
         ("tests/data/logs/evo_tf_example.bag", "/tf:odom.base_link"),
+        ("tests/data/logs/motive_pathviewr_example.csv", "device05"),
     ]
 
     def test_read_log_matches_eva_log_convert(self):
