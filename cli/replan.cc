@@ -187,19 +187,26 @@ int Run(const ReplanArguments& args) {
         {"max_speed_mps", {{"replanned", s.max_speed_mps}, {"logged", logged.max_speed_mps}}},
         {"min_clearance_m", {{"replanned", s.min_clearance_m}, {"logged", logged.min_clearance_m}}},
         {"route_coverage_m", coverage}};
-    CompareOptions compare;
-    compare.association.interpolate = true;
-    compare.association.max_gap_s = 1.0;
-    compare.association.est_time_offset_s =
-        log.samples.front().t_s - flight.flown.samples.front().t_s + options.control_period_s;
-    try {
-      const TrajectoryComparison cmp = CompareTrajectories(log, flight.flown, compare);
-      c["ape_m"] = {{"rmse", cmp.position.rmse},
-                    {"mean", cmp.position.mean},
-                    {"max", cmp.position.max},
-                    {"pairs", cmp.association.matched()}};
-    } catch (const Error& e) {
-      c["ape_m"] = {{"error", e.what()}};
+    if (!s.message.empty()) c["message"] = s.message;
+    if (flight.flown.samples.empty()) {
+      // It failed before its first step (no reference to the route's first
+      // point): nothing to compare.
+      c["ape_m"] = {{"error", "the re-flight has no samples"}};
+    } else {
+      CompareOptions compare;
+      compare.association.interpolate = true;
+      compare.association.max_gap_s = 1.0;
+      compare.association.est_time_offset_s =
+          log.samples.front().t_s - flight.flown.samples.front().t_s + options.control_period_s;
+      try {
+        const TrajectoryComparison cmp = CompareTrajectories(log, flight.flown, compare);
+        c["ape_m"] = {{"rmse", cmp.position.rmse},
+                      {"mean", cmp.position.mean},
+                      {"max", cmp.position.max},
+                      {"pairs", cmp.association.matched()}};
+      } catch (const Error& e) {
+        c["ape_m"] = {{"error", e.what()}};
+      }
     }
     j["closed_loop"] = c;
     std::printf(
@@ -208,16 +215,23 @@ int Run(const ReplanArguments& args) {
         FlightOutcomeName(s.outcome).c_str(), s.flight_time_s, logged.duration_s, s.path_length_m,
         logged.path_length_m, s.mean_speed_mps, logged.mean_speed_mps, s.min_clearance_m,
         logged.min_clearance_m);
-    std::printf(
-        "             route coverage: every logged point within %.3f m of the re-flown path\n",
-        coverage);
+    if (flight.flown.samples.empty()) {
+      std::printf("             route coverage: none (nothing was re-flown)\n");
+    } else {
+      std::printf(
+          "             route coverage: every logged point within %.3f m of the re-flown path\n",
+          coverage);
+    }
     if (c["ape_m"].contains("rmse")) {
       std::printf(
           "             position difference from the log (same time from the start): "
           "RMSE %.3f m, max %.3f m\n",
           c["ape_m"]["rmse"].get<double>(), c["ape_m"]["max"].get<double>());
     }
-    if (s.outcome != FlightOutcome::kGoal) code = 1;
+    if (s.outcome != FlightOutcome::kGoal) {
+      code = 1;
+      if (!s.message.empty()) std::cerr << "eva replan: the re-flight: " << s.message << "\n";
+    }
   }
   WriteFileAtomically(dir + "replan.json", args.force, j.dump(2) + "\n");
   if (args.plot) {

@@ -220,6 +220,17 @@ TEST(CliLogTest, CompareReadsARigidBodyOfAMotiveExport) {
   const auto info = RunEva(dir, "log info " + motive);
   ASSERT_EQ(info.exit_code, 0) << info.err;
   EXPECT_TRUE(std::regex_search(info.out, std::regex("\ndevice05 +Rigid Body +748 "))) << info.out;
+  // Replanned in a map it was not recorded in, where its route's end lies
+  // in an obstacle's clearance: the re-flight fails before its first step,
+  // which is a verdict, not a crash (it was a segmentation fault).
+  const auto replan = RunEva(dir, "replan --map '" + SourcePath("maps/kr_indoor_lab.pcd") +
+                                      "' --log " + motive + " --topic device05 --out replan");
+  EXPECT_EQ(replan.exit_code, 1) << replan.err;
+  EXPECT_NE(replan.err.find("the re-flight: no reference could be planned"), std::string::npos)
+      << replan.err;
+  const auto rj = nlohmann::json::parse(test::Slurp(dir + "/replan/replan.json"));
+  EXPECT_EQ(rj["closed_loop"]["ape_m"]["error"], "the re-flight has no samples");
+  EXPECT_EQ(rj["closed_loop"]["outcome"], "failure");
 }
 
 TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
