@@ -282,7 +282,9 @@ TEST(TrajectoryIo, EurocLaserTrackerPositionsReadWithoutAttitude) {
   }
   out.close();
   TrajectoryReadSummary summary;
-  const Trajectory leica = ReadTrajectory(dir + "/data.csv", {}, &summary);
+  TrajectoryReadOptions as_read;  // As eva log convert reads it.
+  as_read.derive_missing = false;
+  const Trajectory leica = ReadTrajectory(dir + "/data.csv", as_read, &summary);
   const Trajectory truth = ReadTrajectory(full);
   EXPECT_EQ(summary.format, "euroc");
   EXPECT_FALSE(leica.has_orientation);
@@ -291,6 +293,16 @@ TEST(TrajectoryIo, EurocLaserTrackerPositionsReadWithoutAttitude) {
     EXPECT_EQ(leica.samples[i].t_s, truth.samples[i].t_s);
     EXPECT_EQ(leica.samples[i].position_m, truth.samples[i].position_m);
   }
+  // Written back as EuRoC: in leica0's layout, no attitude made up.
+  WriteTrajectory(dir + "/written.csv", leica, "euroc");
+  TrajectoryReadOptions as_euroc = as_read;
+  as_euroc.format = "euroc";
+  const Trajectory back = ReadTrajectory(dir + "/written.csv", as_euroc);
+  EXPECT_FALSE(back.has_orientation);
+  ASSERT_EQ(back.size(), leica.size());
+  EXPECT_EQ(back.samples[7].position_m, leica.samples[7].position_m);
+  EXPECT_EQ(test::Slurp(dir + "/written.csv").substr(0, 55),
+            "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m]\n");
   std::ofstream(dir + "/five.csv") << "#timestamp [ns],x,y,z,w\n1403715524907143168,1,2,3,4\n";
   try {
     ReadTrajectory(dir + "/five.csv");

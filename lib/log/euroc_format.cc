@@ -63,6 +63,17 @@ Trajectory ReadEuroc(const std::string& path, RowValidator* validator) {
 void WriteEuroc(const std::string& path, const Trajectory& trajectory) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) throw Error(path + ": cannot write");
+  if (!trajectory.has_orientation && !trajectory.has_velocity) {
+    // Positions alone: leica0's layout, rather than an attitude made up.
+    std::fprintf(f, "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m]\n");
+    for (const TrajectorySample& s : trajectory.samples) {
+      std::fprintf(f, "%" PRId64 ",%.9g,%.9g,%.9g\n",
+                   static_cast<int64_t>(std::llround(s.t_s * 1e9)), s.position_m.x(),
+                   s.position_m.y(), s.position_m.z());
+    }
+    if (std::fclose(f) != 0) throw Error(path + ": write error");
+    return;
+  }
   std::fprintf(
       f,
       "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], "
