@@ -156,7 +156,7 @@ TEST_F(CliBadInputTest, EveryCaseExitsTwoNamesTheProblemAndWritesNothing) {
   ASSERT_GE(cases.size(), 30u);
   // Logs from PX4 and ROS 2 with the defects real files have (corrupt_logs.h).
   const std::vector<test::CorruptLog> logs = test::WriteCorruptLogs(dir_);
-  ASSERT_EQ(logs.size(), 10u);
+  ASSERT_EQ(logs.size(), 12u);
   for (const test::CorruptLog& log : logs) {
     cases.push_back({log.name,
                      "compare '" + log.path + "' '" + log.path + "' --ref-topic '" + log.topic +

@@ -134,7 +134,11 @@ inline std::vector<CorruptLog> WriteCorruptLogs(const std::string& dir) {
     logs.push_back({"MCAP zstd chunk", write("frame.mcap", frame), "/odom",
                     "frame.mcap: record at byte 58 (chunk): the zstd chunk does not decompress"});
   }
+  logs.push_back({"MCAP file without its magic", write("garbage.mcap", "hello, not a bag"), "/odom",
+                  "garbage.mcap: not an MCAP file (no MCAP magic at its start)"});
   // ROS 2 sqlite3 bags.
+  logs.push_back({"empty .db3", write("empty.db3", ""), "/tf:odom.base_link",
+                  "empty.db3: an empty file, not a ROS 2 bag (sqlite3 or MCAP)"});
   const std::string tf = SourcePath("tests/data/logs/evo_tf_example");
   const auto copy = [&](const std::string& name) {
     fs::copy(tf, dir + "/" + name);

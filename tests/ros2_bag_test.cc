@@ -236,7 +236,7 @@ TEST(Ros2Bag, MalformedBagsAreErrorsNamingTheFileAndTheProblem) {
     ExpectError(log.path, log.topic, log.expected);
     ++bags;
   }
-  EXPECT_EQ(bags, 7);
+  EXPECT_EQ(bags, 9);
   const std::string cut = dir + "/cut.mcap";
   std::ofstream(cut, std::ios::binary)
       << test::Slurp(SourcePath(kMcap)).substr(0, fs::file_size(SourcePath(kMcap)) / 2);

@@ -266,7 +266,13 @@ std::string Head(const std::string& path) {
 // MCAP by its magic bytes, else sqlite3; errors name `name`.
 std::unique_ptr<Ros2Bag::Storage> Open(const std::string& path, bool keep_truncated,
                                        const std::string& name) {
-  if (Head(path) == "\x89MCAP") return std::make_unique<McapStorage>(path, keep_truncated, name);
+  const std::string head = Head(path);
+  if (head == "\x89MCAP") return std::make_unique<McapStorage>(path, keep_truncated, name);
+  // (sqlite3 would open either as an empty database.)
+  if (head.empty()) throw Error(name + ": an empty file, not a ROS 2 bag (sqlite3 or MCAP)");
+  if (LowerCase(fs::path(name).extension().string()) == ".mcap" && head != "SQLit") {
+    throw Error(name + ": not an MCAP file (no MCAP magic at its start)");
+  }
   return std::make_unique<SqliteStorage>(path, name);
 }
 
