@@ -57,7 +57,7 @@ eva_add_layer(plan
 eva_add_layer(log
   SOURCES log/trajectory.cc log/trajectory_differentiator.cc log/row_validator.cc
           log/text_rows.cc log/csv_dialect.cc log/tum_format.cc log/euroc_format.cc log/eva_csv_format.cc
-          log/rosbag_format.cc log/rosbag_file.cc log/temporary_file.cc log/mapped_file.cc log/zstd_decompression.cc log/pose_messages.cc log/cdr.cc log/mcap.cc log/mcap_format.cc log/motive_format.cc
+          log/rosbag_format.cc log/rosbag_file.cc log/temporary_file.cc log/mapped_file.cc log/zstd_decompression.cc log/pose_messages.cc log/cdr.cc log/mcap.cc log/mcap_format.cc log/motive_format.cc log/rostopic_csv_format.cc
           log/ros2_bag.cc log/ulog.cc log/ulog_format.cc log/px4_frames.cc log/log_format_table.cc
           log/trajectory_io.cc log/log_info_json.cc
   LAYERS common

@@ -11,7 +11,7 @@
 # tests/fuzz/regressions/TARGET/ (ctest replays those).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-targets="pcd octomap mesh yaml cdr eva_csv tum euroc rosbag ulog mcap sqlite_bag motive"
+targets="pcd octomap mesh yaml cdr eva_csv tum euroc rosbag ulog mcap sqlite_bag motive rostopic"
 if [ $# -lt 2 ] || ! [[ " $targets " == *" $1 "* ]] || ! [[ "$2" =~ ^[0-9]+$ ]]; then
   echo "usage: scripts/fuzz.sh TARGET SECONDS [libFuzzer flags...]" >&2
   echo "  TARGET: $targets" >&2

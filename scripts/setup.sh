@@ -13,11 +13,12 @@ packages=(
   liblz4-dev libzstd-dev python3-lz4 python3-zstandard
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev
   # ROS1 bags (C++ rosbag_storage and the headers its own headers include;
-  # python3-rosbag writes the bags the tests read)
+  # python3-rosbag writes the bags the tests read, rostopic their CSV exports)
   librosbag-storage-dev libroscpp-core-dev libconsole-bridge-dev
   pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
   libnav-msgs-dev libgeometry-msgs-dev libstd-msgs-dev libtf2-msgs-dev
   python3-rosbag python3-nav-msgs python3-geometry-msgs python3-std-msgs python3-tf2-msgs
+  python3-rostopic
   # plots; pandas writes the CSV dialects the tests read (as users export logs)
   python3-matplotlib python3-numpy python3-yaml python3-pandas
   # libFuzzer and the sanitizers' runtime (scripts/fuzz.sh)

@@ -78,4 +78,19 @@ CsvColumn ParseCsvColumn(const std::string& field) {
   return {text, ""};
 }
 
+std::vector<std::string> SplitCommaFields(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (const char c : line) {
+    if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      fields.emplace_back();
+    } else if (c != '\r') {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
 }  // namespace eva::internal

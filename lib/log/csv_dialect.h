@@ -29,6 +29,12 @@ struct CsvDialect {
   std::vector<std::string> Split(const std::string& line) const;
 };
 
+// The fields of a line of plain comma-separated values, as tools that write
+// them without a dialect do (Motive, rostopic): split at every comma outside
+// double quotes (the quotes removed), every field kept, empty ones and
+// those at the end too, a '\r' dropped.
+std::vector<std::string> SplitCommaFields(const std::string& line);
+
 // A header field: the column's name and the unit it is annotated with:
 // "x [m]", "x (m)" and "x[m]" are name "x", unit "m"; "x" has no unit.
 struct CsvColumn {

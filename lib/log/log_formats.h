@@ -62,6 +62,10 @@ void ForEachTextRow(const std::string& path,
 // Removes a UTF-8 byte order mark from the start of `first_line`.
 void StripByteOrderMark(std::string* first_line);
 
+// Whether the text file's first line (its byte order mark removed) starts
+// with `prefix`; false for a file that cannot be read (a format's claim).
+bool FirstLineStartsWith(const std::string& path, const std::string& prefix);
+
 // Parses fields[first .. first + count) as finite numbers into out; on
 // failure rejects the row (naming the field) and returns false.
 bool ParseRowNumbers(const std::vector<std::string>& fields, size_t first, size_t count,
@@ -83,6 +87,8 @@ Trajectory ReadMotive(const std::string& path, const TrajectoryReadOptions& opti
                       RowValidator* validator, TrajectoryReadSummary* summary);
 LogInfo MotiveInfo(const std::string& path);
 bool IsMotiveCsv(const std::string& path);
+Trajectory ReadRostopicCsv(const std::string& path, RowValidator* validator);
+bool IsRostopicCsv(const std::string& path);
 
 void WriteEvaCsv(const std::string& path, const Trajectory& trajectory);
 void WriteTum(const std::string& path, const Trajectory& trajectory);

@@ -24,6 +24,7 @@
 
 #include "eva/common/error.h"
 #include "eva/common/text_fields.h"
+#include "log/csv_dialect.h"
 #include "log/log_formats.h"
 
 namespace eva::internal {
@@ -55,23 +56,6 @@ struct MotiveHeader {
   int64_t first_row = 0;  // The line of the first frame.
 };
 
-// The fields of a Motive line (commas, quoted IDs), empty at the end kept
-// (an untracked last asset).
-std::vector<std::string> Fields(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (const char c : line) {
-    if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      fields.emplace_back();
-    } else if (c != '\r') {
-      fields.back() += c;
-    }
-  }
-  return fields;
-}
-
 const std::string& FieldOr(const std::vector<std::string>& f, size_t i, const std::string& none) {
   return i < f.size() ? f[i] : none;
 }
@@ -82,7 +66,7 @@ MotiveHeader ReadHeader(const std::string& path) {
   bool done = false;
   ForEachTextLine(path, [&](int64_t number, std::string* line) {
     if (number == 1) StripByteOrderMark(line);
-    const std::vector<std::string> f = Fields(*line);
+    const std::vector<std::string> f = SplitCommaFields(*line);
     const std::string where = path + ":" + std::to_string(number);
     if (number == 1) {
       if (f.empty() || f[0] != kFirstKey) {
@@ -194,7 +178,7 @@ void ForEachFrame(const std::string& path, const MotiveHeader& h, const BodyColu
   const std::string none;
   ForEachTextLine(path, [&](int64_t number, std::string* line) {
     if (number < h.first_row || line->empty() || *line == "\r") return true;
-    const std::vector<std::string> f = Fields(*line);
+    const std::vector<std::string> f = SplitCommaFields(*line);
     std::string cells[7];
     int empty = 0;
     for (int k = 0; k < 7; ++k) {
@@ -216,17 +200,7 @@ void ForEachFrame(const std::string& path, const MotiveHeader& h, const BodyColu
 }  // namespace
 
 bool IsMotiveCsv(const std::string& path) {
-  bool motive = false;
-  try {
-    ForEachTextLine(path, [&](int64_t, std::string* line) {
-      StripByteOrderMark(line);
-      motive = line->rfind(std::string(kFirstKey) + ",", 0) == 0;
-      return false;
-    });
-  } catch (const Error&) {
-    return false;
-  }
-  return motive;
+  return FirstLineStartsWith(path, std::string(kFirstKey) + ",");
 }
 
 Trajectory ReadMotive(const std::string& path, const TrajectoryReadOptions& options,

@@ -52,6 +52,20 @@ void StripByteOrderMark(std::string* first_line) {
   if (first_line->rfind("\xEF\xBB\xBF", 0) == 0) first_line->erase(0, 3);
 }
 
+bool FirstLineStartsWith(const std::string& path, const std::string& prefix) {
+  bool starts = false;
+  try {
+    ForEachTextLine(path, [&](int64_t, std::string* line) {
+      StripByteOrderMark(line);
+      starts = line->rfind(prefix, 0) == 0;
+      return false;
+    });
+  } catch (const Error&) {
+    return false;  // The reader of the format chosen says what is wrong.
+  }
+  return starts;
+}
+
 bool ParseRowNumbers(const std::vector<std::string>& fields, size_t first, size_t count,
                      int64_t line, RowValidator* validator, double* out) {
   for (size_t k = 0; k < count; ++k) {

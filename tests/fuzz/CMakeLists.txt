@@ -9,7 +9,7 @@ set(EVA_FUZZ_SOURCE_yaml fuzz_yaml.cc)
 # One target per format of the log-format table (lib/log/log_format_table.cc):
 # target name and format name.
 set(EVA_LOG_FUZZ_FORMATS eva_csv:csv tum:tum euroc:euroc rosbag:bag ulog:ulog mcap:mcap
-                         sqlite_bag:bag2 motive:motive)
+                         sqlite_bag:bag2 motive:motive rostopic:rostopic)
 set(EVA_FUZZ_TARGETS pcd octomap mesh yaml cdr)
 foreach(pair ${EVA_LOG_FUZZ_FORMATS})
   string(REPLACE ":" ";" parts ${pair})
