@@ -24,6 +24,8 @@ build="$root/build-fuzz"
 if [ ! -f "$build/CMakeCache.txt" ]; then
   CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DEVA_FUZZ=ON \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo >&2
+else
+  cmake "$build" >&2 # Regenerated: a target added since is known.
 fi
 cmake --build "$build" --target "fuzz_$target" -j "$(nproc)" >&2
 work="$root/out/fuzz/$target"

@@ -94,6 +94,20 @@ TEST(RostopicCsv, EveryPoseTypeReadsAsTheBagItWasEchoedFrom) {
   text.erase(text.rfind(',', third), third - text.rfind(',', third));
   std::ofstream(dir + "/cut.csv") << text;
   expect_error(dir + "/cut.csv", "cut.csv:3: expected 11 fields, as the header, found 10");
+  // A header naming a field twice (fuzz_rostopic: rows as long as the names
+  // that differ were read past their end): the first is read, rows are as
+  // long as the header.
+  std::ofstream(dir + "/twice.csv")
+      << "%time,field.point.x,field.point.y,field.point.z,field.point.x\n"
+         "1000000000,1,2,3,9\n2000000000,4,5,6,9\n3000000000,7,8\n";
+  TrajectoryReadOptions skip;
+  skip.skip_bad_rows = true;
+  skip.derive_missing = false;
+  TrajectoryReadSummary summary;
+  const Trajectory twice = ReadTrajectory(dir + "/twice.csv", skip, &summary);
+  ASSERT_EQ(twice.size(), 2u);
+  EXPECT_EQ(twice.samples[1].position_m, Eigen::Vector3d(4, 5, 6));
+  EXPECT_EQ(summary.bad_rows, 1);
 }
 
 }  // namespace

@@ -55,7 +55,8 @@ bool IsRostopicCsv(const std::string& path) {
 }
 
 Trajectory ReadRostopicCsv(const std::string& path, RowValidator* validator) {
-  std::map<std::string, size_t> column;
+  std::map<std::string, size_t> column;  // The first of a name, if it repeats.
+  size_t width = 0;                      // The header's fields.
   const FieldLayout* layout = nullptr;
   int stamp_column = -1;
   int columns[10];  // x y z, qx qy qz qw, vx vy vz (-1: absent).
@@ -64,6 +65,7 @@ Trajectory ReadRostopicCsv(const std::string& path, RowValidator* validator) {
     if (number == 1) {
       StripByteOrderMark(line);
       const std::vector<std::string> names = SplitCommaFields(*line);
+      width = names.size();
       for (size_t i = 0; i < names.size(); ++i) column.emplace(names[i], i);
       for (const FieldLayout& l : kLayouts) {
         if (column.count(l.required) != 0) {
@@ -98,8 +100,8 @@ Trajectory ReadRostopicCsv(const std::string& path, RowValidator* validator) {
     }
     if (line->empty() || *line == "\r") return true;
     const std::vector<std::string> f = SplitCommaFields(*line);
-    if (f.size() != column.size()) {
-      validator->Reject(number, "expected " + std::to_string(column.size()) +
+    if (f.size() != width) {
+      validator->Reject(number, "expected " + std::to_string(width) +
                                     " fields, as the header, found " + std::to_string(f.size()));
       return true;
     }
