@@ -848,19 +848,18 @@ PYBIND11_MODULE(eva, m) {
         "mpcc={'use_easa': False}, planner={'profile': 'original'}, sensing={'mode': 'range'},\n"
         "vehicle={'kind': 'quadrotor', 'seed': 3}, flight={...}; an unknown key raises with the\n"
         "known ones. The GIL is released while flying.");
-  m.def(
-      "read_log", &ReadLogPy, py::arg("path"), py::arg("format") = "auto", py::arg("topic") = "",
-      py::arg("frame") = "enu", py::arg("skip_bad_rows") = false,
-      "read_log(path, format='auto', topic='', frame='enu', skip_bad_rows=False)\n"
-      "    -> (trajectory, metadata)\n\n"
-      "A logged flight (eva CSV, TUM, EuRoC, ROS1 bag, ROS 2 bag or MCAP, PX4 ULog,\n"
-      "rostopic CSV, OptiTrack Motive CSV) as a structured array t, p, v, a, q, and what was read\n"
-      "(format, topic, rows, bad_rows, bad_row_messages, ...). topic: a bag's topic or\n"
-      "'/tf:PARENT.CHILD', a ULog's 'NAME[:INSTANCE]', a Motive rigid body; frame: 'enu',\n"
-      "or 'ned' (PX4's logs) or 'motive' (Motive's axes as exported). A bad row, or a\n"
-      "recording cut short, raises eva.Error;\n"
-      "with skip_bad_rows they are skipped and counted (of a recording cut short, what\n"
-      "it holds before the cut is read), as eva's --skip-bad-rows.");
+  m.def("read_log", &ReadLogPy, py::arg("path"), py::arg("format") = "auto", py::arg("topic") = "",
+        py::arg("frame") = "enu", py::arg("skip_bad_rows") = false,
+        "read_log(path, format='auto', topic='', frame='enu', skip_bad_rows=False)\n"
+        "    -> (trajectory, metadata)\n\n"
+        "A logged flight (eva CSV, TUM, EuRoC, ROS1 bag, ROS 2 bag or MCAP, PX4 ULog,\n"
+        "rostopic CSV, OptiTrack Motive CSV) as a structured array t, p, v, a, q, and\n"
+        "what was read (format, topic, rows, bad_rows, bad_row_messages, ...). topic: a\n"
+        "bag's topic or '/tf:PARENT.CHILD', a ULog's 'NAME[:INSTANCE]', a Motive rigid\n"
+        "body; frame: 'enu', or 'ned' (PX4's logs) or 'motive' (Motive's axes as\n"
+        "exported). A bad row, or a recording cut short, raises eva.Error; with\n"
+        "skip_bad_rows they are skipped and counted (of a recording cut short, what it\n"
+        "holds before the cut is read), as eva's --skip-bad-rows.");
   m.def("log_info", &LogInfoPy, py::arg("path"), py::arg("format") = "auto",
         "log_info(path, format='auto') -> dict\n\n"
         "What a log holds, as `eva log info --json` prints it: format, start_s, end_s,\n"
