@@ -150,16 +150,18 @@ std::string BodyNames(const MotiveHeader& h) {
   return names;
 }
 
-// The rigid body `topic` names (the only one when empty).
-const BodyColumns& FindBody(const std::string& path, const MotiveHeader& h,
-                            const std::string& topic) {
+// The rigid body `topic` names (the only one when empty): its name and
+// columns.
+const std::pair<const std::string, BodyColumns>& FindBody(const std::string& path,
+                                                          const MotiveHeader& h,
+                                                          const std::string& topic) {
   if (h.bodies.empty()) {
     throw Error(path + ": no rigid body in this Motive export (export Rigid Bodies" +
                 (h.other_assets.empty() ? std::string() : "; it holds markers or skeletons only") +
                 ")");
   }
   if (topic.empty()) {
-    if (h.bodies.size() == 1) return h.bodies.begin()->second;
+    if (h.bodies.size() == 1) return *h.bodies.begin();
     throw Error(path + ": " + std::to_string(h.bodies.size()) + " rigid bodies (" + BodyNames(h) +
                 "): name one with --topic");
   }
@@ -167,7 +169,7 @@ const BodyColumns& FindBody(const std::string& path, const MotiveHeader& h,
   if (it == h.bodies.end()) {
     throw Error(path + ": no rigid body '" + topic + "' (rigid bodies: " + BodyNames(h) + ")");
   }
-  return it->second;
+  return *it;
 }
 
 // Calls `frame(line, t_s field, body's 7 fields or null when untracked)`
@@ -210,10 +212,8 @@ Trajectory ReadMotive(const std::string& path, const TrajectoryReadOptions& opti
                 "' is neither enu (Motive's Y-up axes turned Z up) nor motive (as exported)");
   }
   const MotiveHeader h = ReadHeader(path);
-  const BodyColumns& body = FindBody(path, h, options.topic);
-  for (const auto& [name, columns] : h.bodies) {
-    if (&columns == &body) summary->topic = name;
-  }
+  const auto& [name, body] = FindBody(path, h, options.topic);
+  summary->topic = name;
   summary->message_type = "Rigid Body";
   summary->frame = options.frame;
   const bool enu = options.frame == "enu";
