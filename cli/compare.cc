@@ -28,7 +28,7 @@ struct CompareArguments {
   std::string frame = "enu";
   std::string align = "none";
   CompareOptions options;
-  bool skip_bad_rows = false;
+  bool skip_bad_rows = false, keep_invalid = false;
   std::string out;
   bool force = false, json = false, plot = false;
   std::string plot_mode = "auto";
@@ -39,13 +39,15 @@ nlohmann::json StatsJson(const SampleStatistics& s) {
           {"min", s.min},   {"max", s.max},   {"count", s.count}};
 }
 
-Trajectory Read(const std::string& path, const std::string& format, const std::string& topic,
-                const std::string& frame, bool skip, nlohmann::json* info) {
+// One of the two logs: its own format and topic, the options both share.
+Trajectory Read(const CompareArguments& args, const std::string& path, const std::string& format,
+                const std::string& topic, nlohmann::json* info) {
   TrajectoryReadOptions o;
-  o.format = format.empty() ? "auto" : format;
+  o.format = !format.empty() ? format : !args.format.empty() ? args.format : "auto";
   o.topic = topic;
-  o.frame = frame;
-  o.skip_bad_rows = skip;
+  o.frame = args.frame;
+  o.skip_bad_rows = args.skip_bad_rows;
+  o.keep_invalid_estimates = args.keep_invalid;
   return ReadLogReporting(path, o, info);
 }
 
@@ -56,10 +58,8 @@ int Run(CompareArguments args) {
   const std::vector<std::string> files = {"compare.json", "errors.csv", "estimate_aligned.tum"};
   CheckOutputDirectory(args.out, files, args.force);
   nlohmann::json j;
-  const Trajectory ref = Read(args.ref, args.ref_format.empty() ? args.format : args.ref_format,
-                              args.ref_topic, args.frame, args.skip_bad_rows, &j["ref"]);
-  const Trajectory est = Read(args.est, args.est_format.empty() ? args.format : args.est_format,
-                              args.est_topic, args.frame, args.skip_bad_rows, &j["est"]);
+  const Trajectory ref = Read(args, args.ref, args.ref_format, args.ref_topic, &j["ref"]);
+  const Trajectory est = Read(args, args.est, args.est_format, args.est_topic, &j["est"]);
   const TrajectoryComparison c = CompareTrajectories(ref, est, args.options);
   std::cerr << "eva compare: " << c.association.Describe() << "\n";
   j["association"] = {{"mode", args.options.association.interpolate ? "interpolate" : "nearest"},
@@ -143,6 +143,7 @@ void AddCompare(CLI::App* parent) {
   cmd->add_option("--offset", args->options.association.est_time_offset_s,
                   "Added to EST's stamps (s)");
   cmd->add_flag("--skip-bad-rows", args->skip_bad_rows, "Skip and count malformed rows");
+  cmd->add_flag("--keep-invalid", args->keep_invalid, kKeepInvalidHelp);
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_flag("--force", args->force, "Overwrite existing results");
   cmd->add_flag("--json", args->json, "Print compare.json on stdout instead of the table");

@@ -1,7 +1,7 @@
 // eva log: what a flight log holds, and converting between formats.
 //   eva log info FILE [--format F] [--json]
 //   eva log convert IN OUT [--format F] [--out-format F] [--topic T] [--frame enu|ned|motive]
-//                   [--skip-bad-rows] [--force]
+//                   [--skip-bad-rows] [--keep-invalid] [--force]
 //   eva log formats
 // info prints, for any format, the topics or messages with their type,
 // count, rate and time span (for ULog files also the info messages, the
@@ -92,7 +92,7 @@ void PrintInfo(const LogInfo& info) {
 
 struct ConvertArguments {
   std::string in, out, format = "auto", out_format = "auto", topic, frame = "enu";
-  bool skip_bad_rows = false, force = false;
+  bool skip_bad_rows = false, keep_invalid = false, force = false;
 };
 
 }  // namespace
@@ -126,6 +126,7 @@ void AddLog(CLI::App* parent) {
   convert->add_option("--topic", c->topic, std::string(kTopicHelp) + " of IN");
   convert->add_option("--frame", c->frame, kFrameHelp);
   convert->add_flag("--skip-bad-rows", c->skip_bad_rows, "Skip and count malformed rows");
+  convert->add_flag("--keep-invalid", c->keep_invalid, kKeepInvalidHelp);
   convert->add_flag("--force", c->force, "Overwrite OUT");
   convert->callback([c] {
     CheckOutputPath(c->out, c->force);
@@ -134,6 +135,7 @@ void AddLog(CLI::App* parent) {
     read.topic = c->topic;
     read.frame = c->frame;
     read.skip_bad_rows = c->skip_bad_rows;
+    read.keep_invalid_estimates = c->keep_invalid;
     read.derive_missing = false;  // What the log holds, as it holds it.
     nlohmann::json what;
     const Trajectory t = ReadLogReporting(c->in, read, &what);

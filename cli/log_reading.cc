@@ -1,5 +1,7 @@
 #include "log_reading.h"
 
+#include <cmath>
+#include <cstdio>
 #include <iostream>
 
 namespace eva::cli {
@@ -8,6 +10,22 @@ std::string FormatNames() {
   std::string names;
   for (const std::string& n : LogFormatNames()) names += (names.empty() ? "" : ", ") + n;
   return names;
+}
+
+nlohmann::json EstimatorResetsJson(const std::vector<EstimatorReset>& resets) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const EstimatorReset& r : resets) {
+    nlohmann::json delta = nlohmann::json::array();
+    for (int k = 0; k < 3; ++k) {
+      if (std::isfinite(r.delta_m[k])) {
+        delta.push_back(r.delta_m[k]);
+      } else {
+        delta.push_back(nullptr);
+      }
+    }
+    out.push_back({{"t_s", r.t_s}, {"axes", r.axes}, {"delta_m", delta}});
+  }
+  return out;
 }
 
 Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions& options,
@@ -21,6 +39,25 @@ Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions
   if (s.unset_samples > 0) {
     std::cerr << "eva: warning: " << path << ": " << s.unset_samples << " samples of '" << s.topic
               << "' have no position (PX4's NaN: not set; Motive: not tracked) and are left out\n";
+  }
+  if (s.invalid_samples > 0) {
+    std::cerr << "eva: warning: " << path << ": " << s.invalid_samples << " samples of '" << s.topic
+              << "' hold a position PX4's estimator marked invalid (xy_valid or z_valid false) "
+                 "and are left out (--keep-invalid keeps them)\n";
+  }
+  if (!s.estimator_resets.empty()) {
+    std::cerr << "eva: warning: " << path << ": PX4's estimator reset its position "
+              << s.estimator_resets.size() << (s.estimator_resets.size() == 1 ? " time" : " times")
+              << " in '" << s.topic << "' (";
+    for (size_t i = 0; i < s.estimator_resets.size() && i < 3; ++i) {
+      const EstimatorReset& r = s.estimator_resets[i];
+      char text[96];
+      std::snprintf(text, sizeof(text), "%s%s at %.3f s by %.3f m", i > 0 ? "; " : "",
+                    r.axes.c_str(), r.t_s, r.delta_m.norm());
+      std::cerr << text;
+    }
+    std::cerr << (s.estimator_resets.size() > 3 ? "; ..." : "")
+              << "): the trajectory jumps there, as logged\n";
   }
   if (s.nanosecond_stamps) {
     std::cerr << "eva: warning: " << path
@@ -39,6 +76,8 @@ Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions
            {"bad_rows", s.bad_rows},
            {"duplicate_stamps", s.duplicate_stamps},
            {"unset_samples", s.unset_samples},
+           {"invalid_samples", s.invalid_samples},
+           {"estimator_resets", EstimatorResetsJson(s.estimator_resets)},
            {"time_unit", s.nanosecond_stamps ? "ns" : "s"},
            {"velocity", t.velocity_source}};
   if (!s.topic.empty()) (*info)["topic"] = s.topic;

@@ -42,7 +42,7 @@ struct ReplanArguments {
   MapArguments map;
   std::string log, format = "auto", topic, frame = "enu";
   std::string route = "log";
-  bool skip_bad_rows = false;
+  bool skip_bad_rows = false, keep_invalid = false;
   int every = 20;
   bool no_closed_loop = false;
   FlightArguments flight;
@@ -97,6 +97,7 @@ int Run(const ReplanArguments& args) {
   read.topic = args.topic;
   read.frame = args.frame;
   read.skip_bad_rows = args.skip_bad_rows;
+  read.keep_invalid_estimates = args.keep_invalid;
   nlohmann::json j;
   const Trajectory log = ReadLogReporting(args.log, read, &j["log"]);
   std::optional<Route> route;
@@ -256,6 +257,7 @@ void AddReplan(CLI::App* parent, int* exit_code) {
                   "References along the logged path (log) or by A* to its last point (goal)")
       ->capture_default_str();
   cmd->add_flag("--skip-bad-rows", args->skip_bad_rows, "Skip and count malformed rows");
+  cmd->add_flag("--keep-invalid", args->keep_invalid, kKeepInvalidHelp);
   cmd->add_option("--every", args->every, "Replan at every K-th logged sample")
       ->capture_default_str();
   cmd->add_flag("--no-closed-loop", args->no_closed_loop, "Only the open-loop replans");

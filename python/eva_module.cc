@@ -252,12 +252,13 @@ Trajectory TrajectoryFromArray(const py::array& a) {
 }
 
 py::object ReadLogPy(const std::string& path, const std::string& format, const std::string& topic,
-                     const std::string& frame, bool skip_bad_rows) {
+                     const std::string& frame, bool skip_bad_rows, bool keep_invalid) {
   TrajectoryReadOptions o;
   o.format = format;
   o.topic = topic;
   o.frame = frame;
   o.skip_bad_rows = skip_bad_rows;
+  o.keep_invalid_estimates = keep_invalid;
   TrajectoryReadSummary summary;
   Trajectory t;
   {
@@ -275,6 +276,16 @@ py::object ReadLogPy(const std::string& path, const std::string& format, const s
   meta["bad_row_messages"] = summary.bad_row_messages;
   meta["duplicate_stamps"] = summary.duplicate_stamps;
   meta["unset_samples"] = summary.unset_samples;
+  meta["invalid_samples"] = summary.invalid_samples;
+  py::list resets;
+  for (const EstimatorReset& r : summary.estimator_resets) {
+    py::dict reset;
+    reset["t_s"] = r.t_s;
+    reset["axes"] = r.axes;
+    reset["delta_m"] = py::make_tuple(r.delta_m.x(), r.delta_m.y(), r.delta_m.z());
+    resets.append(reset);
+  }
+  meta["estimator_resets"] = resets;
   meta["nanosecond_stamps"] = summary.nanosecond_stamps;
   meta["velocity_source"] = t.velocity_source;
   meta["has_orientation"] = t.has_orientation;
@@ -849,9 +860,9 @@ PYBIND11_MODULE(eva, m) {
         "vehicle={'kind': 'quadrotor', 'seed': 3}, flight={...}; an unknown key raises with the\n"
         "known ones. The GIL is released while flying.");
   m.def("read_log", &ReadLogPy, py::arg("path"), py::arg("format") = "auto", py::arg("topic") = "",
-        py::arg("frame") = "enu", py::arg("skip_bad_rows") = false,
-        "read_log(path, format='auto', topic='', frame='enu', skip_bad_rows=False)\n"
-        "    -> (trajectory, metadata)\n\n"
+        py::arg("frame") = "enu", py::arg("skip_bad_rows") = false, py::arg("keep_invalid") = false,
+        "read_log(path, format='auto', topic='', frame='enu', skip_bad_rows=False,\n"
+        "         keep_invalid=False) -> (trajectory, metadata)\n\n"
         "A logged flight (eva CSV, TUM, EuRoC, ROS1 bag, ROS 2 bag or MCAP, PX4 ULog,\n"
         "rostopic CSV, OptiTrack Motive CSV) as a structured array t, p, v, a, q, and\n"
         "what was read (format, topic, rows, bad_rows, bad_row_messages, ...). topic: a\n"
@@ -859,7 +870,10 @@ PYBIND11_MODULE(eva, m) {
         "body; frame: 'enu', or 'ned' (PX4's logs) or 'motive' (Motive's axes as\n"
         "exported). A bad row, or a recording cut short, raises eva.Error; with\n"
         "skip_bad_rows they are skipped and counted (of a recording cut short, what it\n"
-        "holds before the cut is read), as eva's --skip-bad-rows.");
+        "holds before the cut is read), as eva's --skip-bad-rows. PX4's estimates marked\n"
+        "invalid (xy_valid or z_valid false) are left out and counted (invalid_samples)\n"
+        "unless keep_invalid, as --keep-invalid; the estimator's position resets are in\n"
+        "estimator_resets (t_s, axes 'xy' or 'z', delta_m), the jumps left as logged.");
   m.def("log_info", &LogInfoPy, py::arg("path"), py::arg("format") = "auto",
         "log_info(path, format='auto') -> dict\n\n"
         "What a log holds, as `eva log info --json` prints it: format, start_s, end_s,\n"

@@ -235,9 +235,18 @@ TEST(CliLogTest, CompareReadsARigidBodyOfAMotiveExport) {
 
 TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
   const std::string dir = test::ScratchDir("cli_log_ulog");
-  // The real log's local position: 678 samples, in ENU.
-  const auto c = RunEva(
+  // The real log's local position: 678 samples, in ENU, whose x and y PX4
+  // marked invalid (no horizontal fix): left out, so nothing is left to read,
+  // unless asked for.
+  const auto refused = RunEva(
       dir, "compare '" + SourcePath(kUlog) + "' '" + SourcePath(kUlog) + "' --out same --json");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("px4_sample.ulg: 'vehicle_local_position:0' has 0 samples with a "
+                             "valid position: PX4 marked 678 of its 678 estimates invalid"),
+            std::string::npos)
+      << refused.err;
+  const auto c = RunEva(dir, "compare '" + SourcePath(kUlog) + "' '" + SourcePath(kUlog) +
+                                 "' --keep-invalid --out same --json");
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const auto j = nlohmann::json::parse(c.out);
   EXPECT_EQ(j["ref"]["samples"], 678);
@@ -245,8 +254,9 @@ TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
   EXPECT_EQ(j["ref"]["topic"], "vehicle_local_position:0");
   EXPECT_EQ(j["association"]["matched"], 678);
   // It was recorded on the bench: replan reads it and says it does not move.
-  const auto bench = RunEva(dir, "replan --map '" + SourcePath("maps/kr_indoor_lab.pcd") +
-                                     "' --log '" + SourcePath(kUlog) + "' --out bench");
+  const auto bench =
+      RunEva(dir, "replan --map '" + SourcePath("maps/kr_indoor_lab.pcd") + "' --log '" +
+                      SourcePath(kUlog) + "' --keep-invalid --out bench");
   EXPECT_EQ(bench.exit_code, 2);
   EXPECT_NE(bench.err.find("needs a log that moves"), std::string::npos) << bench.err;
   EXPECT_NE(bench.err.find("678 given"), std::string::npos) << bench.err;
@@ -254,8 +264,10 @@ TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
   // The same local position as PX4's ROS 2 bridge publishes it
   // (px4_msgs/VehicleOdometry in a ROS 2 bag, the velocity in the body
   // frame): compared with the ULog, the same flight.
-  ASSERT_EQ(RunEva(dir, "log convert '" + SourcePath(kUlog) + "' ned.csv --frame ned").exit_code,
-            0);
+  ASSERT_EQ(
+      RunEva(dir, "log convert '" + SourcePath(kUlog) + "' ned.csv --frame ned --keep-invalid")
+          .exit_code,
+      0);
   ASSERT_EQ(test::RunPython("write_px4_odometry_bag.py",
                             "'" + dir + "/ned.csv' '" + dir + "/px4.db3' body"),
             0);
@@ -263,8 +275,8 @@ TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
   EXPECT_TRUE(std::regex_search(
       info.out, std::regex("\n/fmu/out/vehicle_odometry +px4_msgs/VehicleOdometry +678 ")))
       << info.out;
-  const auto bridge =
-      RunEva(dir, "compare '" + SourcePath(kUlog) + "' px4.db3 --align none --out bridge --json");
+  const auto bridge = RunEva(dir, "compare '" + SourcePath(kUlog) +
+                                      "' px4.db3 --keep-invalid --align none --out bridge --json");
   ASSERT_EQ(bridge.exit_code, 0) << bridge.err;
   const auto b = nlohmann::json::parse(bridge.out);
   EXPECT_EQ(b["est"]["topic"], "/fmu/out/vehicle_odometry");
@@ -294,8 +306,26 @@ TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
                                       "' --log flight.ulg --every 10 --out replan");
   ASSERT_EQ(replan.exit_code, 0) << replan.err;
   const auto rj = nlohmann::json::parse(test::Slurp(dir + "/replan/replan.json"));
-  EXPECT_EQ(rj["log"]["samples"], 51);
+  // 51 local positions, 4 of them marked invalid by the estimator, and its
+  // two resets (the writer's, in ENU) reported.
+  EXPECT_EQ(rj["log"]["samples"], 47);
+  EXPECT_EQ(rj["log"]["invalid_samples"], 4);
   EXPECT_EQ(rj["log"]["format"], "ulog");
+  ASSERT_EQ(rj["log"]["estimator_resets"].size(), 2u);
+  EXPECT_EQ(rj["log"]["estimator_resets"][0]["axes"], "xy");
+  EXPECT_NEAR(rj["log"]["estimator_resets"][0]["t_s"].get<double>(), 4.02, 1e-9);
+  EXPECT_NEAR(rj["log"]["estimator_resets"][0]["delta_m"][0].get<double>(), 0.2, 1e-6);
+  EXPECT_NEAR(rj["log"]["estimator_resets"][0]["delta_m"][1].get<double>(), -0.3, 1e-6);
+  EXPECT_EQ(rj["log"]["estimator_resets"][1]["axes"], "z");
+  EXPECT_NEAR(rj["log"]["estimator_resets"][1]["delta_m"][2].get<double>(), 0.1, 1e-6);
+  EXPECT_NE(replan.err.find("4 samples of 'vehicle_local_position:0' hold a position PX4's "
+                            "estimator marked invalid"),
+            std::string::npos)
+      << replan.err;
+  EXPECT_NE(replan.err.find("reset its position 2 times in 'vehicle_local_position:0' (xy at "
+                            "4.020 s by 0.361 m; z at 5.020 s by 0.100 m)"),
+            std::string::npos)
+      << replan.err;
   const auto ned =
       RunEva(dir, "compare '" + SourcePath("datasets/flights/forest-0.16-seed1/flight.csv") +
                       "' flight.ulg --frame ned --out ned");

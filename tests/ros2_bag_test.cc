@@ -486,12 +486,14 @@ TEST(Ros2Bag, Px4VehicleOdometryReadsAsTheSameFlightsUlog) {
   TrajectoryReadOptions ned;
   ned.derive_missing = false;
   ned.frame = "ned";
+  ned.keep_invalid_estimates = true;  // The ULog's x, y are marked invalid (ulog_test.cc).
   const Trajectory raw = ReadTrajectory(ulog, ned);
   ASSERT_GT(raw.size(), 600u);
   ASSERT_TRUE(raw.has_velocity);
   WriteTrajectory(dir + "/samples.csv", raw, "csv", false);
   TrajectoryReadOptions as_logged;
   as_logged.derive_missing = false;
+  as_logged.keep_invalid_estimates = true;
   const Trajectory enu = ReadTrajectory(ulog, as_logged);
   for (const char* velocity_frame : {"ned", "body"}) {
     SCOPED_TRACE(velocity_frame);

@@ -114,10 +114,45 @@ TEST_F(UlogTest, InfoOfTheRealLogIsWhatPyulogReports) {
   EXPECT_EQ(info.messages, messages);
 }
 
+// The real flight had no horizontal fix (no GPS, vision or flow): PX4 marked
+// the horizontal position and velocity of all its 678 local positions
+// invalid (xy_valid, v_xy_valid false; x = y = 0 throughout), the vertical
+// ones valid. Read as it is, it would be a vertical line.
+TEST_F(UlogTest, TheRealLogHasNoValidPositionUnlessInvalidEstimatesAreKept) {
+  try {
+    ReadTrajectory(SourcePath(kSample));
+    FAIL();
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("px4_sample.ulg: 'vehicle_local_position:0' has 0 samples with a valid "
+                        "position: PX4 marked 678 of its 678 estimates invalid (xy_valid false "
+                        "in 678, z_valid false in 0;"),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("--keep-invalid"), std::string::npos) << what;
+  }
+  TrajectoryReadOptions options;
+  options.keep_invalid_estimates = true;
+  TrajectoryReadSummary summary;
+  const Trajectory kept = ReadTrajectory(SourcePath(kSample), options, &summary);
+  ASSERT_EQ(kept.size(), 678u);
+  EXPECT_EQ(summary.invalid_samples, 0);
+  EXPECT_TRUE(summary.estimator_resets.empty());
+  EXPECT_EQ(kept.velocity_source, "logged");
+  double horizontal = 0.0, vertical = 0.0;
+  for (const TrajectorySample& s : kept.samples) {
+    horizontal = std::max(horizontal, s.position_m.head<2>().norm());
+    vertical = std::max(vertical, std::abs(s.position_m.z()));
+  }
+  EXPECT_EQ(horizontal, 0.0);
+  EXPECT_GT(vertical, 0.05);
+}
+
 TEST_F(UlogTest, TheRealLogsLocalPositionInEnuAndNed) {
   TrajectoryReadSummary summary;
   TrajectoryReadOptions options;
   options.derive_missing = false;
+  options.keep_invalid_estimates = true;  // Its x, y are invalid (above).
   const Trajectory enu = ReadTrajectory(SourcePath(kSample), options, &summary);
   EXPECT_EQ(summary.format, "ulog");
   EXPECT_EQ(summary.topic, "vehicle_local_position:0");
@@ -201,6 +236,47 @@ TEST_F(UlogTest, EveryTopicOfTheWrittenLogIsWhatWasWritten) {
     // The setpoints in velocity control (x, y NaN) are left out, counted.
     EXPECT_EQ(summary.unset_samples, c.expected == "vehicle_local_position_setpoint" ? 3 : 0);
     EXPECT_EQ(summary.bad_rows, 0);
+    // The local position's estimates marked invalid are left out, counted,
+    // and its resets reported in the frame read (the writer's own NED to ENU).
+    const bool local = c.expected.rfind("vehicle_local_position", 0) == 0 &&
+                       c.expected != "vehicle_local_position_setpoint";
+    EXPECT_EQ(summary.invalid_samples, local ? expected_["invalid_samples"].get<int64_t>() : 0);
+    const auto& resets = expected_["estimator_resets"];
+    ASSERT_EQ(summary.estimator_resets.size(), local ? resets.size() : 0u);
+    for (size_t r = 0; r < summary.estimator_resets.size(); ++r) {
+      const EstimatorReset& got = summary.estimator_resets[r];
+      EXPECT_NEAR(got.t_s, resets[r]["t_s"].get<double>(), 1e-9);
+      EXPECT_EQ(got.axes, resets[r]["axes"]);
+      Eigen::Vector3d delta(resets[r]["delta_m"][0], resets[r]["delta_m"][1],
+                            resets[r]["delta_m"][2]);
+      if (c.frame == "ned") delta = Eigen::Vector3d(delta.y(), delta.x(), -delta.z());
+      EXPECT_LT((got.delta_m - delta).norm(), 1e-6) << got.delta_m.transpose();
+    }
+  }
+}
+
+// With keep_invalid_estimates every local position is read, the invalid ones
+// as logged, and the resets between kept samples are still reported.
+TEST_F(UlogTest, InvalidEstimatesAreReadWhenKept) {
+  TrajectoryReadOptions options;
+  options.derive_missing = false;
+  options.keep_invalid_estimates = true;
+  TrajectoryReadSummary summary;
+  const Trajectory all = ReadTrajectory(Written(), options, &summary);
+  const Trajectory valid = Expected("vehicle_local_position");
+  EXPECT_EQ(static_cast<int64_t>(all.size()),
+            static_cast<int64_t>(valid.size()) + expected_["invalid_samples"].get<int64_t>());
+  EXPECT_EQ(summary.invalid_samples, 0);
+  EXPECT_EQ(summary.estimator_resets.size(), expected_["estimator_resets"].size() + 1);
+  // The extra one: the reset at the horizontal fix, between the first
+  // (invalid) samples and the first valid one, by the writer's 5 m north, 2 m
+  // west (ENU: -2 east, 5 north).
+  EXPECT_EQ(summary.estimator_resets.front().axes, "xy");
+  EXPECT_LT((summary.estimator_resets.front().delta_m - Eigen::Vector3d(-2, 5, 0)).norm(), 1e-6);
+  for (const TrajectorySample& v : valid.samples) {
+    EXPECT_TRUE(std::any_of(all.samples.begin(), all.samples.end(), [&](const TrajectorySample& a) {
+      return std::abs(a.t_s - v.t_s) < 1e-9 && (a.position_m - v.position_m).norm() < 1e-6;
+    }));
   }
 }
 

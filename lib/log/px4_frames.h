@@ -9,6 +9,9 @@
 
 namespace eva::internal {
 
+// A vector of PX4's local frame (NED) in eva's (ENU): P ned.
+Eigen::Vector3d Px4NedVectorToEnu(const Eigen::Vector3d& ned);
+
 // In place, from PX4's frames to eva's: p_enu = P p_ned, the velocity alike
 // (both in the local frame), and the attitude (body to local) R_enu_flu = P
 // R_ned_frd B, with P the NED-to-ENU axis swap and B = diag(1, -1, -1)

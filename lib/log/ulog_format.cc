@@ -7,6 +7,13 @@
 // vehicle_attitude's, interpolated (slerp) at each position stamp (clamped
 // to its span). Timestamps are microseconds on the autopilot's clock.
 //
+// The estimator's flags (vehicle_local_position): samples with xy_valid or
+// z_valid false are dropped and counted (invalid_samples), unless
+// keep_invalid_estimates; v_xy_valid or v_z_valid false at a kept sample
+// makes the velocity unlogged. A change of xy_reset_counter or
+// z_reset_counter between two kept samples is an estimator reset, reported
+// with its delta_xy or delta_z; the positions stay as logged.
+//
 // Frames: PX4's local frame is NED (x north, y east, z down) and its body
 // frame FRD; eva's world is ENU and its body frame FLU. With frame "enu"
 // (default) they are converted (px4_frames.h); with "ned" everything stays
@@ -72,6 +79,52 @@ class AttitudeTrack {
   size_t next_ = 0;  // Positions come in time order: the search moves forward.
 };
 
+// PX4's flags on an estimate (vehicle_local_position and its _groundtruth
+// twin; fields a topic lacks count as set): whether the estimator stood by
+// a sample's position and velocity, and where it reset its position.
+class EstimateFlags {
+ public:
+  explicit EstimateFlags(const UlogSeries& s)
+      : s_(s),
+        xy_valid_(s.Field("xy_valid")),
+        z_valid_(s.Field("z_valid")),
+        v_xy_valid_(s.Field("v_xy_valid")),
+        v_z_valid_(s.Field("v_z_valid")),
+        xy_resets_(s.Field("xy_reset_counter")),
+        z_resets_(s.Field("z_reset_counter")),
+        delta_xy_{s.Field("delta_xy[0]"), s.Field("delta_xy[1]")},
+        delta_z_(s.Field("delta_z")) {}
+
+  bool HorizontalValid(size_t i) const { return Set(xy_valid_, i); }
+  bool VerticalValid(size_t i) const { return Set(z_valid_, i); }
+  bool VelocityValid(size_t i) const { return Set(v_xy_valid_, i) && Set(v_z_valid_, i); }
+
+  // The resets between the samples `before` and `i` (PX4's counters, uint8,
+  // wrap at 256), their jumps in PX4's frame (the last reset's, as logged).
+  void AddResets(size_t before, size_t i, std::vector<EstimatorReset>* out) const {
+    const double t_s = 1e-6 * static_cast<double>(s_.Timestamp(i));
+    if (Counter(xy_resets_, i) != Counter(xy_resets_, before)) {
+      out->push_back(
+          {t_s, "xy", Eigen::Vector3d(Value(delta_xy_[0], i), Value(delta_xy_[1], i), 0)});
+    }
+    if (Counter(z_resets_, i) != Counter(z_resets_, before)) {
+      out->push_back({t_s, "z", Eigen::Vector3d(0, 0, Value(delta_z_, i))});
+    }
+  }
+
+ private:
+  bool Set(const UlogField* f, size_t i) const { return f == nullptr || s_.Value(i, *f) != 0; }
+  double Counter(const UlogField* f, size_t i) const { return f == nullptr ? 0 : s_.Value(i, *f); }
+  double Value(const UlogField* f, size_t i) const {
+    return f == nullptr ? std::nan("") : s_.Value(i, *f);
+  }
+
+  const UlogSeries& s_;
+  const UlogField *xy_valid_, *z_valid_, *v_xy_valid_, *v_z_valid_, *xy_resets_, *z_resets_;
+  const UlogField* delta_xy_[2];
+  const UlogField* delta_z_;
+};
+
 // The topics that hold samples, with their counts (subscriptions that were
 // never written are left out, as pyulog's ulog_info leaves them out).
 std::string SeriesList(const UlogFile& f) {
@@ -134,18 +187,31 @@ Trajectory ReadUlogTrajectory(const std::string& path, const TrajectoryReadOptio
 
   // PX4 writes NaN for what is not set: setpoints of the axes not under
   // position control, estimates before their first fix. Such samples are
-  // dropped and counted (not bad rows); a velocity NaN in any sample that is
-  // kept makes the velocity unlogged (derived from the positions instead).
+  // dropped and counted (not bad rows), and so are the estimates PX4 marked
+  // invalid (xy_valid, z_valid: its x and y are frozen or drifting without a
+  // horizontal fix) unless asked to keep them. A velocity NaN, or marked
+  // invalid, in any sample that is kept makes the velocity unlogged (derived
+  // from the positions instead).
+  const EstimateFlags flags(*s);
+  const bool keep_invalid = options.keep_invalid_estimates;
   const auto position_at = [&](size_t i) {
     return Eigen::Vector3d(s->Value(i, *p[0]), s->Value(i, *p[1]), s->Value(i, *p[2]));
   };
   const auto velocity_at = [&](size_t i) {
     return Eigen::Vector3d(s->Value(i, *v[0]), s->Value(i, *v[1]), s->Value(i, *v[2]));
   };
+  const auto valid_position = [&](size_t i) {
+    return keep_invalid || (flags.HorizontalValid(i) && flags.VerticalValid(i));
+  };
   bool logged_velocity = velocity;
   for (size_t i = 0; i < s->count() && logged_velocity; ++i) {
-    if (position_at(i).allFinite() && !velocity_at(i).allFinite()) logged_velocity = false;
+    if (!position_at(i).allFinite() || !valid_position(i)) continue;
+    if (!velocity_at(i).allFinite() || !(keep_invalid || flags.VelocityValid(i))) {
+      logged_velocity = false;
+    }
   }
+  int64_t horizontal_invalid = 0, vertical_invalid = 0;
+  size_t last_kept = s->count();
 
   Trajectory trajectory;
   trajectory.has_orientation = own_attitude || attitude.ok();
@@ -159,6 +225,12 @@ Trajectory ReadUlogTrajectory(const std::string& path, const TrajectoryReadOptio
     Eigen::Vector3d position = position_at(i);
     if (std::isnan(position.x()) || std::isnan(position.y()) || std::isnan(position.z())) {
       ++summary->unset_samples;
+      continue;
+    }
+    if (!valid_position(i)) {
+      ++summary->invalid_samples;
+      horizontal_invalid += !flags.HorizontalValid(i);
+      vertical_invalid += !flags.VerticalValid(i);
       continue;
     }
     const Eigen::Vector3d vel = logged_velocity ? velocity_at(i) : Eigen::Vector3d::Zero();
@@ -182,6 +254,22 @@ Trajectory ReadUlogTrajectory(const std::string& path, const TrajectoryReadOptio
     sample.orientation = att;
     if (!validator->AcceptStamp(row, static_cast<long double>(t_us), sample.t_s)) continue;
     trajectory.samples.push_back(sample);
+    const size_t first_reset = summary->estimator_resets.size();
+    if (last_kept < s->count()) flags.AddResets(last_kept, i, &summary->estimator_resets);
+    for (size_t r = first_reset; enu && r < summary->estimator_resets.size(); ++r) {
+      Eigen::Vector3d& delta = summary->estimator_resets[r].delta_m;
+      delta = Px4NedVectorToEnu(delta);
+    }
+    last_kept = i;
+  }
+  if (trajectory.size() < 2 && summary->invalid_samples > 0) {
+    throw Error(path + ": '" + summary->topic + "' has " + std::to_string(trajectory.size()) +
+                " samples with a valid position: PX4 marked " +
+                std::to_string(summary->invalid_samples) + " of its " + std::to_string(s->count()) +
+                " estimates invalid (xy_valid false in " + std::to_string(horizontal_invalid) +
+                ", z_valid false in " + std::to_string(vertical_invalid) +
+                "; without a horizontal fix from GPS, vision or optical flow its x and y are "
+                "frozen or drifting). --keep-invalid reads the estimates as logged");
   }
   return trajectory;
 }

@@ -282,7 +282,6 @@ class LogTest(unittest.TestCase):
     LOGS = [
         ("datasets/logs/euroc_V102_groundtruth.csv", ""),
         ("datasets/logs/rotors_waypoint_example.bag", ""),
-        ("tests/data/logs/px4_sample.ulg", ""),
         ("tests/data/logs/evo_nav2_turtlebot.mcap", ""),
         ("tests/data/logs/evo_tf_example.bag", "/tf:odom.base_link"),
         ("tests/data/logs/motive_pathviewr_example.csv", "device05"),
@@ -305,6 +304,24 @@ class LogTest(unittest.TestCase):
                     np.testing.assert_allclose(trajectory["p"], rows[:, [columns[c] for c in "xyz"]],
                                                rtol=1e-6, atol=1e-6)
                     self.assertEqual(meta["rows"] - meta["duplicate_stamps"], len(trajectory))
+
+    def test_px4_estimates_marked_invalid_are_left_out_unless_kept(self):
+        # The shipped PX4 flight had no horizontal fix: xy_valid is false in
+        # all 678 samples of its vehicle_local_position.
+        ulog = data("tests/data/logs/px4_sample.ulg")
+        with self.assertRaisesRegex(eva.Error, "px4_sample.ulg: .*xy_valid false in 678"):
+            eva.read_log(ulog)
+        with tempfile.TemporaryDirectory() as tmp:
+            converted = os.path.join(tmp, "px4.csv")
+            run_eva("log", "convert", ulog, converted, "--keep-invalid")
+            trajectory, meta = eva.read_log(ulog, keep_invalid=True)
+            header, rows = read_csv(converted)
+            self.assertEqual(len(trajectory), 678)
+            self.assertEqual(len(rows), 678)
+            np.testing.assert_allclose(trajectory["p"],
+                                       rows[:, [header.index(c) for c in "xyz"]], atol=1e-6)
+            self.assertEqual(meta["invalid_samples"], 0)
+            self.assertEqual(meta["estimator_resets"], [])
 
     def test_write_then_read_and_compare_against_eva_compare(self):
         euroc = data("datasets/logs/euroc_V102_groundtruth.csv")

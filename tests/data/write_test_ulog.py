@@ -114,7 +114,9 @@ def main():
     defs = b""
     # Formats: nested types, arrays and padding, as PX4 writes them.
     defs += fmt("vehicle_local_position:uint64_t timestamp;float x;float y;float z;float vx;"
-                "float vy;float vz;float heading;bool xy_valid;uint8_t[3] _padding0;")
+                "float vy;float vz;float heading;float[2] delta_xy;float delta_z;bool xy_valid;"
+                "bool z_valid;bool v_xy_valid;bool v_z_valid;uint8_t xy_reset_counter;"
+                "uint8_t z_reset_counter;uint8_t[2] _padding0;")
     defs += fmt("vehicle_attitude:uint64_t timestamp;float[4] q;uint8_t[4] _padding0;")
     defs += fmt("vehicle_odometry:uint64_t timestamp;uint64_t timestamp_sample;"
                 "uint8_t pose_frame;float[3] position;float[4] q;uint8_t velocity_frame;"
@@ -178,17 +180,51 @@ def main():
             if ta <= t_us <= tb:
                 return slerp(qa, qb, (t_us - ta) / (tb - ta))
 
+    # The estimator's flags and resets, as PX4's EKF sets them: no horizontal
+    # fix for the first three samples (xy_valid false; their xy reset at the
+    # fix, k = 3, is before the first kept sample), a horizontal reset at
+    # k = 30 and a vertical one at k = 40 (the position jumps by delta_xy,
+    # delta_z from there on), and z_valid false at k = 45. Invalid samples
+    # are not in the expected rows.
+    resets = []
+    invalid = 0
+
+    def local_position(k, t_us):  # the sample's bytes, and whether it is valid
+        nonlocal invalid
+        t = (t_us - start_us) * 1e-6
+        p, v, _ = ned_state(t)
+        shift = [-0.3 if k >= 30 else 0.0, 0.2 if k >= 30 else 0.0, -0.1 if k >= 40 else 0.0]
+        p = [f32(c + s) for c, s in zip(p, shift)]
+        v = [f32(c) for c in v]
+        xy_valid, z_valid = k >= 3, k != 45
+        xy_counter = 0 if k < 3 else 1 if k < 30 else 2
+        z_counter = 0 if k < 40 else 1
+        delta_xy = (5.0, -2.0) if k == 3 else (-0.3, 0.2) if k >= 30 else (0.0, 0.0)
+        delta_z = -0.1 if k >= 40 else 0.0
+        if k in (30, 40):
+            delta = (f32(delta_xy[0]), f32(delta_xy[1]), 0.0) if k == 30 else (0.0, 0.0, delta_z)
+            resets.append({"t_s": t_us * 1e-6, "axes": "xy" if k == 30 else "z",
+                           "delta_m": mat_vec(P, delta)})
+        invalid += not (xy_valid and z_valid)
+        payload = struct.pack("<Q7f3f4?2B", t_us, *p, *v, 0.4 * t - 1.0, *delta_xy, delta_z,
+                              xy_valid, z_valid, True, True, xy_counter, z_counter)
+        return p, v, payload, xy_valid and z_valid
+
     for k in range(50):  # 10 Hz, 5 s
         t_us = start_us + 20_000 + k * 100_000
         t = (t_us - start_us) * 1e-6
-        p, v, q = ned_state(t)
-        p = [f32(c) for c in p]
-        v = [f32(c) for c in v]
-        data.append((t_us, d(0, struct.pack("<Q7f?", t_us, *p, *v, 0.4 * t - 1.0, True))))
+        _, _, q = ned_state(t)
+        p, v, payload, valid = local_position(k, t_us)
+        data.append((t_us, d(0, payload)))
         qa = att_at(t_us)
         pe, ve, qe = to_enu(p, v, qa)
-        rows["vehicle_local_position"].append((t_us * 1e-6, pe, ve, qe))
-        rows["vehicle_local_position_ned"].append((t_us * 1e-6, p, v, qa))
+        if valid:
+            rows["vehicle_local_position"].append((t_us * 1e-6, pe, ve, qe))
+            rows["vehicle_local_position_ned"].append((t_us * 1e-6, p, v, qa))
+        local = p  # The setpoints follow the resets, as PX4 shifts them.
+        p, v, _ = ned_state(t)  # The odometry: without the resets.
+        p = [f32(c) for c in p]
+        v = [f32(c) for c in v]
         # Odometry, instance 0 with the velocity in NED (frame 1), instance 1
         # with it in the body frame FRD (frame 3) and an offset position.
         qo = tuple(f32(c) for c in q)
@@ -206,7 +242,7 @@ def main():
         # PX4's "not set").
         if k % 2 == 0:
             ts = t_us + 3
-            sp = [NAN, NAN, f32(p[2])] if k < 6 else p
+            sp = [NAN, NAN, local[2]] if k < 6 else local
             data.append((ts, d(4, struct.pack("<Q10f", ts, *sp, 0.0, *v, 0.0, 0.0, 0.0))))
             if k >= 6:
                 rows["vehicle_local_position_setpoint"].append(
@@ -243,11 +279,8 @@ def main():
     # Appended data: one more position sample, written after the log was
     # closed (at the offset the flag bits give).
     t_us = start_us + 20_000 + 50 * 100_000
-    t = (t_us - start_us) * 1e-6
-    p, v, _ = ned_state(t)
-    p = [f32(c) for c in p]
-    v = [f32(c) for c in v]
-    appended = d(0, struct.pack("<Q7f?", t_us, *p, *v, 0.0, True))
+    p, v, payload, _ = local_position(50, t_us)
+    appended = d(0, payload)
     qa = att_at(t_us)
     rows["vehicle_local_position"].append((t_us * 1e-6, *to_enu(p, v, qa)))
     rows["vehicle_local_position_ned"].append((t_us * 1e-6, p, v, qa))
@@ -271,6 +304,7 @@ def main():
         json.dump({"counts": counts, "info": info, "strings": strings, "dropouts_ms": dropouts,
                    "parameters": 2, "changed_parameters": 1, "default_parameters": 1,
                    "perf_top_messages": 2, "start_us": start_us,
+                   "invalid_samples": invalid, "estimator_resets": resets,
                    "last_us": max(t_us, data[-1][0])}, f, indent=1)
 
 

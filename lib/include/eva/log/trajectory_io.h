@@ -21,7 +21,10 @@
 // else pose, topic; samples in the order of the messages' header stamps (the
 // log time where a message has none). ULog: the topic NAME[:INSTANCE] (default
 // vehicle_local_position), in ENU unless frame is "ned" (ulog_format.cc);
-// samples whose position is NaN (PX4's "not set") are dropped and counted.
+// samples whose position is NaN (PX4's "not set") are dropped and counted,
+// and so are those whose estimate PX4 marked invalid (xy_valid or z_valid
+// false) unless keep_invalid_estimates; the estimator's position resets
+// (xy_reset_counter, z_reset_counter) are reported, the jumps left as logged.
 // auto detects the format by extension (.csv: EuRoC when its header or
 // first time stamp says so, else eva's CSV), else by the file's first bytes.
 //
@@ -64,8 +67,23 @@ struct TrajectoryReadOptions {
   // PX4's NED) or ned; motive: enu (converted from Motive's Y up) or motive.
   std::string frame = "enu";
   bool skip_bad_rows = false;
+  // PX4's logs: keep the samples whose position the estimator marked invalid
+  // (xy_valid or z_valid false; before a fix, or with no horizontal aiding:
+  // x, y frozen or drifting) instead of dropping them; and the logged
+  // velocity where v_xy_valid or v_z_valid is false.
+  bool keep_invalid_estimates = false;
   bool derive_missing = true;  // Velocity and acceleration by DifferentiateTrajectory.
   DifferentiatorOptions differentiator;
+};
+
+// A jump of the logged position made by the autopilot's estimator (PX4's
+// EKF resets its horizontal or vertical position when it changes aiding
+// source or rejects its state): at t_s the trajectory jumps by delta_m, in
+// the frame read. delta_m is NaN where the log does not hold it.
+struct EstimatorReset {
+  double t_s = 0.0;
+  std::string axes;  // "xy" or "z".
+  Eigen::Vector3d delta_m = Eigen::Vector3d::Zero();
 };
 
 struct TrajectoryReadSummary {
@@ -81,6 +99,10 @@ struct TrajectoryReadSummary {
   // Samples without a position, dropped: PX4's NaN ("not set"), Motive's
   // frames where the rigid body was not tracked.
   int64_t unset_samples = 0;
+  // PX4: samples whose position the estimator marked invalid, dropped (see
+  // keep_invalid_estimates).
+  int64_t invalid_samples = 0;
+  std::vector<EstimatorReset> estimator_resets;  // PX4, in time order.
   // TUM, eva CSV: the stamps were nanoseconds since the Unix epoch (read as such).
   bool nanosecond_stamps = false;
   std::vector<std::string> bad_row_messages;  // The first 10, "file:line: why".
