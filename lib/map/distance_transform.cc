@@ -11,6 +11,17 @@ namespace {
 
 constexpr int kBlock = 16;  // Lines gathered together along y and z.
 
+// Lines (or runs) with at most this many seeds are transformed by brute
+// force (a minimum over the seeds for every sample, which vectorizes)
+// instead of the envelope. Both give the same floats: the seeds' values and
+// (q - p)^2 are integers held exactly, so each sum is rounded once, as the
+// envelope's exact integer is when converted, and rounding keeps the order,
+// so the minimum of the rounded sums is the rounded minimum. The brute
+// force's cost grows with the square of the run, the envelope's with the
+// run and its mispredicted branches: 64 on AVX2 (kr_forest_70's transform
+// 1.3x faster than at 32), 32 with SSE2 only (at 64, 2.6x slower).
+int BruteForceSeeds() { return EVA_AVX2_CLONES_ON && __builtin_cpu_supports("avx2") ? 64 : 32; }
+
 // Buffers of the 1-D transforms, sized to the longest line.
 struct LineWorkspace {
   std::vector<int32_t> vertex;     // Abscissae of the parabolas of the envelope.
@@ -18,6 +29,7 @@ struct LineWorkspace {
   std::vector<float> lines;        // kBlock gathered lines of values.
   std::vector<uint8_t> occupied;   // And their occupancy.
   std::vector<float> seed_values;  // Values of the seeds at `vertex` (brute force).
+  int brute_force_seeds = BruteForceSeeds();
   void Resize(int n) {
     vertex.resize(n + 2);
     seed_values.resize(n + 2);
@@ -62,41 +74,76 @@ class Envelope {
   int read_ = 0;
 };
 
-// Lines (or runs) with at most this many seeds are transformed by brute
-// force (a minimum over the seeds for every sample, which vectorizes)
-// instead of the envelope. Both give the same floats: the seeds' values and
-// (q - p)^2 are integers held exactly, so each sum is rounded once, as the
-// envelope's exact integer is when converted, and rounding keeps the order,
-// so the minimum of the rounded sums is the rounded minimum.
-constexpr int kBruteForceSeeds = 32;
+// GCC's vector extension: one AVX register, or two SSE ones.
+using Lanes = float __attribute__((vector_size(32)));
+constexpr int kLanes = sizeof(Lanes) / sizeof(float);
 
-// out[q - q_from] = min over the seeds s of (q - at[s])^2 + value[s], for q
-// in [q_from, q_to); kNoSeed without seeds. Vectorized over q, in blocks of
-// eight samples whose minima stay in registers across the seeds: the same
-// floats at any vector width. Inlined into the two line transforms, which
-// are also compiled for AVX2 (a call per line, not per run).
-inline void BruteForceEnvelope(const int32_t* at, const float* value, int seeds, int q_from,
-                               int q_to, float* out) {
-  // GCC's vector extension: one AVX register, or two SSE ones.
-  using Lanes = float __attribute__((vector_size(32)));
-  constexpr int kLanes = sizeof(Lanes) / sizeof(float);
+// BruteForceEnvelope's minima for kVectors vectors of kLanes samples from
+// q (relative to q_from), stored up to n. The vectors' minima are
+// independent chains through the seeds, so their latencies overlap; each
+// lane takes the same minimum over the same seeds in the same order at any
+// kVectors.
+template <int kVectors>
+[[gnu::always_inline]] inline void BruteForceVectors(const int32_t* at, const float* value,
+                                                     int seeds, int q_from, int q, int n,
+                                                     float* out) {
   const Lanes offsets = {0, 1, 2, 3, 4, 5, 6, 7};
-  const int n = q_to - q_from;
-  for (int q = 0; q < n; q += kLanes) {
+  Lanes best[kVectors], qs[kVectors];
+  for (int b = 0; b < kVectors; ++b) {
     // float{kNoSeed}, a copy: binding kNoSeed itself to the const reference
     // would take its address, which the Python module's PIC link rejects.
-    Lanes best = Lanes{} + float{kNoSeed};
-    const Lanes qs = offsets + static_cast<float>(q);
-    for (int s = 0; s < seeds; ++s) {
-      const Lanes d = qs - static_cast<float>(at[s] - q_from);
+    best[b] = Lanes{} + float{kNoSeed};
+    qs[b] = offsets + static_cast<float>(q + b * kLanes);
+  }
+  for (int s = 0; s < seeds; ++s) {
+    const float p = static_cast<float>(at[s] - q_from);
+    for (int b = 0; b < kVectors; ++b) {
+      const Lanes d = qs[b] - p;
       const Lanes sum = d * d + value[s];
-      best = sum < best ? sum : best;
+      best[b] = sum < best[b] ? sum : best[b];
     }
-    if (q + kLanes <= n) {  // One vector store; lane by lane at the end of the range.
-      std::memcpy(out + q, &best, sizeof(Lanes));
+  }
+  for (int b = 0; b < kVectors; ++b) {
+    const int first = q + b * kLanes;
+    if (first + kLanes <= n) {  // One vector store; lane by lane at the end of the range.
+      std::memcpy(out + first, &best[b], sizeof(Lanes));
     } else {
-      for (int l = 0; q + l < n; ++l) out[q + l] = best[l];
+      for (int l = 0; first + l < n; ++l) out[first + l] = best[b][l];
     }
+  }
+}
+
+// out[q - q_from] = min over the seeds s of (q - at[s])^2 + value[s], for q
+// in [q_from, q_to); kNoSeed without seeds. Vectorized over q: vectors of
+// eight samples whose minima stay in registers across the seeds, four at a
+// time; the same floats at any vector width. Always inlined into the two
+// line transforms, which are also compiled for AVX2 (a call per line, not
+// per run; a call would run the baseline SSE2 code, which at 64 seeds is
+// 2.6x slower than the envelope).
+[[gnu::always_inline]] inline void BruteForceEnvelope(const int32_t* at, const float* value,
+                                                      int seeds, int q_from, int q_to, float* out) {
+  constexpr int kWide = 4;  // Vectors per pass (the minimum's latency over its throughput).
+  static_assert(kWide == 4, "the switch below takes the rest of up to kWide vectors");
+  const int n = q_to - q_from;
+  int q = 0;
+  for (; q + kWide * kLanes < n; q += kWide * kLanes) {
+    BruteForceVectors<kWide>(at, value, seeds, q_from, q, n, out);
+  }
+  switch ((n - q + kLanes - 1) / kLanes) {  // The rest (1 to kWide vectors), in one pass.
+    case 4:
+      BruteForceVectors<4>(at, value, seeds, q_from, q, n, out);
+      break;
+    case 3:
+      BruteForceVectors<3>(at, value, seeds, q_from, q, n, out);
+      break;
+    case 2:
+      BruteForceVectors<2>(at, value, seeds, q_from, q, n, out);
+      break;
+    case 1:
+      BruteForceVectors<1>(at, value, seeds, q_from, q, n, out);
+      break;
+    default:
+      break;
   }
 }
 
@@ -113,7 +160,7 @@ EVA_ALSO_FOR_AVX2 void TransformLine(float* values, const uint8_t* occupied, int
     const bool kind = occupied[a] != 0;
     int b = a;
     while (b + 1 < n && (occupied[b + 1] != 0) == kind) ++b;
-    if (b - a + 3 <= kBruteForceSeeds) {  // Short runs: the run's seeds and its two bounds.
+    if (b - a + 3 <= ws->brute_force_seeds) {  // Short runs: the run's seeds and its two bounds.
       int32_t* at = ws->vertex.data();
       float* value = ws->seed_values.data();
       int seeds = 0;
@@ -249,7 +296,7 @@ bool SameSliceOccupancy(const GridSpec& spec, const uint8_t* occupancy, const Ei
 // any is left as it is).
 EVA_ALSO_FOR_AVX2 void TransformSeededLine(float* line, int64_t stride, int n, int seed_from,
                                            int seed_to, LineWorkspace* ws) {
-  if (seed_to - seed_from <= kBruteForceSeeds) {
+  if (seed_to - seed_from <= ws->brute_force_seeds) {
     int32_t* at = ws->vertex.data();
     float* value = ws->seed_values.data();
     int seeds = 0;
