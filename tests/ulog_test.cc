@@ -255,6 +255,32 @@ TEST_F(UlogTest, EveryTopicOfTheWrittenLogIsWhatWasWritten) {
   }
 }
 
+// A velocity marked invalid at one kept sample (v_xy_valid false) is not read
+// as logged: none (derive_missing off) or derived from the positions; with
+// keep_invalid_estimates it is.
+TEST_F(UlogTest, AVelocityMarkedInvalidIsNotReadAsLogged) {
+  TrajectoryReadOptions options;
+  options.topic = "vehicle_local_position:1";
+  options.derive_missing = false;
+  TrajectoryReadSummary summary;
+  const Trajectory positions = ReadTrajectory(Written(), options, &summary);
+  const Trajectory expected = Expected("vehicle_local_position_1");
+  ASSERT_EQ(positions.size(), expected.size());
+  EXPECT_EQ(summary.invalid_samples, 0);
+  EXPECT_FALSE(positions.has_velocity);
+  EXPECT_EQ(positions.velocity_source, "");
+  for (size_t i = 0; i < positions.size(); ++i) {
+    EXPECT_LT((positions.samples[i].position_m - expected.samples[i].position_m).norm(), 1e-6);
+    EXPECT_EQ(positions.samples[i].velocity_mps, Eigen::Vector3d::Zero());
+  }
+  options.derive_missing = true;
+  EXPECT_EQ(ReadTrajectory(Written(), options).velocity_source, "derived");
+  options.derive_missing = false;
+  options.keep_invalid_estimates = true;
+  ExpectSameSamples(ReadTrajectory(Written(), options), expected);
+  EXPECT_EQ(ReadTrajectory(Written(), options).velocity_source, "logged");
+}
+
 // With keep_invalid_estimates every local position is read, the invalid ones
 // as logged, and the resets between kept samples are still reported.
 TEST_F(UlogTest, InvalidEstimatesAreReadWhenKept) {

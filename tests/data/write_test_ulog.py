@@ -139,7 +139,8 @@ def main():
 
     data = []  # (timestamp_us, bytes), written in time order
     ids = {"vehicle_local_position": 0, "vehicle_attitude": 1, "odom0": 2, "odom1": 3,
-           "vehicle_local_position_setpoint": 4, "position_setpoint_triplet": 5}
+           "vehicle_local_position_setpoint": 4, "position_setpoint_triplet": 5,
+           "vehicle_local_position:1": 6}
 
     def add(multi, name, msg_id):
         return msg("A", struct.pack("<BH", multi, msg_id) + name.encode())
@@ -147,7 +148,8 @@ def main():
     subscriptions = (add(0, "vehicle_local_position", 0) + add(0, "vehicle_attitude", 1) +
                      add(0, "vehicle_odometry", 2) + add(1, "vehicle_odometry", 3) +
                      add(0, "vehicle_local_position_setpoint", 4) +
-                     add(0, "position_setpoint_triplet", 5))
+                     add(0, "position_setpoint_triplet", 5) +
+                     add(1, "vehicle_local_position", 6))
 
     def d(msg_id, payload):
         return msg("D", struct.pack("<H", msg_id) + payload)
@@ -250,6 +252,18 @@ def main():
         if k % 10 == 0:
             sp = struct.pack("<Qdd3f?B6x", t_us, 47.0, 8.0, 1.0, 2.0, 3.0, True, 3)
             data.append((t_us + 4, d(5, struct.pack("<Q", t_us + 4) + sp + sp + sp)))
+    # A second estimator's local position (instance 1), 10 samples, every
+    # position valid, its horizontal velocity marked invalid at one (v_xy_valid
+    # false at k = 4): the velocity is not read as logged unless kept.
+    rows["vehicle_local_position_1"] = []
+    for k in range(10):
+        t_us = start_us + 20_005 + k * 100_000
+        p, v, _ = ned_state((t_us - start_us) * 1e-6)
+        p = [f32(c) for c in p]
+        v = [f32(c) for c in v]
+        data.append((t_us, d(6, struct.pack("<Q7f3f4?2B", t_us, *p, *v, 0.0, 0.0, 0.0, 0.0, True,
+                                            True, k != 4, True, 0, 0))))
+        rows["vehicle_local_position_1"].append((t_us * 1e-6, *to_enu(p, v, att_at(t_us))))
     data.sort(key=lambda x: x[0])
 
     body = b""
@@ -260,7 +274,7 @@ def main():
         if i == 40:
             body += msg("L", struct.pack("<BQ", ord("6"), t_us) + b"Takeoff detected")
             strings.append({"level": "INFO", "t_us": t_us, "text": "Takeoff detected"})
-        if i == 90:
+        if i == 100:
             body += msg("C", struct.pack("<BHQ", ord("4"), 7, t_us) + b"low battery")
             strings.append({"level": "WARNING", "t_us": t_us, "text": "low battery", "tag": 7})
         if i == 120:
@@ -297,7 +311,7 @@ def main():
                         "\n")
     counts = {"vehicle_local_position": 51, "vehicle_attitude": 260, "vehicle_odometry:0": 50,
               "vehicle_odometry:1": 50, "vehicle_local_position_setpoint": 25,
-              "position_setpoint_triplet": 5}
+              "position_setpoint_triplet": 5, "vehicle_local_position:1": 10}
     info = {"sys_name": "eva-test", "ver_sw": "write_test_ulog.py", "ver_sw_release": "17040128",
             "battery_v": "16.5"}
     with open(os.path.join(expected_dir, "expected.json"), "w") as f:
