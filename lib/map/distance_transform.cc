@@ -113,38 +113,35 @@ template <int kVectors>
   }
 }
 
+// BruteForceVectors<vectors> for a count known at run time, up to kMost.
+template <int kMost>
+[[gnu::always_inline]] inline void BruteForceLastVectors(int vectors, const int32_t* at,
+                                                         const float* value, int seeds, int q_from,
+                                                         int q, int n, float* out) {
+  if (vectors == kMost) {
+    BruteForceVectors<kMost>(at, value, seeds, q_from, q, n, out);
+  } else if constexpr (kMost > 1) {
+    BruteForceLastVectors<kMost - 1>(vectors, at, value, seeds, q_from, q, n, out);
+  }
+}
+
 // out[q - q_from] = min over the seeds s of (q - at[s])^2 + value[s], for q
 // in [q_from, q_to); kNoSeed without seeds. Vectorized over q: vectors of
 // eight samples whose minima stay in registers across the seeds, four at a
 // time; the same floats at any vector width. Always inlined into the two
 // line transforms, which are also compiled for AVX2 (a call per line, not
-// per run; a call would run the baseline SSE2 code, which at 64 seeds is
-// 2.6x slower than the envelope).
+// per run; a call would run the baseline SSE2 code, with which 64 seeds
+// made the transform 2.6x slower than 32).
 [[gnu::always_inline]] inline void BruteForceEnvelope(const int32_t* at, const float* value,
                                                       int seeds, int q_from, int q_to, float* out) {
   constexpr int kWide = 4;  // Vectors per pass (the minimum's latency over its throughput).
-  static_assert(kWide == 4, "the switch below takes the rest of up to kWide vectors");
   const int n = q_to - q_from;
   int q = 0;
   for (; q + kWide * kLanes < n; q += kWide * kLanes) {
     BruteForceVectors<kWide>(at, value, seeds, q_from, q, n, out);
   }
-  switch ((n - q + kLanes - 1) / kLanes) {  // The rest (1 to kWide vectors), in one pass.
-    case 4:
-      BruteForceVectors<4>(at, value, seeds, q_from, q, n, out);
-      break;
-    case 3:
-      BruteForceVectors<3>(at, value, seeds, q_from, q, n, out);
-      break;
-    case 2:
-      BruteForceVectors<2>(at, value, seeds, q_from, q, n, out);
-      break;
-    case 1:
-      BruteForceVectors<1>(at, value, seeds, q_from, q, n, out);
-      break;
-    default:
-      break;
-  }
+  // The rest, 1 to kWide vectors, in one pass.
+  BruteForceLastVectors<kWide>((n - q + kLanes - 1) / kLanes, at, value, seeds, q_from, q, n, out);
 }
 
 // One gathered line, in place: values (each voxel's own half, see the header)
