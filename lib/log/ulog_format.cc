@@ -268,8 +268,11 @@ Trajectory ReadUlogTrajectory(const std::string& path, const TrajectoryReadOptio
                 std::to_string(summary->invalid_samples) + " of its " + std::to_string(s->count()) +
                 " estimates invalid (xy_valid false in " + std::to_string(horizontal_invalid) +
                 ", z_valid false in " + std::to_string(vertical_invalid) +
-                "; without a horizontal fix from GPS, vision or optical flow its x and y are "
-                "frozen or drifting). --keep-invalid reads the estimates as logged");
+                (horizontal_invalid > 0
+                     ? "; without a horizontal fix from GPS, vision or optical flow its x and y "
+                       "are frozen or drifting"
+                     : "") +
+                "). --keep-invalid reads the estimates as logged");
   }
   return trajectory;
 }
