@@ -46,14 +46,17 @@ Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions
                  "and are left out (--keep-invalid keeps them)\n";
   }
   if (!s.estimator_resets.empty()) {
-    std::cerr << "eva: warning: " << path << ": PX4's estimator reset its position "
-              << s.estimator_resets.size() << (s.estimator_resets.size() == 1 ? " time" : " times")
-              << " in '" << s.topic << "' (";
+    std::cerr << "eva: warning: " << path << ": PX4's estimator reset " << s.estimator_resets.size()
+              << (s.estimator_resets.size() == 1 ? " time" : " times") << " in '" << s.topic
+              << "' (";
     for (size_t i = 0; i < s.estimator_resets.size() && i < 3; ++i) {
       const EstimatorReset& r = s.estimator_resets[i];
       char text[96];
-      std::snprintf(text, sizeof(text), "%s%s at %.3f s by %.3f m", i > 0 ? "; " : "",
-                    r.axes.c_str(), r.t_s, r.delta_m.norm());
+      const double jump_m = r.delta_m.norm();
+      std::snprintf(text, sizeof(text),
+                    std::isfinite(jump_m) ? "%s%s at %.3f s by %.3f m"
+                                          : "%s%s at %.3f s, its jump not logged",
+                    i > 0 ? "; " : "", r.axes.c_str(), r.t_s, jump_m);
       std::cerr << text;
     }
     std::cerr << (s.estimator_resets.size() > 3 ? "; ..." : "")

@@ -322,7 +322,7 @@ TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
                             "estimator marked invalid"),
             std::string::npos)
       << replan.err;
-  EXPECT_NE(replan.err.find("reset its position 2 times in 'vehicle_local_position:0' (xy at "
+  EXPECT_NE(replan.err.find("PX4's estimator reset 2 times in 'vehicle_local_position:0' (xy at "
                             "4.020 s by 0.361 m; z at 5.020 s by 0.100 m)"),
             std::string::npos)
       << replan.err;

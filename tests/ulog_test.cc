@@ -241,6 +241,16 @@ TEST_F(UlogTest, EveryTopicOfTheWrittenLogIsWhatWasWritten) {
     const bool local = c.expected.rfind("vehicle_local_position", 0) == 0 &&
                        c.expected != "vehicle_local_position_setpoint";
     EXPECT_EQ(summary.invalid_samples, local ? expected_["invalid_samples"].get<int64_t>() : 0);
+    if (c.expected == "odom0") {  // vehicle_odometry's reset_counter: a reset, its jump unknown.
+      const auto& times = expected_["odometry_resets"];
+      ASSERT_EQ(summary.estimator_resets.size(), times.size());
+      for (size_t r = 0; r < times.size(); ++r) {
+        EXPECT_NEAR(summary.estimator_resets[r].t_s, times[r].get<double>(), 1e-9);
+        EXPECT_EQ(summary.estimator_resets[r].axes, "any");
+        EXPECT_TRUE(summary.estimator_resets[r].delta_m.array().isNaN().all());
+      }
+      continue;
+    }
     const auto& resets = expected_["estimator_resets"];
     ASSERT_EQ(summary.estimator_resets.size(), local ? resets.size() : 0u);
     for (size_t r = 0; r < summary.estimator_resets.size(); ++r) {

@@ -12,7 +12,8 @@
 // keep_invalid_estimates; v_xy_valid or v_z_valid false at a kept sample
 // makes the velocity unlogged. A change of xy_reset_counter or
 // z_reset_counter between two kept samples is an estimator reset, reported
-// with its delta_xy or delta_z; the positions stay as logged.
+// with its delta_xy or delta_z (vehicle_odometry's reset_counter: one
+// without its jump); the positions stay as logged.
 //
 // Frames: PX4's local frame is NED (x north, y east, z down) and its body
 // frame FRD; eva's world is ENU and its body frame FLU. With frame "enu"
@@ -81,7 +82,9 @@ class AttitudeTrack {
 
 // PX4's flags on an estimate (vehicle_local_position and its _groundtruth
 // twin; fields a topic lacks count as set): whether the estimator stood by
-// a sample's position and velocity, and where it reset its position.
+// a sample's position and velocity, and where it reset its position
+// (vehicle_odometry's reset_counter: a reset in any dimension, its jump not
+// logged).
 class EstimateFlags {
  public:
   explicit EstimateFlags(const UlogSeries& s)
@@ -92,6 +95,7 @@ class EstimateFlags {
         v_z_valid_(s.Field("v_z_valid")),
         xy_resets_(s.Field("xy_reset_counter")),
         z_resets_(s.Field("z_reset_counter")),
+        any_resets_(s.Field("reset_counter")),
         delta_xy_{s.Field("delta_xy[0]"), s.Field("delta_xy[1]")},
         delta_z_(s.Field("delta_z")) {}
 
@@ -110,6 +114,9 @@ class EstimateFlags {
     if (Counter(z_resets_, i) != Counter(z_resets_, before)) {
       out->push_back({t_s, "z", Eigen::Vector3d(0, 0, Value(delta_z_, i))});
     }
+    if (Counter(any_resets_, i) != Counter(any_resets_, before)) {  // Its jump is not logged.
+      out->push_back({t_s, "any", Eigen::Vector3d::Constant(std::nan(""))});
+    }
   }
 
  private:
@@ -120,7 +127,8 @@ class EstimateFlags {
   }
 
   const UlogSeries& s_;
-  const UlogField *xy_valid_, *z_valid_, *v_xy_valid_, *v_z_valid_, *xy_resets_, *z_resets_;
+  const UlogField *xy_valid_, *z_valid_, *v_xy_valid_, *v_z_valid_;
+  const UlogField *xy_resets_, *z_resets_, *any_resets_;
   const UlogField* delta_xy_[2];
   const UlogField* delta_z_;
 };

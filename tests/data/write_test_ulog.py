@@ -120,7 +120,7 @@ def main():
     defs += fmt("vehicle_attitude:uint64_t timestamp;float[4] q;uint8_t[4] _padding0;")
     defs += fmt("vehicle_odometry:uint64_t timestamp;uint64_t timestamp_sample;"
                 "uint8_t pose_frame;float[3] position;float[4] q;uint8_t velocity_frame;"
-                "float[3] velocity;uint8_t[2] _padding0;")
+                "float[3] velocity;uint8_t reset_counter;uint8_t[1] _padding0;")
     defs += fmt("vehicle_local_position_setpoint:uint64_t timestamp;float x;float y;float z;"
                 "float yaw;float vx;float vy;float vz;float[3] acceleration;")
     defs += fmt("position_setpoint:uint64_t timestamp;double lat;double lon;float[3] v;"
@@ -190,6 +190,7 @@ def main():
     # are not in the expected rows.
     resets = []
     invalid = 0
+    odometry_resets = []  # vehicle_odometry:0's, times (s)
 
     def local_position(k, t_us):  # the sample's bytes, and whether it is valid
         nonlocal invalid
@@ -227,16 +228,19 @@ def main():
         p, v, _ = ned_state(t)  # The odometry: without the resets.
         p = [f32(c) for c in p]
         v = [f32(c) for c in v]
-        # Odometry, instance 0 with the velocity in NED (frame 1), instance 1
-        # with it in the body frame FRD (frame 3) and an offset position.
+        # Odometry, instance 0 with the velocity in NED (frame 1) and a reset
+        # (reset_counter 0 -> 1 at k = 20), instance 1 with it in the body
+        # frame FRD (frame 3), an offset position and no reset.
         qo = tuple(f32(c) for c in q)
-        data.append((t_us + 1, d(2, struct.pack("<QQB3f4fB3f", t_us + 1, t_us, 1, *p, *qo, 1,
-                                                *v))))
+        data.append((t_us + 1, d(2, struct.pack("<QQB3f4fB3fB", t_us + 1, t_us, 1, *p, *qo, 1,
+                                                *v, 0 if k < 20 else 1))))
+        if k == 20:
+            odometry_resets.append((t_us + 1) * 1e-6)
         r = q_matrix(qo)
         v_body = [f32(sum(r[j][i] * v[j] for j in range(3))) for i in range(3)]
         p1 = [f32(c + 10.0) for c in p]
-        data.append((t_us + 2, d(3, struct.pack("<QQB3f4fB3f", t_us + 2, t_us, 1, *p1, *qo, 3,
-                                                *v_body))))
+        data.append((t_us + 2, d(3, struct.pack("<QQB3f4fB3fB", t_us + 2, t_us, 1, *p1, *qo, 3,
+                                                *v_body, 3))))
         rows["odom0"].append(((t_us + 1) * 1e-6, *to_enu(p, v, qo)))
         v_world = mat_vec(r, v_body)
         rows["odom1"].append(((t_us + 2) * 1e-6, *to_enu(p1, v_world, qo)))
@@ -319,6 +323,7 @@ def main():
                    "parameters": 2, "changed_parameters": 1, "default_parameters": 1,
                    "perf_top_messages": 2, "start_us": start_us,
                    "invalid_samples": invalid, "estimator_resets": resets,
+                   "odometry_resets": odometry_resets,
                    "last_us": max(t_us, data[-1][0])}, f, indent=1)
 
 

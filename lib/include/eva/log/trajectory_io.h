@@ -82,7 +82,7 @@ struct TrajectoryReadOptions {
 // the frame read. delta_m is NaN where the log does not hold it.
 struct EstimatorReset {
   double t_s = 0.0;
-  std::string axes;  // "xy" or "z".
+  std::string axes;  // "xy", "z", or "any" (vehicle_odometry's reset_counter; delta NaN).
   Eigen::Vector3d delta_m = Eigen::Vector3d::Zero();
 };
 
