@@ -873,7 +873,7 @@ PYBIND11_MODULE(eva, m) {
         "holds before the cut is read), as eva's --skip-bad-rows. PX4's estimates marked\n"
         "invalid (xy_valid or z_valid false) are left out and counted (invalid_samples)\n"
         "unless keep_invalid, as --keep-invalid; the estimator's position resets are in\n"
-        "estimator_resets (t_s, axes 'xy' or 'z', delta_m), the jumps left as logged.");
+        "estimator_resets (t_s, axes 'xy', 'z' or 'any', delta_m), the jumps left as logged.");
   m.def("log_info", &LogInfoPy, py::arg("path"), py::arg("format") = "auto",
         "log_info(path, format='auto') -> dict\n\n"
         "What a log holds, as `eva log info --json` prints it: format, start_s, end_s,\n"
