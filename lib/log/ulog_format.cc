@@ -104,18 +104,21 @@ class EstimateFlags {
   bool VelocityValid(size_t i) const { return Set(v_xy_valid_, i) && Set(v_z_valid_, i); }
 
   // The resets between the samples `before` and `i` (PX4's counters, uint8,
-  // wrap at 256), their jumps in PX4's frame (the last reset's, as logged).
-  void AddResets(size_t before, size_t i, std::vector<EstimatorReset>* out) const {
+  // wrap at 256), their jumps (the last reset's, as logged) in ENU or, with
+  // `enu` false, in PX4's NED.
+  void AddResets(size_t before, size_t i, bool enu, std::vector<EstimatorReset>* out) const {
     const double t_s = 1e-6 * static_cast<double>(s_.Timestamp(i));
+    const auto add = [&](const char* axes, const Eigen::Vector3d& delta_ned) {
+      out->push_back({t_s, axes, enu ? Px4NedVectorToEnu(delta_ned) : delta_ned});
+    };
     if (Counter(xy_resets_, i) != Counter(xy_resets_, before)) {
-      out->push_back(
-          {t_s, "xy", Eigen::Vector3d(Value(delta_xy_[0], i), Value(delta_xy_[1], i), 0)});
+      add("xy", Eigen::Vector3d(Value(delta_xy_[0], i), Value(delta_xy_[1], i), 0));
     }
     if (Counter(z_resets_, i) != Counter(z_resets_, before)) {
-      out->push_back({t_s, "z", Eigen::Vector3d(0, 0, Value(delta_z_, i))});
+      add("z", Eigen::Vector3d(0, 0, Value(delta_z_, i)));
     }
     if (Counter(any_resets_, i) != Counter(any_resets_, before)) {  // Its jump is not logged.
-      out->push_back({t_s, "any", Eigen::Vector3d::Constant(std::nan(""))});
+      add("any", Eigen::Vector3d::Constant(std::nan("")));
     }
   }
 
@@ -262,12 +265,7 @@ Trajectory ReadUlogTrajectory(const std::string& path, const TrajectoryReadOptio
     sample.orientation = att;
     if (!validator->AcceptStamp(row, static_cast<long double>(t_us), sample.t_s)) continue;
     trajectory.samples.push_back(sample);
-    const size_t first_reset = summary->estimator_resets.size();
-    if (last_kept < s->count()) flags.AddResets(last_kept, i, &summary->estimator_resets);
-    for (size_t r = first_reset; enu && r < summary->estimator_resets.size(); ++r) {
-      Eigen::Vector3d& delta = summary->estimator_resets[r].delta_m;
-      delta = Px4NedVectorToEnu(delta);
-    }
+    if (last_kept < s->count()) flags.AddResets(last_kept, i, enu, &summary->estimator_resets);
     last_kept = i;
   }
   if (trajectory.size() < 2 && summary->invalid_samples > 0) {
