@@ -388,10 +388,13 @@ TEST(FlightTest, ARouteIsFlownWholeInOrderEvenWhenItEndsWhereItBegan) {
 // reference change the warm-started plan lay across a pillar and tracking
 // pulled it through, the collision term being soft. A plan that enters an
 // obstacle is now solved again from the reference (cold) and the one that
-// stays clear kept: the four flights that collided reach the goal.
+// stays clear kept. The flights below collide without it and reach the goal
+// with it (seeds 1 to 30 at 0.16, 0.28 and 0.40 have three such flights
+// since the EASA term's arithmetic changed in its last bits; the flights
+// are chaotic in those bits).
 TEST(FlightTest, APlanAcrossAnObstacleIsSolvedAgainFromTheReference) {
   for (const auto& [density, seed] :
-       std::vector<std::pair<double, uint32_t>>{{0.16, 11}, {0.28, 11}, {0.40, 13}, {0.40, 22}}) {
+       std::vector<std::pair<double, uint32_t>>{{0.16, 11}, {0.16, 18}, {0.28, 11}}) {
     SCOPED_TRACE("density " + std::to_string(density) + " seed " + std::to_string(seed));
     const World w = Forest(density, seed);
     FlightOptions o;

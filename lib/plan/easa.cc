@@ -20,6 +20,31 @@ namespace {
 // d eta / d beta from eta itself.
 double RiskWeightDerivative(double eta, double alpha) { return -alpha * eta * (1.0 - 0.5 * eta); }
 
+// d sqrt(eta) / d beta = (d eta / d beta) / (2 sqrt(eta)) = -alpha sqrt(eta)
+// (1 - eta / 2) / 2, eta / sqrt(eta) being sqrt(eta): no division.
+double SqrtRiskWeightDerivative(double eta, double sqrt_eta, double alpha) {
+  return -0.5 * alpha * sqrt_eta * (1.0 - 0.5 * eta);
+}
+
+// The derivatives of beta = <v, g> / (|v| |g|) (norms as the caller takes
+// them, inverse_speed = 1 / |v|, inverse_gnorm = 1 / |g|), with H the ESDF
+// Hessian: d beta / d v = g / (|v| |g|) - beta v / |v|^2 and d beta / d p =
+// H v / (|v| |g|) - beta H g / |g|^2. By the norms' reciprocals, computed
+// once: the division is the slow operation here (a profile of the flights
+// had EASA's divisions as most of its time).
+struct CosineDerivatives {
+  Eigen::Vector3d d_velocity, d_position;
+};
+CosineDerivatives CosineDerivativesOf(const Eigen::Vector3d& v, const Eigen::Vector3d& g,
+                                      const Eigen::Matrix3d& hess, double beta,
+                                      double inverse_speed, double inverse_gnorm) {
+  const double inverse_product = inverse_speed * inverse_gnorm;
+  const double beta_over_speed2 = beta * inverse_speed * inverse_speed;
+  const double beta_over_gnorm2 = beta * inverse_gnorm * inverse_gnorm;
+  return {g * inverse_product - v * beta_over_speed2,
+          hess * v * inverse_product - (hess * g) * beta_over_gnorm2};
+}
+
 }  // namespace
 
 double EasaRiskWeightDerivative(double beta, double alpha) {
@@ -37,25 +62,24 @@ EasaValue EvaluateOriginalEasa(const DistanceSample& field, const Eigen::Vector3
   const Eigen::Vector3d& g = field.gradient;
   const double gnorm = g.norm();
   const bool degenerate = speed < q.degenerate_below || gnorm < q.degenerate_below;
-  out.beta = degenerate ? 0.0 : v.dot(g) / (speed * gnorm);
+  // d |v| / d v = v / |v|, taken as 0 at v = 0 (where the released code
+  // divides by zero).
+  const double inverse_speed = speed > 0.0 ? 1.0 / speed : 0.0;
+  const double inverse_gnorm = degenerate ? 0.0 : 1.0 / gnorm;
+  out.beta = degenerate ? 0.0 : v.dot(g) * (inverse_speed * inverse_gnorm);
   out.eta = degenerate ? 1.0 : EasaRiskWeight(out.beta, q.alpha);
   if (!(h > 0.0)) return out;
   const double sqrt_eta = std::sqrt(out.eta);
   const double excess = speed - q.speed_threshold_mps;
   out.residual = sqrt_eta * h * excess;
-  // d |v| / d v = v / |v|, taken as 0 at v = 0 (where the released code
-  // divides by zero).
-  const Eigen::Vector3d dspeed = speed > 0.0 ? Eigen::Vector3d(v / speed) : Eigen::Vector3d::Zero();
   out.d_position = -sqrt_eta * g * excess;
-  out.d_velocity = sqrt_eta * h * dspeed;
+  out.d_velocity = sqrt_eta * h * inverse_speed * v;
   if (degenerate) return out;
-  const double dsqrt_eta = RiskWeightDerivative(out.eta, q.alpha) / (2.0 * sqrt_eta);
-  const Eigen::Matrix3d& hess = field.hessian;
-  const Eigen::Vector3d dbeta_dv = g / (speed * gnorm) - out.beta * v / (speed * speed);
-  const Eigen::Vector3d dbeta_dp =
-      hess * v / (speed * gnorm) - out.beta * (hess * g) / (gnorm * gnorm);
-  out.d_position += dsqrt_eta * dbeta_dp * h * excess;
-  out.d_velocity += dsqrt_eta * dbeta_dv * h * excess;
+  const double dsqrt_eta = SqrtRiskWeightDerivative(out.eta, sqrt_eta, q.alpha) * h * excess;
+  const CosineDerivatives dbeta =
+      CosineDerivativesOf(v, g, field.hessian, out.beta, inverse_speed, inverse_gnorm);
+  out.d_position += dsqrt_eta * dbeta.d_position;
+  out.d_velocity += dsqrt_eta * dbeta.d_velocity;
   return out;
 }
 
@@ -71,23 +95,20 @@ EasaValue EvaluateEasa(const DistanceSample& field, const Eigen::Vector3d& v,
   const double speed = std::sqrt(v.squaredNorm() + q.velocity_epsilon_mps * q.velocity_epsilon_mps);
   const Eigen::Vector3d& g = field.gradient;
   const double gnorm = std::sqrt(g.squaredNorm() + q.gradient_epsilon * q.gradient_epsilon);
-  out.beta = v.dot(g) / (speed * gnorm);
+  const double inverse_speed = 1.0 / speed, inverse_gnorm = 1.0 / gnorm;
+  out.beta = v.dot(g) * (inverse_speed * inverse_gnorm);
   out.eta = EasaRiskWeight(out.beta, q.alpha);
   if (!(h > 0.0)) return out;  // Beyond the threshold: no cost, no gradient.
 
   const double sqrt_eta = std::sqrt(out.eta);
   const double excess = speed - q.speed_threshold_mps;
   out.residual = sqrt_eta * h * excess;
-
-  // d sqrt(eta) / d beta = (d eta / d beta) / (2 sqrt(eta)).
-  const double dsqrt_eta = RiskWeightDerivative(out.eta, q.alpha) / (2.0 * sqrt_eta);
-  const Eigen::Matrix3d& hess = field.hessian;
-  const Eigen::Vector3d dbeta_dv = g / (speed * gnorm) - out.beta * v / (speed * speed);
-  const Eigen::Vector3d dbeta_dp =
-      hess * v / (speed * gnorm) - out.beta * (hess * g) / (gnorm * gnorm);
+  const double dsqrt_eta = SqrtRiskWeightDerivative(out.eta, sqrt_eta, q.alpha) * h * excess;
+  const CosineDerivatives dbeta =
+      CosineDerivativesOf(v, g, field.hessian, out.beta, inverse_speed, inverse_gnorm);
   // d h / d p = -g; d |v| / d v = v / |v|.
-  out.d_position = dsqrt_eta * dbeta_dp * h * excess - sqrt_eta * g * excess;
-  out.d_velocity = dsqrt_eta * dbeta_dv * h * excess + sqrt_eta * h * v / speed;
+  out.d_position = dsqrt_eta * dbeta.d_position - sqrt_eta * excess * g;
+  out.d_velocity = dsqrt_eta * dbeta.d_velocity + sqrt_eta * h * inverse_speed * v;
   return out;
 }
 
