@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 #include "test_util.h"
 
@@ -168,6 +169,54 @@ TEST(EasaTest, TheReleasedCodesFormItsGateAndItsDegenerateBranch) {
   EXPECT_EQ(EvaluateEasa(sample(-2.1, g), v, q).residual, 0.0);
   q.absolute_gate = false;
   EXPECT_GT(std::abs(EvaluateEasa(sample(-2.1, g), v, q).residual), 0.0);
+}
+
+// The batch is EvaluateEasa knot by knot, to the bit, in both forms: the
+// MPCC's flights depend on its last bits. 37 knots (not a multiple of the
+// batch's chunks), distances from inside an obstacle to beyond the
+// threshold, hover and the medial axis among them.
+TEST(EasaTest, TheBatchIsEvaluateEasaToTheBit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<DistanceSample> fields;
+  std::vector<Eigen::Vector3d> velocities;
+  for (int i = 0; i < 37; ++i) {
+    DistanceSample s;
+    s.distance_m = 1.5 * u(rng) + 1.0;  // -0.5 .. 2.5 m.
+    s.gradient = i % 9 == 4 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(u(rng), u(rng), u(rng));
+    for (int a = 0; a < 3; ++a)
+      for (int b = a; b < 3; ++b) s.hessian(a, b) = s.hessian(b, a) = u(rng);
+    fields.push_back(s);
+    velocities.push_back(i % 7 == 3 ? Eigen::Vector3d::Zero()
+                                    : Eigen::Vector3d(3 * u(rng), 3 * u(rng), u(rng)));
+  }
+  for (const double degenerate_below : {0.0, 1e-3}) {
+    EasaParameters q;
+    q.degenerate_below = degenerate_below;
+    q.absolute_gate = degenerate_below > 0.0;
+    std::vector<EasaValue> batch(fields.size());
+    EvaluateEasaResiduals(fields.data(), velocities.data(), 37, q, batch.data());
+    int near = 0;
+    for (int i = 0; i < 37; ++i) {
+      SCOPED_TRACE("knot " + std::to_string(i) + ", degenerate_below " +
+                   std::to_string(degenerate_below));
+      if (!(fields[i].distance_m < q.distance_threshold_m)) {
+        EXPECT_EQ(batch[i].residual, 0.0);
+        EXPECT_EQ(batch[i].d_position, Eigen::Vector3d::Zero());
+        EXPECT_EQ(batch[i].d_velocity, Eigen::Vector3d::Zero());
+        continue;
+      }
+      ++near;
+      const EasaValue one = EvaluateEasa(fields[i], velocities[i], q);
+      EXPECT_EQ(batch[i].residual, one.residual);
+      EXPECT_EQ(batch[i].eta, one.eta);
+      EXPECT_EQ(batch[i].beta, one.beta);
+      EXPECT_EQ(batch[i].d_position, one.d_position);
+      EXPECT_EQ(batch[i].d_velocity, one.d_velocity);
+    }
+    EXPECT_GT(near, 20);
+    EXPECT_LT(near, 37);
+  }
 }
 
 }  // namespace

@@ -1,18 +1,21 @@
 #include "plan/easa.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace eva::internal {
 
+namespace {
+
+// eta = 2 / (1 + e^x) from x = alpha beta and e = e^-|x|, written to stay
+// finite for large |x|: 2 e / (1 + e) for x > 0.
+double RiskWeightOf(double x, double e) { return x > 0.0 ? 2.0 * e / (1.0 + e) : 2.0 / (1.0 + e); }
+
+}  // namespace
+
 double EasaRiskWeight(double beta, double alpha) {
-  // 2 / (1 + e^x) written to stay finite for large |x| (e^-x once: GCC
-  // does not merge the two calls, exp being able to set errno).
   const double x = alpha * beta;
-  if (x > 0.0) {
-    const double e = std::exp(-x);
-    return 2.0 * e / (1.0 + e);
-  }
-  return 2.0 / (1.0 + std::exp(x));
+  return RiskWeightOf(x, std::exp(-std::abs(x)));
 }
 
 namespace {
@@ -85,31 +88,95 @@ EasaValue EvaluateOriginalEasa(const DistanceSample& field, const Eigen::Vector3
 
 }  // namespace
 
+namespace {
+
+// h(c) = max(0, threshold - c) (0 deeper than -threshold with absolute_gate).
+double Hinge(const DistanceSample& field, const EasaParameters& q) {
+  return q.absolute_gate && field.distance_m <= -q.distance_threshold_m
+             ? 0.0
+             : q.distance_threshold_m - field.distance_m;
+}
+
+// The regularized form in three steps, so that many knots can run each step
+// in turn (EvaluateEasaResiduals): the step before exp, exp, the step after.
+// A knot's chain of divisions, square roots and exp is long and each step
+// needs the one before; side by side, the knots' chains overlap.
+struct EasaCosine {
+  double speed, inverse_speed, inverse_gnorm, beta;
+};
+
+EasaCosine CosineOf(const DistanceSample& field, const Eigen::Vector3d& v,
+                    const EasaParameters& q) {
+  EasaCosine c;
+  c.speed = std::sqrt(v.squaredNorm() + q.velocity_epsilon_mps * q.velocity_epsilon_mps);
+  const double gnorm =
+      std::sqrt(field.gradient.squaredNorm() + q.gradient_epsilon * q.gradient_epsilon);
+  c.inverse_speed = 1.0 / c.speed;
+  c.inverse_gnorm = 1.0 / gnorm;
+  c.beta = v.dot(field.gradient) * (c.inverse_speed * c.inverse_gnorm);
+  return c;
+}
+
+// out.eta and out.beta set; the residual and its derivatives where h > 0.
+void FinishEasa(const DistanceSample& field, const Eigen::Vector3d& v, const EasaParameters& q,
+                const EasaCosine& c, double h, EasaValue* out) {
+  if (!(h > 0.0)) return;  // Beyond the threshold: no cost, no gradient.
+  const Eigen::Vector3d& g = field.gradient;
+  const double sqrt_eta = std::sqrt(out->eta);
+  const double excess = c.speed - q.speed_threshold_mps;
+  out->residual = sqrt_eta * h * excess;
+  const double dsqrt_eta = SqrtRiskWeightDerivative(out->eta, sqrt_eta, q.alpha) * h * excess;
+  const CosineDerivatives dbeta =
+      CosineDerivativesOf(v, g, field.hessian, c.beta, c.inverse_speed, c.inverse_gnorm);
+  // d h / d p = -g; d |v| / d v = v / |v|.
+  out->d_position = dsqrt_eta * dbeta.d_position - sqrt_eta * excess * g;
+  out->d_velocity = dsqrt_eta * dbeta.d_velocity + sqrt_eta * h * c.inverse_speed * v;
+}
+
+}  // namespace
+
 EasaValue EvaluateEasa(const DistanceSample& field, const Eigen::Vector3d& v,
                        const EasaParameters& q) {
-  const double h = q.absolute_gate && field.distance_m <= -q.distance_threshold_m
-                       ? 0.0
-                       : q.distance_threshold_m - field.distance_m;
+  const double h = Hinge(field, q);
   if (q.degenerate_below > 0.0) return EvaluateOriginalEasa(field, v, q, h);
   EasaValue out;
-  const double speed = std::sqrt(v.squaredNorm() + q.velocity_epsilon_mps * q.velocity_epsilon_mps);
-  const Eigen::Vector3d& g = field.gradient;
-  const double gnorm = std::sqrt(g.squaredNorm() + q.gradient_epsilon * q.gradient_epsilon);
-  const double inverse_speed = 1.0 / speed, inverse_gnorm = 1.0 / gnorm;
-  out.beta = v.dot(g) * (inverse_speed * inverse_gnorm);
-  out.eta = EasaRiskWeight(out.beta, q.alpha);
-  if (!(h > 0.0)) return out;  // Beyond the threshold: no cost, no gradient.
-
-  const double sqrt_eta = std::sqrt(out.eta);
-  const double excess = speed - q.speed_threshold_mps;
-  out.residual = sqrt_eta * h * excess;
-  const double dsqrt_eta = SqrtRiskWeightDerivative(out.eta, sqrt_eta, q.alpha) * h * excess;
-  const CosineDerivatives dbeta =
-      CosineDerivativesOf(v, g, field.hessian, out.beta, inverse_speed, inverse_gnorm);
-  // d h / d p = -g; d |v| / d v = v / |v|.
-  out.d_position = dsqrt_eta * dbeta.d_position - sqrt_eta * excess * g;
-  out.d_velocity = dsqrt_eta * dbeta.d_velocity + sqrt_eta * h * inverse_speed * v;
+  const EasaCosine c = CosineOf(field, v, q);
+  out.beta = c.beta;
+  out.eta = EasaRiskWeight(c.beta, q.alpha);
+  FinishEasa(field, v, q, c, h, &out);
   return out;
+}
+
+void EvaluateEasaResiduals(const DistanceSample* fields, const Eigen::Vector3d* velocities_mps,
+                           int count, const EasaParameters& q, EasaValue* out) {
+  constexpr int kChunk = 16;
+  for (int first = 0; first < count; first += kChunk) {
+    const int end = std::min(count, first + kChunk);
+    // The knots below the threshold, and their cosines.
+    int active[kChunk];
+    EasaCosine cosine[kChunk];
+    double x[kChunk], e[kChunk];
+    int n = 0;
+    for (int i = first; i < end; ++i) {
+      out[i] = EasaValue{};
+      if (!(fields[i].distance_m < q.distance_threshold_m)) continue;
+      if (q.degenerate_below > 0.0) {
+        out[i] = EvaluateEasa(fields[i], velocities_mps[i], q);
+        continue;
+      }
+      active[n] = i;
+      cosine[n] = CosineOf(fields[i], velocities_mps[i], q);
+      x[n] = q.alpha * cosine[n].beta;
+      ++n;
+    }
+    for (int k = 0; k < n; ++k) e[k] = std::exp(-std::abs(x[k]));
+    for (int k = 0; k < n; ++k) {
+      const int i = active[k];
+      out[i].beta = cosine[k].beta;
+      out[i].eta = RiskWeightOf(x[k], e[k]);
+      FinishEasa(fields[i], velocities_mps[i], q, cosine[k], Hinge(fields[i], q), &out[i]);
+    }
+  }
 }
 
 }  // namespace eva::internal

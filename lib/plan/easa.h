@@ -63,4 +63,13 @@ struct EasaValue {
 EasaValue EvaluateEasa(const DistanceSample& field, const Eigen::Vector3d& velocity_mps,
                        const EasaParameters& parameters);
 
+// EvaluateEasa at `count` knots at once, for the residual and its
+// derivatives: out[i] is EvaluateEasa(fields[i], velocities_mps[i]) to the
+// bit where fields[i] is nearer than the distance threshold, and EasaValue{}
+// (no cost, eta 1, beta 0) elsewhere, where the residual and its derivatives
+// are zero whatever eta is. Faster than a loop over EvaluateEasa: the knots'
+// chains of divisions, square roots and exp overlap.
+void EvaluateEasaResiduals(const DistanceSample* fields, const Eigen::Vector3d* velocities_mps,
+                           int count, const EasaParameters& parameters, EasaValue* out);
+
 }  // namespace eva::internal

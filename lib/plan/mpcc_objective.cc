@@ -105,6 +105,22 @@ bool AddKnotTerm(const Term& term, MpccTerm kind, const MpccKnot& knot, double* 
   return true;
 }
 
+// A knot's EASA term from its value, which EvaluateEasaResiduals computed
+// for every knot at once, as AddKnotTerm takes a term.
+struct EasaAtValue {
+  static constexpr int kKnotResiduals = MpccEasaResidual::kKnotResiduals;
+  const MpccEasaResidual& term;
+  const EasaValue& value;
+  bool linear() const { return false; }
+  bool EvaluateAtKnot(const MpccKnot&, double* r, double* d_state) const {
+    term.EvaluateAtValue(value, r, d_state);
+    return true;
+  }
+  void AddRows(const double* scales, const double* d_state, double state[12]) const {
+    term.AddRows(scales, d_state, state);
+  }
+};
+
 }  // namespace
 
 bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
@@ -129,6 +145,14 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
   }
   field_->EvaluateMany(positions_m_.data(), num_knots, derivatives_below_m_, samples_.data());
   for (int i = 0; i < num_knots; ++i) fields_[i]->Remember(positions_m_[i], samples_[i]);
+  // EASA at every knot in one batch too.
+  if (!knots_.empty() && knots_.front().easa != nullptr) {
+    velocities_mps_.resize(num_knots);
+    easa_.resize(num_knots);
+    for (int i = 0; i < num_knots; ++i) velocities_mps_[i] = knot_states_[i].v.head<3>();
+    EvaluateEasaResiduals(samples_.data(), velocities_mps_.data(), num_knots,
+                          knots_.front().easa->parameters(), easa_.data());
+  }
   // Per knot: every term on it, the chain rule once.
   for (int i = 0; i < num_knots; ++i) {
     const KnotTerms& k = knots_[i];
@@ -140,7 +164,8 @@ bool MpccObjective::Evaluate(const std::vector<Eigen::Vector4d>& cp,
         AddKnotTerm(*k.tracking, kTracking, knot, r, jac, terms, d) &&
         AddKnotTerm(*k.progress, kProgress, knot, r, jac, terms, d) &&
         AddKnotTerm(*k.collision, kCollision, knot, r, jac, terms, d) &&
-        (k.easa == nullptr || AddKnotTerm(*k.easa, kEasa, knot, r, jac, terms, d)) &&
+        (k.easa == nullptr ||
+         AddKnotTerm(EasaAtValue{*k.easa, easa_[i]}, kEasa, knot, r, jac, terms, d)) &&
         AddKnotTerm(*k.limits, kFeasibility, knot, r, jac, terms, d) &&
         (k.range == nullptr || AddKnotTerm(*k.range, kFeasibility, knot, r, jac, terms, d));
     if (!ok) return false;

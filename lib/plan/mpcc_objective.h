@@ -80,6 +80,8 @@ class MpccObjective {
   mutable std::vector<MpccKnot> knot_states_;  // Per knot.
   mutable std::vector<Eigen::Vector3d> positions_m_;
   mutable std::vector<DistanceSample> samples_;
+  mutable std::vector<Eigen::Vector3d> velocities_mps_;  // With EASA.
+  mutable std::vector<EasaValue> easa_;                  // EvaluateEasaResiduals'.
 };
 
 }  // namespace eva::internal

@@ -145,10 +145,26 @@ class MpccEasaResidual final : public KnotResidual<MpccEasaResidual, 1, 0, 7> {
  public:
   MpccEasaResidual(const MemoizedField* esdf, const EasaParameters& parameters, double weight,
                    double dt_s);
+  const EasaParameters& parameters() const { return parameters_; }
+  // EvaluateAtKnot's residual and derivatives from EASA's value at the knot
+  // (EvaluateEasaResiduals', for a batch of knots), to the bit.
+  void EvaluateAtValue(const EasaValue& value, double* r, double* d_state) const {
+    if (d_state == nullptr) return FromValue(value, r, nullptr);
+    StateJacobianMap d(d_state);
+    d.middleCols<kStateColumns>(kFirstStateColumn).setZero();
+    FromValue(value, r, &d);
+  }
 
  private:
   friend KnotResidual;
   bool EvaluateKnot(const MpccKnot& knot, double* r, StateJacobianMap* d) const;
+  void FromValue(const EasaValue& e, double* r, StateJacobianMap* d) const {
+    r[0] = sqrt_weight_ * e.residual;
+    if (d != nullptr) {
+      d->block<1, 3>(0, 0) = sqrt_weight_ * e.d_position.transpose();
+      d->block<1, 3>(0, 4) = sqrt_weight_ * e.d_velocity.transpose();
+    }
+  }
   const MemoizedField* esdf_;
   EasaParameters parameters_;
   double sqrt_weight_;
@@ -306,12 +322,7 @@ inline bool MpccEasaResidual::EvaluateKnot(const MpccKnot& knot, double* r,
     r[0] = 0.0;
     return true;
   }
-  const EasaValue e = EvaluateEasa(field, knot.v.head<3>(), parameters_);
-  r[0] = sqrt_weight_ * e.residual;
-  if (d != nullptr) {
-    d->block<1, 3>(0, 0) = sqrt_weight_ * e.d_position.transpose();
-    d->block<1, 3>(0, 4) = sqrt_weight_ * e.d_velocity.transpose();
-  }
+  FromValue(EvaluateEasa(field, knot.v.head<3>(), parameters_), r, d);
   return true;
 }
 
