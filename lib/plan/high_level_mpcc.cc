@@ -429,10 +429,16 @@ std::vector<MpccKnotSample> HighLevelMpcc::Horizon() const {
     k.theta_s = p[3];
     k.theta_rate = v[3];
     k.theta_acceleration = a[3];
-    const DistanceSample field = esdf_->Evaluate(k.position_m);
-    k.distance_m = field.distance_m;
-    k.eta = internal::EvaluateEasa(field, k.velocity_mps, easa).eta;
     knots.push_back(k);
+  }
+  // The field at every knot in one batch (Evaluate's samples, to the bit).
+  std::vector<Eigen::Vector3d> positions_m(knots.size());
+  for (size_t i = 0; i < knots.size(); ++i) positions_m[i] = knots[i].position_m;
+  std::vector<DistanceSample> fields(knots.size());
+  esdf_->EvaluateMany(positions_m.data(), static_cast<int>(knots.size()), HUGE_VAL, fields.data());
+  for (size_t i = 0; i < knots.size(); ++i) {
+    knots[i].distance_m = fields[i].distance_m;
+    knots[i].eta = internal::EvaluateEasa(fields[i], knots[i].velocity_mps, easa).eta;
   }
   return knots;
 }
