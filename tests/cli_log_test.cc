@@ -263,13 +263,14 @@ TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
 
   // The same local position as PX4's ROS 2 bridge publishes it
   // (px4_msgs/VehicleOdometry in a ROS 2 bag, the velocity in the body
-  // frame): compared with the ULog, the same flight.
+  // frame, the estimator reset at sample 300): compared with the ULog, the
+  // same flight, and the reset reported.
   ASSERT_EQ(
       RunEva(dir, "log convert '" + SourcePath(kUlog) + "' ned.csv --frame ned --keep-invalid")
           .exit_code,
       0);
   ASSERT_EQ(test::RunPython("write_px4_odometry_bag.py",
-                            "'" + dir + "/ned.csv' '" + dir + "/px4.db3' body"),
+                            "'" + dir + "/ned.csv' '" + dir + "/px4.db3' body -1 300"),
             0);
   const auto info = RunEva(dir, "log info px4.db3");
   EXPECT_TRUE(std::regex_search(
@@ -284,6 +285,18 @@ TEST(CliLogTest, CompareAndReplanReadPx4Logs) {
   EXPECT_EQ(b["association"]["matched"], 678);
   EXPECT_LT(b["position_error_m"]["max"].get<double>(), 1e-5);
   EXPECT_LT(b["speed_error_mps"]["max"].get<double>(), 1e-5);
+  ASSERT_EQ(b["est"]["estimator_resets"].size(), 1u) << b["est"];
+  const auto& reset = b["est"]["estimator_resets"][0];
+  EXPECT_EQ(reset["axes"], "any");
+  EXPECT_EQ(reset["delta_m"], nlohmann::json::parse("[null, null, null]")) << reset;
+  EXPECT_TRUE(b["ref"]["estimator_resets"].empty()) << b["ref"];
+  std::smatch at;
+  ASSERT_TRUE(std::regex_search(
+      bridge.err, at,
+      std::regex("px4.db3: PX4's estimator reset 1 time in '/fmu/out/vehicle_odometry' \\(any at "
+                 "([0-9.]+) s, its jump not logged\\)")))
+      << bridge.err;
+  EXPECT_NEAR(std::stod(at[1]), reset["t_s"].get<double>(), 1e-3);
 
   // A flight written from the format (tests/data/write_test_ulog.py): the
   // setpoints against what was flown (the writer makes them equal where set).

@@ -479,7 +479,10 @@ TEST(Ros2Bag, WalModeBagsAreReadWithoutLeavingFilesAndWithTheirWal) {
 // vehicle_local_position (with vehicle_attitude) as px4_msgs VehicleOdometry
 // messages in a ROS 2 bag (tests/data/write_px4_odometry_bag.py, its own CDR
 // encoder), read as the ULog itself is: PX4's stamps and frames converted to
-// ENU, or kept with frame "ned".
+// ENU, or kept with frame "ned". The estimator resets twice (its
+// reset_counter 254 -> 255 at the sample after the unset one, which carries
+// the new count, and 255 -> 0 at sample 200): both are reported, at the
+// first kept sample with the new count.
 TEST(Ros2Bag, Px4VehicleOdometryReadsAsTheSameFlightsUlog) {
   const std::string dir = ScratchDir("ros2_px4");
   const std::string ulog = SourcePath("tests/data/logs/px4_sample.ulg");
@@ -498,9 +501,10 @@ TEST(Ros2Bag, Px4VehicleOdometryReadsAsTheSameFlightsUlog) {
   for (const char* velocity_frame : {"ned", "body"}) {
     SCOPED_TRACE(velocity_frame);
     const std::string bag = dir + "/" + velocity_frame + ".db3";
-    ASSERT_EQ(test::RunPython("write_px4_odometry_bag.py",
-                              "'" + dir + "/samples.csv' '" + bag + "' " + velocity_frame + " 11"),
-              0);
+    ASSERT_EQ(
+        test::RunPython("write_px4_odometry_bag.py",
+                        "'" + dir + "/samples.csv' '" + bag + "' " + velocity_frame + " 11 11,200"),
+        0);
     for (const bool keep_ned : {false, true}) {
       SCOPED_TRACE(keep_ned ? "ned" : "enu");
       TrajectoryReadOptions options = keep_ned ? ned : as_logged;
@@ -512,6 +516,13 @@ TEST(Ros2Bag, Px4VehicleOdometryReadsAsTheSameFlightsUlog) {
       EXPECT_EQ(summary.unset_samples, 1);
       EXPECT_EQ(read.velocity_source, "logged");
       const Trajectory& expected = keep_ned ? raw : enu;
+      ASSERT_EQ(summary.estimator_resets.size(), 2u);
+      for (int k = 0; k < 2; ++k) {
+        const EstimatorReset& r = summary.estimator_resets[k];
+        EXPECT_EQ(r.t_s, expected.samples[k == 0 ? 11 : 200].t_s) << k;
+        EXPECT_EQ(r.axes, "any");
+        EXPECT_TRUE(r.delta_m.array().isNaN().all()) << r.delta_m.transpose();
+      }
       ASSERT_EQ(read.size(), expected.size());
       for (size_t i = 0; i < read.size(); ++i) {
         const TrajectorySample &a = read.samples[i], &b = expected.samples[i];

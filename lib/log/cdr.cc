@@ -150,8 +150,8 @@ PoseMessage DecodePx4Odometry(CdrReader* r) {
   const uint8_t velocity_frame = r->Read<uint8_t>();
   for (float& x : v) x = r->Read<float>();
   for (int k = 0; k < 12; ++k) r->Read<float>();  // Angular velocity, variances.
-  r->Read<uint8_t>();                             // reset_counter.
-  r->Read<int8_t>();                              // quality.
+  m.reset_counter = r->Read<uint8_t>();
+  r->Read<int8_t>();  // quality.
   // Up to the padding of an 8-byte alignment after the last field.
   if (r->left() >= 8) {
     r->Fail("longer than px4_msgs/msg/VehicleOdometry of PX4 v1.14 and later (" +

@@ -144,7 +144,7 @@ std::string ChooseTrajectoryTopic(const std::string& path,
 }
 
 Trajectory PoseTrajectory(std::vector<LoggedPose> poses, const std::string& type,
-                          RowValidator* validator) {
+                          RowValidator* validator, std::vector<EstimatorReset>* resets) {
   const auto stamp = [](const LoggedPose& p) {
     return p.pose.stamp_s != 0.0 ? p.pose.stamp_s : p.log_time_s;
   };
@@ -159,6 +159,7 @@ Trajectory PoseTrajectory(std::vector<LoggedPose> poses, const std::string& type
     trajectory.has_velocity = true;
     trajectory.velocity_source = "logged";
   }
+  int last_reset_counter = -1;  // The last kept sample's.
   for (const LoggedPose& p : poses) {
     const PoseMessage& m = p.pose;
     TrajectorySample s;
@@ -179,6 +180,10 @@ Trajectory PoseTrajectory(std::vector<LoggedPose> poses, const std::string& type
       s.velocity_mps = m.velocity_in_world ? m.velocity_mps : s.orientation * m.velocity_mps;
     }
     if (!validator->AcceptStamp(p.index, s.t_s, s.t_s)) continue;
+    if (resets != nullptr && last_reset_counter >= 0 && m.reset_counter != last_reset_counter) {
+      resets->push_back({s.t_s, "any", Eigen::Vector3d::Constant(std::nan(""))});
+    }
+    last_reset_counter = m.reset_counter;
     trajectory.samples.push_back(s);
   }
   return trajectory;

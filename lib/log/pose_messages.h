@@ -84,6 +84,9 @@ struct PoseMessage {
   bool has_velocity = false;       // Odometry: twist.linear in the child frame.
   bool velocity_in_world = false;  // The velocity in the pose's frame instead.
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
+  // px4_msgs VehicleOdometry: its reset_counter (uint8, a reset of the
+  // estimate in any dimension since boot); -1 for the other types.
+  int reset_counter = -1;
 };
 
 // A decoded message of a trajectory topic, with the log time it was
@@ -99,8 +102,11 @@ struct LoggedPose {
 // non-finite values and zero quaternions are rejected, repeated stamps
 // dropped. Odometry's twist is rotated into the world. The trajectory has
 // velocities for Odometry, and for VehicleOdometry when every message has.
+// Where `resets` is not null it receives the changes of VehicleOdometry's
+// reset_counter between consecutive kept samples (axes "any", delta NaN:
+// the message does not carry the jump), as the ULog reader reports them.
 Trajectory PoseTrajectory(std::vector<LoggedPose> poses, const std::string& type,
-                          RowValidator* validator);
+                          RowValidator* validator, std::vector<EstimatorReset>* resets = nullptr);
 
 inline constexpr char kPoseStamped[] = "geometry_msgs/PoseStamped";
 inline constexpr char kTwistStamped[] = "geometry_msgs/TwistStamped";

@@ -575,7 +575,8 @@ Trajectory ReadRos2Bag(const std::string& path, const TrajectoryReadOptions& opt
           }
         });
         RejectTruncations(bag, index, validator);
-        Trajectory trajectory = PoseTrajectory(std::move(poses), type, validator);
+        Trajectory trajectory = PoseTrajectory(std::move(poses), type, validator,
+                                               px4 ? &summary->estimator_resets : nullptr);
         const std::string twist = type == kPoseStamped ? TwistTopicFor(types, topic) : "";
         if (!twist.empty()) {
           const MessageEncoding twist_encoding = EncodingOf(path, bag, twist);

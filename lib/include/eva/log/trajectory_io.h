@@ -24,8 +24,9 @@
 // samples whose position is NaN (PX4's "not set") are dropped and counted,
 // and so are those whose estimate PX4 marked invalid (xy_valid or z_valid
 // false) unless keep_invalid_estimates; the estimator's position resets
-// (xy_reset_counter, z_reset_counter; vehicle_odometry's reset_counter) are
-// reported, the jumps left as logged.
+// (xy_reset_counter, z_reset_counter; vehicle_odometry's reset_counter,
+// also in px4_msgs VehicleOdometry of ROS 2 bags) are reported, the jumps
+// left as logged.
 // auto detects the format by extension (.csv: EuRoC when its header or
 // first time stamp says so, else eva's CSV), else by the file's first bytes.
 //
