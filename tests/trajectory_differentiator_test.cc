@@ -74,5 +74,48 @@ TEST(TrajectoryDifferentiator, KeepsLoggedFieldsAndRejectsTooFewSamples) {
   EXPECT_THROW(DifferentiateTrajectory(&t, bad), Error);
 }
 
+// Quadratic motion whose positions jump at two breaks (an estimator's
+// resets, at the first sample after each jump): with the breaks, the fit
+// stays on either side and is exact everywhere; without them, the
+// derivatives spike there.
+TEST(TrajectoryDifferentiator, NoWindowReachesAcrossABreak) {
+  std::vector<double> times;
+  for (int i = 0; i < 200; ++i) times.push_back(0.01 * i);
+  const double first_jump_s = 0.5, second_jump_s = 1.2, third_s = 1.22;
+  const auto p = [&](double t) {
+    Eigen::Vector3d q(1.0 + 2.0 * t - 0.5 * t * t, -3.0 * t, 0.25 * t * t);
+    if (t >= first_jump_s) q += Eigen::Vector3d(0.3, -0.2, 0.0);
+    if (t >= second_jump_s) q += Eigen::Vector3d(0.0, 0.0, -0.1);
+    return q;
+  };
+  const auto exact = [](const TrajectorySample& s) {
+    return Eigen::Vector3d(2.0 - s.t_s, -3.0, 0.5 * s.t_s);
+  };
+  Trajectory broken = Sampled(times, p), plain = broken;
+  DifferentiateTrajectory(&broken, {}, {second_jump_s, first_jump_s});
+  DifferentiateTrajectory(&plain);
+  double plain_worst_mps = 0.0;
+  for (size_t i = 0; i < times.size(); ++i) {
+    const TrajectorySample& s = broken.samples[i];
+    EXPECT_LT((s.velocity_mps - exact(s)).norm(), 1e-6) << s.t_s;
+    EXPECT_LT((s.acceleration_mps2 - Eigen::Vector3d(-1.0, 0.0, 0.5)).norm(), 1e-4) << s.t_s;
+    plain_worst_mps = std::max(plain_worst_mps, (plain.samples[i].velocity_mps - exact(s)).norm());
+  }
+  EXPECT_GT(plain_worst_mps, 1.0);
+  // A piece of two samples (breaks at 1.20 and 1.22 s): fitted across, as
+  // without breaks (the jump at 1.2 s is then in its window).
+  Trajectory short_piece = Sampled(times, p);
+  DifferentiateTrajectory(&short_piece, {}, {first_jump_s, second_jump_s, third_s});
+  for (size_t i = 0; i < times.size(); ++i) {
+    const bool in_short_piece = times[i] >= second_jump_s - 1e-9 && times[i] < third_s - 1e-9;
+    if (in_short_piece) {
+      EXPECT_EQ(short_piece.samples[i].velocity_mps, plain.samples[i].velocity_mps) << times[i];
+    } else {
+      EXPECT_LT((short_piece.samples[i].velocity_mps - exact(short_piece.samples[i])).norm(), 1e-6)
+          << times[i];
+    }
+  }
+}
+
 }  // namespace
 }  // namespace eva

@@ -265,6 +265,27 @@ TEST_F(UlogTest, EveryTopicOfTheWrittenLogIsWhatWasWritten) {
   }
 }
 
+// The acceleration, which the ULog does not log, derived from positions
+// that jump at the estimator's two resets (the writer shifts them by
+// delta_xy and delta_z from there on): fitted on either side of each jump,
+// so it follows the writer's closed form, (-0.75 sin(t / 2), -0.5 cos(t / 2),
+// 0) m/s^2 in ENU, at every sample. Fitted across the jumps it would be off
+// by about 2 jump / window^2 there.
+TEST_F(UlogTest, TheDerivedAccelerationDoesNotJumpAtTheResets) {
+  TrajectoryReadSummary summary;
+  const Trajectory t = ReadTrajectory(Written(), {}, &summary);
+  ASSERT_EQ(summary.estimator_resets.size(), 2u);
+  EXPECT_EQ(t.acceleration_source, "derived");
+  const double start_s = 1e-6 * expected_["start_us"].get<double>();
+  double worst_mps2 = 0.0;
+  for (const TrajectorySample& s : t.samples) {
+    const double tau = s.t_s - start_s;
+    const Eigen::Vector3d a(-0.75 * std::sin(0.5 * tau), -0.5 * std::cos(0.5 * tau), 0.0);
+    worst_mps2 = std::max(worst_mps2, (s.acceleration_mps2 - a).norm());
+  }
+  EXPECT_LT(worst_mps2, 0.1);
+}
+
 // A velocity marked invalid at one kept sample (v_xy_valid false) is not read
 // as logged: none (derive_missing off) or derived from the positions; with
 // keep_invalid_estimates it is.

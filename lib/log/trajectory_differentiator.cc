@@ -20,7 +20,40 @@ bool DifferentiatorOptions::IsValid(std::string* error) const {
   return false;
 }
 
-void DifferentiateTrajectory(Trajectory* trajectory, const DifferentiatorOptions& options) {
+namespace {
+
+// Per sample, the piece [begin, end) of samples it may be fitted on: the
+// samples between two breaks, or all of them where that piece has fewer
+// than 3.
+struct Piece {
+  int begin, end;
+};
+std::vector<Piece> PiecesBetween(const std::vector<TrajectorySample>& s,
+                                 std::vector<double> breaks_s) {
+  const int n = static_cast<int>(s.size());
+  std::sort(breaks_s.begin(), breaks_s.end());
+  std::vector<Piece> pieces(n, Piece{0, n});
+  int begin = 0;
+  size_t next_break = 0;
+  for (int i = 0; i <= n; ++i) {
+    bool ends = i == n;
+    while (i < n && next_break < breaks_s.size() && breaks_s[next_break] <= s[i].t_s) {
+      ends = true;
+      ++next_break;
+    }
+    if (!ends || i == begin) continue;
+    if (i - begin >= 3) {
+      for (int k = begin; k < i; ++k) pieces[k] = {begin, i};
+    }
+    begin = i;
+  }
+  return pieces;
+}
+
+}  // namespace
+
+void DifferentiateTrajectory(Trajectory* trajectory, const DifferentiatorOptions& options,
+                             const std::vector<double>& breaks_s) {
   std::string error;
   if (!options.IsValid(&error)) throw Error(error);
   auto& s = trajectory->samples;
@@ -32,15 +65,18 @@ void DifferentiateTrajectory(Trajectory* trajectory, const DifferentiatorOptions
   const bool need_v = !trajectory->has_velocity;
   const bool need_a = !trajectory->has_acceleration;
   if (!need_v && !need_a) return;
+  const std::vector<Piece> pieces = PiecesBetween(s, breaks_s);
   int lo = 0, hi = 0;  // Window [lo, hi).
   for (int i = 0; i < n; ++i) {
     const double t = s[i].t_s;
     while (s[lo].t_s < t - options.half_window_s) ++lo;
     hi = std::max(hi, i + 1);
     while (hi < n && s[hi].t_s <= t + options.half_window_s) ++hi;
-    int a = lo, b = hi;
-    while (b - a < options.min_samples) {  // Widen towards the nearer neighbour.
-      const bool left_ok = a > 0, right_ok = b < n;
+    const Piece piece = pieces[i];
+    int a = std::max(lo, piece.begin), b = std::min(hi, piece.end);
+    const int wanted = std::min(options.min_samples, piece.end - piece.begin);
+    while (b - a < wanted) {  // Widen towards the nearer neighbour.
+      const bool left_ok = a > piece.begin, right_ok = b < piece.end;
       if (left_ok && (!right_ok || t - s[a - 1].t_s <= s[b].t_s - t)) {
         --a;
       } else {

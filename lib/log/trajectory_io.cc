@@ -81,7 +81,11 @@ Trajectory ReadTrajectory(const std::string& path, const TrajectoryReadOptions& 
   }
   if (options.derive_missing) {
     try {
-      DifferentiateTrajectory(&trajectory, options.differentiator);
+      // PX4's position jumps at its estimator's resets (kept as logged):
+      // the derivatives are fitted on either side.
+      std::vector<double> resets_s;
+      for (const EstimatorReset& r : summary.estimator_resets) resets_s.push_back(r.t_s);
+      DifferentiateTrajectory(&trajectory, options.differentiator, resets_s);
     } catch (const Error& e) {
       throw Error(path + ": " + e.what());
     }

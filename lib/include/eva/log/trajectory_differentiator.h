@@ -10,6 +10,8 @@
 // smoothing for resolution.
 #pragma once
 
+#include <vector>
+
 #include "eva/log/trajectory.h"
 
 namespace eva {
@@ -23,6 +25,13 @@ struct DifferentiatorOptions {
 // Fills velocity (when !has_velocity) and acceleration (when
 // !has_acceleration) and marks them "derived". Needs at least min_samples
 // samples (throws eva::Error otherwise, or for invalid options).
-void DifferentiateTrajectory(Trajectory* trajectory, const DifferentiatorOptions& options = {});
+//
+// `breaks_s`: times at which the positions jump (an estimator's resets,
+// each at the first sample after its jump): no window reaches across one,
+// so a jump makes no spike in the derivatives. A piece between breaks that
+// holds fewer than min_samples samples is fitted on all of them (3 at
+// least); one of fewer than 3 takes its window as if there were no break.
+void DifferentiateTrajectory(Trajectory* trajectory, const DifferentiatorOptions& options = {},
+                             const std::vector<double>& breaks_s = {});
 
 }  // namespace eva
