@@ -86,10 +86,6 @@ EasaValue EvaluateOriginalEasa(const DistanceSample& field, const Eigen::Vector3
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 // h(c) = max(0, threshold - c) (0 deeper than -threshold with absolute_gate).
 double Hinge(const DistanceSample& field, const EasaParameters& q) {
   return q.absolute_gate && field.distance_m <= -q.distance_threshold_m
