@@ -30,7 +30,7 @@ if(EVA_SANITIZE)
 endif()
 
 # A few hot loops are compiled twice, for the baseline x86-64 and for AVX2,
-# the CPU picking one at load time (lib/include/eva/common/avx2_clone.h).
+# the CPU picking one at load time (lib/common/include/eva/common/avx2_clone.h).
 # OFF builds the baseline code alone: scripts/test.sh --sanitize does, so
 # that the suite also runs the code an AVX2 machine never takes.
 option(EVA_AVX2_CLONES "Also compile the hot loops for AVX2 (x86-64, GCC)" ON)

@@ -13,7 +13,7 @@ set_target_properties(eva_python PROPERTIES OUTPUT_NAME eva LIBRARY_OUTPUT_DIREC
 target_compile_options(eva_python PRIVATE ${EVA_WARNINGS})
 target_link_libraries(eva_python PRIVATE eva)
 # The static layers go into a shared module.
-foreach(layer common map path plan log sim eval)
+foreach(layer ${EVA_LAYERS})
   set_target_properties(eva_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endforeach()
 execute_process(

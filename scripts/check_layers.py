@@ -3,15 +3,22 @@
 
     scripts/check_layers.py [ROOT]     (ROOT: the source tree, default: this one)
 
-The layers, lowest first, are the folders of lib/ (lib/CMakeLists.txt builds
-one library per layer, each linking only the layers below it):
+The layers, lowest first, are the folders of lib/ (each with its own
+CMakeLists.txt builds one library, linking only the layers below it):
 
-    common < map < path < plan < sim < eval,   common < log < sim
+    common < map < path < solve < plan < sim < eval < app,
+    common < solve,   common < log < sim
 
-A file of layer L is one under lib/L/ or lib/include/eva/L/. It may include
+A file of layer L is one under lib/L/ (its public headers under
+lib/L/include/eva/L/, its sources and internal headers beside them). It may
+include
   - the public headers of L and of the layers below it ("eva/M/x.h");
-  - the internal headers of L only ("L/x.h", under lib/L/).
-The CLI (cli/) may include every public header and no internal one.
+  - the internal headers of L only ("x.h", in lib/L/; "M/x.h" names one of
+    layer M's).
+The build enforces the same rule (a layer's include roots are its own and
+those of the layers below); this script says it in words, with the file and
+line. The CLI (cli/) and the Python module (python/) may include every
+public header and no internal one.
 Prints one line per violation, "file:line: ...", and exits 1 if there is
 any, 0 if there is none, 2 on bad usage.
 """
@@ -24,23 +31,23 @@ BELOW = {
     "common": set(),
     "map": {"common"},
     "path": {"common", "map"},
-    "plan": {"common", "map", "path"},
+    "solve": {"common"},
+    "plan": {"common", "map", "path", "solve"},
     "log": {"common"},
-    "sim": {"common", "map", "path", "plan", "log"},
-    "eval": {"common", "map", "path", "plan", "log", "sim"},
+    "sim": {"common", "map", "path", "solve", "plan", "log"},
+    "eval": {"common", "map", "path", "solve", "plan", "log", "sim"},
+    "app": {"common", "map", "path", "solve", "plan", "log", "sim", "eval"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 SOURCE_SUFFIXES = (".h", ".cc")
 
 
 def layer_of(relative_path):
-    """The layer of a file under lib/ ('' if none), None for the CLI."""
+    """The layer of a file under lib/ ('' if none), None for the CLI and Python."""
     parts = relative_path.split("/")
-    if parts[0] == "cli":
+    if parts[0] in ("cli", "python"):
         return None
-    if parts[:3] == ["lib", "include", "eva"] and len(parts) > 4:
-        return parts[3]
-    if parts[0] == "lib" and len(parts) > 2 and parts[1] != "include":
+    if parts[0] == "lib" and len(parts) > 2:
         return parts[1]
     return ""
 
@@ -65,20 +72,21 @@ def violations_in(root, relative_path):
                            f"'{target}', which is above it (it may use: "
                            f"{', '.join(sorted(BELOW[layer])) or 'no other layer'})")
             elif len(parts) > 1 and parts[0] in BELOW and parts[0] != layer:
-                owner = "the CLI" if layer is None else f"layer '{layer}'"
+                owner = ("the CLI" if relative_path.startswith("cli/") else "the Python module"
+                         ) if layer is None else f"layer '{layer}'"
                 yield (f"{where}: {owner} includes \"{header}\", an internal header of layer "
                        f"'{parts[0]}' (only that layer may; make it public under "
-                       f"lib/include/eva/{parts[0]}/ if it is part of the layer's interface)")
+                       f"lib/{parts[0]}/include/eva/{parts[0]}/ if it is part of the layer's interface)")
 
 
 def sources(root):
-    for top in ("lib", "cli"):
+    for top in ("lib", "cli", "python"):
         for directory, _, files in os.walk(os.path.join(root, top)):
             for name in sorted(files):
                 if name.endswith(SOURCE_SUFFIXES):
                     path = os.path.relpath(os.path.join(directory, name), root)
                     path = path.replace(os.sep, "/")
-                    if path.count("/") >= 2 or path.startswith("cli/"):
+                    if path.count("/") >= 2 or path.startswith(("cli/", "python/")):
                         yield path
 
 
@@ -87,8 +95,8 @@ def main(argv):
         print(__doc__.strip(), file=sys.stderr)
         return 2
     root = argv[1] if len(argv) == 2 else os.path.join(os.path.dirname(__file__), "..")
-    if not any(os.path.isdir(os.path.join(root, top)) for top in ("lib", "cli")):
-        print(f"check_layers.py: {root} has no lib/ or cli/ folder", file=sys.stderr)
+    if not any(os.path.isdir(os.path.join(root, top)) for top in ("lib", "cli", "python")):
+        print(f"check_layers.py: {root} has no lib/, cli/ or python/ folder", file=sys.stderr)
         return 2
     found = [v for path in sorted(sources(root)) for v in violations_in(root, path)]
     for violation in found:

@@ -3,7 +3,7 @@
 # whole map known, EASA on and off. paper_flight_time_s holds the released
 # code's flight times (README.md: their source and conditions) for the
 # `original` variants; ctest checks that those fly within 5 % of them
-# (tests/cli_fidelity_test.cc).
+# (tests/cli/cli_fidelity_test.cc).
 #   eva ablate datasets/fidelity/suite.yaml --out out/fidelity
 name: fidelity
 seeds: 1

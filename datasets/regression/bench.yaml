@@ -1,4 +1,4 @@
-# eva's regression benchmark (ctest runs it: tests/cli_bench_test.cc):
+# eva's regression benchmark (ctest runs it: tests/cli/cli_bench_test.cc):
 #   eva bench datasets/regression            # compare with baseline.csv
 #   eva bench datasets/regression --update-baseline
 # Small flights on generated worlds and on a real map (maps/kr_indoor_lab.pcd;

@@ -1,9 +1,9 @@
-#include "log/cdr.h"
+#include "cdr.h"
 
 #include <cmath>
 #include <cstring>
 
-#include "log/byte_reader.h"
+#include "byte_reader.h"
 
 namespace eva::internal {
 namespace {

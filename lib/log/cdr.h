@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-#include "log/pose_messages.h"
+#include "pose_messages.h"
 
 namespace eva::internal {
 

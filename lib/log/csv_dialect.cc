@@ -1,4 +1,4 @@
-#include "log/csv_dialect.h"
+#include "csv_dialect.h"
 
 #include <algorithm>
 

@@ -9,7 +9,7 @@
 
 #include "eva/common/error.h"
 #include "eva/common/text_fields.h"
-#include "log/log_formats.h"
+#include "log_formats.h"
 
 namespace eva::internal {
 

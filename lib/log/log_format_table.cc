@@ -6,8 +6,8 @@
 
 #include "eva/common/error.h"
 #include "eva/common/text_fields.h"
-#include "log/log_formats.h"
-#include "log/ros2_bag.h"
+#include "log_formats.h"
+#include "ros2_bag.h"
 
 namespace eva::internal {
 namespace {

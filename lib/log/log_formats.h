@@ -12,7 +12,7 @@
 
 #include "eva/log/log_info.h"
 #include "eva/log/trajectory_io.h"
-#include "log/row_validator.h"
+#include "row_validator.h"
 
 namespace eva::internal {
 

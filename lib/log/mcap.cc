@@ -1,4 +1,4 @@
-#include "log/mcap.h"
+#include "mcap.h"
 
 #include <lz4frame.h>
 #include <zlib.h>
@@ -8,8 +8,8 @@
 #include <cstring>
 #include <memory>
 
+#include "byte_reader.h"
 #include "eva/common/error.h"
-#include "log/byte_reader.h"
 
 namespace eva::internal {
 namespace {

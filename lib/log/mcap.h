@@ -32,7 +32,7 @@
 #include <string_view>
 #include <vector>
 
-#include "log/mapped_file.h"
+#include "mapped_file.h"
 
 namespace eva::internal {
 

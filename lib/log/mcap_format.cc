@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "cdr.h"
 #include "eva/common/error.h"
-#include "log/cdr.h"
-#include "log/log_formats.h"
-#include "log/mcap.h"
+#include "log_formats.h"
+#include "mcap.h"
 
 namespace eva::internal {
 namespace {

@@ -1,11 +1,11 @@
-#include "log/pose_messages.h"
+#include "pose_messages.h"
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 
 #include "eva/common/error.h"
-#include "log/topic_name.h"
+#include "topic_name.h"
 
 namespace eva::internal {
 namespace {

@@ -1,4 +1,4 @@
-#include "log/px4_frames.h"
+#include "px4_frames.h"
 
 namespace eva::internal {
 

@@ -1,4 +1,4 @@
-#include "log/ros2_bag.h"
+#include "ros2_bag.h"
 
 #include <sqlite3.h>
 #include <yaml-cpp/yaml.h>
@@ -7,14 +7,14 @@
 #include <filesystem>
 #include <fstream>
 
+#include "cdr.h"
 #include "eva/common/error.h"
 #include "eva/common/text_fields.h"
-#include "log/cdr.h"
-#include "log/mcap.h"
-#include "log/pose_messages.h"
-#include "log/px4_frames.h"
-#include "log/topic_name.h"
-#include "log/zstd_decompression.h"
+#include "mcap.h"
+#include "pose_messages.h"
+#include "px4_frames.h"
+#include "topic_name.h"
+#include "zstd_decompression.h"
 
 namespace eva::internal {
 

@@ -24,9 +24,9 @@
 
 #include "eva/log/log_info.h"
 #include "eva/log/trajectory_io.h"
-#include "log/row_validator.h"
-#include "log/temporary_file.h"
-#include "log/zstd_decompression.h"
+#include "row_validator.h"
+#include "temporary_file.h"
+#include "zstd_decompression.h"
 
 namespace eva::internal {
 

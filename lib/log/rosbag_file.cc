@@ -1,6 +1,6 @@
 // ROS1 bag files at the record level (rosbag_file.h): the checks, and the
 // index rebuilt from the whole chunks.
-#include "log/rosbag_file.h"
+#include "rosbag_file.h"
 
 #include <bzlib.h>
 #include <roslz4/lz4s.h>

@@ -15,11 +15,11 @@
 #include <memory>
 
 #include "eva/common/error.h"
-#include "log/log_formats.h"
-#include "log/pose_messages.h"
-#include "log/rosbag_file.h"
-#include "log/temporary_file.h"
-#include "log/topic_name.h"
+#include "log_formats.h"
+#include "pose_messages.h"
+#include "rosbag_file.h"
+#include "temporary_file.h"
+#include "topic_name.h"
 
 namespace eva::internal {
 namespace {

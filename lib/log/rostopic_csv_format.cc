@@ -14,11 +14,11 @@
 #include <cmath>
 #include <map>
 
+#include "csv_dialect.h"
 #include "eva/common/error.h"
 #include "eva/common/text_fields.h"
-#include "log/csv_dialect.h"
-#include "log/log_formats.h"
-#include "log/pose_messages.h"
+#include "log_formats.h"
+#include "pose_messages.h"
 
 namespace eva::internal {
 namespace {

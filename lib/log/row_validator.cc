@@ -1,4 +1,4 @@
-#include "log/row_validator.h"
+#include "row_validator.h"
 
 #include <cstdlib>
 

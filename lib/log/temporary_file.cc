@@ -1,4 +1,4 @@
-#include "log/temporary_file.h"
+#include "temporary_file.h"
 
 #include <unistd.h>
 

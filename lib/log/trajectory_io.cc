@@ -6,7 +6,7 @@
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
 #include "eva/log/log_info.h"
-#include "log/log_formats.h"
+#include "log_formats.h"
 
 namespace eva {
 

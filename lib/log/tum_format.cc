@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "eva/common/error.h"
-#include "log/log_formats.h"
+#include "log_formats.h"
 
 namespace eva::internal {
 

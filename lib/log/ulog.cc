@@ -1,13 +1,13 @@
-#include "log/ulog.h"
+#include "ulog.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <sstream>
 
+#include "byte_reader.h"
 #include "eva/common/error.h"
-#include "log/byte_reader.h"
-#include "log/mapped_file.h"
+#include "mapped_file.h"
 
 namespace eva::internal {
 namespace {

@@ -25,9 +25,9 @@
 #include <cstdio>
 
 #include "eva/common/error.h"
-#include "log/log_formats.h"
-#include "log/px4_frames.h"
-#include "log/ulog.h"
+#include "log_formats.h"
+#include "px4_frames.h"
+#include "ulog.h"
 
 namespace eva::internal {
 namespace {

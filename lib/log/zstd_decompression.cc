@@ -1,4 +1,4 @@
-#include "log/zstd_decompression.h"
+#include "zstd_decompression.h"
 
 #include <cstring>
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "map/distance_transform.h"
+#include "distance_transform.h"
 
 #include <algorithm>
 #include <array>

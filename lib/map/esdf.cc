@@ -4,9 +4,9 @@
 #include <chrono>
 #include <cmath>
 
+#include "distance_transform.h"
 #include "eva/common/avx2_clone.h"
 #include "eva/common/error.h"
-#include "map/distance_transform.h"
 
 namespace eva {
 

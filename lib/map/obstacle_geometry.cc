@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "map/triangle_box_overlap.h"
+#include "triangle_box_overlap.h"
 
 namespace eva {
 

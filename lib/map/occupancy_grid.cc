@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "map/distance_transform.h"
+#include "distance_transform.h"
 
 namespace eva {
 

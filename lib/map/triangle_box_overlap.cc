@@ -1,4 +1,4 @@
-#include "map/triangle_box_overlap.h"
+#include "triangle_box_overlap.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

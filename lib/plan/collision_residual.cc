@@ -1,8 +1,8 @@
-#include "plan/collision_residual.h"
+#include "collision_residual.h"
 
 #include <cmath>
 
-#include "plan/collision_hinge.h"
+#include "collision_hinge.h"
 
 namespace eva::internal {
 

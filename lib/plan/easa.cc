@@ -1,4 +1,4 @@
-#include "plan/easa.h"
+#include "easa.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "easa.h"
 #include "eva/common/enum_names.h"
 #include "eva/common/error.h"
 #include "eva/plan/jerk_bspline.h"
-#include "plan/easa.h"
-#include "plan/lbfgs_minimizer.h"
-#include "plan/mpcc_objective.h"
-#include "plan/mpcc_preconditioner.h"
+#include "eva/solve/lbfgs_minimizer.h"
+#include "mpcc_objective.h"
+#include "mpcc_preconditioner.h"
 
 namespace eva {
 namespace {

@@ -7,13 +7,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "ceres_cost.h"
+#include "collision_residual.h"
 #include "eva/common/enum_names.h"
 #include "eva/common/error.h"
-#include "plan/ceres_cost.h"
-#include "plan/collision_residual.h"
-#include "plan/similarity_residual.h"
-#include "plan/smoothness_residual.h"
-#include "plan/sparse_levenberg_marquardt.h"
+#include "eva/solve/sparse_levenberg_marquardt.h"
+#include "similarity_residual.h"
+#include "smoothness_residual.h"
 
 namespace eva {
 namespace {

@@ -1,4 +1,4 @@
-#include "plan/mpcc_objective.h"
+#include "mpcc_objective.h"
 
 #include <cmath>
 

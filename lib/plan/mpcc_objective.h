@@ -14,8 +14,8 @@
 #include "eva/map/esdf_interpolator.h"
 #include "eva/plan/high_level_mpcc.h"
 #include "eva/plan/reference_trajectory.h"
-#include "plan/knot_residual.h"
-#include "plan/mpcc_residuals.h"
+#include "knot_residual.h"
+#include "mpcc_residuals.h"
 
 namespace eva::internal {
 

@@ -1,4 +1,4 @@
-#include "plan/mpcc_preconditioner.h"
+#include "mpcc_preconditioner.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>

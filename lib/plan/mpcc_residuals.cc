@@ -1,4 +1,4 @@
-#include "plan/mpcc_residuals.h"
+#include "mpcc_residuals.h"
 
 #include <cmath>
 

@@ -39,11 +39,11 @@
 #include <array>
 #include <cmath>
 
+#include "collision_hinge.h"
+#include "easa.h"
 #include "eva/map/esdf_interpolator.h"
 #include "eva/plan/reference_trajectory.h"
-#include "plan/collision_hinge.h"
-#include "plan/easa.h"
-#include "plan/knot_residual.h"
+#include "knot_residual.h"
 
 namespace eva::internal {
 

@@ -1,4 +1,4 @@
-#include "plan/similarity_residual.h"
+#include "similarity_residual.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "plan/smoothness_residual.h"
+#include "smoothness_residual.h"
 
 #include <Eigen/Core>
 #include <cmath>

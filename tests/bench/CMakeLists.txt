@@ -15,6 +15,7 @@ target_link_libraries(reference_bench PRIVATE eva benchmark::benchmark)
 add_executable(mpcc_bench mpcc_bench.cc)
 target_compile_options(mpcc_bench PRIVATE ${EVA_WARNINGS})
 target_link_libraries(mpcc_bench PRIVATE eva condensed_mpcc_reference)
+target_include_directories(mpcc_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/plan)
 
 add_executable(flight_bench flight_bench.cc)
 target_compile_options(flight_bench PRIVATE ${EVA_WARNINGS})

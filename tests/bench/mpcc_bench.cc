@@ -8,7 +8,7 @@
 //   Ceres  the same problem minimized by ceres::GradientProblemSolver
 //          (mpcc.minimizer: ceres), the oracle eva's minimizer follows;
 //   NLopt  the paper's own formulation (condensed jerk inputs, dense eq. (A),
-//          NLopt LD_LBFGS; tests/condensed_mpcc_reference.h) at the paper's
+//          NLopt LD_LBFGS; tests/plan/condensed_mpcc_reference.h) at the paper's
 //          tolerance (ftol_rel 1e-4, the same as eva's default);
 //   NLopt tight  the same at a tighter tolerance (5e-5, or the first
 //          argument): what the paper's formulation needs to reach eva's cost.

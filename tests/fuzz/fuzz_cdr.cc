@@ -3,8 +3,8 @@
 // CDR and in ROS1's serialization.
 #include <string_view>
 
+#include "cdr.h"
 #include "eva/common/error.h"
-#include "log/cdr.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using eva::internal::MessageEncoding;

@@ -1,0 +1,3 @@
+eva_add_test(flight_time_bound_test)
+eva_add_test(trajectory_comparison_test)
+eva_add_test(run_record_test)

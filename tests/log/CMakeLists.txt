@@ -1,0 +1,8 @@
+eva_add_test(trajectory_io_test)
+eva_add_test(csv_dialect_test)
+eva_add_test(motive_format_test)
+eva_add_test(rostopic_csv_test)
+eva_add_test(rosbag_file_test LIBS eva_rosbag)
+eva_add_test(ulog_test LIBS SQLite::SQLite3)
+eva_add_test(ros2_bag_test LIBS SQLite::SQLite3 PkgConfig::ZSTD)
+eva_add_test(trajectory_differentiator_test)

@@ -1,0 +1,3 @@
+eva_add_test(simplicial_ldlt_test)
+eva_add_test(sparse_levenberg_marquardt_test)
+eva_add_test(lbfgs_minimizer_test)
