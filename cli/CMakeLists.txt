@@ -1,7 +1,6 @@
 add_executable(eva_cli
   main.cc
   map_options.cc
-  points_csv.cc
   map_gen.cc
   map_info.cc
   map_query.cc
@@ -9,15 +8,12 @@ add_executable(eva_cli
   plan_reference.cc
   plan_local.cc
   flight_arguments.cc
-  flight_output.cc
   fly.cc
   plots.cc
   compare.cc
   ablate.cc
-  ablate_slurm.cc
   bench.cc
   replan.cc
-  route_file.cc
   log_reading.cc
   log_command.cc
 )

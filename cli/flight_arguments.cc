@@ -1,5 +1,6 @@
 #include "flight_arguments.h"
 
+#include "eva/app/flight_options.h"
 #include "eva/common/error.h"
 #include "eva/sim/flight_config.h"
 #include "eva/sim/planner_registry.h"
@@ -35,15 +36,9 @@ void FlightArguments::Register(CLI::App* app) {
 }
 
 FlightOptions FlightArguments::ToOptions(double inflation_radius_m) const {
-  const PlannerRegistry registry = PlannerRegistry::BuiltIn();
-  const std::string chosen =
-      !profile.empty() ? registry.Profile(profile).name
-                       : (!config.empty() ? FlightConfigProfile(config) : std::string("default"));
-  FlightOptions o = ProfileOptions(chosen, registry);
-  o.sensing.inflation_radius_m = inflation_radius_m;
-  if (!config.empty()) ApplyFlightConfigFile(config, &o, /*apply_profile=*/false);
+  FlightOptions o = ProfileAndConfigOptions(profile, config, inflation_radius_m);
   if (no_easa) o.mpcc.use_easa = false;
-  if (!planner.empty()) o.planner = registry.Planner(planner).name;
+  if (!planner.empty()) o.planner = PlannerRegistry::BuiltIn().Planner(planner).name;
   if (!sensing.empty()) o.sensing.mode = ParseSensingMode(sensing);
   if (unknown == "occupied" || unknown == "free") {
     o.sensing.unknown_is_occupied = unknown == "occupied";
@@ -55,8 +50,7 @@ FlightOptions FlightArguments::ToOptions(double inflation_radius_m) const {
   if (position_noise_m) o.quadrotor.position_noise_m = *position_noise_m;
   if (velocity_noise_mps) o.quadrotor.velocity_noise_mps = *velocity_noise_mps;
   if (max_flight_time_s) o.max_flight_time_s = *max_flight_time_s;
-  std::string error;
-  if (!o.IsValid(&error) || !registry.Check(o, &error)) throw Error(error);
+  CheckFlightOptions(o);
   return o;
 }
 

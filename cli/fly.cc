@@ -4,22 +4,21 @@
 //       [--config P.yaml] [--margin M] [--bag] [--mcap] --out DIR
 // With --route, the references follow the route (a log or waypoints,
 // route_file.h) from its first point to its last.
-// Writes the flight directory (flight_output.h). Exit 0 when the goal was
+// Writes the flight directory (flight_directory.h). Exit 0 when the goal was
 // reached, 1 when the flight ended otherwise (collision, stuck, timeout,
 // failure), 2 on bad input.
+#include "eva/app/fly.h"
+
 #include <iostream>
 
 #include "commands.h"
+#include "eva/app/flight_directory.h"
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
-#include "eva/map/map_loader.h"
-#include "eva/sim/flight_config.h"
 #include "flight_arguments.h"
-#include "flight_output.h"
 #include "log_reading.h"
 #include "map_options.h"
 #include "plots.h"
-#include "route_file.h"
 
 namespace eva::cli {
 namespace {
@@ -38,16 +37,14 @@ struct FlyArguments {
   bool force = false;
 };
 
-int Run(const FlyArguments& args) {
-  MapArguments map_args = args.map;
-  FlightMission mission;
-  std::string route_kind;
+// The request, with the CLI's own checks of which arguments go together.
+FlightRequest Request(const FlyArguments& args) {
+  FlightRequest r;
+  MapArguments map = args.map;
   if (!args.scenario.empty()) {
-    if (!map_args.path.empty()) throw Error("give a scenario or --map, not both");
-    const Scenario scenario = ReadScenario(args.scenario);
-    map_args.path = args.scenario;
-    mission = FlightMission::ToGoal(scenario.start_m, scenario.goal_m);
-  } else if (map_args.path.empty()) {
+    if (!map.path.empty()) throw Error("give a scenario or --map, not both");
+    map.path = args.scenario;
+  } else if (map.path.empty()) {
     throw Error(
         "give a scenario SCENARIO.yaml or --map MAP with --start X Y Z --goal X Y Z or --route "
         "FILE");
@@ -63,73 +60,46 @@ int Run(const FlyArguments& args) {
     TrajectoryReadOptions read;
     read.format = args.route_format;
     read.topic = args.route_topic;
-    const RouteFile route = ReadRouteFile(args.route, read);
-    route_kind = route.kind;
-    mission = FlightMission::AlongRoute(route.route);
+    r.route = ReadRouteFile(args.route, read);
   }
-  if (!args.start.empty()) mission.start_m = {args.start[0], args.start[1], args.start[2]};
-  if (!args.goal.empty()) mission.goal_m = {args.goal[0], args.goal[1], args.goal[2]};
-  if (!mission.start_m.allFinite()) throw Error("--start must be three finite numbers");
-  if (!mission.goal_m.allFinite()) throw Error("--goal must be three finite numbers");
-  FlightOptions options = args.flight.ToOptions(map_args.inflation_radius_m);
-  CheckOutputDirectory(args.out, FlightFileNames(args.files), args.force);
-
-  MapLoadOptions load = map_args.ToOptions();
-  load.inflation_radius_m = 0.0;  // The true map; the planner inflates what it senses.
-  load.contain_points = mission.route
-                            ? mission.route->points()
-                            : std::vector<Eigen::Vector3d>{mission.start_m, mission.goal_m};
-  const LoadedMap map = LoadMap(map_args.path, load);
-  const GridSpec& spec = map.grid.spec();
-  if (mission.route) {
-    if (const auto outside = FirstOutside(mission.route->points(), spec)) {
-      throw Error(args.route + ": the route leaves the map's bounds: its point " +
-                  outside->sentence);
-    }
-  }
-  if (!spec.Contains(mission.start_m))
-    throw Error("--start lies outside the map " + spec.DimsString());
-  if (!spec.Contains(mission.goal_m))
-    throw Error("--goal lies outside the map " + spec.DimsString());
+  if (!args.start.empty()) r.start_m = Eigen::Vector3d(args.start[0], args.start[1], args.start[2]);
+  if (!args.goal.empty()) r.goal_m = Eigen::Vector3d(args.goal[0], args.goal[1], args.goal[2]);
+  if (r.start_m && !r.start_m->allFinite()) throw Error("--start must be three finite numbers");
+  if (r.goal_m && !r.goal_m->allFinite()) throw Error("--goal must be three finite numbers");
+  r.start_name = "--start";
+  r.goal_name = "--goal";
+  r.map = map.Source();
+  r.options = args.flight.ToOptions(map.inflation_radius_m);
   if (!args.quiet) {
-    options.progress = [](const FlightProgress& p) {
+    r.options.progress = [](const FlightProgress& p) {
       std::fprintf(stderr, "eva fly: t %5.1f s, %5.1f m to the goal, %.2f m/s, %d references\n",
                    p.t_s, p.distance_to_goal_m, p.speed_mps, p.references);
     };
   }
-  std::cerr << "eva fly: " << map.summary.path << " (" << spec.DimsString() << " voxels), "
-            << SensingModeName(options.sensing.mode) << " sensing"
-            << (options.sensing.unknown_is_occupied ? " (unseen space occupied), " : ", ")
-            << VehicleKindName(options.vehicle) << " vehicle, planner " << options.planner
-            << " (profile " << options.profile << ", EASA "
-            << (options.mpcc.use_easa ? "on" : "off") << ")\n";
-  const FlightLog log = Fly(map.grid, mission, options);
+  return r;
+}
 
-  nlohmann::json extra;
-  extra["map"] = map.summary.path;
-  extra["map_bounds"] = MapBoundsJson(map);
-  extra["start"] = Vec3Json(mission.start_m);
-  extra["goal"] = Vec3Json(mission.goal_m);
-  if (mission.route) {
-    extra["route_file"] = args.route;
-    extra["route_kind"] = route_kind;
-  }
-  extra["planner"] = options.planner;
-  extra["profile"] = options.profile;
-  extra["overridden"] = OverriddenProfileOptions(options);
-  extra["use_easa"] = options.mpcc.use_easa;
-  extra["sensing"] = SensingModeName(options.sensing.mode);
-  extra["unknown_is_occupied"] = options.sensing.unknown_is_occupied;
-  extra["vehicle"] = VehicleKindName(options.vehicle);
-  extra["seed"] = options.quadrotor.seed;
+int Run(const FlyArguments& args) {
+  FlightRequest request = Request(args);
+  CheckOutputDirectory(args.out, FlightFileNames(args.files), args.force);
+  const FlightOptions& o = request.options;
+  request.on_map_loaded = [&o](const Map& map) {
+    std::cerr << "eva fly: " << map.summary().path << " (" << map.spec().DimsString()
+              << " voxels), " << SensingModeName(o.sensing.mode) << " sensing"
+              << (o.sensing.unknown_is_occupied ? " (unseen space occupied), " : ", ")
+              << VehicleKindName(o.vehicle) << " vehicle, planner " << o.planner << " (profile "
+              << o.profile << ", EASA " << (o.mpcc.use_easa ? "on" : "off") << ")\n";
+  };
+  const FlightReport report = Fly(request);
   CreateOutputDirectory(args.out);
-  WriteFlightDirectory(args.out, log, args.files, args.force, extra);
-  std::cerr << "eva fly: " << FlightOneLine(log.summary) << "\n";
+  WriteFlightDirectory(args.out, report.log, args.files, args.force, report.run);
+  std::cerr << "eva fly: " << report.OneLine() << "\n";
   if (args.plot) {
-    RunPlotScript("plot_flight.py", {args.out, map.summary.path, "--plot-mode", args.plot_mode});
+    RunPlotScript("plot_flight.py",
+                  {args.out, report.run["map"].get<std::string>(), "--plot-mode", args.plot_mode});
   }
-  if (log.summary.outcome != FlightOutcome::kGoal) {
-    std::cerr << "eva fly: " << log.summary.message << "\n";
+  if (!report.ReachedGoal()) {
+    std::cerr << "eva fly: " << report.log.summary.message << "\n";
     return 1;
   }
   return 0;

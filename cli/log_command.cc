@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "eva/common/atomic_file.h"
@@ -137,11 +136,10 @@ void AddLog(CLI::App* parent) {
     read.skip_bad_rows = c->skip_bad_rows;
     read.keep_invalid_estimates = c->keep_invalid;
     read.derive_missing = false;  // What the log holds, as it holds it.
-    nlohmann::json what;
-    const Trajectory t = ReadLogReporting(c->in, read, &what);
-    WriteTrajectory(c->out, t, c->out_format, c->force);
-    std::cerr << "eva log convert: " << t.size() << " samples from " << c->in << " ("
-              << what["format"].get<std::string>() << ") to " << c->out << "\n";
+    const LogRead log = ReadLogPrinting(c->in, read);
+    WriteTrajectory(c->out, log.trajectory, c->out_format, c->force);
+    std::cerr << "eva log convert: " << log.trajectory.size() << " samples from " << c->in << " ("
+              << log.summary.format << ") to " << c->out << "\n";
   });
 
   CLI::App* formats = log->add_subcommand("formats", "The log formats eva reads and writes");

@@ -1,12 +1,11 @@
-// Reading a flight log for a command: the library's reader, the warnings a
-// user needs on stderr (rows dropped for a repeated time stamp, rows
-// skipped), and what was read as JSON for the command's result file.
+// Reading a flight log for a command: the library's reader (ReadLog) with
+// its warnings printed on stderr, and the help strings of the options that
+// choose what is read.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 
-#include "eva/log/trajectory_io.h"
+#include "eva/app/log_reading.h"
 
 namespace eva::cli {
 
@@ -26,13 +25,10 @@ constexpr char kKeepInvalidHelp[] =
     "PX4 logs: keep the estimates PX4 marked invalid (xy_valid or z_valid false), dropped by "
     "default";
 
-// PX4's estimator resets as JSON: [{t_s, axes, delta_m: [x, y, z] (null: not logged)}].
-nlohmann::json EstimatorResetsJson(const std::vector<EstimatorReset>& resets);
+// ReadLog, its warnings printed on stderr ("eva: warning: ...").
+LogRead ReadLogPrinting(const std::string& path, const TrajectoryReadOptions& options);
 
-// `info` receives {path, format, samples, duration_s, bad_rows,
-// duplicate_stamps, unset_samples, invalid_samples, estimator_resets,
-// velocity[, topic, frame]}.
-Trajectory ReadLogReporting(const std::string& path, const TrajectoryReadOptions& options,
-                            nlohmann::json* info, TrajectoryReadSummary* summary = nullptr);
+// Each line of `text` on stderr after `prefix` ("eva: ").
+void PrintLines(const std::string& prefix, const std::string& text);
 
 }  // namespace eva::cli

@@ -1,6 +1,5 @@
 #include "map_options.h"
 
-#include <cstdio>
 #include <iostream>
 
 #include "eva/common/error.h"
@@ -50,40 +49,18 @@ MapLoadOptions MapArguments::ToOptions() const {
   return o;
 }
 
-nlohmann::json Vec3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+MapSource MapArguments::Source() const { return {path, ToOptions(), std::nullopt}; }
 
-std::optional<OutsidePoint> FirstOutside(const std::vector<Eigen::Vector3d>& points,
-                                         const GridSpec& spec) {
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (spec.Contains(points[i])) continue;
-    const Eigen::Vector3d& p = points[i];
-    const Eigen::Vector3d lo = spec.origin_m, hi = spec.MaxCorner();
-    char sentence[240];
-    std::snprintf(sentence, sizeof(sentence),
-                  "(%.2f, %.2f, %.2f) lies outside [%.2f, %.2f] x [%.2f, %.2f] x [%.2f, %.2f]",
-                  p.x(), p.y(), p.z(), lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
-    return OutsidePoint{i, sentence};
-  }
-  return std::nullopt;
+void PrintLoaded(const Map& map) {
+  const MapLoadSummary s = map.summary();
+  std::cerr << "eva: loaded " << s.path << " (" << s.format << ", " << map.spec().DimsString()
+            << " voxels at " << map.spec().resolution_m << " m)\n";
 }
 
-nlohmann::json MapBoundsJson(const LoadedMap& map) {
-  return {{"min", Vec3Json(map.grid.spec().origin_m)},
-          {"max", Vec3Json(map.grid.spec().MaxCorner())},
-          {"source", map.summary.bounds_source}};
-}
-
-MapWithField LoadMapWithField(const MapArguments& args,
-                              const std::vector<Eigen::Vector3d>& contain_points) {
-  MapWithField m;
-  MapLoadOptions options = args.ToOptions();
-  options.contain_points = contain_points;
-  m.map = LoadMap(args.path, options);
-  std::cerr << "eva: loaded " << m.map.summary.path << " (" << m.map.summary.format << ", "
-            << m.map.grid.spec().DimsString() << " voxels at " << m.map.grid.spec().resolution_m
-            << " m)\n";
-  m.esdf = Esdf::Compute(m.map.grid, &m.esdf_summary);
-  return m;
+Map LoadMapPrinting(const MapArguments& args) {
+  Map map = Map::Load(args.path, args.ToOptions());
+  PrintLoaded(map);
+  return map;
 }
 
 }  // namespace eva::cli

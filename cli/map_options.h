@@ -2,13 +2,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "eva/map/esdf.h"
-#include "eva/map/map_loader.h"
+#include "eva/app/map.h"
 
 namespace eva::cli {
 
@@ -27,32 +24,16 @@ struct MapArguments {
   void Register(CLI::App* app, bool positional = true);
   // --margin, for the commands whose grid must hold a start, a goal or a log.
   void RegisterMargin(CLI::App* app);
+  // Throws eva::Error naming the option that is invalid.
   MapLoadOptions ToOptions() const;
+  // The map file with these options, for a use case to load.
+  MapSource Source() const;
 };
 
-nlohmann::json Vec3Json(const Eigen::Vector3d& v);  // [x, y, z]
-// The index of the first of `points` outside the grid, if any, and a
-// sentence for it: "(x, y, z) lies outside [x0, x1] x [y0, y1] x [z0, z1]".
-struct OutsidePoint {
-  size_t index = 0;
-  std::string sentence;
-};
-std::optional<OutsidePoint> FirstOutside(const std::vector<Eigen::Vector3d>& points,
-                                         const GridSpec& spec);
-// The grid's bounds and what set them (MapLoadSummary::bounds_source):
-// {"min": [...], "max": [...], "source": ...}.
-nlohmann::json MapBoundsJson(const LoadedMap& map);
-
-// A loaded map with its field, as the map commands need it.
-struct MapWithField {
-  LoadedMap map;
-  Esdf esdf;
-  EsdfSummary esdf_summary;
-};
-
-// Loads the map and computes its ESDF, printing progress on stderr. Without
-// bounds, the grid holds `contain_points` with the margin around each.
-MapWithField LoadMapWithField(const MapArguments& args,
-                              const std::vector<Eigen::Vector3d>& contain_points = {});
+// The map loaded for a map command (info, query, slice), without points to
+// hold; prints what was loaded on stderr.
+Map LoadMapPrinting(const MapArguments& args);
+// "eva: loaded PATH (FORMAT, DIMS voxels at RES m)" on stderr.
+void PrintLoaded(const Map& map);
 
 }  // namespace eva::cli

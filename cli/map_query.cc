@@ -5,10 +5,10 @@
 #include <sstream>
 
 #include "commands.h"
+#include "eva/app/points_csv.h"
 #include "eva/common/error.h"
 #include "eva/map/esdf_interpolator.h"
 #include "map_options.h"
-#include "points_csv.h"
 
 namespace eva::cli {
 namespace {
@@ -35,8 +35,8 @@ void Run(const QueryArguments& args) {
     throw Error("give a point as x y z, or --points FILE.csv");
   }
   const Interpolation interpolation = ParseInterpolation(args.interpolation);
-  const MapWithField m = LoadMapWithField(args.map);
-  const EsdfInterpolator interp(m.esdf, interpolation);
+  const Map map = LoadMapPrinting(args.map);
+  const EsdfInterpolator interp(map.field(), interpolation);
   std::ostringstream out;
   out.precision(9);
   out << "x,y,z,distance,gx,gy,gz";

@@ -4,10 +4,10 @@
 #include <memory>
 
 #include "commands.h"
+#include "eva/app/points_csv.h"
 #include "eva/common/atomic_file.h"
 #include "eva/map/esdf_slice_image.h"
 #include "map_options.h"
-#include "points_csv.h"
 
 namespace eva::cli {
 namespace {
@@ -35,8 +35,8 @@ void Run(const SliceArguments& args) {
     options.overlays.push_back({ReadPointsCsv(args.paths[i]), OverlayColour(i),
                                 std::filesystem::path(args.paths[i]).stem().string()});
   }
-  const MapWithField m = LoadMapWithField(args.map);
-  const RgbImage image = RenderEsdfSlice(m.esdf, options);
+  const Map map = LoadMapPrinting(args.map);
+  const RgbImage image = RenderEsdfSlice(map.field(), options);
   image.WritePng(args.out, args.force);
   std::cerr << "eva: wrote " << args.out << " (" << image.width() << " x " << image.height()
             << " px)\n";

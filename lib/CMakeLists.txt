@@ -14,6 +14,9 @@
 #   eva_sim     vehicles, sensing, the receding-horizon flight, planners, its
 #               summary as JSON
 #   eva_eval    comparisons, suites, benchmarks
+#   eva_app     the use cases (fly, replan, compare, plan, read a log, map
+#               info, ablate, bench) with their reports: what the CLI and
+#               Python run
 # Layer names and their order are also in scripts/check_layers.py.
 function(eva_add_layer layer)
   cmake_parse_arguments(ARG "" "" "SOURCES;LAYERS;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
@@ -26,7 +29,7 @@ function(eva_add_layer layer)
                                      PRIVATE ${ARG_PRIVATE_DEPS})
 endfunction()
 
-set(EVA_LAYERS common map path solve plan log sim eval)
+set(EVA_LAYERS common map path solve plan log sim eval app)
 foreach(layer ${EVA_LAYERS})
   add_subdirectory(${layer})
 endforeach()
@@ -34,4 +37,4 @@ set(EVA_LAYERS ${EVA_LAYERS} PARENT_SCOPE)
 
 # The whole library, for the CLI, the tests and the benchmarks.
 add_library(eva INTERFACE)
-target_link_libraries(eva INTERFACE eva_eval)
+target_link_libraries(eva INTERFACE eva_app)

@@ -14,7 +14,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh
+# Only what the demo runs: the eva executable and the Python module (scripts/test.sh
+# builds the tests and the benchmarks).
+EVA_BUILD_TARGETS="eva_cli eva_python" bash scripts/build.sh
 EVA=${EVA_BUILD_DIR:-build}/cli/eva
 OUT=out/demo
 mkdir -p "$OUT"

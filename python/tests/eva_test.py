@@ -393,5 +393,116 @@ class LogTest(unittest.TestCase):
             eva.read_log("no_such.ulg")
 
 
+TIMINGS = ("sim_wall_s", "sensing_ms", "reference_ms", "realtime_factor", "mpcc_solve_ms",
+           "solve_ms", "time_ms", "total_ms", "load_ms", "read_ms", "voxelize_ms", "inflate_ms",
+           "esdf_ms")
+
+
+def without_timings(value):
+    """A summary's object without its wall times, which differ between runs."""
+    if isinstance(value, dict):
+        return {k: without_timings(v) for k, v in value.items() if k not in TIMINGS}
+    if isinstance(value, list):
+        return [without_timings(v) for v in value]
+    return value
+
+
+class MapOrFileTest(unittest.TestCase):
+    """Every function that takes a map gives, for a Map, what it gives for the file the Map
+    was loaded from with the same options (the summaries equal to the bit), with the default
+    inflation and another."""
+
+    CORRIDOR = data("datasets", "fidelity", "corridor.pcd")
+    PILLAR = data("datasets", "fidelity", "pillar.yaml")
+    START, GOAL = [-10.0, 0.0, 1.0], [10.0, 0.0, 1.0]
+
+    def assert_same_flight(self, a, b):
+        self.assertEqual(without_timings(a.summary), without_timings(b.summary))
+        np.testing.assert_array_equal(a.trajectory["p"], b.trajectory["p"])
+        np.testing.assert_array_equal(a.trajectory["v"], b.trajectory["v"])
+
+    def test_fly(self):
+        for inflate in (None, 0.2):
+            with self.subTest(inflate=inflate):
+                kw = {} if inflate is None else {"inflate": inflate}
+                # Loaded for the flight, a file's grid holds the start and goal with the
+                # margin: the Map holds them as well (contain).
+                world = eva.load_map(self.CORRIDOR, contain=np.array([self.START, self.GOAL]),
+                                     inflate=0.1 if inflate is None else inflate)
+                self.assertEqual(world.inflation_radius, 0.1 if inflate is None else inflate)
+                by_file = eva.fly(self.CORRIDOR, start=self.START, goal=self.GOAL, **kw)
+                by_map = eva.fly(world, start=self.START, goal=self.GOAL)
+                self.assert_same_flight(by_file, by_map)
+                self.assertEqual(by_file.summary["outcome"], "goal")
+                scenario_map = eva.load_map(self.PILLAR, **kw)
+                self.assert_same_flight(eva.fly(self.PILLAR, **kw),
+                                        eva.fly(scenario_map, start=[-10, 0, 1], goal=[10, 0, 1]))
+        # A larger inflation keeps the vehicle farther from the walls: the inflation is used.
+        a = eva.fly(self.CORRIDOR, start=self.START, goal=self.GOAL)
+        b = eva.fly(self.CORRIDOR, start=self.START, goal=self.GOAL, inflate=0.2)
+        self.assertNotEqual(a.summary["min_clearance_m"], b.summary["min_clearance_m"])
+
+    def test_the_cli_flies_the_map_as_python_does(self):
+        # The issue's case: a Map loaded with load_map's default inflation flew with it twice.
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "fly")
+            run_eva("fly", "--map", self.CORRIDOR, "--start", *map(str, self.START), "--goal",
+                    *map(str, self.GOAL), "--quiet", "--out", out)
+            with open(os.path.join(out, "summary.json")) as f:
+                cli = json.load(f)
+        world = eva.load_map(self.CORRIDOR, contain=np.array([self.START, self.GOAL]))
+        flight = eva.fly(world, start=self.START, goal=self.GOAL)
+        self.assertEqual(without_timings(flight.summary),
+                         without_timings({k: cli[k] for k in flight.summary}))
+        # A generated world flies as its scenario file does.
+        with tempfile.TemporaryDirectory() as tmp:
+            run_eva("map", "gen", "gap", "--out", os.path.join(tmp, "gap.pcd"))
+            from_file = eva.fly(os.path.join(tmp, "gap.yaml"))
+        world, scenario = eva.generate_world("gap")
+        self.assert_same_flight(from_file,
+                                eva.fly(world, start=scenario["start"], goal=scenario["goal"]))
+
+    def test_plan_reference_and_plan_local(self):
+        state = [-9.0, 0.05, 1.0, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0]
+        for inflate in (None, 0.2):
+            with self.subTest(inflate=inflate):
+                kw = {} if inflate is None else {"inflate": inflate}
+                world = eva.load_map(self.PILLAR, **kw)
+                ref_file = eva.plan_reference(self.PILLAR, self.START, self.GOAL, **kw)
+                ref_map = eva.plan_reference(world, self.START, self.GOAL)
+                self.assertEqual(without_timings(ref_file["summary"]),
+                                 without_timings(ref_map["summary"]))
+                np.testing.assert_array_equal(ref_file["knots"], ref_map["knots"])
+                plan_file = eva.plan_local(self.PILLAR, ref_map, state, **kw)
+                plan_map = eva.plan_local(world, ref_map, state)
+                self.assertEqual(without_timings(plan_file["summary"]),
+                                 without_timings(plan_map["summary"]))
+                np.testing.assert_array_equal(plan_file["p"], plan_map["p"])
+        thin = eva.plan_reference(self.PILLAR, self.START, self.GOAL)
+        thick = eva.plan_reference(self.PILLAR, self.START, self.GOAL, inflate=0.3)
+        self.assertGreater(thin["summary"]["reference"]["min_clearance_m"],
+                           thick["summary"]["reference"]["min_clearance_m"])
+
+    def test_replan(self):
+        flight_dir = data("datasets", "flights", "forest-0.16-seed1")
+        scenario = os.path.join(flight_dir, "forest.yaml")
+        log = os.path.join(flight_dir, "flight.bag")
+        for inflate in (None, 0.2):
+            with self.subTest(inflate=inflate):
+                kw = {} if inflate is None else {"inflate": inflate}
+                by_file = eva.replan(scenario, log, every=100, **kw)
+                by_map = eva.replan(eva.load_map(scenario, **kw), log, every=100)
+                self.assertEqual(without_timings(by_file["summary"]),
+                                 without_timings(by_map["summary"]))
+                self.assert_same_flight(by_file["closed_loop"], by_map["closed_loop"])
+
+    def test_a_map_refuses_another_inflation(self):
+        world = eva.load_map(self.PILLAR, inflate=0.2)
+        with self.assertRaisesRegex(eva.Error, "loaded with inflate=0.2"):
+            eva.fly(world, start=self.START, goal=self.GOAL, inflate=0.1)
+        self.assertFalse(np.array_equal(world.occupancy, world.true_occupancy))
+        self.assertGreater(world.occupancy.sum(), world.true_occupancy.sum())
+
+
 if __name__ == "__main__":
     unittest.main()

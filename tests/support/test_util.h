@@ -42,6 +42,17 @@ struct CommandResult {
   std::string out, err;
 };
 
+// The message of the exception `run` throws ("" when it throws none).
+template <typename Run>
+std::string ErrorOf(Run&& run) {
+  try {
+    run();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // Runs the shell command `command` in `dir`, capturing its output.
 inline CommandResult RunCommand(const std::string& dir, const std::string& command) {
   const std::string out = dir + "/.stdout", err = dir + "/.stderr";

@@ -1,14 +1,14 @@
-#include "route_file.h"
+#include "eva/app/route_file.h"
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 
+#include "eva/app/points_csv.h"
 #include "eva/common/error.h"
 #include "eva/common/text_fields.h"
-#include "points_csv.h"
 
-namespace eva::cli {
+namespace eva {
 namespace {
 
 // A .csv of waypoints: a header with x, y and z and no time column, or a
@@ -49,10 +49,10 @@ RouteFile ReadRouteFile(const std::string& path, const TrajectoryReadOptions& re
     kind = summary.format;
   }
   try {
-    return {Route(points), kind, static_cast<int64_t>(points.size())};
+    return {path, Route(points), kind, static_cast<int64_t>(points.size())};
   } catch (const Error& e) {
     throw Error(path + ": " + e.what());
   }
 }
 
-}  // namespace eva::cli
+}  // namespace eva

@@ -1,4 +1,4 @@
-#include "ablate_slurm.h"
+#include "eva/app/ablate_slurm.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -16,7 +15,7 @@
 #include "eva/eval/suite.h"
 #include "file_text.h"
 
-namespace eva::cli {
+namespace eva {
 namespace {
 
 namespace fs = std::filesystem;
@@ -73,11 +72,13 @@ std::string SbatchHeader(const SlurmAblateRequest& r, const std::string& name) {
 
 }  // namespace
 
-void SubmitAblateToSlurm(const SlurmAblateRequest& r) {
+SlurmSubmission SubmitAblateToSlurm(const SlurmAblateRequest& r) {
   if (r.tasks < 1) {
     throw Error("--slurm must be at least 1 task (got " + std::to_string(r.tasks) + ")");
   }
   if (r.cpus_per_task < 1) throw Error("--jobs must be at least 1");
+  if (r.eva_executable.empty())
+    throw Error("--slurm: the eva executable the tasks run is not known");
   for (const std::string& value : {r.partition, r.time_limit}) {
     if (value.find_first_of(" \t\n'\"\\$`;") != std::string::npos) {
       throw Error("--partition and --time take one word (got '" + value + "')");
@@ -91,7 +92,7 @@ void SubmitAblateToSlurm(const SlurmAblateRequest& r) {
   }
   const fs::path dir = fs::absolute(r.out);
   const fs::path slurm = dir / "slurm";
-  const fs::path eva = fs::read_symlink("/proc/self/exe");
+  const fs::path eva = fs::absolute(r.eva_executable);
   nlohmann::json job = {{"suite", fs::absolute(r.suite).string()},
                         {"suite_text", suite.text},
                         {"tasks", r.tasks},
@@ -164,28 +165,36 @@ void SubmitAblateToSlurm(const SlurmAblateRequest& r) {
                           "\nset -euo pipefail\nexec " + Quoted(eva.string()) + " merge" + shards +
                           " --out " + Quoted((dir / "merged").string()) + " --force > /dev/null\n");
   WriteFileAtomically((slurm / "job.json").string(), true, job.dump(2) + "\n");
-  if (r.dry_run) {
-    std::cerr << "eva ablate: " << suite.name << " as " << n << " Slurm tasks: wrote "
-              << array_script << " and " << merge_script << " (dry run: nothing submitted)\n";
-    std::cout << "submit with\n  jid=$(sbatch --parsable " << array_script
-              << ") && sbatch --dependency=afterok:$jid " << merge_script << "\n";
-    return;
-  }
-  std::string array_id;
+  SlurmSubmission submission;
+  submission.suite_name = suite.name;
+  submission.tasks = r.tasks;
+  submission.array_script = array_script;
+  submission.merge_script = merge_script;
+  submission.shard_folders = (dir / "shard-K").string();
+  submission.merged_folder = (dir / "merged").string();
+  if (r.dry_run) return submission;
   try {
-    array_id = Submit(array_script, "", "array job");
+    submission.array_id = Submit(array_script, "", "array job");
   } catch (const Error&) {
     // Nothing submitted: leave nothing behind either.
     fs::remove_all(slurm);
     if (!existed) fs::remove(dir);
     throw;
   }
-  const std::string merge_id =
-      Submit(merge_script, "--dependency=afterok:" + array_id, "merge job");
-  std::cout << "array job " << array_id << " (" << n << " tasks into " << (dir / "shard-K").string()
-            << ")\nmerge job " << merge_id << " (after every task succeeded, into "
-            << (dir / "merged").string() << ")\nwatch: squeue -j " << array_id << "," << merge_id
-            << "   (afterwards: sacct -j " << array_id << "," << merge_id << ")\n";
+  submission.merge_id =
+      Submit(merge_script, "--dependency=afterok:" + submission.array_id, "merge job");
+  return submission;
 }
 
-}  // namespace eva::cli
+std::string SlurmSubmission::Text() const {
+  if (array_id.empty()) {
+    return "submit with\n  jid=$(sbatch --parsable " + array_script +
+           ") && sbatch --dependency=afterok:$jid " + merge_script + "\n";
+  }
+  return "array job " + array_id + " (" + std::to_string(tasks) + " tasks into " + shard_folders +
+         ")\nmerge job " + merge_id + " (after every task succeeded, into " + merged_folder +
+         ")\nwatch: squeue -j " + array_id + "," + merge_id + "   (afterwards: sacct -j " +
+         array_id + "," + merge_id + ")\n";
+}
+
+}  // namespace eva

@@ -1,11 +1,11 @@
-// Reading points from CSV files given on the command line.
+// Reading points from CSV files: query points, references, waypoints.
 #pragma once
 
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
-namespace eva::cli {
+namespace eva {
 
 // Rows of comma (or semicolon, tab, space) separated numbers; '#' starts a
 // comment. With a header line, the columns named x, y and z are read and
@@ -14,4 +14,4 @@ namespace eva::cli {
 // eva::Error naming the file and line of the first bad row.
 std::vector<Eigen::Vector3d> ReadPointsCsv(const std::string& path);
 
-}  // namespace eva::cli
+}  // namespace eva

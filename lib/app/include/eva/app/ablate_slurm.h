@@ -6,15 +6,14 @@
 //   slurm/job.json       what was asked (a different job is refused);
 //   slurm/task-K.log, slurm/merge.log  the jobs' output (appended).
 // Submits both (sbatch, the merge with --dependency=afterok on the array)
-// and prints the job ids and the command that watches them; dry_run writes
-// the scripts only. A task resubmitted (sbatch --array=K slurm/array.sbatch)
-// resumes its shard.
+// and returns the job ids; dry_run writes the scripts only. A task
+// resubmitted (sbatch --array=K slurm/array.sbatch) resumes its shard.
 #pragma once
 
 #include <string>
 #include <vector>
 
-namespace eva::cli {
+namespace eva {
 
 struct SlurmAblateRequest {
   std::string suite;  // The suite file as given.
@@ -27,11 +26,23 @@ struct SlurmAblateRequest {
   std::string out;
   bool force = false;
   bool dry_run = false;
+  std::string eva_executable;  // The `eva` the tasks run (the CLI: itself).
+};
+
+struct SlurmSubmission {
+  std::string suite_name;
+  std::string array_script, merge_script;  // Written.
+  std::string array_id, merge_id;          // Empty for a dry run.
+  int tasks = 0;
+  std::string shard_folders, merged_folder;  // OUT/shard-K, OUT/merged.
+  // What to tell the user: for a dry run, the command that submits the
+  // scripts; else the job ids, where they write, and how to watch them.
+  std::string Text() const;
 };
 
 // Throws eva::Error (exit 2) for N < 1, a suite that does not read, sbatch
 // missing from PATH (unless dry_run), an output folder holding something
 // else, or a submission that Slurm refuses (its message relayed).
-void SubmitAblateToSlurm(const SlurmAblateRequest& request);
+SlurmSubmission SubmitAblateToSlurm(const SlurmAblateRequest& request);
 
-}  // namespace eva::cli
+}  // namespace eva

@@ -1,13 +1,12 @@
-#include "flight_output.h"
+#include "eva/app/flight_directory.h"
 
 #include <cstdio>
-#include <sstream>
 
 #include "eva/common/atomic_file.h"
 #include "eva/log/trajectory_io.h"
 #include "eva/sim/flight_summary_json.h"
 
-namespace eva::cli {
+namespace eva {
 
 std::vector<std::string> FlightFileNames(const FlightFiles& files) {
   std::vector<std::string> names = {"flight.csv", "plans.csv", "reference.csv", "summary.json"};
@@ -71,8 +70,14 @@ std::string ReferenceCsv(const FlightLog& log) {
 
 }  // namespace
 
+nlohmann::json FlightSummaryFileJson(const nlohmann::json& run, const FlightSummary& summary) {
+  nlohmann::json j = run;
+  j.update(FlightSummaryJson(summary));
+  return j;
+}
+
 void WriteFlightDirectory(const std::string& dir, const FlightLog& log, const FlightFiles& files,
-                          bool overwrite, const nlohmann::json& extra_summary) {
+                          bool overwrite, const nlohmann::json& run) {
   const std::string d = dir + "/";
   WriteTrajectory(d + "flight.csv", log.flown, "csv", overwrite);
   WriteFileAtomically(d + "plans.csv", overwrite, PlansCsv(log));
@@ -91,22 +96,8 @@ void WriteFlightDirectory(const std::string& dir, const FlightLog& log, const Fl
     }
     WriteFlightMcap(d + "flight.mcap", log.flown, plans, overwrite);
   }
-  nlohmann::json j = extra_summary;
-  j.update(FlightSummaryJson(log.summary));
-  WriteFileAtomically(d + "summary.json", overwrite, j.dump(2) + "\n");
+  WriteFileAtomically(d + "summary.json", overwrite,
+                      FlightSummaryFileJson(run, log.summary).dump(2) + "\n");
 }
 
-std::string FlightOneLine(const FlightSummary& s) {
-  char line[512];
-  std::snprintf(line, sizeof(line),
-                "%s: %.2f s, %.1f m, mean %.2f m/s, max %.2f m/s, min clearance %.2f m, "
-                "tracking RMS %.3f m, MPCC median %.2f ms (p99 %.2f), %d replans, %.0fx real "
-                "time",
-                FlightOutcomeName(s.outcome).c_str(), s.flight_time_s, s.path_length_m,
-                s.mean_speed_mps, s.max_speed_mps, s.min_clearance_m, s.tracking_rms_m,
-                s.mpcc_solve_ms_median, s.mpcc_solve_ms_p99, s.replans,
-                s.sim_wall_s > 0 ? s.flight_time_s / s.sim_wall_s : 0.0);
-  return line;
-}
-
-}  // namespace eva::cli
+}  // namespace eva

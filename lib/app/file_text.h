@@ -1,12 +1,12 @@
-// The whole contents of a file ("" when it cannot be read), for the CLI's
-// comparisons of what a folder already holds.
+// The whole contents of a file ("" when it cannot be read), for comparing
+// what an output folder already holds with what a job would write.
 #pragma once
 
 #include <fstream>
 #include <sstream>
 #include <string>
 
-namespace eva::cli {
+namespace eva {
 
 inline std::string FileText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -15,4 +15,4 @@ inline std::string FileText(const std::string& path) {
   return s.str();
 }
 
-}  // namespace eva::cli
+}  // namespace eva

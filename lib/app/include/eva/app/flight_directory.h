@@ -4,7 +4,8 @@
 //                 solve time and status (converged, iteration_limit,
 //                 no_descent, failure)
 //   reference.csv every reference, one row per knot
-//   summary.json  FlightSummaryJson (eva/sim/flight_summary_json.h)
+//   summary.json  the run's description and FlightSummaryJson
+//                 (eva/sim/flight_summary_json.h; FlightReport::SummaryJson)
 //   flight.bag    optional: the flight as nav_msgs/Odometry
 //   flight.mcap   optional: the flight (nav_msgs/msg/Odometry, /eva/odometry)
 //                 and every plan (nav_msgs/msg/Path, /eva/plan), ROS 2 MCAP
@@ -16,7 +17,7 @@
 
 #include "eva/sim/flight.h"
 
-namespace eva::cli {
+namespace eva {
 
 // The optional files of a flight directory.
 struct FlightFiles {
@@ -25,10 +26,11 @@ struct FlightFiles {
 };
 
 std::vector<std::string> FlightFileNames(const FlightFiles& files);
-// Writes the files into `dir` (which must exist).
+// summary.json's object: `run` (what was flown, how) and the flight's
+// summary (FlightSummaryJson).
+nlohmann::json FlightSummaryFileJson(const nlohmann::json& run, const FlightSummary& summary);
+// Writes the files into `dir` (which must exist); summary.json with `run`.
 void WriteFlightDirectory(const std::string& dir, const FlightLog& log, const FlightFiles& files,
-                          bool overwrite, const nlohmann::json& extra_summary);
-// One line for stderr: outcome, time, length, speeds, clearance, solve time.
-std::string FlightOneLine(const FlightSummary& summary);
+                          bool overwrite, const nlohmann::json& run);
 
-}  // namespace eva::cli
+}  // namespace eva

@@ -1,4 +1,4 @@
-#include "points_csv.h"
+#include "eva/app/points_csv.h"
 
 #include <algorithm>
 #include <fstream>
@@ -6,7 +6,7 @@
 #include "eva/common/error.h"
 #include "eva/common/text_fields.h"
 
-namespace eva::cli {
+namespace eva {
 
 std::vector<Eigen::Vector3d> ReadPointsCsv(const std::string& path) {
   std::ifstream in(path);
@@ -49,4 +49,4 @@ std::vector<Eigen::Vector3d> ReadPointsCsv(const std::string& path) {
   return points;
 }
 
-}  // namespace eva::cli
+}  // namespace eva

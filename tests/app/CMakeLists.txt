@@ -1,0 +1,2 @@
+eva_add_test(map_test)
+eva_add_test(use_cases_test)
