@@ -1,7 +1,7 @@
 // A bounds-checked little-endian reader over bytes, internal to the log
-// layer: the binary formats (ULog, MCAP, CDR) read through it, so that a
-// length or an offset that points past the data is an eva::Error naming the
-// file and what was being read, never a read out of bounds.
+// layer: the binary formats (ULog, MCAP, ROS1 bags, CDR) read through it,
+// so that a length or an offset that points past the data is an eva::Error
+// naming the file and what was being read, never a read out of bounds.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +12,19 @@
 #include "eva/common/error.h"
 
 namespace eva::internal {
+
+// The little-endian value at `at` of `bytes`, which must hold it (else an
+// eva::Error naming `what`). Little-endian hosts (x86-64, arm64) only.
+template <typename T>
+T LittleEndianAt(std::string_view bytes, size_t at, const char* what = "data") {
+  if (at > bytes.size() || sizeof(T) > bytes.size() - at) {
+    throw Error(std::string(what) + ": a field past its end (at byte " + std::to_string(at) +
+                " of " + std::to_string(bytes.size()) + ")");
+  }
+  T value;
+  std::memcpy(&value, bytes.data() + at, sizeof(T));
+  return value;
+}
 
 class ByteReader {
  public:
@@ -40,6 +53,13 @@ class ByteReader {
     std::memcpy(&value, data_ + Need(sizeof(T)), sizeof(T));
     position_ += sizeof(T);
     return value;  // Little-endian hosts (x86-64, arm64) only.
+  }
+  // The value at `position`, without moving (its bytes must lie within).
+  template <typename T>
+  T ReadAt(size_t position) const {
+    if (position > size_ || sizeof(T) > size_ - position) Fail("a field past its end");
+    return LittleEndianAt<T>(std::string_view(reinterpret_cast<const char*>(data_), size_),
+                             position);
   }
   uint8_t U8() { return Read<uint8_t>(); }
   uint16_t U16() { return Read<uint16_t>(); }

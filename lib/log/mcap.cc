@@ -1,14 +1,12 @@
 #include "mcap.h"
 
-#include <lz4frame.h>
-#include <zlib.h>
-#include <zstd.h>
-
 #include <algorithm>
 #include <cstring>
 #include <memory>
 
 #include "byte_reader.h"
+#include "crc32.h"
+#include "decompression.h"
 #include "eva/common/error.h"
 
 namespace eva::internal {
@@ -20,24 +18,7 @@ constexpr uint8_t kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x0
 constexpr size_t kRecordPrefix = 9;              // Opcode and length.
 constexpr size_t kFooterRecord = 9 + 8 + 8 + 4;  // The footer record, whole.
 
-uint32_t Crc32(std::string_view bytes) {
-  uLong crc = crc32(0L, Z_NULL, 0);
-  // zlib takes at most UINT_MAX bytes a call.
-  for (size_t at = 0; at < bytes.size(); at += 1u << 30) {
-    const size_t n = std::min<size_t>(bytes.size() - at, 1u << 30);
-    crc = crc32(crc, reinterpret_cast<const Bytef*>(bytes.data() + at), static_cast<uInt>(n));
-  }
-  return static_cast<uint32_t>(crc);
-}
-
 std::string String(ByteReader* r) { return std::string(r->Bytes(r->U32())); }
-
-// The u64 at `at` of `data`, which holds at least at + 8 bytes.
-uint64_t ReadLittleEndian64(std::string_view data, size_t at) {
-  uint64_t v;
-  std::memcpy(&v, data.data() + at, sizeof(v));
-  return v;  // Little-endian hosts, as ByteReader.
-}
 
 }  // namespace
 
@@ -180,54 +161,24 @@ std::string_view McapReader::Chunk(std::string_view record, const std::string& w
     }
     result = records.substr(0, capacity);  // In place: not copied.
   } else if (compression == "zstd") {
-    out.resize(capacity);
-    const std::unique_ptr<ZSTD_DStream, decltype(&ZSTD_freeDStream)> stream(ZSTD_createDStream(),
-                                                                            ZSTD_freeDStream);
-    if (stream == nullptr) throw Error(where + ": cannot create a zstd decompression stream");
-    ZSTD_inBuffer in{records.data(), records.size(), 0};
-    ZSTD_outBuffer to{out.data(), out.size(), 0};
-    size_t rc = 0;
-    do {
-      const size_t consumed = in.pos, produced = to.pos;
-      rc = ZSTD_decompressStream(stream.get(), &to, &in);
-      if (ZSTD_isError(rc) || (in.pos == consumed && to.pos == produced)) break;
-    } while (rc != 0);  // 0: the frame decoded and checked whole.
-    if (!cut_short && (ZSTD_isError(rc) || to.pos != size)) {
+    const Decompression d = DecompressBuffer(Codec::kZstd, records, capacity, &out);
+    if (!cut_short && (!d.error.empty() || d.produced != size)) {
       throw Error(where + ": the zstd chunk does not decompress (" +
-                  (ZSTD_isError(rc) ? std::string(ZSTD_getErrorName(rc))
-                                    : "to " + std::to_string(to.pos) + " of " +
+                  (!d.error.empty() ? d.error
+                                    : "to " + std::to_string(d.produced) + " of " +
                                           std::to_string(size) + " bytes") +
                   ")");
     }
-    out.resize(to.pos);
     result = out;
   } else if (compression == "lz4") {
-    out.resize(capacity);
-    LZ4F_dctx* raw = nullptr;
-    if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) {
-      throw Error(where + ": cannot create an lz4 decompression context");
+    const Decompression d = DecompressBuffer(Codec::kLz4Frame, records, capacity, &out);
+    if (!cut_short && !d.error.empty()) {
+      throw Error(where + ": the lz4 chunk does not decompress (" + d.error + ")");
     }
-    const std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> context(
-        raw, LZ4F_freeDecompressionContext);
-    size_t produced = 0, consumed = 0;
-    while (consumed < records.size() && produced < out.size()) {
-      size_t dst = out.size() - produced, src = records.size() - consumed;
-      const size_t hint = LZ4F_decompress(context.get(), out.data() + produced, &dst,
-                                          records.data() + consumed, &src, nullptr);
-      if (LZ4F_isError(hint)) {
-        if (cut_short) break;
-        throw Error(where + ": the lz4 chunk does not decompress (" +
-                    std::string(LZ4F_getErrorName(hint)) + ")");
-      }
-      if (dst == 0 && src == 0) break;
-      produced += dst;
-      consumed += src;
-    }
-    if (!cut_short && produced != size) {
-      throw Error(where + ": the lz4 chunk decompresses to " + std::to_string(produced) +
+    if (!cut_short && d.produced != size) {
+      throw Error(where + ": the lz4 chunk decompresses to " + std::to_string(d.produced) +
                   " bytes, not " + std::to_string(size));
     }
-    out.resize(produced);
     result = out;
   } else {
     throw Error(where + ": unknown chunk compression '" + compression + "' (none, lz4, zstd)");
@@ -246,7 +197,7 @@ size_t McapReader::Walk(std::string_view data, size_t begin, size_t end, const s
   while (!r.done()) {
     const size_t at = r.position();
     if (cut_ends &&
-        (r.left() < kRecordPrefix || ReadLittleEndian64(data, at + 1) > r.left() - kRecordPrefix)) {
+        (r.left() < kRecordPrefix || r.ReadAt<uint64_t>(at + 1) > r.left() - kRecordPrefix)) {
       // The record cut short ends the walk; of a chunk, the records whole
       // before the cut are read.
       if (r.left() > kRecordPrefix && static_cast<uint8_t>(data[at]) == kChunk) {

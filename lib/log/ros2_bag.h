@@ -1,10 +1,10 @@
 // ROS 2 bags, internal to the log layer: a bag folder (metadata.yaml and the
 // .db3 or .mcap files it names), a single sqlite3 file (.db3, through
 // Debian's libsqlite3: its `topics` and `messages` tables) or a single MCAP
-// file (mcap.h). Messages are CDR (cdr.h); the trajectory follows the rules
-// of pose_messages.h, TF included.
+// file (mcap.h), through their storage plugins (ros2_storage.h). Messages are CDR (cdr.h); the
+// trajectory follows the rules of pose_messages.h, TF included.
 //
-// Bags rosbag2 compressed (zstd_decompression.h) are read too, recognised by
+// Bags rosbag2 compressed (decompression.h) are read too, recognised by
 // their data, with or without metadata.yaml: a storage file compressed whole
 // ("<file>.db3.zstd", compression_mode FILE) is decompressed into a
 // temporary file in TMPDIR (TemporaryFile), removed with the bag; messages
@@ -22,19 +22,14 @@
 #include <string_view>
 #include <vector>
 
+#include "decompression.h"
 #include "eva/log/log_info.h"
 #include "eva/log/trajectory_io.h"
+#include "ros2_storage.h"
 #include "row_validator.h"
 #include "temporary_file.h"
-#include "zstd_decompression.h"
 
 namespace eva::internal {
-
-struct Ros2Topic {
-  std::string name;
-  std::string type;           // ROS1 spelling ("nav_msgs/Odometry").
-  std::string serialization;  // "cdr".
-};
 
 class Ros2Bag {
  public:
@@ -62,8 +57,6 @@ class Ros2Bag {
   // metadata.yaml, or by the messages TopicInfo saw).
   std::string Compression() const;
 
-  struct Storage;  // One .db3 or .mcap file (ros2_bag.cc).
-
  private:
   // Opens the storage file at `path`, decompressed first when it is zstd.
   void OpenFile(const std::string& path, bool keep_truncated);
@@ -74,7 +67,7 @@ class Ros2Bag {
   // Decompressed copies of the files compressed whole; destroyed after
   // files_, which reads them.
   std::vector<std::unique_ptr<TemporaryFile>> decompressed_;
-  std::vector<std::unique_ptr<Storage>> files_;
+  std::vector<std::unique_ptr<Ros2Storage>> files_;  // ros2_storage.h
   ZstdDecompressor zstd_;
   std::map<std::string, Ros2Topic> topics_;
 };

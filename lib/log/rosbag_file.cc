@@ -2,15 +2,15 @@
 // index rebuilt from the whole chunks.
 #include "rosbag_file.h"
 
-#include <bzlib.h>
-#include <roslz4/lz4s.h>
-
 #include <algorithm>
 #include <fstream>
 #include <map>
 #include <vector>
 
+#include "byte_reader.h"
+#include "decompression.h"
 #include "eva/common/error.h"
+#include "mapped_file.h"
 
 namespace eva::internal {
 namespace {
@@ -29,10 +29,10 @@ constexpr char kOpMessage = 0x02, kOpFileHeader = 0x03, kOpIndex = 0x04, kOpChun
                kOpChunkInfo = 0x06, kOpConnection = 0x07;
 constexpr uint64_t kFileHeaderBytes = 4096;  // As rosbag pads it.
 
-uint64_t ReadLittleEndian(const std::string& bytes, size_t at, int width) {
-  uint64_t v = 0;
-  for (int i = width - 1; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
-  return v;
+// The u32 or u64 (width 4 or 8) at `at` of `bytes`, which hold it.
+uint64_t ReadLittleEndian(std::string_view bytes, size_t at, int width) {
+  return width == 8 ? LittleEndianAt<uint64_t>(bytes, at, "a ROS1 bag field")
+                    : LittleEndianAt<uint32_t>(bytes, at, "a ROS1 bag field");
 }
 
 std::string LittleEndian(uint64_t v, int width) {
@@ -58,54 +58,47 @@ std::string FileHeaderRecord(uint64_t index_pos, uint64_t connections, uint64_t 
 }
 
 // A time field (u32 seconds, u32 nanoseconds) as one number, for ordering.
-uint64_t TimeKey(const std::string& time) {
+uint64_t TimeKey(std::string_view time) {
   return (ReadLittleEndian(time, 0, 4) << 32) | ReadLittleEndian(time, 4, 4);
 }
 
-// What records are read from: the file, or a chunk's bytes in memory.
+// What records are read from: the mapped file, or a chunk's bytes,
+// uncompressed, in memory.
 class ByteSource {
  public:
-  ByteSource(std::ifstream* file, uint64_t size) : file_(file), size_(size) {}
+  explicit ByteSource(std::string_view file) : bytes_(file) {}
   // `chunk_at`: where the chunk's record is in the file.
-  ByteSource(const std::string* bytes, uint64_t chunk_at)
-      : bytes_(bytes), size_(bytes->size()), chunk_at_(chunk_at) {}
-  uint64_t size() const { return size_; }
+  ByteSource(std::string_view chunk, uint64_t chunk_at)
+      : bytes_(chunk), chunk_at_(chunk_at), in_chunk_(true) {}
+  uint64_t size() const { return bytes_.size(); }
   // Where byte `at` is, for messages.
   std::string Place(uint64_t at) const {
     const std::string place = "record at byte " + std::to_string(at);
-    if (bytes_ == nullptr) return place;
+    if (!in_chunk_) return place;
     return place + " of the chunk at byte " + std::to_string(chunk_at_) + ", uncompressed";
   }
   // Bytes [at, at + n), which the caller has checked lie within size().
-  std::string Bytes(uint64_t at, uint64_t n) const {
-    if (bytes_ != nullptr) return bytes_->substr(at, n);
-    std::string out(n, '\0');
-    file_->seekg(static_cast<std::streamoff>(at));
-    file_->read(&out[0], static_cast<std::streamsize>(n));
-    return out;
-  }
+  std::string_view Bytes(uint64_t at, uint64_t n) const { return bytes_.substr(at, n); }
 
  private:
-  std::ifstream* file_ = nullptr;
-  const std::string* bytes_ = nullptr;
-  uint64_t size_ = 0;
+  std::string_view bytes_;
   uint64_t chunk_at_ = 0;
+  bool in_chunk_ = false;
 };
 
 class BagFile {
  public:
-  explicit BagFile(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-    if (!in_) throw Error(path + ": cannot open the bag");
-    in_.seekg(0, std::ios::end);
-    file_size_ = static_cast<uint64_t>(in_.tellg());
-    const ByteSource file(&in_, file_size_);
+  explicit BagFile(const std::string& path) : path_(path), mapped_(path) {
+    if (!mapped_.ok()) throw Error(path + ": cannot open the bag");
+    file_size_ = mapped_.bytes().size();
+    const ByteSource file(mapped_.bytes());
     if (file_size_ < kMagicBytes || file.Bytes(0, kMagicBytes) != kMagic) {
       throw Error(path_ + ": not a ROS1 bag (no '#ROSBAG V2.0' line)");
     }
   }
 
   bool Check() {
-    const ByteSource file(&in_, file_size_);
+    const ByteSource file(mapped_.bytes());
     const Record header = Read(file, kMagicBytes, file_size_);
     const uint64_t index_pos = Number(header, "index_pos", 8);
     const uint64_t connections = Number(header, "conn_count", 4);
@@ -132,7 +125,7 @@ class BagFile {
   }
 
   BagRecovery Reindex(const std::string& out_path) {
-    const ByteSource file(&in_, file_size_);
+    const ByteSource file(mapped_.bytes());
     const Record header = Read(file, kMagicBytes, file_size_);
     BagRecovery recovery;
     recovery.index_missing = Number(header, "index_pos", 8) == 0;
@@ -242,14 +235,16 @@ class BagFile {
     const uint32_t id = static_cast<uint32_t>(Number(r, "conn", 4));
     const auto topic = r.fields.find("topic");
     if (topic == r.fields.end()) Fail(r.place, "a connection without a topic");
-    connections_.emplace(id, Connection{topic->second, source.Bytes(r.data_at, r.data_length)});
+    connections_.emplace(
+        id, Connection{topic->second, std::string(source.Bytes(r.data_at, r.data_length))});
   }
 
   // The chunk record `chunk`, walked: its connections are added, its
   // messages indexed.
   Chunk ReadChunk(const ByteSource& file, const Record& chunk) {
-    const std::string bytes = ChunkBytes(file, chunk);
-    const ByteSource inner(&bytes, chunk.at);
+    std::string storage;
+    const std::string_view bytes = ChunkBytes(file, chunk, &storage);
+    const ByteSource inner(bytes, chunk.at);
     Chunk out;
     for (uint64_t offset = 0; offset < bytes.size();) {
       const Record r = Read(inner, offset, bytes.size());
@@ -270,7 +265,7 @@ class BagFile {
       offset = r.end;
     }
     if (out.start_time.empty()) out.start_time = out.end_time = std::string(8, '\0');
-    out.record = file.Bytes(chunk.at, chunk.end - chunk.at);
+    out.record = std::string(file.Bytes(chunk.at, chunk.end - chunk.at));
     return out;
   }
 
@@ -288,7 +283,7 @@ class BagFile {
     if (header_length > end - at - 8 || header_length > kMaxHeaderBytes) {
       Fail(r.place, "header length " + std::to_string(header_length) + " beyond the data");
     }
-    const std::string header = source.Bytes(at + 4, header_length);
+    const std::string_view header = source.Bytes(at + 4, header_length);
     r.data_at = at + 8 + header_length;
     r.data_length = ReadLittleEndian(source.Bytes(at + 4 + header_length, 4), 0, 4);
     if (r.data_length > end - r.data_at) {
@@ -308,15 +303,17 @@ class BagFile {
   // The [u32 length][name=value] fields of a header, which they must fill
   // exactly (ros::Header::parse trusts every length it reads).
   std::map<std::string, std::string> Fields(const std::string& place,
-                                            const std::string& header) const {
+                                            std::string_view header) const {
     std::map<std::string, std::string> fields;
     size_t f = 0;
     while (f + 4 <= header.size()) {
       const uint64_t length = ReadLittleEndian(header, f, 4);
       if (length > header.size() - f - 4) Fail(place, "header field beyond the header");
-      const std::string field = header.substr(f + 4, length);
+      const std::string_view field = header.substr(f + 4, length);
       const size_t eq = field.find('=');
-      if (eq != std::string::npos) fields[field.substr(0, eq)] = field.substr(eq + 1);
+      if (eq != std::string::npos) {
+        fields[std::string(field.substr(0, eq))] = std::string(field.substr(eq + 1));
+      }
       f += 4 + length;
     }
     if (f != header.size()) Fail(place, "header fields do not fill the header");
@@ -337,7 +334,7 @@ class BagFile {
                          const std::vector<uint64_t>& record_starts) const {
     const uint64_t count = Number(r, "count", 4);
     if (r.data_length != count * 12) Fail(r.place, "index entries do not fill the record");
-    const std::string data = file.Bytes(r.data_at, r.data_length);
+    const std::string_view data = file.Bytes(r.data_at, r.data_length);
     for (uint64_t e = 0; e < count; ++e) {
       if (!std::binary_search(record_starts.begin(), record_starts.end(),
                               ReadLittleEndian(data, e * 12 + 8, 4))) {
@@ -346,12 +343,14 @@ class BagFile {
     }
   }
 
-  // A chunk's bytes, uncompressed, as rosbag reads them.
-  std::string ChunkBytes(const ByteSource& file, const Record& chunk) const {
+  // A chunk's bytes, uncompressed, as rosbag reads them (in *storage, or,
+  // uncompressed, in the file).
+  std::string_view ChunkBytes(const ByteSource& file, const Record& chunk,
+                              std::string* storage) const {
     const auto compression = chunk.fields.find("compression");
     if (compression == chunk.fields.end()) Fail(chunk.place, "chunk without compression");
     const uint64_t size = Number(chunk, "size", 4);
-    std::string data = file.Bytes(chunk.data_at, chunk.data_length);
+    const std::string_view data = file.Bytes(chunk.data_at, chunk.data_length);
     if (compression->second == "none") {
       if (size != chunk.data_length) Fail(chunk.place, "chunk size differs from its data");
       return data;
@@ -359,22 +358,19 @@ class BagFile {
     if (size > kMaxChunkBytes) {
       Fail(chunk.place, "chunk of " + std::to_string(size) + " bytes uncompressed");
     }
-    std::string out(size, '\0');
-    unsigned int out_size = static_cast<unsigned int>(size);
-    bool ok = false;
+    Codec codec = Codec::kNone;
     if (compression->second == "bz2") {
-      ok = BZ2_bzBuffToBuffDecompress(&out[0], &out_size, &data[0],
-                                      static_cast<unsigned int>(data.size()), 0, 0) == BZ_OK;
+      codec = Codec::kBz2;
     } else if (compression->second == "lz4") {
-      ok = roslz4_buffToBuffDecompress(&data[0], static_cast<unsigned int>(data.size()), &out[0],
-                                       &out_size) == ROSLZ4_OK;
+      codec = Codec::kRosLz4;
     } else {
       Fail(chunk.place, "unknown chunk compression '" + compression->second + "'");
     }
-    if (!ok || out_size != size) {
+    const Decompression d = DecompressBuffer(codec, data, size, storage);
+    if (!d.ok() || d.produced != size) {
       Fail(chunk.place, compression->second + " chunk that does not decompress to its size");
     }
-    return out;
+    return *storage;
   }
 
   // Walks the chunk at `at`; *record_starts: the offsets of its records (in
@@ -382,8 +378,9 @@ class BagFile {
   uint64_t CheckChunk(const ByteSource& file, uint64_t at,
                       std::vector<uint64_t>* record_starts) const {
     const Record chunk = Read(file, at, file_size_);
-    const std::string bytes = ChunkBytes(file, chunk);
-    const ByteSource inner(&bytes, at);
+    std::string storage;
+    const std::string_view bytes = ChunkBytes(file, chunk, &storage);
+    const ByteSource inner(bytes, at);
     for (uint64_t offset = 0; offset < bytes.size();) {
       record_starts->push_back(offset);
       offset = Read(inner, offset, bytes.size()).end;
@@ -392,7 +389,7 @@ class BagFile {
   }
 
   std::string path_;
-  mutable std::ifstream in_;
+  MappedFile mapped_;
   uint64_t file_size_ = 0;
   std::map<uint32_t, Connection> connections_;
 };
