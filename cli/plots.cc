@@ -5,16 +5,9 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "eva/common/shell_quote.h"
+
 namespace eva::cli {
-namespace {
-
-std::string Quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-}  // namespace
 
 void AddPlotModeOption(CLI::App* app, std::string* mode) {
   app->add_option("--plot-mode", *mode,
@@ -28,9 +21,10 @@ bool RunPlotScript(const std::string& script, const std::vector<std::string>& ar
   // Debian's interpreter (python3-matplotlib), else whatever python3 is first.
   const std::string python =
       std::system("test -x /usr/bin/python3") == 0 ? "/usr/bin/python3" : "python3";
-  std::string command =
-      python + " " + Quoted(std::string(dir != nullptr ? dir : EVA_SCRIPTS_DIR) + "/" + script);
-  for (const auto& a : args) command += " " + Quoted(a);
+  std::vector<std::string> words = {
+      python, std::string(dir != nullptr ? dir : EVA_SCRIPTS_DIR) + "/" + script};
+  words.insert(words.end(), args.begin(), args.end());
+  const std::string command = ShellCommand(words);
   const int status = std::system(command.c_str());
   if (status != 0) {
     std::cerr << "eva: warning: plotting failed (" << script

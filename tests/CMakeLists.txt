@@ -49,7 +49,7 @@ function(eva_add_test name)
                                                                 LABELS ${ARG_LABEL})
 endfunction()
 
-foreach(dir map path solve plan log sim eval app cli)
+foreach(dir common map path solve plan log sim eval app cli)
   add_subdirectory(${dir})
 endforeach()
 

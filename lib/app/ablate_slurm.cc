@@ -12,6 +12,7 @@
 
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
+#include "eva/common/shell_quote.h"
 #include "eva/eval/suite.h"
 #include "file_text.h"
 
@@ -20,11 +21,32 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// `text` as one word of a bash script.
-std::string Quoted(const std::string& text) {
-  std::string q = "'";
-  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
+// `value` as one argument of an #SBATCH line, as sbatch reads them: in
+// double quotes, within which a backslash takes the next character as it is
+// (so `"` and `\` are escaped), and ', #, $, ` and spaces stand for
+// themselves.
+std::string SbatchQuoted(const std::string& value) {
+  std::string q = "\"";
+  for (char c : value) {
+    if (c == '"' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "\"";
+}
+
+// The output folder as Slurm can take it: its log paths are on #SBATCH
+// lines (no newline) and are filename patterns (% is one's escape).
+void CheckSlurmPath(const std::string& out, const std::string& absolute) {
+  if (absolute.find_first_of("\n\r") != std::string::npos) {
+    throw Error(
+        "--slurm: the output folder's path holds a line break, which an #SBATCH line "
+        "cannot (choose another --out)");
+  }
+  if (absolute.find('%') != std::string::npos) {
+    throw Error("--slurm: the output folder's path '" + out +
+                "' holds '%', which Slurm reads in log paths as a pattern (%j, %a, ...); "
+                "choose another --out");
+  }
 }
 
 bool OnPath(const std::string& program) {
@@ -54,7 +76,7 @@ int Run(const std::string& command, std::string* output) {
 // Submits `script` with `extra` sbatch options; returns the job id.
 std::string Submit(const std::string& script, const std::string& extra, const std::string& what) {
   std::string output;
-  const int status = Run("sbatch --parsable " + extra + " " + Quoted(script), &output);
+  const int status = Run("sbatch --parsable " + extra + " " + ShellQuoted(script), &output);
   const std::string id = output.substr(0, output.find(';'));  // "id" or "id;cluster".
   if (status != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
     throw Error("Slurm refused the " + what + " (sbatch exit " + std::to_string(status) +
@@ -91,6 +113,7 @@ SlurmSubmission SubmitAblateToSlurm(const SlurmAblateRequest& r) {
         "slurm-client); --dry-run writes the job scripts without submitting them");
   }
   const fs::path dir = fs::absolute(r.out);
+  CheckSlurmPath(r.out, dir.string());
   const fs::path slurm = dir / "slurm";
   const fs::path eva = fs::absolute(r.eva_executable);
   nlohmann::json job = {{"suite", fs::absolute(r.suite).string()},
@@ -130,40 +153,42 @@ SlurmSubmission SubmitAblateToSlurm(const SlurmAblateRequest& r) {
   if (!r.variants.empty()) {
     std::string list;
     for (const std::string& v : r.variants) list += (list.empty() ? "" : ",") + v;
-    flags += " --variants " + Quoted(list);
+    flags += " --variants " + ShellQuoted(list);
   }
   const std::string n = std::to_string(r.tasks);
   const std::string array_script = (slurm / "array.sbatch").string();
-  WriteFileAtomically(
-      array_script, true,
-      "#!/bin/bash\n"
-      "# Written by eva ablate --slurm: task K of " +
-          n + " flies shard K/" + n +
-          " of the suite into shard-K/,\n"
-          "# resuming what that folder holds. Resubmit task K: sbatch --array=K " +
-          array_script + "\n" + SbatchHeader(r, "eva-ablate") + "#SBATCH --array=1-" + n +
-          "\n#SBATCH --cpus-per-task=" + std::to_string(r.cpus_per_task) +
-          "\n#SBATCH --output=" + (slurm / "task-%a.log").string() +
-          "\nset -euo pipefail\nK=${SLURM_ARRAY_TASK_ID:?run as an array job}\n"
-          "echo \"eva ablate --slurm: task $K of " +
-          n +
-          ", job ${SLURM_JOB_ID:-?}\" >&2\n"
-          "exec " +
-          Quoted(eva.string()) + " ablate " + Quoted(fs::absolute(r.suite).string()) +
-          " --shard \"$K/" + n + "\"" + flags + " --jobs " + std::to_string(r.cpus_per_task) +
-          " --out " + Quoted((dir / "shard-").string()) + "\"$K\" > /dev/null\n");
+  WriteFileAtomically(array_script, true,
+                      "#!/bin/bash\n"
+                      "# Written by eva ablate --slurm: task K of " +
+                          n + " flies shard K/" + n +
+                          " of the suite into shard-K/,\n"
+                          "# resuming what that folder holds. Resubmit task K: " +
+                          ShellCommand({"sbatch", "--array=K", array_script}) + "\n" +
+                          SbatchHeader(r, "eva-ablate") + "#SBATCH --array=1-" + n +
+                          "\n#SBATCH --cpus-per-task=" + std::to_string(r.cpus_per_task) +
+                          "\n#SBATCH --output=" + SbatchQuoted((slurm / "task-%a.log").string()) +
+                          "\nset -euo pipefail\nK=${SLURM_ARRAY_TASK_ID:?run as an array job}\n"
+                          "echo \"eva ablate --slurm: task $K of " +
+                          n +
+                          ", job ${SLURM_JOB_ID:-?}\" >&2\n"
+                          "exec " +
+                          ShellQuoted(eva.string()) + " ablate " +
+                          ShellQuoted(fs::absolute(r.suite).string()) + " --shard \"$K/" + n +
+                          "\"" + flags + " --jobs " + std::to_string(r.cpus_per_task) + " --out " +
+                          ShellQuoted((dir / "shard-").string()) + "\"$K\" > /dev/null\n");
   std::string shards;
   for (int k = 1; k <= r.tasks; ++k)
-    shards += " " + Quoted((dir / ("shard-" + std::to_string(k))).string());
+    shards += " " + ShellQuoted((dir / ("shard-" + std::to_string(k))).string());
   const std::string merge_script = (slurm / "merge.sbatch").string();
   WriteFileAtomically(merge_script, true,
                       "#!/bin/bash\n"
                       "# Written by eva ablate --slurm: merges the shards into merged/ once "
                       "every task succeeded.\n" +
                           SbatchHeader(r, "eva-merge") +
-                          "#SBATCH --output=" + (slurm / "merge.log").string() +
-                          "\nset -euo pipefail\nexec " + Quoted(eva.string()) + " merge" + shards +
-                          " --out " + Quoted((dir / "merged").string()) + " --force > /dev/null\n");
+                          "#SBATCH --output=" + SbatchQuoted((slurm / "merge.log").string()) +
+                          "\nset -euo pipefail\nexec " + ShellQuoted(eva.string()) + " merge" +
+                          shards + " --out " + ShellQuoted((dir / "merged").string()) +
+                          " --force > /dev/null\n");
   WriteFileAtomically((slurm / "job.json").string(), true, job.dump(2) + "\n");
   SlurmSubmission submission;
   submission.suite_name = suite.name;
@@ -187,14 +212,16 @@ SlurmSubmission SubmitAblateToSlurm(const SlurmAblateRequest& r) {
 }
 
 std::string SlurmSubmission::Text() const {
+  // Commands to paste: every word quoted for the shell.
   if (array_id.empty()) {
-    return "submit with\n  jid=$(sbatch --parsable " + array_script +
-           ") && sbatch --dependency=afterok:$jid " + merge_script + "\n";
+    return "submit with\n  jid=$(" + ShellCommand({"sbatch", "--parsable", array_script}) +
+           ") && sbatch --dependency=afterok:$jid " + ShellQuoted(merge_script) + "\n";
   }
+  const std::string ids = array_id + "," + merge_id;
   return "array job " + array_id + " (" + std::to_string(tasks) + " tasks into " + shard_folders +
          ")\nmerge job " + merge_id + " (after every task succeeded, into " + merged_folder +
-         ")\nwatch: squeue -j " + array_id + "," + merge_id + "   (afterwards: sacct -j " +
-         array_id + "," + merge_id + ")\n";
+         ")\nwatch: " + ShellCommand({"squeue", "-j", ids}) +
+         "   (afterwards: " + ShellCommand({"sacct", "-j", ids}) + ")\n";
 }
 
 }  // namespace eva

@@ -2,9 +2,13 @@
 // test by scripts/slurm/local_cluster.sh (Debian's slurm-wlm and munge, from
 // scripts/setup.sh; needs root): the array job and its merge against a
 // single-process run of the same suite, a task cancelled mid-run and
-// resubmitted, a failing task that keeps the merge from running, and no
-// daemon left afterwards. Where the cluster cannot start, the test fails
-// with the daemons' logs. ctest label: cluster.
+// resubmitted with the command its script names, the submission eva prints
+// for a dry run pasted into bash, a failing task that keeps the merge from
+// running, and no daemon left afterwards. The sweeps run from a folder
+// named "a b'c $(touch SENTINEL)": its space, quote and command substitution
+// must reach Slurm and bash as a name, and nothing may ever create SENTINEL.
+// Where the cluster cannot start, the test fails with the daemons' logs.
+// ctest label: cluster.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -40,7 +44,9 @@ variants:
 )";
 
 std::string g_dir;        // The test's folder.
+std::string g_sweeps;     // The sweeps' folder in it, of a hostile name.
 std::string g_slurm_env;  // "SLURM_CONF=... " for the clients.
+constexpr char kHostileName[] = "a b'c $(touch SENTINEL)";
 
 std::string ClusterScript(const std::string& verb) {
   return "EVA_SLURM_STATE='" + g_dir +
@@ -48,8 +54,21 @@ std::string ClusterScript(const std::string& verb) {
          SourcePath("scripts/slurm/local_cluster.sh") + "' " + verb;
 }
 
-// A Slurm client command in the test's folder.
+// A Slurm client command in the test's folder, or in the sweeps' folder.
 CommandResult Slurm(const std::string& command) { return RunCommand(g_dir, g_slurm_env + command); }
+CommandResult SlurmInSweeps(const std::string& command) {
+  return RunCommand(g_sweeps, g_slurm_env + command);
+}
+
+// Whether a file named SENTINEL exists anywhere in the test's folder (or
+// where the test runs): a name run as a command would have made it.
+bool SentinelMade() {
+  if (fs::exists("SENTINEL")) return true;
+  for (const auto& e : fs::recursive_directory_iterator(g_dir)) {
+    if (e.path().filename() == "SENTINEL") return true;
+  }
+  return false;
+}
 
 class LocalCluster : public ::testing::Environment {
  public:
@@ -57,8 +76,11 @@ class LocalCluster : public ::testing::Environment {
     g_dir = test::ScratchDir("cluster");
     const CommandResult r = RunCommand(g_dir, ClusterScript("start"));
     ASSERT_EQ(r.exit_code, 0) << "the local Slurm cluster did not start:\n" << r.err;
-    g_slurm_env = "SLURM_CONF='" + g_dir + "/state/slurm.conf' ";
+    g_slurm_env = "SLURM_CONF=" + test::SingleQuoted(g_dir + "/state/slurm.conf") + " ";
+    g_sweeps = g_dir + "/" + kHostileName;
+    fs::create_directories(g_sweeps);
     std::ofstream(g_dir + "/suite.yaml") << test::kTinySuite;
+    std::ofstream(g_sweeps + "/suite.yaml") << test::kTinySuite;
     std::ofstream(g_dir + "/broken.yaml") << kMissingMapSuite;
   }
   void TearDown() override {
@@ -125,26 +147,54 @@ std::string JobField(const std::string& id, const std::string& field) {
 TEST(ClusterTest, TheArrayAndItsMergeEqualOneProcess) {
   ASSERT_FALSE(g_slurm_env.empty());
   const CommandResult submitted =
-      Slurm("'" + std::string(EVA_BINARY) + "' ablate suite.yaml --slurm 4 --out swept");
+      SlurmInSweeps(test::SingleQuoted(EVA_BINARY) + " ablate suite.yaml --slurm 4 --out swept");
   ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
   const auto [array, merge] = JobIds(submitted.out);
   EXPECT_NE(submitted.out.find("watch: squeue -j " + array + "," + merge), std::string::npos);
   WaitForJobs({array, merge});
-  EXPECT_EQ(JobField(merge, "JobState"), "COMPLETED") << Slurp(g_dir + "/swept/slurm/merge.log");
+  const std::string swept = g_sweeps + "/swept";
+  EXPECT_EQ(JobField(merge, "JobState"), "COMPLETED") << Slurp(swept + "/slurm/merge.log");
   for (int k = 1; k <= 4; ++k) {
-    const std::string shard = g_dir + "/swept/shard-" + std::to_string(k);
+    const std::string shard = swept + "/shard-" + std::to_string(k);
     EXPECT_EQ(ReadRunsCsv(shard + "/runs.csv").size(), 2u) << shard;
+    // Each task's log where its #SBATCH --output line says, in the hostile folder.
+    EXPECT_NE(Slurp(swept + "/slurm/task-" + std::to_string(k) + ".log")
+                  .find("task " + std::to_string(k)),
+              std::string::npos);
   }
-  EXPECT_EQ(Deterministic(g_dir + "/swept/merged/runs.csv"), Reference());
+  EXPECT_EQ(Deterministic(swept + "/merged/runs.csv"), Reference());
+  EXPECT_FALSE(SentinelMade());
+}
+
+TEST(ClusterTest, TheSubmissionADryRunPrintsRunsAsPasted) {
+  const CommandResult dry = SlurmInSweeps(test::SingleQuoted(EVA_BINARY) +
+                                          " ablate suite.yaml --slurm 2 --dry-run --out pasted");
+  ASSERT_EQ(dry.exit_code, 0) << dry.err;
+  const size_t line = dry.out.find("jid=");
+  ASSERT_NE(line, std::string::npos) << dry.out;
+  const std::string hint = dry.out.substr(line, dry.out.find('\n', line) - line);
+  // Pasted into bash, in the folder the user ran eva in.
+  const CommandResult pasted = SlurmInSweeps("bash -c " + test::SingleQuoted(hint));
+  ASSERT_EQ(pasted.exit_code, 0) << hint << "\n" << pasted.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(pasted.out, m, std::regex("Submitted batch job (\\d+)")))
+      << pasted.out;
+  const std::string merge = m[1];
+  WaitForJobs({merge});  // It runs after every task of the array.
+  EXPECT_EQ(JobField(merge, "JobState"), "COMPLETED")
+      << Slurp(g_sweeps + "/pasted/slurm/merge.log");
+  EXPECT_EQ(Deterministic(g_sweeps + "/pasted/merged/runs.csv"), Reference());
+  EXPECT_FALSE(SentinelMade());
 }
 
 TEST(ClusterTest, ACancelledTaskResumesWithoutFlyingItsFinishedFlightsAgain) {
   // Two tasks of four flights each; task 1 is cancelled after its first.
   const CommandResult submitted =
-      Slurm("'" + std::string(EVA_BINARY) + "' ablate suite.yaml --slurm 2 --out resumed");
+      SlurmInSweeps(test::SingleQuoted(EVA_BINARY) + " ablate suite.yaml --slurm 2 --out resumed");
   ASSERT_EQ(submitted.exit_code, 0) << submitted.err;
   const auto [array, merge] = JobIds(submitted.out);
-  const std::string runs = g_dir + "/resumed/shard-1/runs";
+  const std::string resumed = g_sweeps + "/resumed";
+  const std::string runs = resumed + "/shard-1/runs";
   const auto count = [&] {
     return fs::exists(runs) ? std::distance(fs::directory_iterator(runs), fs::directory_iterator())
                             : 0;
@@ -160,31 +210,41 @@ TEST(ClusterTest, ACancelledTaskResumesWithoutFlyingItsFinishedFlightsAgain) {
   const long done = count();
   ASSERT_GE(done, 1);
   ASSERT_LT(done, 4) << "task 1 finished before it was cancelled: no resume to show";
-  EXPECT_FALSE(fs::exists(g_dir + "/resumed/shard-1/runs.csv"));
+  EXPECT_FALSE(fs::exists(resumed + "/shard-1/runs.csv"));
   // A cancelled task fails the dependency: the merge did not run.
   EXPECT_EQ(JobField(merge, "JobState"), "CANCELLED");
-  EXPECT_FALSE(fs::exists(g_dir + "/resumed/merged/runs.csv"));
+  EXPECT_FALSE(fs::exists(resumed + "/merged/runs.csv"));
   std::map<std::string, fs::file_time_type> finished;
   for (const auto& e : fs::directory_iterator(runs)) finished[e.path()] = e.last_write_time();
 
-  // Resubmit task 1 and the merge, as the script's header says.
-  const std::string script = g_dir + "/resumed/slurm/array.sbatch";
-  const CommandResult again = Slurm("sbatch --parsable --array=1 '" + script + "'");
-  ASSERT_EQ(again.exit_code, 0) << again.err;
-  const std::string task = again.out.substr(0, again.out.find_first_of(";\n"));
-  const CommandResult merge_again = Slurm("sbatch --parsable --dependency=afterok:" + task + " '" +
-                                          g_dir + "/resumed/slurm/merge.sbatch'");
+  // Resubmit task 1 with the command the script's header names, pasted into
+  // bash, then the merge.
+  const std::string script = Slurp(resumed + "/slurm/array.sbatch");
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_search(script, m, std::regex("Resubmit task K: (sbatch --array=K [^\n]+)")))
+      << script;
+  const std::string resubmit = std::regex_replace(m[1].str(), std::regex("--array=K"), "--array=1");
+  const CommandResult again = SlurmInSweeps("bash -c " + test::SingleQuoted(resubmit));
+  ASSERT_EQ(again.exit_code, 0) << resubmit << "\n" << again.err;
+  std::smatch id;
+  ASSERT_TRUE(std::regex_search(again.out, id, std::regex("Submitted batch job (\\d+)")))
+      << again.out;
+  const std::string task = id[1];
+  const CommandResult merge_again = Slurm("sbatch --parsable --dependency=afterok:" + task + " " +
+                                          test::SingleQuoted(resumed + "/slurm/merge.sbatch"));
   ASSERT_EQ(merge_again.exit_code, 0) << merge_again.err;
   const std::string merge2 = merge_again.out.substr(0, merge_again.out.find_first_of(";\n"));
   WaitForJobs({task, merge2});
-  const std::string log = Slurp(g_dir + "/resumed/slurm/task-1.log");
+  const std::string log = Slurp(resumed + "/slurm/task-1.log");
   EXPECT_NE(log.find("resuming: " + std::to_string(done) + " already done"), std::string::npos)
       << log;
   for (const auto& [path, time] : finished) {
     EXPECT_EQ(fs::last_write_time(path), time) << path << " was flown again";
   }
-  EXPECT_EQ(JobField(merge2, "JobState"), "COMPLETED") << Slurp(g_dir + "/resumed/slurm/merge.log");
-  EXPECT_EQ(Deterministic(g_dir + "/resumed/merged/runs.csv"), Reference());
+  EXPECT_EQ(JobField(merge2, "JobState"), "COMPLETED") << Slurp(resumed + "/slurm/merge.log");
+  EXPECT_EQ(Deterministic(resumed + "/merged/runs.csv"), Reference());
+  EXPECT_FALSE(SentinelMade());
 }
 
 TEST(ClusterTest, AFailingTaskKeepsTheMergeFromRunningAndSlurmSaysWhy) {
@@ -232,6 +292,17 @@ TEST(ClusterTest, BadRequestsExitTwo) {
   EXPECT_NE(Slurp(g_dir + "/dry/slurm/array.sbatch").find("#SBATCH --array=1-3"),
             std::string::npos);
   EXPECT_NE(r.out.find("sbatch --dependency=afterok:$jid"), std::string::npos) << r.out;
+  // What Slurm cannot take in a log path is refused with a sentence.
+  r = RunCommand(g_dir, "env PATH=/nonexistent '" + std::string(EVA_BINARY) +
+                            "' ablate suite.yaml --slurm 2 --dry-run --out '50%done'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("holds '%', which Slurm reads in log paths as a pattern"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(g_dir + "/50%done"));
+  r = RunCommand(g_dir, "env PATH=/nonexistent '" + std::string(EVA_BINARY) +
+                            "' ablate suite.yaml --slurm 2 --dry-run --out \"$(printf 'a\\nb')\"");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("holds a line break"), std::string::npos) << r.err;
 }
 
 }  // namespace

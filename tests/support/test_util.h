@@ -53,10 +53,19 @@ std::string ErrorOf(Run&& run) {
   return "";
 }
 
+// `word` in single quotes for the shell, each ' as '\'' (the tests' own,
+// so that they do not trust eva's ShellQuoted).
+inline std::string SingleQuoted(const std::string& word) {
+  std::string q = "'";
+  for (const char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 // Runs the shell command `command` in `dir`, capturing its output.
 inline CommandResult RunCommand(const std::string& dir, const std::string& command) {
   const std::string out = dir + "/.stdout", err = dir + "/.stderr";
-  const std::string line = "cd '" + dir + "' && " + command + " > '" + out + "' 2> '" + err + "'";
+  const std::string line = "cd " + SingleQuoted(dir) + " && " + command + " > " +
+                           SingleQuoted(out) + " 2> " + SingleQuoted(err);
   const int status = std::system(line.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -69,7 +78,7 @@ inline CommandResult RunCommand(const std::string& dir, const std::string& comma
 
 // Runs `eva ARGS` in `dir` (shell syntax allowed in args).
 inline CommandResult RunEva(const std::string& dir, const std::string& args) {
-  return RunCommand(dir, "'" + std::string(EVA_BINARY) + "' " + args);
+  return RunCommand(dir, SingleQuoted(EVA_BINARY) + " " + args);
 }
 
 }  // namespace eva::test

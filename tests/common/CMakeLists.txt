@@ -1,0 +1,1 @@
+eva_add_test(shell_quote_test)
