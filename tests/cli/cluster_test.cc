@@ -60,6 +60,21 @@ CommandResult SlurmInSweeps(const std::string& command) {
   return RunCommand(g_sweeps, g_slurm_env + command);
 }
 
+// `command`, as eva printed it for a user to paste, run by bash in the
+// sweeps' folder; the id of the last job it submitted ("" on failure).
+std::string PastedJob(const std::string& command) {
+  const CommandResult r = SlurmInSweeps("bash -c " + test::SingleQuoted(command));
+  EXPECT_EQ(r.exit_code, 0) << command << "\n" << r.err;
+  std::smatch m;
+  std::string id;
+  for (auto it = r.out.cbegin(); std::regex_search(it, r.out.cend(), m, std::regex("job (\\d+)"));
+       it = m[0].second) {
+    id = m[1];
+  }
+  EXPECT_FALSE(id.empty()) << command << "\n" << r.out;
+  return id;
+}
+
 // Whether a file named SENTINEL exists anywhere in the test's folder (or
 // where the test runs): a name run as a command would have made it.
 bool SentinelMade() {
@@ -174,12 +189,8 @@ TEST(ClusterTest, TheSubmissionADryRunPrintsRunsAsPasted) {
   ASSERT_NE(line, std::string::npos) << dry.out;
   const std::string hint = dry.out.substr(line, dry.out.find('\n', line) - line);
   // Pasted into bash, in the folder the user ran eva in.
-  const CommandResult pasted = SlurmInSweeps("bash -c " + test::SingleQuoted(hint));
-  ASSERT_EQ(pasted.exit_code, 0) << hint << "\n" << pasted.err;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(pasted.out, m, std::regex("Submitted batch job (\\d+)")))
-      << pasted.out;
-  const std::string merge = m[1];
+  const std::string merge = PastedJob(hint);
+  ASSERT_FALSE(merge.empty());
   WaitForJobs({merge});  // It runs after every task of the array.
   EXPECT_EQ(JobField(merge, "JobState"), "COMPLETED")
       << Slurp(g_sweeps + "/pasted/slurm/merge.log");
@@ -225,12 +236,8 @@ TEST(ClusterTest, ACancelledTaskResumesWithoutFlyingItsFinishedFlightsAgain) {
       std::regex_search(script, m, std::regex("Resubmit task K: (sbatch --array=K [^\n]+)")))
       << script;
   const std::string resubmit = std::regex_replace(m[1].str(), std::regex("--array=K"), "--array=1");
-  const CommandResult again = SlurmInSweeps("bash -c " + test::SingleQuoted(resubmit));
-  ASSERT_EQ(again.exit_code, 0) << resubmit << "\n" << again.err;
-  std::smatch id;
-  ASSERT_TRUE(std::regex_search(again.out, id, std::regex("Submitted batch job (\\d+)")))
-      << again.out;
-  const std::string task = id[1];
+  const std::string task = PastedJob(resubmit);
+  ASSERT_FALSE(task.empty());
   const CommandResult merge_again = Slurm("sbatch --parsable --dependency=afterok:" + task + " " +
                                           test::SingleQuoted(resumed + "/slurm/merge.sbatch"));
   ASSERT_EQ(merge_again.exit_code, 0) << merge_again.err;
