@@ -1,4 +1,4 @@
-// eva map gen forest|gate|ring|gap|room --out FILE.pcd: a seeded benchmark world,
+// eva map gen forest|gate|ring|gap|room|band --out FILE.pcd: a seeded benchmark world,
 // written as FILE.pcd and its scenario FILE.yaml.
 #include <filesystem>
 #include <iostream>
@@ -53,7 +53,7 @@ void AddMapGen(CLI::App* parent) {
   auto* cmd = parent->add_subcommand("gen", "Generate a seeded benchmark world (PCD + scenario)");
   auto args = std::make_shared<GenArguments>();
   MapGeneratorOptions& o = args->options;
-  cmd->add_option("kind", args->kind, "forest, gate, ring, gap or room")->required();
+  cmd->add_option("kind", args->kind, "forest, gate, ring, gap, room or band")->required();
   cmd->add_option("--out", args->out, "Output .pcd (the scenario goes beside it as .yaml)")
       ->required();
   cmd->add_option("--size", args->size, "World size X Y Z in metres (default 40 5 3)")->expected(3);
@@ -63,8 +63,10 @@ void AddMapGen(CLI::App* parent) {
   cmd->add_option("--start", args->start, "Start X Y Z (default 1 m inside the -x end)")
       ->expected(3);
   cmd->add_option("--goal", args->goal, "Goal X Y Z (default 1 m inside the +x end)")->expected(3);
-  cmd->add_option("--density", o.density_per_m2, "forest: pillars per m^2")->capture_default_str();
-  cmd->add_option("--radius", args->radius, "forest: pillar radius MIN MAX (metres)")->expected(2);
+  cmd->add_option("--density", o.density_per_m2, "forest, band: pillars per m^2")
+      ->capture_default_str();
+  cmd->add_option("--radius", args->radius, "forest, band: pillar radius MIN MAX (metres)")
+      ->expected(2);
   cmd->add_option("--min-gap", o.min_gap_m, "forest: free space between pillars (m)")
       ->capture_default_str();
   cmd->add_option("--clear-radius", o.clear_radius_m,
@@ -76,6 +78,16 @@ void AddMapGen(CLI::App* parent) {
   cmd->add_option("--ring-radius", o.ring_radius_m, "ring: radius to the tube centre (m)")
       ->capture_default_str();
   cmd->add_option("--gap-width", o.gap_width_m, "gap: width of the gap (m)")->capture_default_str();
+  cmd->add_option("--length", o.route_length_m, "band: length of the straight route (m)")
+      ->capture_default_str();
+  cmd->add_option("--heading", o.route_heading_deg,
+                  "band: the route's direction (degrees from +x towards +y)")
+      ->capture_default_str();
+  cmd->add_option("--band-width", o.band_width_m, "band: width of the pillar band (m)")
+      ->capture_default_str();
+  cmd->add_option("--lane-width", o.lane_width_m,
+                  "band: width of the lane kept clear along the route (m)")
+      ->capture_default_str();
   cmd->add_flag("--force", args->force, "Overwrite existing output files");
   cmd->callback([args] { Run(*args); });
 }

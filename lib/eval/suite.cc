@@ -35,11 +35,12 @@ void CheckKeys(const std::string& path, const YAML::Node& node, const std::strin
 MapGeneratorOptions ReadGenerator(const std::string& path, const YAML::Node& g,
                                   const std::string& field, MapKind* kind) {
   if (!g.IsMap()) throw Error(YamlWhere(path, g, field) + " must be a mapping");
-  CheckKeys(
-      path, g, field,
-      {"kind", "density", "size", "resolution", "min_radius", "max_radius", "min_gap",
-       "clear_radius", "gate_width", "gate_height", "gate_offset", "wall_thickness", "ring_radius",
-       "ring_tube_radius", "gap_width", "gap_offset", "block_distance", "start", "goal"});
+  CheckKeys(path, g, field,
+            {"kind",        "density",        "size",         "resolution",       "min_radius",
+             "max_radius",  "min_gap",        "clear_radius", "gate_width",       "gate_height",
+             "gate_offset", "wall_thickness", "ring_radius",  "ring_tube_radius", "gap_width",
+             "gap_offset",  "block_distance", "route_length", "route_heading",    "band_width",
+             "lane_width",  "start",          "goal"});
   const YAML::Node k = internal::RequireYamlField(path, g, "kind");
   try {
     *kind = ParseMapKind(ReadYamlString(path, k, field + ".kind"));
@@ -65,6 +66,10 @@ MapGeneratorOptions ReadGenerator(const std::string& path, const YAML::Node& g,
   number("gap_width", &o.gap_width_m);
   number("gap_offset", &o.gap_offset_m);
   number("block_distance", &o.block_distance_m);
+  number("route_length", &o.route_length_m);
+  number("route_heading", &o.route_heading_deg);
+  number("band_width", &o.band_width_m);
+  number("lane_width", &o.lane_width_m);
   if (const YAML::Node n = g["size"]) o.size_m = ReadYamlVector(path, n, field + ".size");
   if (const YAML::Node n = g["start"]) o.start_m = ReadYamlVector(path, n, field + ".start");
   if (const YAML::Node n = g["goal"]) o.goal_m = ReadYamlVector(path, n, field + ".goal");

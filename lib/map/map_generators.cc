@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <functional>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -146,6 +147,122 @@ std::vector<Solid> Room(const MapGeneratorOptions& o, const Eigen::Vector3d& lo,
   return solids;
 }
 
+// The band world (map_generators.h): pillars placed in band coordinates (u
+// along the route, v across), each kept min_gap_m from the others found
+// through a hash of cells one pillar spacing wide, then rasterized pillar by
+// pillar onto the lattice of the band's aligned bounds: no grid of the
+// band's box (a 3 km diagonal one has billions of voxels).
+GeneratedMap Band(const MapGeneratorOptions& o) {
+  const double height = o.size_m.z(), res = o.resolution_m;
+  const double z_fly = std::min(1.0, 0.5 * height);
+  const Eigen::Vector3d start = o.start_m.allFinite() ? o.start_m : Eigen::Vector3d(0, 0, z_fly);
+  const double heading = o.route_heading_deg * M_PI / 180.0;
+  Eigen::Vector3d along(std::cos(heading), std::sin(heading), 0.0);
+  double length = o.route_length_m;
+  if (o.goal_m.allFinite()) {
+    const Eigen::Vector3d d = o.goal_m - start;
+    length = d.head<2>().norm();
+    if (!(length > 0.0)) throw Error("band: the goal must lie away from the start");
+    along = Eigen::Vector3d(d.x(), d.y(), 0.0) / length;
+  }
+  const Eigen::Vector3d goal = o.goal_m.allFinite() ? o.goal_m : start + length * along;
+  const Eigen::Vector2d u_dir = along.head<2>(), v_dir(-u_dir.y(), u_dir.x());
+  const double w = 0.5 * o.band_width_m;
+  const int count = static_cast<int>(std::lround(o.density_per_m2 * length * o.band_width_m));
+  const double cell = 2.0 * o.max_radius_m + o.min_gap_m + 1e-9;
+  const auto key = [cell](const Eigen::Vector2d& p) {
+    return std::make_pair(static_cast<int64_t>(std::floor(p.x() / cell)),
+                          static_cast<int64_t>(std::floor(p.y() / cell)));
+  };
+  std::map<std::pair<int64_t, int64_t>, std::vector<Eigen::Vector3d>> cells;
+  std::vector<Eigen::Vector3d> placed;  // x, y, radius.
+  std::mt19937 rng(o.seed);
+  const int64_t max_tries = 2000LL * std::max(count, 1);
+  for (int64_t tries = 0; static_cast<int>(placed.size()) < count;) {
+    if (++tries > max_tries) {
+      std::ostringstream msg;
+      msg << "band: could place only " << placed.size() << " of " << count
+          << " pillars with min_gap " << o.min_gap_m << " m; lower --density or the radii";
+      throw Error(msg.str());
+    }
+    const double r = o.min_radius_m + (o.max_radius_m - o.min_radius_m) * Uniform01(rng);
+    const double u = length * Uniform01(rng);
+    const double v = -w + r + (2.0 * (w - r)) * Uniform01(rng);
+    if (std::abs(v) < 0.5 * o.lane_width_m + r) continue;
+    const Eigen::Vector2d c = start.head<2>() + u * u_dir + v * v_dir;
+    if ((c - start.head<2>()).norm() < o.clear_radius_m + r) continue;
+    if ((c - goal.head<2>()).norm() < o.clear_radius_m + r) continue;
+    const auto [cx, cy] = key(c);
+    bool clear = true;
+    for (int64_t dx = -1; dx <= 1 && clear; ++dx) {
+      for (int64_t dy = -1; dy <= 1 && clear; ++dy) {
+        const auto it = cells.find({cx + dx, cy + dy});
+        if (it == cells.end()) continue;
+        for (const Eigen::Vector3d& q : it->second) {
+          if ((c - q.head<2>()).norm() < r + q.z() + o.min_gap_m) clear = false;
+        }
+      }
+    }
+    if (!clear) continue;
+    placed.emplace_back(c.x(), c.y(), r);
+    cells[{cx, cy}].push_back(placed.back());
+  }
+  // The band's box, aligned to the resolution.
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& end : {start, goal}) {
+    for (double side : {-w, w}) {
+      const Eigen::Vector2d p = end.head<2>() + side * v_dir;
+      box.extend(Eigen::Vector3d(p.x(), p.y(), 0.0));
+      box.extend(Eigen::Vector3d(p.x(), p.y(), height));
+    }
+  }
+  const Eigen::Vector3d lo = (box.min() / res).array().floor().matrix() * res;
+  const Eigen::Vector3d hi = (box.max() / res).array().ceil().matrix() * res;
+  GeneratedMap out;
+  for (const Eigen::Vector3d& q : placed) {
+    const Eigen::Vector2d c = q.head<2>();
+    const double r = q.z();
+    const auto first = [&](double at, int axis) {
+      return static_cast<int64_t>(std::floor((at - lo[axis]) / res));
+    };
+    const int64_t k_end = static_cast<int64_t>(std::llround((hi.z() - lo.z()) / res));
+    for (int64_t i = first(c.x() - r, 0); i <= first(c.x() + r, 0); ++i) {
+      for (int64_t j = first(c.y() - r, 1); j <= first(c.y() + r, 1); ++j) {
+        const Eigen::Vector2d centre(lo.x() + (i + 0.5) * res, lo.y() + (j + 0.5) * res);
+        if ((centre - c).squaredNorm() > r * r) continue;
+        for (int64_t k = 0; k < k_end; ++k) {
+          const double z = lo.z() + (k + 0.5) * res;
+          if (z < height) out.points.emplace_back(centre.x(), centre.y(), z);
+        }
+      }
+    }
+  }
+  out.obstacles = static_cast<int>(placed.size());
+  Scenario& s = out.scenario;
+  s.generator["kind"] = "band";
+  s.generator["seed"] = std::to_string(o.seed);
+  s.generator["density"] = Num(o.density_per_m2);
+  s.generator["pillars"] = std::to_string(count);
+  s.generator["route_length"] = Num(length);
+  s.generator["route_heading"] = Num(std::atan2(u_dir.y(), u_dir.x()) * 180.0 / M_PI);
+  s.generator["band_width"] = Num(o.band_width_m);
+  s.generator["lane_width"] = Num(o.lane_width_m);
+  s.generator["min_radius"] = Num(o.min_radius_m);
+  s.generator["max_radius"] = Num(o.max_radius_m);
+  s.generator["min_gap"] = Num(o.min_gap_m);
+  s.bounds = Eigen::AlignedBox3d(lo, hi);
+  s.resolution_m = res;
+  s.start_m = start;
+  s.goal_m = goal;
+  std::ostringstream name;
+  name << "band-" << Num(length) << "m-d" << o.density_per_m2 << "-s" << o.seed;
+  s.name = name.str();
+  if (!s.bounds->contains(start) || !s.bounds->contains(goal)) {
+    throw Error("band: start and goal must lie inside the band");
+  }
+  return out;
+}
+
 }  // namespace
 
 MapKind ParseMapKind(const std::string& name) {
@@ -154,7 +271,8 @@ MapKind ParseMapKind(const std::string& name) {
   if (name == "ring") return MapKind::kRing;
   if (name == "gap") return MapKind::kGap;
   if (name == "room") return MapKind::kRoom;
-  throw Error("unknown map kind '" + name + "' (expected forest, gate, ring, gap or room)");
+  if (name == "band") return MapKind::kBand;
+  throw Error("unknown map kind '" + name + "' (expected forest, gate, ring, gap, room or band)");
 }
 
 std::string MapKindName(MapKind kind) {
@@ -169,6 +287,8 @@ std::string MapKindName(MapKind kind) {
       return "gap";
     case MapKind::kRoom:
       return "room";
+    case MapKind::kBand:
+      return "band";
   }
   return "";
 }
@@ -176,21 +296,28 @@ std::string MapKindName(MapKind kind) {
 bool MapGeneratorOptions::IsValid(MapKind kind, std::string* error) const {
   std::ostringstream msg;
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const bool pillars = kind == MapKind::kForest || kind == MapKind::kBand;
+  const double footprint_width =
+      kind == MapKind::kBand ? band_width_m : std::min(size_m.x(), size_m.y());
   if (!positive(size_m.x()) || !positive(size_m.y()) || !positive(size_m.z())) {
     msg << "size must be three positive numbers of metres";
   } else if (!positive(resolution_m)) {
     msg << "resolution must be a positive number of metres, got " << resolution_m;
-  } else if (kind == MapKind::kForest &&
+  } else if (pillars &&
              (!std::isfinite(density_per_m2) || density_per_m2 < 0.0 || density_per_m2 > 10.0)) {
     msg << "density must be between 0 and 10 obstacles per m^2, got " << density_per_m2;
-  } else if (kind == MapKind::kForest &&
-             (!positive(min_radius_m) || !(max_radius_m >= min_radius_m) ||
-              !std::isfinite(max_radius_m) ||
-              2 * max_radius_m >= std::min(size_m.x(), size_m.y()))) {
+  } else if (pillars && (!positive(min_radius_m) || !(max_radius_m >= min_radius_m) ||
+                         !std::isfinite(max_radius_m) || 2 * max_radius_m >= footprint_width)) {
     msg << "pillar radii must satisfy 0 < min <= max < half the footprint's width";
-  } else if (kind == MapKind::kForest && (!std::isfinite(min_gap_m) || min_gap_m < 0.0 ||
-                                          !std::isfinite(clear_radius_m) || clear_radius_m < 0.0)) {
+  } else if (pillars && (!std::isfinite(min_gap_m) || min_gap_m < 0.0 ||
+                         !std::isfinite(clear_radius_m) || clear_radius_m < 0.0)) {
     msg << "min gap and clear radius must be zero or positive";
+  } else if (kind == MapKind::kBand &&
+             (!positive(route_length_m) || route_length_m > 1e5 || !positive(band_width_m) ||
+              !std::isfinite(route_heading_deg) || !std::isfinite(lane_width_m) ||
+              lane_width_m < 0.0 || lane_width_m >= band_width_m)) {
+    msg << "band: the route length (at most 100 km) and band width must be positive, the "
+           "heading finite, and the lane narrower than the band";
   } else if ((kind == MapKind::kGate && (!positive(gate_width_m) || !positive(gate_height_m))) ||
              (kind == MapKind::kGap && !positive(gap_width_m)) ||
              ((kind == MapKind::kGate || kind == MapKind::kGap || kind == MapKind::kRoom) &&
@@ -214,6 +341,12 @@ GeneratedMap GenerateMap(MapKind kind, const MapGeneratorOptions& o,
                          const std::string& map_file_name) {
   std::string error;
   if (!o.IsValid(kind, &error)) throw Error(MapKindName(kind) + ": " + error);
+  if (kind == MapKind::kBand) {
+    GeneratedMap band = Band(o);
+    if (band.points.empty()) throw Error("band: the generated map holds no obstacle");
+    band.scenario.map = map_file_name;
+    return band;
+  }
   const Eigen::Vector3d lo(-0.5 * o.size_m.x(), -0.5 * o.size_m.y(), 0.0);
   const Eigen::Vector3d hi(0.5 * o.size_m.x(), 0.5 * o.size_m.y(), o.size_m.z());
   const double z_fly = std::min(1.0, 0.5 * o.size_m.z());
@@ -247,6 +380,8 @@ GeneratedMap GenerateMap(MapKind kind, const MapGeneratorOptions& o,
     case MapKind::kRoom:
       solids = Room(o, lo, hi, &s.generator);
       break;
+    case MapKind::kBand:
+      break;  // Generated above.
   }
   out.obstacles = static_cast<int>(solids.size());
 

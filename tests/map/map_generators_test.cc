@@ -143,6 +143,49 @@ TEST(MapGeneratorsTest, GateRingAndGapHaveTheirOpenings) {
   }
 }
 
+// The band: its pillars in the band and out of the lane, apart by the gap,
+// as many as the density asks, on the route the heading gives; loading its
+// files gives its points back, voxel for voxel.
+TEST(MapGeneratorsTest, BandPillarsFollowTheRouteOutsideItsLane) {
+  MapGeneratorOptions o;
+  o.route_length_m = 120.0;
+  o.route_heading_deg = 30.0;
+  o.band_width_m = 12.0;
+  o.lane_width_m = 3.0;
+  o.density_per_m2 = 0.05;
+  o.seed = 4;
+  const GeneratedMap map = GenerateMap(MapKind::kBand, o, "band.pcd");
+  EXPECT_EQ(map.obstacles, 72);  // round(0.05 x 120 x 12)
+  const Scenario& s = map.scenario;
+  const Eigen::Vector2d along(std::cos(M_PI / 6), std::sin(M_PI / 6)),
+      across(-along.y(), along.x());
+  EXPECT_NEAR((s.goal_m - s.start_m).norm(), 120.0, 1e-9);
+  EXPECT_NEAR((s.goal_m - s.start_m).head<2>().normalized().dot(along), 1.0, 1e-12);
+  ASSERT_FALSE(map.points.empty());
+  for (const Eigen::Vector3d& p : map.points) {
+    const Eigen::Vector2d d = p.head<2>() - s.start_m.head<2>();
+    const double u = d.dot(along), v = d.dot(across);
+    ASSERT_GE(std::abs(v), 1.5) << "a point in the lane";
+    ASSERT_LE(std::abs(v), 6.0 + 1e-9) << "a point outside the band";
+    ASSERT_GE(u, -o.max_radius_m - 1e-9);
+    ASSERT_LE(u, 120.0 + o.max_radius_m + 1e-9);
+    ASSERT_TRUE(s.bounds->contains(p));
+  }
+  // Same seed, same points; another seed, others.
+  EXPECT_EQ(GenerateMap(MapKind::kBand, o, "band.pcd").points, map.points);
+  o.seed = 5;
+  EXPECT_NE(GenerateMap(MapKind::kBand, o, "band.pcd").points, map.points);
+  // Its files load to its points: one voxel each, the lattice the bounds align.
+  o.seed = 4;
+  const std::string dir = test::ScratchDir("band");
+  MapLoadOptions load;
+  load.inflation_radius_m = 0.0;
+  const LoadedMap loaded = LoadMap(WriteMap(dir, "band", MapKind::kBand, o), load);
+  EXPECT_EQ(loaded.grid.CountOccupied(), static_cast<int64_t>(map.points.size()));
+  for (const Eigen::Vector3d& p : map.points)
+    EXPECT_TRUE(loaded.grid.IsOccupied(loaded.grid.spec().VoxelOf(p)));
+}
+
 TEST(MapGeneratorsTest, InvalidOptionsAreRefused) {
   MapGeneratorOptions o;
   o.density_per_m2 = 5.0;  // Cannot fit 1000 pillars 0.6 m apart in 200 m^2.
@@ -154,6 +197,12 @@ TEST(MapGeneratorsTest, InvalidOptionsAreRefused) {
   o.start_m = {-30, 0, 1};
   EXPECT_THROW(GenerateMap(MapKind::kRing, o, "r.pcd"), Error);
   EXPECT_THROW(ParseMapKind("maze"), Error);
+  o = MapGeneratorOptions();
+  o.lane_width_m = 25.0;  // Wider than the band.
+  EXPECT_THROW(GenerateMap(MapKind::kBand, o, "b.pcd"), Error);
+  o = MapGeneratorOptions();
+  o.route_length_m = 1e6;
+  EXPECT_THROW(GenerateMap(MapKind::kBand, o, "b.pcd"), Error);
 }
 
 }  // namespace

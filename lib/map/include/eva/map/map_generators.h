@@ -18,7 +18,13 @@
 //           block right behind the gap, so that the vehicle must turn after
 //           passing it (the paper's indoor test);
 //   room:   the box's walls, floor and ceiling (wall_thickness_m) and
-//           nothing inside: an empty room to replan a logged flight in.
+//           nothing inside: an empty room to replan a logged flight in;
+//   band:   a long flight: pillars as the forest's (density, radii, gaps,
+//           clear zones, full height size_m.z()) in a band of band_width_m
+//           around the straight route of route_length_m from the start
+//           (default (0, 0, 1)) along route_heading_deg (from +x towards
+//           +y), with a lane of lane_width_m kept clear along it (0: none).
+//           Its bounds are the band's box, aligned to the resolution.
 // Throws eva::Error for invalid options or a forest too dense to place.
 #pragma once
 
@@ -33,10 +39,10 @@
 
 namespace eva {
 
-enum class MapKind { kForest, kGate, kRing, kGap, kRoom };
+enum class MapKind { kForest, kGate, kRing, kGap, kRoom, kBand };
 
-// Parses "forest", "gate", "ring", "gap" or "room"; throws eva::Error
-// otherwise.
+// Parses "forest", "gate", "ring", "gap", "room" or "band"; throws
+// eva::Error otherwise.
 MapKind ParseMapKind(const std::string& name);
 std::string MapKindName(MapKind kind);
 
@@ -70,6 +76,11 @@ struct MapGeneratorOptions {
   double gap_offset_m = 1.0;               // y of the gap's centre.
   double block_distance_m = 1.5;           // From the wall to the block's near face.
   Eigen::Vector2d block_size_m{1.0, 2.0};  // Along x and y.
+  // band
+  double route_length_m = 100.0;
+  double route_heading_deg = 0.0;
+  double band_width_m = 20.0;
+  double lane_width_m = 0.0;
 
   bool IsValid(MapKind kind, std::string* error) const;
 };
