@@ -44,8 +44,11 @@ LocalPlanReport PlanLocal(const LocalPlanRequest& request) {
       reference.ProgressRate(initial.theta_s, initial.velocity_mps), mpcc.max_progress_rate));
   std::vector<Eigen::Vector3d> contain = reference.knots();
   contain.push_back(initial.position_m);
-  LocalPlanReport r{request.map.Resolve(contain),   initial,         request.theta_s.has_value(),
-                    request.theta_rate.has_value(), request.options, request.reference_name};
+  LocalPlanReport r(request.map.Resolve(contain), initial);
+  r.theta_given = request.theta_s.has_value();
+  r.theta_rate_given = request.theta_rate.has_value();
+  r.options = request.options;
+  r.reference_name = request.reference_name;
   if (!r.map.spec().Contains(initial.position_m)) {
     throw Error("the state's position lies outside the map");
   }

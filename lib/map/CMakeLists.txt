@@ -4,7 +4,7 @@ eva_add_layer(map
           triangle_box_overlap.cc distance_transform.cc esdf.cc
           esdf_interpolator.cc map_loader.cc pcd_io.cc mesh_loader.cc
           octomap_loader.cc scenario.cc map_generators.cc esdf_slice_image.cc
-          polyline_clearance.cc
+          polyline_clearance.cc sparse_occupancy.cc
   LAYERS common
   PRIVATE_DEPS PkgConfig::PCL_IO PkgConfig::OCTOMAP PkgConfig::ASSIMP)
 # The field's square roots (of non-negative squared distances) vectorize

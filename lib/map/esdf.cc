@@ -7,6 +7,7 @@
 #include "distance_transform.h"
 #include "eva/common/avx2_clone.h"
 #include "eva/common/error.h"
+#include "eva/map/grid_shift.h"
 
 namespace eva {
 
@@ -210,6 +211,78 @@ void Esdf::UpdateAfterChange(const OccupancyGrid& grid, const Eigen::Vector3i& c
         values_[row + i] = d;
         min_d = std::min(min_d, d);
         max_d = std::max(max_d, d);
+      }
+    }
+  }
+  if (summary != nullptr) FillSummary(voxels, occupied, min_d, max_d, start, summary);
+}
+
+void Esdf::ClampTo(double limit_m) {
+  const float limit = static_cast<float>(limit_m);
+  for (float& v : values_) v = std::clamp(v, -limit, limit);
+}
+
+void Esdf::ShiftWindow(const OccupancyGrid& grid, const Eigen::Vector3i& offset, double radius_m,
+                       EsdfSummary* summary, std::vector<float>* scratch, bool clamped) {
+  const auto start = std::chrono::steady_clock::now();
+  const GridSpec moved = spec_.Shifted(offset);
+  if (grid.spec() != moved) throw Error("ESDF shift: the occupancy grid is not the moved window");
+  const int pad = UpdatePad(radius_m);
+  const float res = static_cast<float>(spec_.resolution_m);
+  const float far = static_cast<float>(far_distance_m_);
+  spec_ = moved;
+  if ((offset.cwiseAbs().array() >= spec_.dims.array()).any()) {  // Nothing kept.
+    RecomputeBox(grid, Eigen::Vector3i::Zero(), spec_.dims, summary);
+    if (clamped) ClampTo(radius_m);
+    return;
+  }
+  // What an entering voxel holds until a voxel of the other kind is found.
+  const float placeholder = clamped ? static_cast<float>(radius_m) : far;
+  ShiftValues(spec_.dims, offset, placeholder, &values_);
+  const uint8_t* cells = grid.cells().data();
+  // The entering voxels, placed on their side: far from the other kind.
+  const auto slabs = EnteringSlabs(spec_.dims, offset);
+  for (const auto& [lo, hi] : slabs) {
+    for (int k = lo.z(); k < hi.z(); ++k) {
+      for (int j = lo.y(); j < hi.y(); ++j) {
+        const int64_t row = spec_.Index(lo.x(), j, k);
+        for (int i = 0; i < hi.x() - lo.x(); ++i) {
+          if (cells[row + i] != 0) values_[row + i] = -placeholder;
+        }
+      }
+    }
+  }
+  std::vector<float> local;
+  std::vector<float>& squared = scratch != nullptr ? *scratch : local;
+  int64_t voxels = 0, occupied = 0;
+  float min_d = far, max_d = -far;
+  for (const auto& [slab_lo, slab_hi] : slabs) {
+    Eigen::Vector3i lo, hi;
+    GrownBox(slab_lo, slab_hi, pad, &lo, &hi);
+    // One kind only in the box: nothing within it to measure to.
+    bool any_free = false, any_occupied = false;
+    for (int k = lo.z(); k < hi.z() && !(any_free && any_occupied); ++k) {
+      for (int j = lo.y(); j < hi.y(); ++j) {
+        const uint8_t* row = cells + spec_.Index(lo.x(), j, k);
+        for (int i = 0; i < hi.x() - lo.x(); ++i) (row[i] != 0 ? any_occupied : any_free) = true;
+      }
+    }
+    if (!(any_free && any_occupied)) continue;
+    internal::SquaredDistanceToOtherKind(spec_, cells, lo, hi, &squared);
+    int64_t b = 0;
+    for (int k = lo.z(); k < hi.z(); ++k) {
+      for (int j = lo.y(); j < hi.y(); ++j) {
+        const int64_t row = spec_.Index(lo.x(), j, k);
+        for (int i = 0; i < hi.x() - lo.x(); ++i, ++b, ++voxels) {
+          const bool occ = cells[row + i] != 0;
+          const float d = SignedDistance(squared[b], occ, res, far);
+          float& v = values_[row + i];
+          v = occ ? std::max(v, d) : std::min(v, d);
+          if (clamped) v = std::clamp(v, -placeholder, placeholder);
+          occupied += occ;
+          min_d = std::min(min_d, v);
+          max_d = std::max(max_d, v);
+        }
       }
     }
   }

@@ -29,15 +29,15 @@ void VoxelRange(const GridSpec& spec, const Eigen::Vector3d& min_m, const Eigen:
   *hi = spec.VoxelOf(max_m).cwiseMin(spec.dims - Eigen::Vector3i::Ones());
 }
 
-}  // namespace
-
-RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, OccupancyGrid* grid) {
-  const GridSpec& spec = grid->spec();
+// The rasterization onto `spec`, marking each voxel with mark(v).
+template <typename Mark>
+RasterizeSummary RasterizeWith(const ObstacleGeometry& obstacles, const GridSpec& spec,
+                               Mark&& mark) {
   RasterizeSummary summary;
   for (const auto& p : obstacles.points) {
     const Eigen::Vector3i v = spec.VoxelOf(p);
     if (spec.Contains(v)) {
-      grid->SetOccupied(v);
+      mark(v);
     } else {
       ++summary.points_outside;
     }
@@ -58,7 +58,7 @@ RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, OccupancyGrid* gri
     }
     for (int k = lo.z(); k <= hi.z(); ++k)
       for (int j = lo.y(); j <= hi.y(); ++j)
-        for (int i = lo.x(); i <= hi.x(); ++i) grid->SetOccupied(spec.Index(i, j, k));
+        for (int i = lo.x(); i <= hi.x(); ++i) mark(Eigen::Vector3i(i, j, k));
   }
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * spec.resolution_m);
   for (const auto& t : obstacles.triangles) {
@@ -74,13 +74,24 @@ RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, OccupancyGrid* gri
         for (int i = lo.x(); i <= hi.x(); ++i) {
           const Eigen::Vector3i v(i, j, k);
           if (internal::TriangleOverlapsBox(spec.Centre(v), half, t.a, t.b, t.c)) {
-            grid->SetOccupied(v);
+            mark(v);
             touched = true;
           }
         }
     if (!touched) ++summary.triangles_outside;
   }
   return summary;
+}
+
+}  // namespace
+
+RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, OccupancyGrid* grid) {
+  return RasterizeWith(obstacles, grid->spec(),
+                       [grid](const Eigen::Vector3i& v) { grid->SetOccupied(v); });
+}
+
+RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, SparseOccupancy* map) {
+  return RasterizeWith(obstacles, map->spec(), [map](const Eigen::Vector3i& v) { map->Set(v); });
 }
 
 }  // namespace eva

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "distance_transform.h"
+#include "eva/map/grid_shift.h"
 
 namespace eva {
 
@@ -12,6 +13,16 @@ OccupancyGrid::OccupancyGrid(const GridSpec& spec) : spec_(spec), cells_(spec.Nu
 int64_t OccupancyGrid::CountOccupied() const {
   return static_cast<int64_t>(
       std::count_if(cells_.begin(), cells_.end(), [](uint8_t c) { return c != 0; }));
+}
+
+void OccupancyGrid::Fill(bool occupied) {
+  std::fill(cells_.begin(), cells_.end(), occupied ? 1 : 0);
+}
+
+void OccupancyGrid::Shift(const Eigen::Vector3i& offset, bool entering) {
+  const GridSpec old = spec_;
+  spec_ = spec_.Shifted(offset);
+  ShiftValues(old.dims, offset, static_cast<uint8_t>(entering ? 1 : 0), &cells_);
 }
 
 int64_t OccupancyGrid::Inflate(double radius_m) {

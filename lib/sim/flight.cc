@@ -10,6 +10,7 @@
 #include "eva/common/error.h"
 #include "eva/common/statistics.h"
 #include "eva/map/esdf_interpolator.h"
+#include "eva/map/grid_shift.h"
 #include "eva/path/astar.h"
 #include "eva/sim/ideal_vehicle.h"
 #include "eva/sim/planner_registry.h"
@@ -87,10 +88,38 @@ bool FlightOptions::IsValid(std::string* error) const {
     e = "flight: radii, tolerances and thresholds must be positive";
   } else if (max_reference_failures < 1) {
     e = "flight: max_reference_failures must be at least 1";
+  } else if (max_dense_voxels < 0 || !positive(window_shift_m) || !positive(window_height_m) ||
+             !(window_m >= 2.0 * (window_shift_m + sensing.esdf_update_radius_m +
+                                  reference.local_range_m) &&
+               std::isfinite(window_m))) {
+    e = "flight: the window must be at least twice its shift, the ESDF update radius and the "
+        "reference's local range (window_m " +
+        std::to_string(window_m) + " m)";
   }
   if (e.empty()) return true;
   if (error != nullptr) *error = e;
   return false;
+}
+
+GridSpec FlightWindow(const GridSpec& map, const Eigen::Vector3d& position_m,
+                      const FlightOptions& options) {
+  if (map.NumVoxels() <= options.max_dense_voxels) return map;
+  const double res = map.resolution_m;
+  const Eigen::Vector3i size(static_cast<int>(std::ceil(options.window_m / res)),
+                             static_cast<int>(std::ceil(options.window_m / res)),
+                             static_cast<int>(std::ceil(options.window_height_m / res)));
+  GridSpec window = map;
+  window.dims = size.cwiseMin(map.dims);
+  const Eigen::Vector3i corner =
+      (map.VoxelOf(position_m) - window.dims / 2).cwiseMax(0).cwiseMin(map.dims - window.dims);
+  return window.Shifted(corner);
+}
+
+double FlightBytesPerVoxel() {
+  // Known map and field, true map and field (1 + 4 each), A*'s tag and node
+  // (4 + 16), a transform's buffer (4), the local map, field and seen flags
+  // (1 + 4 + 1).
+  return 40.0;
 }
 
 namespace {
@@ -139,17 +168,23 @@ bool ReferenceCollides(const ReferenceTrajectory& reference, double theta_s,
 // The state of one flight; Run() is the loop described in flight.h.
 class FlightSimulation {
  public:
-  // `true_esdf`: the true map's, which must outlive the simulation.
-  FlightSimulation(const OccupancyGrid& true_map, const Esdf& true_esdf,
-                   const FlightMission& mission, const FlightOptions& options,
-                   const PlannerEntry& planner)
+  // `world`: the true map; `true_esdf`: its field when the window is the
+  // whole map (which must outlive the simulation), else null: the field of
+  // the window is kept.
+  FlightSimulation(std::shared_ptr<const SparseOccupancy> world, const Esdf* true_esdf,
+                   const GridSpec& window, const FlightMission& mission,
+                   const FlightOptions& options, const PlannerEntry& planner)
       : options_(options),
         planner_entry_(planner),
-        spec_(true_map.spec()),
+        world_(world),
+        windowed_(true_esdf == nullptr),
         goal_(mission.goal_m),
         route_(mission.route),
-        truth_(true_esdf),
-        sensor_(true_map, options.sensing),
+        truth_window_(windowed_ ? OccupancyGrid(window) : OccupancyGrid()),
+        truth_window_esdf_(
+            TruthWindowField(*world, &truth_window_, options.sensing.esdf_update_radius_m)),
+        truth_(windowed_ ? truth_window_esdf_ : *true_esdf),
+        sensor_(world, window, options.sensing),
         known_field_(sensor_.known_esdf(), options.reference.interpolation),
         local_field_(sensor_.local_esdf(), options.reference.interpolation),
         planner_(sensor_.known_esdf(), options.reference),
@@ -173,6 +208,23 @@ class FlightSimulation {
   FlightLog Run();
 
  private:
+  // The true map's field over `window` (filled from the world), or none.
+  // Clamped to the update radius, below which it is kept exact: a true
+  // distance of at most that, continuous (Esdf::ClampTo).
+  static Esdf TruthWindowField(const SparseOccupancy& world, OccupancyGrid* window,
+                               double radius_m) {
+    if (window->cells().empty()) return Esdf();
+    world.CopyInto(window);
+    Esdf field = Esdf::Compute(*window);
+    field.ClampTo(radius_m);
+    return field;
+  }
+  // Windowed: moves the window when the vehicle is window_shift_m from its
+  // centre, with the true map's field and the sensor's maps.
+  void FollowVehicle();
+  // The goal of the reference's A*: the goal, or where the straight line to
+  // it leaves the window's inside (the nearest traversable voxel there).
+  Eigen::Vector3d SearchGoal(const Eigen::Vector3d& from) const;
   void PlanReference(const std::string& reason);
   void SolvePlan(const MpccState& initial);
   MpccState PlanFeedState() const;
@@ -216,11 +268,14 @@ class FlightSimulation {
 
   const FlightOptions& options_;
   const PlannerEntry& planner_entry_;
-  const GridSpec spec_;
+  const std::shared_ptr<const SparseOccupancy> world_;
+  const bool windowed_;
   const Eigen::Vector3d goal_;
   const std::optional<Route> route_;
   double route_progress_m_ = 0.0;       // Arc length reached along route_.
   std::vector<double> reference_arcs_;  // Route arc length at each knot of reference_.
+  OccupancyGrid truth_window_;          // Windowed: the true map in the window, and its field.
+  Esdf truth_window_esdf_;
   const EsdfInterpolator truth_;
   Sensor sensor_;
   const EsdfInterpolator known_field_;
@@ -241,6 +296,7 @@ class FlightSimulation {
   double best_distance_ = 0.0, best_distance_t_ = 0.0;
   double last_plan_replan_t_ = -1e9;
   std::vector<double> solve_ms_;
+  std::vector<float> truth_scratch_;  // Windowed: the true field's shifts' buffer.
   double tracking_squares_ = 0.0;
   bool ended_ = false;
   FlightLog log_;
@@ -254,14 +310,15 @@ void FlightSimulation::PlanReference(const std::string& reason) {
   record.reason = reason;
   const VehicleState& now = vehicle_->state();
   Eigen::Vector3d from = now.position_m;
-  if (!IsTraversable(sensor_.known_esdf(), spec_.VoxelOf(from), options_.reference.astar)) {
+  if (!IsTraversable(sensor_.known_esdf(), sensor_.known_map().spec().VoxelOf(from),
+                     options_.reference.astar)) {
     const auto nearest = NearestTraversable(sensor_.known_esdf(), from, options_.reference.astar,
                                             options_.start_search_radius_m);
     if (nearest) from = *nearest;
   }
   if (!plan_.empty()) UpdateRouteProgress(PlanFeedState().theta_s);
   ReferencePlan result = route_ ? planner_.PlanAlongRoute(from, *route_, route_progress_m_)
-                                : planner_.Plan(from, goal_);
+                                : planner_.Plan(from, SearchGoal(from));
   record.ok = result.ok();
   record.message = result.astar.message;
   record.plan_ms = MsSince(started);
@@ -312,6 +369,59 @@ void FlightSimulation::PlanReference(const std::string& reason) {
     local_ = planner_entry_.make({local_field_, sensor_.known_map(), *reference_, options_});
   }
   SolvePlan(state);
+}
+
+void FlightSimulation::FollowVehicle() {
+  if (!windowed_) return;
+  const GridSpec& window = sensor_.known_map().spec();
+  const GridSpec& map = world_->spec();
+  const Eigen::Vector3i wanted =
+      world_->OffsetOf(FlightWindow(map, vehicle_->state().position_m, options_));
+  const Eigen::Vector3i offset = wanted - world_->OffsetOf(window);
+  // Moved every window_shift_m, and at once to a border of the map the
+  // vehicle nears (so that a goal there comes inside).
+  const int shift = static_cast<int>(std::lround(options_.window_shift_m / window.resolution_m));
+  bool follow = offset.cwiseAbs().maxCoeff() >= shift;
+  for (int a = 0; a < 3; ++a) {
+    const bool at_border = wanted[a] == 0 || wanted[a] + window.dims[a] == map.dims[a];
+    follow = follow || (offset[a] != 0 && at_border);
+  }
+  if (!follow) return;
+  sensor_.ShiftWindow(offset);
+  truth_window_.Shift(offset);
+  for (const auto& [lo, hi] : EnteringSlabs(window.dims, offset)) {
+    world_->CopyBoxInto(&truth_window_, lo, hi);
+  }
+  truth_window_esdf_.ShiftWindow(truth_window_, offset, options_.sensing.esdf_update_radius_m,
+                                 nullptr, &truth_scratch_, /*clamped=*/true);
+  ++log_.summary.window_shifts;
+  map_changed_ = true;
+  if (local_) local_->MapChanged();
+}
+
+Eigen::Vector3d FlightSimulation::SearchGoal(const Eigen::Vector3d& from) const {
+  if (!windowed_) return goal_;
+  const GridSpec& window = sensor_.known_map().spec();
+  const GridSpec& map = world_->spec();
+  // The window's inside: less the margin on every side where it does not
+  // reach the map's own border (there the map ends anyway).
+  const double margin = options_.sensing.esdf_update_radius_m + 0.5;
+  Eigen::Vector3d lo = window.origin_m, hi = window.MaxCorner();
+  for (int a = 0; a < 3; ++a) {
+    if (lo[a] > map.origin_m[a] + 1e-9) lo[a] += margin;
+    if (hi[a] < map.MaxCorner()[a] - 1e-9) hi[a] -= margin;
+  }
+  const Eigen::Vector3d d = goal_ - from;
+  double t = 1.0;  // The segment from -> goal, clipped to the inside.
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] > 0.0 && from[a] + d[a] > hi[a]) t = std::min(t, (hi[a] - from[a]) / d[a]);
+    if (d[a] < 0.0 && from[a] + d[a] < lo[a]) t = std::min(t, (lo[a] - from[a]) / d[a]);
+  }
+  if (t >= 1.0) return goal_;
+  const Eigen::Vector3d target = from + std::max(t, 0.0) * d;
+  const auto traversable =
+      NearestTraversable(sensor_.known_esdf(), target, options_.reference.astar, margin);
+  return traversable ? *traversable : target;
 }
 
 MpccState FlightSimulation::PlanFeedState() const {
@@ -402,6 +512,7 @@ FlightLog FlightSimulation::Run() {
   log_.flown.has_velocity = log_.flown.has_acceleration = log_.flown.has_orientation = true;
   log_.flown.velocity_source = log_.flown.acceleration_source = "flown";
   while (!ended_) {
+    if (tick_ % sensing_ticks == 0) FollowVehicle();
     const VehicleState& now = vehicle_->state();
     if (tick_ % sensing_ticks == 0) {
       const SensingUpdate update = sensor_.Sense(now.position_m, YawOf(now.orientation));
@@ -486,16 +597,18 @@ FlightLog FlightSimulation::Run() {
 
 namespace {
 
-// Fly with the true map's ESDF given, or computed (and timed) when null.
-FlightLog FlyWith(const OccupancyGrid& true_map, const Esdf* true_esdf,
-                  const FlightMission& mission, const FlightOptions& options,
+// Fly on `world` (the true map; `dense`, its grid when the caller has one)
+// with its ESDF given, or computed (and timed) when null and the window is
+// the whole map.
+FlightLog FlyWith(std::shared_ptr<const SparseOccupancy> world, const OccupancyGrid* dense,
+                  const Esdf* true_esdf, const FlightMission& mission, const FlightOptions& options,
                   const PlannerRegistry* planners) {
   std::optional<PlannerRegistry> built_in;
   if (planners == nullptr) built_in = PlannerRegistry::BuiltIn();
   const PlannerRegistry& registry = planners != nullptr ? *planners : *built_in;
   std::string error;
   if (!options.IsValid(&error) || !registry.Check(options, &error)) throw Error(error);
-  const GridSpec& spec = true_map.spec();
+  const GridSpec& spec = world->spec();
   if (!mission.start_m.allFinite() || !spec.Contains(mission.start_m)) {
     throw Error("flight: the start lies outside the map");
   }
@@ -510,11 +623,21 @@ FlightLog FlyWith(const OccupancyGrid& true_map, const Esdf* true_esdf,
       }
     }
   }
+  // Windowed (even when the window covers the whole map: then it never
+  // moves, and the flight is the dense one, bit for bit), or dense.
+  const bool windowed = spec.NumVoxels() > options.max_dense_voxels;
+  const GridSpec window = FlightWindow(spec, mission.start_m, options);
+  if (window != spec && !(options.reference.local_range_m > 0.0)) {
+    throw Error("flight: a map of " + spec.DimsString() +
+                " voxels is flown through a window, which needs a local reference "
+                "(reference.local_range_m above 0)");
+  }
+  if (windowed) true_esdf = nullptr;  // The window keeps its own.
   if (true_esdf != nullptr) {
     if (true_esdf->spec() != spec) throw Error("flight: the true ESDF's grid is not the map's");
     const std::vector<float>& values = true_esdf->values();
     for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
-      if ((values[static_cast<size_t>(i)] < 0.0f) != true_map.IsOccupied(i)) {
+      if ((values[static_cast<size_t>(i)] < 0.0f) != dense->IsOccupied(i)) {
         throw Error("flight: the true ESDF's sign disagrees with the map at voxel " +
                     std::to_string(i) + ": not the map's ESDF");
       }
@@ -522,8 +645,15 @@ FlightLog FlyWith(const OccupancyGrid& true_map, const Esdf* true_esdf,
   }
   const auto wall_start = Clock::now();
   std::optional<Esdf> computed;
-  if (true_esdf == nullptr) true_esdf = &computed.emplace(Esdf::Compute(true_map));
-  FlightSimulation simulation(true_map, *true_esdf, mission, options,
+  std::optional<OccupancyGrid> grid;
+  if (!windowed && true_esdf == nullptr) {
+    if (dense == nullptr) {
+      world->CopyInto(&grid.emplace(spec));
+      dense = &*grid;
+    }
+    true_esdf = &computed.emplace(Esdf::Compute(*dense));
+  }
+  FlightSimulation simulation(world, true_esdf, window, mission, options,
                               registry.Planner(options.planner));
   FlightLog log = simulation.Run();
   log.summary.sim_wall_s = MsSince(wall_start) / 1000.0;  // With the set-up (true ESDF).
@@ -534,12 +664,19 @@ FlightLog FlyWith(const OccupancyGrid& true_map, const Esdf* true_esdf,
 
 FlightLog Fly(const OccupancyGrid& true_map, const FlightMission& mission,
               const FlightOptions& options, const PlannerRegistry* planners) {
-  return FlyWith(true_map, nullptr, mission, options, planners);
+  return FlyWith(std::make_shared<const SparseOccupancy>(SparseOccupancy::FromGrid(true_map)),
+                 &true_map, nullptr, mission, options, planners);
 }
 
 FlightLog Fly(const OccupancyGrid& true_map, const Esdf& true_esdf, const FlightMission& mission,
               const FlightOptions& options, const PlannerRegistry* planners) {
-  return FlyWith(true_map, &true_esdf, mission, options, planners);
+  return FlyWith(std::make_shared<const SparseOccupancy>(SparseOccupancy::FromGrid(true_map)),
+                 &true_map, &true_esdf, mission, options, planners);
+}
+
+FlightLog Fly(std::shared_ptr<const SparseOccupancy> true_map, const FlightMission& mission,
+              const FlightOptions& options, const PlannerRegistry* planners) {
+  return FlyWith(std::move(true_map), nullptr, nullptr, mission, options, planners);
 }
 
 FlightLog Fly(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,

@@ -175,7 +175,11 @@ const std::map<std::string, std::map<std::string, Option>>& Options() {
         {"plan_reset_error_m", EVA_NUMBER(plan_reset_error_m)},
         {"replan_when_plan_enters_obstacle", EVA_BOOL(replan_when_plan_enters_obstacle)},
         {"plan_replan_interval_s", EVA_NUMBER(plan_replan_interval_s)},
-        {"max_reference_failures", EVA_INTEGER(max_reference_failures)}}},
+        {"max_reference_failures", EVA_INTEGER(max_reference_failures)},
+        {"max_dense_voxels", EVA_INTEGER(max_dense_voxels)},
+        {"window_m", EVA_NUMBER(window_m)},
+        {"window_height_m", EVA_NUMBER(window_height_m)},
+        {"window_shift_m", EVA_NUMBER(window_shift_m)}}},
   };
 #undef EVA_NAMED
 #undef EVA_NUMBER

@@ -25,6 +25,7 @@ nlohmann::json FlightSummaryJson(const FlightSummary& s) {
   j["reference_failures"] = s.reference_failures;
   j["plan_resets"] = s.plan_resets;
   j["revealed_voxels"] = s.revealed_voxels;
+  j["window_shifts"] = s.window_shifts;
   if (s.route_length_m > 0.0) {
     j["route_length_m"] = s.route_length_m;
     j["route_progress_m"] = s.route_progress_m;

@@ -6,6 +6,7 @@
 
 #include "eva/common/enum_names.h"
 #include "eva/common/error.h"
+#include "eva/map/grid_shift.h"
 
 namespace eva {
 
@@ -39,42 +40,20 @@ bool SensingOptions::IsValid(std::string* error) const {
   return false;
 }
 
-Sensor::Sensor(const OccupancyGrid& true_map, const SensingOptions& options) : options_(options) {
+Sensor::Sensor(const OccupancyGrid& true_map, const SensingOptions& options)
+    : Sensor(std::make_shared<const SparseOccupancy>(SparseOccupancy::FromGrid(true_map)),
+             true_map.spec(), options) {}
+
+Sensor::Sensor(std::shared_ptr<const SparseOccupancy> true_map, const GridSpec& window,
+               const SensingOptions& options)
+    : options_(options), true_(std::move(true_map)) {
   std::string error;
   if (!options.IsValid(&error)) throw Error(error);
-  const GridSpec& spec = true_map.spec();
-  if (options.mode == SensingMode::kFull) {
-    known_ = true_map;
-    known_.Inflate(options.inflation_radius_m);
-    esdf_ = Esdf::Compute(known_);
-    return;
-  }
-  known_ = OccupancyGrid(spec);
-  esdf_ = Esdf::FromValues(spec, std::vector<float>(spec.NumVoxels(), Esdf::FarDistance(spec)));
-  if (separate_local()) {
-    seen_.assign(spec.NumVoxels(), 0);
-    unseen_voxels_ = spec.NumVoxels();
-    local_ = OccupancyGrid(spec);
-    for (int64_t i = 0; i < spec.NumVoxels(); ++i) local_.SetOccupied(i);
-    local_esdf_ =
-        Esdf::FromValues(spec, std::vector<float>(spec.NumVoxels(), -Esdf::FarDistance(spec)));
-  }
-  // The occupied voxels by x, so that a sensing step scans only the slab
-  // within reach, in index order for each x (a counting sort).
-  const int nx = spec.dims.x();
-  std::vector<int64_t> per_x(static_cast<size_t>(nx) + 1, 0);
-  for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
-    if (true_map.IsOccupied(i)) ++per_x[static_cast<size_t>(i % nx) + 1];
-  }
-  for (int x = 0; x < nx; ++x) per_x[x + 1] += per_x[x];
-  hidden_.resize(static_cast<size_t>(per_x[nx]));
-  for (int64_t i = 0; i < spec.NumVoxels(); ++i) {
-    if (true_map.IsOccupied(i))
-      hidden_[static_cast<size_t>(per_x[i % nx]++)] = spec.VoxelOfIndex(i);
-  }
+  offset_ = true_->OffsetOf(window);
   // The same dilation as OccupancyGrid::Inflate: centres within the radius.
-  const int r = static_cast<int>(std::floor(options.inflation_radius_m / spec.resolution_m));
-  const double r2 = std::pow(options.inflation_radius_m / spec.resolution_m, 2) + 1e-9;
+  const double res = window.resolution_m;
+  const int r = static_cast<int>(std::floor(options.inflation_radius_m / res));
+  const double r2 = std::pow(options.inflation_radius_m / res, 2) + 1e-9;
   for (int k = -r; k <= r; ++k) {
     for (int j = -r; j <= r; ++j) {
       for (int i = -r; i <= r; ++i) {
@@ -82,6 +61,85 @@ Sensor::Sensor(const OccupancyGrid& true_map, const SensingOptions& options) : o
       }
     }
   }
+  known_ = OccupancyGrid(window);
+  if (options.mode == SensingMode::kFull) {
+    true_->CopyInto(&known_);
+    known_.Inflate(options.inflation_radius_m);
+    FillKnown(Eigen::Vector3i::Zero(), window.dims);  // The inflation of obstacles beyond it.
+    esdf_ = Esdf::Compute(known_);
+    return;
+  }
+  esdf_ =
+      Esdf::FromValues(window, std::vector<float>(window.NumVoxels(), Esdf::FarDistance(window)));
+  revealed_ = SparseOccupancy(true_->spec());
+  true_obstacles_ = true_->CountOccupied();
+  if (separate_local()) {
+    seen_.assign(window.NumVoxels(), 0);
+    seen_world_ = SparseOccupancy(true_->spec());
+    unseen_voxels_ = window.NumVoxels();
+    local_ = OccupancyGrid(window);
+    local_.Fill(true);
+    local_esdf_ = Esdf::FromValues(
+        window, std::vector<float>(window.NumVoxels(), -Esdf::FarDistance(window)));
+  }
+}
+
+void Sensor::StampInflation(const Eigen::Vector3i& m, Eigen::Vector3i* lo, Eigen::Vector3i* hi) {
+  const GridSpec& spec = known_.spec();
+  for (const Eigen::Vector3i& o : inflation_ball_) {
+    const Eigen::Vector3i w = m + o - offset_;
+    if (!spec.Contains(w) || known_.IsOccupied(w)) continue;
+    known_.SetOccupied(w);
+    *lo = lo->cwiseMin(w);
+    *hi = hi->cwiseMax(w + Eigen::Vector3i::Ones());
+  }
+}
+
+void Sensor::FillKnown(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) {
+  int reach = 0;  // Of the inflation ball, in voxels.
+  for (const Eigen::Vector3i& o : inflation_ball_) reach = std::max(reach, o.cwiseAbs().maxCoeff());
+  const Eigen::Vector3i from = lo + offset_ - Eigen::Vector3i::Constant(reach);
+  const Eigen::Vector3i to = hi + offset_ + Eigen::Vector3i::Constant(reach);
+  Eigen::Vector3i changed_lo = known_.spec().dims, changed_hi = Eigen::Vector3i::Zero();
+  const auto stamp = [&](const Eigen::Vector3i& m) { StampInflation(m, &changed_lo, &changed_hi); };
+  if (options_.mode == SensingMode::kFull) {
+    true_->ForEachOccupied(from, to, stamp);
+  } else {
+    revealed_.ForEachOccupied(from, to, stamp);
+  }
+}
+
+void Sensor::FillLocal(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) {
+  const GridSpec& spec = known_.spec();
+  for (int k = lo.z(); k < hi.z(); ++k) {
+    for (int j = lo.y(); j < hi.y(); ++j) {
+      for (int i = lo.x(); i < hi.x(); ++i) {
+        const int64_t index = spec.Index(i, j, k);
+        local_.SetOccupied(index, known_.IsOccupied(index) || !seen_[index]);
+      }
+    }
+  }
+}
+
+void Sensor::ShiftWindow(const Eigen::Vector3i& offset) {
+  if (offset == Eigen::Vector3i::Zero()) return;
+  offset_ += offset;
+  const GridSpec before = known_.spec();
+  known_.Shift(offset);
+  const auto slabs = EnteringSlabs(before.dims, offset);
+  for (const auto& [lo, hi] : slabs) FillKnown(lo, hi);
+  esdf_.ShiftWindow(known_, offset, options_.esdf_update_radius_m, nullptr, &scratch_);
+  if (!separate_local()) return;
+  ShiftValues(before.dims, offset, uint8_t{0}, &seen_);
+  for (const auto& [lo, hi] : slabs) {
+    seen_world_.ForEachOccupied(lo + offset_, hi + offset_, [&](const Eigen::Vector3i& m) {
+      seen_[known_.spec().Index(m - offset_)] = 1;
+    });
+  }
+  unseen_voxels_ = std::count(seen_.begin(), seen_.end(), uint8_t{0});
+  local_.Shift(offset, true);
+  for (const auto& [lo, hi] : slabs) FillLocal(lo, hi);
+  local_esdf_.ShiftWindow(local_, offset, options_.esdf_update_radius_m, nullptr, &local_scratch_);
 }
 
 bool Sensor::InView(const Eigen::Vector3d& d, const Eigen::Vector2d& heading) const {
@@ -95,18 +153,24 @@ bool Sensor::InView(const Eigen::Vector3d& d, const Eigen::Vector2d& heading) co
 void Sensor::MarkSeen(const Eigen::Vector3d& position_m, const Eigen::Vector2d& heading,
                       Eigen::Vector3i* lo, Eigen::Vector3i* hi) {
   const GridSpec& spec = known_.spec();
+  const GridSpec& map = true_->spec();
   const double up = std::max(options_.max_height_difference_m, options_.near_range_m);
   const Eigen::Vector3d extent(Reach(), Reach(), up);
-  const Eigen::Vector3i from = spec.VoxelOf(position_m - extent).cwiseMax(0);
+  // In the map's voxels: what is seen beyond the window is kept too, for
+  // when the window gets there.
+  const Eigen::Vector3i from = map.VoxelOf(position_m - extent).cwiseMax(0);
   const Eigen::Vector3i to =
-      spec.VoxelOf(position_m + extent).cwiseMin(spec.dims - Eigen::Vector3i::Ones());
+      map.VoxelOf(position_m + extent).cwiseMin(map.dims - Eigen::Vector3i::Ones());
   for (int k = from.z(); k <= to.z(); ++k) {
     for (int j = from.y(); j <= to.y(); ++j) {
       for (int i = from.x(); i <= to.x(); ++i) {
-        const Eigen::Vector3i v(i, j, k);
-        const int64_t index = spec.Index(v);
-        if (seen_[index] || !InView(spec.Centre(v) - position_m, heading)) continue;
-        seen_[index] = 1;
+        const Eigen::Vector3i m(i, j, k), v = m - offset_;
+        const bool inside = spec.Contains(v);
+        if (inside ? seen_[spec.Index(v)] != 0 : seen_world_.IsOccupied(m)) continue;
+        if (!InView(map.Centre(m) - position_m, heading)) continue;
+        seen_world_.Set(m);
+        if (!inside) continue;
+        seen_[spec.Index(v)] = 1;
         --unseen_voxels_;
         *lo = lo->cwiseMin(v);
         *hi = hi->cwiseMax(v + Eigen::Vector3i::Ones());
@@ -122,31 +186,21 @@ SensingUpdate Sensor::Sense(const Eigen::Vector3d& position_m, double heading_ra
   const GridSpec& spec = known_.spec();
   const Eigen::Vector2d heading(std::cos(heading_rad), std::sin(heading_rad));
   Eigen::Vector3i lo = spec.dims, hi = Eigen::Vector3i::Zero();
-  // The hidden voxels whose x lies within reach (hidden_ is sorted by x).
-  const double reach = Reach();
-  const int x_lo = spec.VoxelOf(position_m - Eigen::Vector3d(reach, 0, 0)).x() - 1;
-  const int x_hi = spec.VoxelOf(position_m + Eigen::Vector3d(reach, 0, 0)).x() + 1;
-  const auto first = std::lower_bound(hidden_.begin(), hidden_.end(), x_lo,
-                                      [](const Eigen::Vector3i& v, int x) { return v.x() < x; });
-  const auto last = std::upper_bound(first, hidden_.end(), x_hi,
-                                     [](int x, const Eigen::Vector3i& v) { return x < v.x(); });
-  size_t kept = static_cast<size_t>(first - hidden_.begin());
-  for (size_t n = kept; n < static_cast<size_t>(last - hidden_.begin()); ++n) {
-    const Eigen::Vector3i v = hidden_[n];
-    if (!InView(spec.Centre(v) - position_m, heading)) {
-      hidden_[kept++] = v;
-      continue;
-    }
+  // The true obstacle voxels within reach not revealed yet, a block at a
+  // time; those in view are revealed (and stay so) and inflated.
+  const GridSpec& map = true_->spec();
+  const double up =
+      std::max(options_.max_height_difference_m, separate_local() ? options_.near_range_m : 0.0);
+  const Eigen::Vector3d extent(Reach(), Reach(), up);
+  const Eigen::Vector3i from = map.VoxelOf(position_m - extent);
+  const Eigen::Vector3i to = map.VoxelOf(position_m + extent) + Eigen::Vector3i::Ones();
+  true_->ForEachOccupiedNotIn(&revealed_, from, to, [&](const Eigen::Vector3i& m) {
+    if (!InView(map.Centre(m) - position_m, heading)) return false;
     ++update.revealed_voxels;
-    for (const Eigen::Vector3i& offset : inflation_ball_) {
-      const Eigen::Vector3i w = v + offset;
-      if (!spec.Contains(w) || known_.IsOccupied(w)) continue;
-      known_.SetOccupied(w);
-      lo = lo.cwiseMin(w);
-      hi = hi.cwiseMax(w + Eigen::Vector3i::Ones());
-    }
-  }
-  hidden_.erase(hidden_.begin() + static_cast<std::ptrdiff_t>(kept), last);
+    StampInflation(m, &lo, &hi);
+    return true;
+  });
+  revealed_count_ += update.revealed_voxels;
   const auto non_empty = [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
     return (b.array() > a.array()).all();
   };

@@ -215,6 +215,94 @@ TEST(Sensing, FieldAfterEverySensingStepOfAFlightEqualsAFullRecomputation) {
   EXPECT_GT(newly_occupied_checked, 1000);
 }
 
+// A window moving along a long world holds, after every sensing step and
+// every move, the known map of the same sensor over the whole world, voxel
+// for voxel, and its field wherever that is below the update radius and the
+// nearest obstacle lies in the window; with unknown_is_occupied, the local
+// map and field too. In both modes, the window moved in x and y.
+TEST(Sensing, AMovingWindowHoldsWhatTheWholeMapsSensorKnows) {
+  MapGeneratorOptions g;
+  g.route_length_m = 30.0;
+  g.route_heading_deg = 20.0;
+  g.band_width_m = 8.0;
+  g.density_per_m2 = 0.25;
+  g.seed = 3;
+  const GeneratedMap map = GenerateMap(MapKind::kBand, g, "band.pcd");
+  const OccupancyGrid truth = GeneratedMapGrid(map, 0.0);
+  const auto world = std::make_shared<const SparseOccupancy>(SparseOccupancy::FromGrid(truth));
+  const GridSpec& spec = truth.spec();
+  for (const SensingMode mode : {SensingMode::kRange, SensingMode::kFull}) {
+    SensingOptions o = ShortRange();
+    o.mode = mode;
+    o.esdf_update_radius_m = 0.8;
+    o.unknown_is_occupied = mode == SensingMode::kRange;
+    Sensor whole(truth, o);
+    GridSpec window = spec;
+    window.dims = {100, 80, spec.dims.z()};
+    Eigen::Vector3i at = Eigen::Vector3i::Zero();
+    Sensor moving(world, window, o);
+    const int pad = 10;  // Voxels: the radius and one.
+    int moves = 0;
+    int64_t compared = 0;
+    for (double u = 0.5; u < 29.0; u += 0.25) {
+      const Eigen::Vector3d p =
+          map.scenario.start_m + u * (map.scenario.goal_m - map.scenario.start_m).normalized();
+      const double heading = g.route_heading_deg * M_PI / 180.0;
+      // The window follows every 2 m, as a flight's does.
+      const Eigen::Vector3i wanted =
+          (spec.VoxelOf(p) - window.dims / 2).cwiseMax(0).cwiseMin(spec.dims - window.dims);
+      if ((wanted - at).cwiseAbs().maxCoeff() >= 20) {
+        moving.ShiftWindow(wanted - at);
+        at = wanted;
+        ++moves;
+      }
+      whole.Sense(p, heading);
+      moving.Sense(p, heading);
+      ASSERT_EQ(moving.known_map().spec().dims, window.dims);
+      ASSERT_LT((moving.known_map().spec().origin_m - window.Shifted(at).origin_m).norm(), 1e-9);
+      for (int k = 0; k < window.dims.z(); ++k)
+        for (int j = 0; j < window.dims.y(); ++j)
+          for (int i = 0; i < window.dims.x(); ++i) {
+            const Eigen::Vector3i v(i, j, k), w = v + at;
+            ASSERT_EQ(moving.known_map().IsOccupied(v), whole.known_map().IsOccupied(w))
+                << "u " << u << " at " << v.transpose() << " window at " << at.transpose()
+                << " moves " << moves;
+            if (o.unknown_is_occupied) {
+              ASSERT_EQ(moving.local_map().IsOccupied(v), whole.local_map().IsOccupied(w))
+                  << "u " << u << " local at " << v.transpose();
+            }
+          }
+      for (int k = 0; k < window.dims.z(); ++k)
+        for (int j = 0; j < window.dims.y(); ++j)
+          for (int i = 0; i < window.dims.x(); ++i) {
+            const Eigen::Vector3i v(i, j, k), w = v + at;
+            bool inside = true;
+            for (int a = 0; a < 2; ++a) {
+              if (at[a] > 0 && v[a] < pad) inside = false;
+              if (at[a] + window.dims[a] < spec.dims[a] && v[a] >= window.dims[a] - pad) {
+                inside = false;
+              }
+            }
+            if (!inside) continue;
+            const float expected = whole.known_esdf().At(w);
+            if (std::abs(expected) < o.esdf_update_radius_m) {
+              ASSERT_EQ(moving.known_esdf().At(v), expected)
+                  << "u " << u << " at " << v.transpose();
+              ++compared;
+            }
+            const float local = whole.local_esdf().At(w);
+            if (o.unknown_is_occupied && std::abs(local) < o.esdf_update_radius_m) {
+              ASSERT_EQ(moving.local_esdf().At(v), local)
+                  << "u " << u << " local at " << v.transpose() << " moves " << moves;
+            }
+          }
+    }
+    EXPECT_GE(moves, 5) << SensingModeName(mode);
+    EXPECT_GT(compared, 10000) << SensingModeName(mode);
+    EXPECT_EQ(moving.unrevealed_voxels(), whole.unrevealed_voxels());
+  }
+}
+
 TEST(Sensing, RejectsInvalidOptions) {
   SensingOptions o;
   o.range_m = -1.0;

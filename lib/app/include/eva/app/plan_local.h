@@ -35,6 +35,9 @@ struct LocalPlanRequest {
 struct LocalPlanReport {
   static constexpr double kLimitTolerance = 0.05;
 
+  LocalPlanReport(Map map_in, const MpccState& initial_in)
+      : map(std::move(map_in)), initial(initial_in) {}
+
   Map map;
   MpccState initial;  // With the progress and rate used.
   bool theta_given = false, theta_rate_given = false;

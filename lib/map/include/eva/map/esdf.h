@@ -81,6 +81,28 @@ class Esdf {
   void UpdateAfterChange(const OccupancyGrid& grid, const Eigen::Vector3i& changed_lo,
                          const Eigen::Vector3i& changed_hi, double radius_m,
                          EsdfSummary* summary = nullptr, std::vector<float>* scratch = nullptr);
+  // Moves the field with a window over the world: `grid` is the window's
+  // occupancy after it moved by `offset` voxels (OccupancyGrid::Shift, the
+  // entering voxels filled), on this field's grid so moved. Voxels still
+  // covered keep their values; the field is then exact below radius_m at
+  // every voxel whose nearest voxel of the other kind lies in the window
+  // (the entering voxels and those within radius_m of them, from one
+  // transform per entering slab grown by radius_m, combined with the kept
+  // values by minimum, depths by maximum; a slab whose grown box holds one
+  // kind only changes nothing and costs a scan of its cells), and at least
+  // radius_m elsewhere. Values kept may still count obstacles that left the
+  // window: they are distances to the world's obstacles then. Throws
+  // eva::Error when `grid` is not on the moved grid. `scratch` as for the
+  // updates above. With `clamped` (a field kept by ClampTo(radius_m)), the
+  // entering voxels and every value written are clamped to +-radius_m too.
+  void ShiftWindow(const OccupancyGrid& grid, const Eigen::Vector3i& offset, double radius_m,
+                   EsdfSummary* summary = nullptr, std::vector<float>* scratch = nullptr,
+                   bool clamped = false);
+  // Every value clamped to [-limit_m, limit_m]: the field of distances up to
+  // limit_m, continuous where the values beyond are not kept exact (a
+  // window's: far values next to exact ones make a step that interpolation
+  // overshoots).
+  void ClampTo(double limit_m);
   const GridSpec& spec() const { return spec_; }
   const std::vector<float>& values() const { return values_; }
   float At(const Eigen::Vector3i& v) const { return values_[spec_.Index(v)]; }

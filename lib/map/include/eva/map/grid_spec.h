@@ -39,6 +39,12 @@ struct GridSpec {
     return static_cast<int64_t>(dims.x()) * dims.y() * static_cast<int64_t>(dims.z());
   }
   Eigen::Vector3d MaxCorner() const { return origin_m + dims.cast<double>() * resolution_m; }
+  // The same grid moved by `offset` voxels.
+  GridSpec Shifted(const Eigen::Vector3i& offset) const {
+    GridSpec s = *this;
+    s.origin_m += offset.cast<double>() * resolution_m;
+    return s;
+  }
 
   int64_t Index(int i, int j, int k) const {
     return i + static_cast<int64_t>(dims.x()) * (j + static_cast<int64_t>(dims.y()) * k);

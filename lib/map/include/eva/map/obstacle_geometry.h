@@ -2,7 +2,7 @@
 // turned into voxels: points (point clouds), solid axis-aligned boxes (OctoMap
 // leaves) and triangles (mesh surfaces), all in the world frame in metres.
 //
-// Rasterize marks the voxels of an OccupancyGrid that the obstacles occupy:
+// Rasterize marks the voxels of a grid that the obstacles occupy:
 //   points:    the voxel containing the point;
 //   boxes:     every voxel whose centre lies in the box (half-open [min, max));
 //   triangles: every voxel whose closed cube overlaps the triangle, decided
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "eva/map/occupancy_grid.h"
+#include "eva/map/sparse_occupancy.h"
 
 namespace eva {
 
@@ -40,5 +41,7 @@ struct RasterizeSummary {
 };
 
 RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, OccupancyGrid* grid);
+// The same voxels, into a sparse map (sparse_occupancy.h).
+RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, SparseOccupancy* map);
 
 }  // namespace eva

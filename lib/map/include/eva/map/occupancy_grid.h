@@ -28,6 +28,12 @@ class OccupancyGrid {
   }
 
   int64_t CountOccupied() const;
+  // Every voxel occupied, or every voxel free.
+  void Fill(bool occupied);
+  // Moves the grid by `offset` voxels (its origin by offset x resolution, a
+  // window moving over the world): a voxel in both the old and the new grid
+  // keeps its cell, the voxels entering are set to `entering`.
+  void Shift(const Eigen::Vector3i& offset, bool entering = false);
 
   // Marks every free voxel whose centre lies within radius_m (inclusive) of an
   // occupied voxel's centre: an exact Euclidean (spherical) dilation, by

@@ -36,6 +36,23 @@
 //   4. the command is the latest plan at this time (position, velocity,
 //      acceleration and jerk; yaw along the horizontal velocity), and the
 //      vehicle (vehicle.h) advances by the control period.
+// The map: a map of at most max_dense_voxels voxels is known and sensed
+// whole (its fields cover it). A larger one, any extent (a sparse map:
+// sparse_occupancy.h), through a window of window_m x window_m x
+// window_height_m around the vehicle on its lattice (or the whole map along
+// an axis where it is smaller: a window covering it never moves, and the
+// flight is the dense one, bit for bit), which moves when the
+// vehicle is window_shift_m from its centre (the known map, the true map's
+// field for collisions and clearance, and, with unknown_is_occupied, the
+// local one: Sensor::ShiftWindow, Esdf::ShiftWindow; exact below
+// sensing.esdf_update_radius_m, which the planner reads). A* then searches
+// the window, towards the goal or, when the goal lies beyond the window's
+// inside (the window less that radius and half a metre), towards the point
+// where the straight line to the goal leaves it; a route's references stay
+// within their local range of it. The flight is the same as with the whole
+// map when the window holds all the planner reads (docs/design.md, "Flights
+// of any length").
+//
 // The flight ends with one of: goal (the distance to go within
 // goal_tolerance_m, slower than goal_max_speed_mps), collision (the true
 // map's ESDF at the vehicle's centre below body_radius_m), stuck (the
@@ -46,12 +63,14 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "eva/log/trajectory.h"
 #include "eva/map/occupancy_grid.h"
+#include "eva/map/sparse_occupancy.h"
 #include "eva/path/route.h"
 #include "eva/plan/high_level_mpcc.h"
 #include "eva/plan/reference_planner.h"
@@ -121,6 +140,12 @@ struct FlightOptions {
   bool replan_when_plan_enters_obstacle = true;
   double plan_replan_interval_s = 0.2;
   int max_reference_failures = 5;
+  // Maps of more voxels are flown through a window of this size (m), moved
+  // by window_shift_m (above).
+  int max_dense_voxels = 8'000'000;
+  double window_m = 32.0;
+  double window_height_m = 16.0;
+  double window_shift_m = 4.0;
   // How far from the vehicle A* may start when the vehicle itself is closer
   // to an obstacle than the A* clearance.
   double start_search_radius_m = 1.0;
@@ -178,6 +203,7 @@ struct FlightSummary {
   int reference_failures = 0;
   int plan_resets = 0;  // MPCC restarted from the vehicle's state.
   int64_t revealed_voxels = 0;
+  int window_shifts = 0;  // Moves of the window (0 when the map was known whole).
   // Along a route (zero otherwise): its length, the progress reached along
   // it, and the largest distance from a route point to the flown path.
   double route_length_m = 0.0, route_progress_m = 0.0, route_coverage_m = 0.0;
@@ -211,5 +237,18 @@ FlightLog Fly(const OccupancyGrid& true_map, const Esdf& true_esdf, const Flight
 // From start_m to goal_m.
 FlightLog Fly(const OccupancyGrid& true_map, const Eigen::Vector3d& start_m,
               const Eigen::Vector3d& goal_m, const FlightOptions& options);
+// On a sparse map of any extent (its spec the map's lattice and bounds).
+FlightLog Fly(std::shared_ptr<const SparseOccupancy> true_map, const FlightMission& mission,
+              const FlightOptions& options, const PlannerRegistry* planners = nullptr);
+
+// The grid the flight's fields cover on a map of `map` voxels, the
+// vehicle at `position_m`: the map's own when it has at most
+// options.max_dense_voxels voxels or fits in the window, else the window
+// around the position on the map's lattice, inside the map.
+GridSpec FlightWindow(const GridSpec& map, const Eigen::Vector3d& position_m,
+                      const FlightOptions& options);
+// Memory a flight's fields take per voxel of its window (bytes; the maps,
+// fields, A*'s and the transforms' buffers).
+double FlightBytesPerVoxel();
 
 }  // namespace eva

@@ -23,15 +23,25 @@
 // space and slows down at its frontier. The local field is updated with
 // Esdf::UpdateAfterChange (seen space removes "obstacles"), exact up to
 // esdf_update_radius_m as well.
+//
+// The world is a sparse map (sparse_occupancy.h) of any extent; the known
+// and local maps and fields cover a window of it on its lattice: the whole
+// map, or a window that moves with the vehicle (ShiftWindow). What was
+// sensed stays known outside the window, and comes back when the window
+// does (the sets of revealed and seen voxels are sparse and global). Where
+// the window covers the whole map it never moves, and the sensor is the one
+// of a dense map.
 #pragma once
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "eva/map/esdf.h"
 #include "eva/map/occupancy_grid.h"
+#include "eva/map/sparse_occupancy.h"
 
 namespace eva {
 
@@ -62,12 +72,23 @@ struct SensingUpdate {
 
 class Sensor {
  public:
-  // Keeps a copy of the true map. Throws eva::Error for invalid options.
+  // Over the whole of a dense true map (a copy of it is kept). Throws
+  // eva::Error for invalid options.
   Sensor(const OccupancyGrid& true_map, const SensingOptions& options);
+  // `true_map`, shared, with the fields covering `window` (a grid on the
+  // map's lattice: its spec, or a part of it). Throws eva::Error for invalid
+  // options or a window off the lattice.
+  Sensor(std::shared_ptr<const SparseOccupancy> true_map, const GridSpec& window,
+         const SensingOptions& options);
 
   // Senses from `position_m` looking along `heading_rad` (about z). In full
   // mode nothing changes after construction.
   SensingUpdate Sense(const Eigen::Vector3d& position_m, double heading_rad);
+  // Moves the window by `offset` voxels: its maps and fields follow, filled
+  // where the window enters from what is known there (full mode: the true
+  // map; range mode: the obstacles revealed), exact below the update radius
+  // (Esdf::ShiftWindow).
+  void ShiftWindow(const Eigen::Vector3i& offset);
 
   const OccupancyGrid& known_map() const { return known_; }
   const Esdf& known_esdf() const { return esdf_; }
@@ -75,15 +96,31 @@ class Sensor {
   // unknown_is_occupied, the known obstacles and all unseen space.
   const OccupancyGrid& local_map() const { return separate_local() ? local_ : known_; }
   const Esdf& local_esdf() const { return separate_local() ? local_esdf_ : esdf_; }
+  // With unknown_is_occupied: the window's voxels not seen yet.
   int64_t unseen_voxels() const { return unseen_voxels_; }
-  int64_t unrevealed_voxels() const { return static_cast<int64_t>(hidden_.size()); }
+  // True obstacle voxels not revealed yet (range mode), in all the world.
+  int64_t unrevealed_voxels() const { return true_obstacles_ - revealed_count_; }
 
  private:
+  // The window's voxel v is the map's voxel v + offset_.
+  Eigen::Vector3i ToMap(const Eigen::Vector3i& v) const { return v + offset_; }
+  // Stamps the inflation of the map's obstacle voxel m into known_ (the
+  // voxels the window holds); grows [lo, hi) by those newly occupied.
+  void StampInflation(const Eigen::Vector3i& m, Eigen::Vector3i* lo, Eigen::Vector3i* hi);
+  // The known map of the window box [lo, hi) (window voxels), from what is
+  // known there and within the inflation radius of it.
+  void FillKnown(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi);
+  // The local map of [lo, hi) from the known map and what was seen.
+  void FillLocal(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi);
+
   SensingOptions options_;
+  std::shared_ptr<const SparseOccupancy> true_;
+  Eigen::Vector3i offset_ = Eigen::Vector3i::Zero();
   OccupancyGrid known_;
   Esdf esdf_;
-  // True obstacle voxels not yet seen, by x, and in index order for each x.
-  std::vector<Eigen::Vector3i> hidden_;
+  // Range mode: the true obstacle voxels seen, in all the world.
+  SparseOccupancy revealed_;
+  int64_t true_obstacles_ = 0, revealed_count_ = 0;
   std::vector<Eigen::Vector3i> inflation_ball_;  // Offsets within the inflation radius.
   std::vector<float> scratch_;                   // The ESDF update's buffer.
 
@@ -99,7 +136,10 @@ class Sensor {
   double Reach() const {
     return std::max(options_.range_m, separate_local() ? options_.near_range_m : 0.0);
   }
-  std::vector<uint8_t> seen_;  // With unknown_is_occupied: per voxel, seen yet.
+  // With unknown_is_occupied: the window's voxels seen yet, and all the
+  // world's (kept where the window leaves).
+  std::vector<uint8_t> seen_;
+  SparseOccupancy seen_world_;
   int64_t unseen_voxels_ = 0;
   OccupancyGrid local_;  // Known obstacles and unseen voxels.
   Esdf local_esdf_;
