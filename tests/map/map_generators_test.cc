@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "band_world.h"
 #include "eva/common/atomic_file.h"
 #include "eva/common/error.h"
 #include "eva/map/esdf.h"
@@ -147,13 +148,7 @@ TEST(MapGeneratorsTest, GateRingAndGapHaveTheirOpenings) {
 // as many as the density asks, on the route the heading gives; loading its
 // files gives its points back, voxel for voxel.
 TEST(MapGeneratorsTest, BandPillarsFollowTheRouteOutsideItsLane) {
-  MapGeneratorOptions o;
-  o.route_length_m = 120.0;
-  o.route_heading_deg = 30.0;
-  o.band_width_m = 12.0;
-  o.lane_width_m = 3.0;
-  o.density_per_m2 = 0.05;
-  o.seed = 4;
+  MapGeneratorOptions o = test::Band(120.0, 30.0, 12.0, 0.05, 4, /*lane_m=*/3.0);
   const GeneratedMap map = GenerateMap(MapKind::kBand, o, "band.pcd");
   EXPECT_EQ(map.obstacles, 72);  // round(0.05 x 120 x 12)
   const Scenario& s = map.scenario;

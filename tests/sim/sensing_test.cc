@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "band_world.h"
 #include "eva/common/error.h"
 #include "eva/map/map_generators.h"
 #include "eva/sim/flight.h"
@@ -221,12 +222,7 @@ TEST(Sensing, FieldAfterEverySensingStepOfAFlightEqualsAFullRecomputation) {
 // nearest obstacle lies in the window; with unknown_is_occupied, the local
 // map and field too. In both modes, the window moved in x and y.
 TEST(Sensing, AMovingWindowHoldsWhatTheWholeMapsSensorKnows) {
-  MapGeneratorOptions g;
-  g.route_length_m = 30.0;
-  g.route_heading_deg = 20.0;
-  g.band_width_m = 8.0;
-  g.density_per_m2 = 0.25;
-  g.seed = 3;
+  const MapGeneratorOptions g = test::Band(30.0, 20.0, 8.0, 0.25, 3);
   const GeneratedMap map = GenerateMap(MapKind::kBand, g, "band.pcd");
   const OccupancyGrid truth = GeneratedMapGrid(map, 0.0);
   const auto world = std::make_shared<const SparseOccupancy>(SparseOccupancy::FromGrid(truth));

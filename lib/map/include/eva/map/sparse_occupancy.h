@@ -76,44 +76,21 @@ class SparseOccupancy {
            kBlockEdge * ((v.y() & (kBlockEdge - 1)) + kBlockEdge * (v.z() & (kBlockEdge - 1)));
   }
   bool Inside(const Eigen::Vector3i& v) const { return spec_.Contains(v); }
+  static Eigen::Vector3i VoxelOfBit(const Eigen::Vector3i& base, int bit) {
+    return base + Eigen::Vector3i(bit % kBlockEdge, (bit / kBlockEdge) % kBlockEdge,
+                                  bit / (kBlockEdge * kBlockEdge));
+  }
+  // Calls visit(key, base voxel, block) for every block overlapping [lo, hi).
+  template <typename BlockVisit>
+  void ForEachBlock(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, BlockVisit&& visit) const;
 
   GridSpec spec_;
   std::unordered_map<uint64_t, Block> blocks_;
 };
 
-template <typename Visit>
-void SparseOccupancy::ForEachOccupied(const Eigen::Vector3i& lo_in, const Eigen::Vector3i& hi_in,
-                                      Visit&& visit) const {
-  const Eigen::Vector3i lo = lo_in.cwiseMax(0);
-  const Eigen::Vector3i hi = hi_in.cwiseMin(spec_.dims);
-  if ((hi.array() <= lo.array()).any() || blocks_.empty()) return;
-  const Eigen::Vector3i b_lo = lo / kBlockEdge, b_hi = (hi - Eigen::Vector3i::Ones()) / kBlockEdge;
-  for (int bz = b_lo.z(); bz <= b_hi.z(); ++bz) {
-    for (int by = b_lo.y(); by <= b_hi.y(); ++by) {
-      for (int bx = b_lo.x(); bx <= b_hi.x(); ++bx) {
-        const auto it = blocks_.find(Key({bx, by, bz}));
-        if (it == blocks_.end()) continue;
-        const Eigen::Vector3i base = Eigen::Vector3i(bx, by, bz) * kBlockEdge;
-        const Block& block = it->second;
-        for (int w = 0; w < static_cast<int>(block.size()); ++w) {
-          for (uint64_t bits = block[w]; bits != 0; bits &= bits - 1) {
-            const int bit = 64 * w + __builtin_ctzll(bits);
-            const Eigen::Vector3i v =
-                base + Eigen::Vector3i(bit % kBlockEdge, (bit / kBlockEdge) % kBlockEdge,
-                                       bit / (kBlockEdge * kBlockEdge));
-            if ((v.array() >= lo.array()).all() && (v.array() < hi.array()).all()) visit(v);
-          }
-        }
-      }
-    }
-  }
-}
-
-template <typename Visit>
-void SparseOccupancy::ForEachOccupiedNotIn(SparseOccupancy* mask, const Eigen::Vector3i& lo_in,
-                                           const Eigen::Vector3i& hi_in, Visit&& visit) const {
-  const Eigen::Vector3i lo = lo_in.cwiseMax(0);
-  const Eigen::Vector3i hi = hi_in.cwiseMin(spec_.dims);
+template <typename BlockVisit>
+void SparseOccupancy::ForEachBlock(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
+                                   BlockVisit&& visit) const {
   if ((hi.array() <= lo.array()).any() || blocks_.empty()) return;
   const Eigen::Vector3i b_lo = lo / kBlockEdge, b_hi = (hi - Eigen::Vector3i::Ones()) / kBlockEdge;
   for (int bz = b_lo.z(); bz <= b_hi.z(); ++bz) {
@@ -121,30 +98,49 @@ void SparseOccupancy::ForEachOccupiedNotIn(SparseOccupancy* mask, const Eigen::V
       for (int bx = b_lo.x(); bx <= b_hi.x(); ++bx) {
         const uint64_t key = Key({bx, by, bz});
         const auto it = blocks_.find(key);
-        if (it == blocks_.end()) continue;
-        const auto seen = mask->blocks_.find(key);
-        const Block* done = seen == mask->blocks_.end() ? nullptr : &seen->second;
-        Block* marks = nullptr;
-        const Eigen::Vector3i base = Eigen::Vector3i(bx, by, bz) * kBlockEdge;
-        for (int w = 0; w < static_cast<int>(it->second.size()); ++w) {
-          uint64_t bits = it->second[w] & ~(done != nullptr ? (*done)[w] : 0);
-          for (; bits != 0; bits &= bits - 1) {
-            const int bit = 64 * w + __builtin_ctzll(bits);
-            const Eigen::Vector3i v =
-                base + Eigen::Vector3i(bit % kBlockEdge, (bit / kBlockEdge) % kBlockEdge,
-                                       bit / (kBlockEdge * kBlockEdge));
-            if ((v.array() < lo.array()).any() || (v.array() >= hi.array()).any()) continue;
-            if (!visit(v)) continue;
-            if (marks == nullptr) {
-              marks = &mask->blocks_[key];
-              done = marks;
-            }
-            (*marks)[static_cast<size_t>(w)] |= uint64_t{1} << (bit % 64);
-          }
-        }
+        if (it != blocks_.end()) visit(key, Eigen::Vector3i(bx, by, bz) * kBlockEdge, it->second);
       }
     }
   }
+}
+
+template <typename Visit>
+void SparseOccupancy::ForEachOccupied(const Eigen::Vector3i& lo_in, const Eigen::Vector3i& hi_in,
+                                      Visit&& visit) const {
+  const Eigen::Vector3i lo = lo_in.cwiseMax(0), hi = hi_in.cwiseMin(spec_.dims);
+  ForEachBlock(lo, hi, [&](uint64_t, const Eigen::Vector3i& base, const Block& block) {
+    for (int w = 0; w < static_cast<int>(block.size()); ++w) {
+      for (uint64_t bits = block[w]; bits != 0; bits &= bits - 1) {
+        const Eigen::Vector3i v = VoxelOfBit(base, 64 * w + __builtin_ctzll(bits));
+        if ((v.array() >= lo.array()).all() && (v.array() < hi.array()).all()) visit(v);
+      }
+    }
+  });
+}
+
+template <typename Visit>
+void SparseOccupancy::ForEachOccupiedNotIn(SparseOccupancy* mask, const Eigen::Vector3i& lo_in,
+                                           const Eigen::Vector3i& hi_in, Visit&& visit) const {
+  const Eigen::Vector3i lo = lo_in.cwiseMax(0), hi = hi_in.cwiseMin(spec_.dims);
+  ForEachBlock(lo, hi, [&](uint64_t key, const Eigen::Vector3i& base, const Block& block) {
+    const auto seen = mask->blocks_.find(key);
+    const Block* done = seen == mask->blocks_.end() ? nullptr : &seen->second;
+    Block* marks = nullptr;
+    for (int w = 0; w < static_cast<int>(block.size()); ++w) {
+      uint64_t bits = block[w] & ~(done != nullptr ? (*done)[w] : 0);
+      for (; bits != 0; bits &= bits - 1) {
+        const int bit = 64 * w + __builtin_ctzll(bits);
+        const Eigen::Vector3i v = VoxelOfBit(base, bit);
+        if ((v.array() < lo.array()).any() || (v.array() >= hi.array()).any()) continue;
+        if (!visit(v)) continue;
+        if (marks == nullptr) {
+          marks = &mask->blocks_[key];
+          done = marks;
+        }
+        (*marks)[static_cast<size_t>(w)] |= uint64_t{1} << (bit % 64);
+      }
+    }
+  });
 }
 
 }  // namespace eva
