@@ -22,7 +22,9 @@ void MapArguments::Register(CLI::App* app, bool positional) {
   app->add_option("--bounds", bounds, "Grid bounds: xmin ymin zmin xmax ymax zmax (metres)")
       ->expected(6);
   app->add_flag("--fill", fill, "Meshes: fill the inside of closed surfaces");
-  app->add_option("--max-memory-gb", max_memory_gb, "Refuse grids needing more memory (GB)")
+  app->add_option("--max-memory-gb", max_memory_gb,
+                  "Memory budget (GB): a dense grid of the map, or a sparse map's blocks and a "
+                  "flight's window")
       ->capture_default_str();
 }
 

@@ -46,6 +46,26 @@ void CheckInside(const FlightRequest& r, const FlightMission& mission, const Gri
   }
 }
 
+// A flight on a sparse map holds its blocks and the window's fields: both
+// within the memory budget.
+void CheckFlightMemory(const Map& map, const FlightMission& mission, const FlightOptions& options,
+                       double budget_bytes) {
+  if (!map.is_sparse()) return;
+  const GridSpec window = FlightWindow(map.spec(), mission.start_m, options);
+  const double blocks = map.true_sparse()->bytes();
+  const double fields = static_cast<double>(window.NumVoxels()) * FlightBytesPerVoxel();
+  if (blocks + fields <= budget_bytes) return;
+  char msg[400];
+  std::snprintf(msg, sizeof(msg),
+                "%s: the flight needs %.3g GB (the map's %lld blocks %.3g GB, a window of %s "
+                "voxels %.3g GB), over the memory budget of %.3g GB (raise it with "
+                "--max-memory-gb, or narrow flight.window_m)",
+                map.summary().path.c_str(), (blocks + fields) / 1e9,
+                static_cast<long long>(map.true_sparse()->blocks()), blocks / 1e9,
+                window.DimsString().c_str(), fields / 1e9, budget_bytes / 1e9);
+  throw Error(msg);
+}
+
 }  // namespace
 
 nlohmann::json Vec3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -54,6 +74,13 @@ nlohmann::json MapBoundsJson(const Map& map) {
   return {{"min", Vec3Json(map.spec().origin_m)},
           {"max", Vec3Json(map.spec().MaxCorner())},
           {"source", map.summary().bounds_source}};
+}
+
+FlightLog FlyOn(const Map& map, const FlightMission& mission, const FlightOptions& options,
+                double memory_budget_bytes) {
+  CheckFlightMemory(map, mission, options, memory_budget_bytes);
+  return map.is_sparse() ? Fly(map.true_sparse(), mission, options)
+                         : Fly(map.true_grid(), mission, options);
 }
 
 FlightReport Fly(const FlightRequest& request) {
@@ -66,7 +93,7 @@ FlightReport Fly(const FlightRequest& request) {
                     : std::vector<Eigen::Vector3d>{mission.start_m, mission.goal_m});
   CheckInside(request, mission, map.spec());
   if (request.on_map_loaded) request.on_map_loaded(map);
-  report.log = Fly(map.true_grid(), mission, request.options);
+  report.log = FlyOn(map, mission, request.options, request.map.options.memory_budget_bytes);
 
   const FlightOptions& o = request.options;
   nlohmann::json& run = report.run;

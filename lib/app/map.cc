@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 
 #include "eva/common/error.h"
@@ -13,12 +14,16 @@
 namespace eva {
 
 struct Map::Contents {
-  OccupancyGrid true_grid;
+  // The true map as given (one of the two), and the other form, made once.
+  std::optional<OccupancyGrid> true_grid;
+  std::shared_ptr<const SparseOccupancy> true_sparse;
+  bool sparse = false;
+  double memory_budget_bytes = 0.0;  // For a sparse map's dense forms.
   double inflation_radius_m = 0.0;
   MapLoadSummary summary;
   std::optional<Scenario> scenario;
-  // Made once, on first use.
-  std::once_flag once;
+  std::once_flag grid_once, sparse_once, field_once;
+  // The field, made once, on first use.
   std::optional<OccupancyGrid> inflated;
   std::optional<Esdf> field;
   EsdfSummary field_summary;
@@ -26,15 +31,35 @@ struct Map::Contents {
   std::atomic<bool> made{false};
 };
 
+namespace {
+
+void CheckInflation(double inflation_radius_m) {
+  if (!std::isfinite(inflation_radius_m) || inflation_radius_m < 0.0) {
+    throw Error("inflation radius must be zero or a positive number of metres");
+  }
+}
+
+}  // namespace
+
 Map::Map(std::shared_ptr<Contents> contents) : contents_(std::move(contents)) {}
 
 Map::Map(OccupancyGrid true_grid, double inflation_radius_m, MapLoadSummary summary,
          std::optional<Scenario> scenario)
     : contents_(std::make_shared<Contents>()) {
-  if (!std::isfinite(inflation_radius_m) || inflation_radius_m < 0.0) {
-    throw Error("inflation radius must be zero or a positive number of metres");
-  }
+  CheckInflation(inflation_radius_m);
   contents_->true_grid = std::move(true_grid);
+  contents_->inflation_radius_m = inflation_radius_m;
+  contents_->summary = std::move(summary);
+  contents_->scenario = std::move(scenario);
+}
+
+Map::Map(SparseOccupancy true_map, double inflation_radius_m, double memory_budget_bytes,
+         MapLoadSummary summary, std::optional<Scenario> scenario)
+    : contents_(std::make_shared<Contents>()) {
+  CheckInflation(inflation_radius_m);
+  contents_->true_sparse = std::make_shared<const SparseOccupancy>(std::move(true_map));
+  contents_->sparse = true;
+  contents_->memory_budget_bytes = memory_budget_bytes;
   contents_->inflation_radius_m = inflation_radius_m;
   contents_->summary = std::move(summary);
   contents_->scenario = std::move(scenario);
@@ -46,19 +71,58 @@ Map Map::Load(const std::string& path, const MapLoadOptions& options) {
   if (!as_read.IsValid(&error)) throw Error(path + ": " + error);
   as_read.inflation_radius_m = 0.0;  // Kept, applied to the field only.
   LoadedMap loaded = LoadMap(path, as_read);
+  if (loaded.sparse) {
+    return Map(std::move(*loaded.sparse), options.inflation_radius_m, options.memory_budget_bytes,
+               std::move(loaded.summary), std::move(loaded.scenario));
+  }
   return Map(std::move(loaded.grid), options.inflation_radius_m, std::move(loaded.summary),
              std::move(loaded.scenario));
 }
 
-const OccupancyGrid& Map::true_grid() const { return contents_->true_grid; }
+bool Map::is_sparse() const { return contents_->sparse; }
+
+double Map::memory_budget_bytes() const {
+  return contents_->sparse ? contents_->memory_budget_bytes
+                           : std::numeric_limits<double>::infinity();
+}
+
+const GridSpec& Map::spec() const {
+  return contents_->sparse ? contents_->true_sparse->spec() : contents_->true_grid->spec();
+}
+
+std::shared_ptr<const SparseOccupancy> Map::true_sparse() const {
+  Contents& c = *contents_;
+  std::call_once(c.sparse_once, [&c] {
+    if (!c.sparse) {
+      c.true_sparse =
+          std::make_shared<const SparseOccupancy>(SparseOccupancy::FromGrid(*c.true_grid));
+    }
+  });
+  return c.true_sparse;
+}
+
+const Map::Contents& Map::WithGrid() const {
+  Contents& c = *contents_;
+  std::call_once(c.grid_once, [&c] {
+    if (!c.sparse) return;
+    const GridSpec& spec = c.true_sparse->spec();
+    spec.CheckMemoryBudget(c.memory_budget_bytes,
+                           c.summary.path + " (held sparse, asked for its dense grid)");
+    c.true_sparse->CopyInto(&c.true_grid.emplace(spec));
+  });
+  return c;
+}
+
+const OccupancyGrid& Map::true_grid() const { return *WithGrid().true_grid; }
 double Map::inflation_radius_m() const { return contents_->inflation_radius_m; }
 const std::optional<Scenario>& Map::scenario() const { return contents_->scenario; }
 
 const Map::Contents& Map::Made() const {
   Contents& c = *contents_;
-  std::call_once(c.once, [&c] {
+  const OccupancyGrid& grid = true_grid();
+  std::call_once(c.field_once, [&c, &grid] {
     const auto start = std::chrono::steady_clock::now();
-    OccupancyGrid inflated = c.true_grid;
+    OccupancyGrid inflated = grid;
     inflated.Inflate(c.inflation_radius_m);
     c.inflate_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -10,6 +10,7 @@
 #include "eva/common/statistics.h"
 #include "eva/eval/trajectory_comparison.h"
 #include "eva/sim/flight_config.h"
+#include "eva/sim/map_window.h"
 #include "eva/sim/trajectory_metrics.h"
 
 namespace eva {
@@ -68,9 +69,7 @@ nlohmann::json OpenLoopJson(const std::vector<OpenLoopSample>& samples, int ever
 // coverage, the position difference at the same time from the start.
 nlohmann::json ClosedLoopJson(const Map& map, const Trajectory& log, const FlightLog& flight,
                               const FlightOptions& options) {
-  const Esdf truth_esdf = Esdf::Compute(map.true_grid());
-  const EsdfInterpolator truth(truth_esdf);
-  const TrajectoryMetrics logged = ComputeTrajectoryMetrics(log, &truth);
+  const TrajectoryMetrics logged = ComputeTrajectoryMetrics(log, map.true_sparse(), options);
   const FlightSummary& s = flight.summary;
   std::vector<Eigen::Vector3d> logged_points, flown_points;
   for (const TrajectorySample& p : log.samples) logged_points.push_back(p.position_m);
@@ -138,11 +137,11 @@ ReplanReport ReplanLog(const ReplanRequest& request) {
   open.every = request.every;
   open.planner = request.options;
   open.along_route = request.along_route;
-  report.open_loop = ReplanOpenLoop(map.true_grid(), log, open);
+  report.open_loop = ReplanOpenLoop(map.true_sparse(), log, open);
 
   const FlightOptions& options = request.options;
   const std::string route_name = request.along_route ? "log" : "goal";
-  j["log"]["samples_outside_map"] = SamplesOutsideMap(map.true_grid(), log);
+  j["log"]["samples_outside_map"] = SamplesOutsideMap(map.spec(), log);
   j["map"] = map.summary().path;
   j["map_bounds"] = MapBoundsJson(map);
   j["route"] = route_name;
@@ -155,7 +154,7 @@ ReplanReport ReplanLog(const ReplanRequest& request) {
     const FlightMission mission = route ? FlightMission::AlongRoute(*route)
                                         : FlightMission::ToGoal(log.samples.front().position_m,
                                                                 log.samples.back().position_m);
-    report.refly = Fly(map.true_grid(), mission, options);
+    report.refly = FlyOn(map, mission, options, request.map.options.memory_budget_bytes);
     report.refly_run = {{"map", map.summary().path},
                         {"log", request.log_path},
                         {"route", route_name},

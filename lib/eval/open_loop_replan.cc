@@ -8,6 +8,8 @@
 #include "eva/map/esdf_interpolator.h"
 #include "eva/path/astar.h"
 #include "eva/plan/reference_planner.h"
+#include "eva/sim/map_window.h"
+#include "eva/sim/sensing.h"
 
 namespace eva {
 
@@ -22,9 +24,9 @@ Route LoggedRoute(const Trajectory& log) {
   }
 }
 
-int SamplesOutsideMap(const OccupancyGrid& map, const Trajectory& log) {
+int SamplesOutsideMap(const GridSpec& map, const Trajectory& log) {
   int outside = 0;
-  for (const auto& s : log.samples) outside += !map.spec().Contains(s.position_m);
+  for (const auto& s : log.samples) outside += !map.Contains(s.position_m);
   return outside;
 }
 
@@ -53,12 +55,18 @@ bool LogAt(const Trajectory& log, double t, Eigen::Vector3d* p, Eigen::Vector3d*
 
 std::vector<OpenLoopSample> ReplanOpenLoop(const OccupancyGrid& true_map, const Trajectory& log,
                                            const OpenLoopOptions& options) {
+  return ReplanOpenLoop(
+      std::make_shared<const SparseOccupancy>(SparseOccupancy::FromGrid(true_map)), log, options);
+}
+
+std::vector<OpenLoopSample> ReplanOpenLoop(std::shared_ptr<const SparseOccupancy> true_map,
+                                           const Trajectory& log, const OpenLoopOptions& options) {
   std::string error;
   if (options.every < 1) throw Error("replan: --every must be at least 1");
   if (!options.planner.IsValid(&error)) throw Error(error);
   if (log.size() < 2) throw Error("replan: the log has fewer than two samples");
-  const int outside = SamplesOutsideMap(true_map, log);
-  const GridSpec& spec = true_map.spec();
+  const GridSpec& spec = true_map->spec();
+  const int outside = SamplesOutsideMap(spec, log);
   if (!spec.Contains(log.samples.front().position_m) ||
       !spec.Contains(log.samples.back().position_m)) {
     throw Error("replan: the log lies outside the map (" + std::to_string(outside) + " of " +
@@ -67,13 +75,23 @@ std::vector<OpenLoopSample> ReplanOpenLoop(const OccupancyGrid& true_map, const 
                 std::to_string(spec.origin_m.y()) + ", " + std::to_string(spec.origin_m.z()) +
                 ")); its start and end must be inside");
   }
-  OccupancyGrid known = true_map;
-  known.Inflate(options.planner.sensing.inflation_radius_m);
-  const Esdf esdf = Esdf::Compute(known);
-  const EsdfInterpolator field(esdf, options.planner.reference.interpolation);
-  const Esdf true_esdf = Esdf::Compute(true_map);
-  const EsdfInterpolator truth(true_esdf);
-  ReferencePlanner planner(esdf, options.planner.reference);
+  // The planner knows the whole map (full sensing) in the window a flight
+  // along the log would hold, moved with the log.
+  const FlightOptions& planner_options = options.planner;
+  const GridSpec first_window = FlightWindow(spec, log.samples.front().position_m, planner_options);
+  if (first_window != spec && !(planner_options.reference.local_range_m > 0.0)) {
+    throw Error("replan: a map of " + spec.DimsString() +
+                " voxels is replanned in a window, which needs a local reference "
+                "(reference.local_range_m above 0)");
+  }
+  SensingOptions full = planner_options.sensing;
+  full.mode = SensingMode::kFull;
+  Sensor known(true_map, first_window, full);
+  TrueFieldWindow true_window(true_map, first_window, full.esdf_update_radius_m);
+  const Esdf& esdf = known.known_esdf();
+  const EsdfInterpolator field(esdf, planner_options.reference.interpolation);
+  const EsdfInterpolator truth(true_window.field());
+  ReferencePlanner planner(esdf, planner_options.reference);
   const Eigen::Vector3d goal = log.samples.back().position_m;
   std::optional<Route> route;
   if (options.along_route) route.emplace(LoggedRoute(log));
@@ -91,13 +109,21 @@ std::vector<OpenLoopSample> ReplanOpenLoop(const OccupancyGrid& true_map, const 
       out.push_back(o);
       continue;
     }
-    if (!IsTraversable(esdf, spec.VoxelOf(from), options.planner.reference.astar)) {
+    const Eigen::Vector3i offset =
+        WindowFollowOffset(*true_map, esdf.spec(), from, planner_options);
+    known.ShiftWindow(offset);
+    true_window.Shift(offset);
+    if (!IsTraversable(esdf, esdf.spec().VoxelOf(from), options.planner.reference.astar)) {
       const auto nearest = NearestTraversable(esdf, from, options.planner.reference.astar,
                                               options.planner.start_search_radius_m);
       if (nearest) from = *nearest;
     }
-    ReferencePlan plan = route ? planner.PlanAlongRoute(from, *route, route->InputArcLength(i))
-                               : planner.Plan(from, goal);
+    ReferencePlan plan =
+        route ? planner.PlanAlongRoute(from, *route, route->InputArcLength(i))
+              : planner.Plan(from, true_window.windowed()
+                                       ? WindowSearchGoal(spec, esdf.spec(), esdf, from, goal,
+                                                          planner_options)
+                                       : goal);
     if (!plan.ok()) {
       o.message = plan.astar.message;
       out.push_back(o);

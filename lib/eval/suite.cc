@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -13,6 +14,10 @@
 
 namespace eva {
 namespace {
+
+// A suite's worlds are dense grids, each flown with its whole true field and
+// lower bound: a world over this budget (MapLoadOptions' default) is refused.
+constexpr double kSuiteWorldBudgetBytes = 4e9;
 
 using internal::ReadYamlInteger;
 using internal::ReadYamlNumber;
@@ -295,6 +300,10 @@ SuiteWorld SuiteWorlds::Make(const SuiteRun& run) {
     MapGeneratorOptions o = sc.generator_options;
     o.seed = run.seed;
     const GeneratedMap map = GenerateMap(*sc.generator, o, sc.name + ".pcd");
+    // Suites fly dense worlds (each with its whole true field and bound).
+    GridSpec::FromBounds(map.scenario.bounds->min(), map.scenario.bounds->max(),
+                         *map.scenario.resolution_m)
+        .CheckMemoryBudget(kSuiteWorldBudgetBytes, suite_->source_path + ": scenario " + sc.name);
     w.map = GeneratedMapGrid(map, 0.0);
     w.start_m = sc.start_m.value_or(map.scenario.start_m);
     w.goal_m = sc.goal_m.value_or(map.scenario.goal_m);
@@ -309,6 +318,8 @@ SuiteWorld SuiteWorlds::Make(const SuiteRun& run) {
       load.inflation_radius_m = 0.0;
       load.bounds = sc.bounds;
       load.resolution_m = sc.resolution_m;
+      load.max_dense_voxels = std::numeric_limits<int64_t>::max();
+      load.memory_budget_bytes = kSuiteWorldBudgetBytes;
       slot = std::make_shared<const OccupancyGrid>(LoadMap(sc.map_path, load).grid);
     }
     grid = slot;

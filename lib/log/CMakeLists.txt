@@ -5,8 +5,8 @@ eva_add_layer(log
           # Text logs.
           text_rows.cc csv_dialect.cc tum_format.cc euroc_format.cc eva_csv_format.cc
           motive_format.cc rostopic_csv_format.cc
-          # The containers' bytes: mapped files, decompression, CRCs, temporary copies.
-          mapped_file.cc decompression.cc crc32.cc temporary_file.cc
+          # The containers' bytes: decompression, CRCs, temporary copies (mapped files: common).
+          decompression.cc crc32.cc temporary_file.cc
           # Messages and the binary formats.
           pose_messages.cc cdr.cc px4_frames.cc rosbag_file.cc rosbag_format.cc mcap.cc
           mcap_format.cc ros2_bag.cc ros2_sqlite_storage.cc ros2_mcap_storage.cc ulog.cc

@@ -32,7 +32,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mapped_file.h"
+#include "eva/common/mapped_file.h"
 
 namespace eva::internal {
 

@@ -10,7 +10,7 @@
 #include "byte_reader.h"
 #include "decompression.h"
 #include "eva/common/error.h"
-#include "mapped_file.h"
+#include "eva/common/mapped_file.h"
 
 namespace eva::internal {
 namespace {

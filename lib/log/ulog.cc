@@ -7,7 +7,7 @@
 
 #include "byte_reader.h"
 #include "eva/common/error.h"
-#include "mapped_file.h"
+#include "eva/common/mapped_file.h"
 
 namespace eva::internal {
 namespace {

@@ -35,12 +35,7 @@ RasterizeSummary RasterizeWith(const ObstacleGeometry& obstacles, const GridSpec
                                Mark&& mark) {
   RasterizeSummary summary;
   for (const auto& p : obstacles.points) {
-    const Eigen::Vector3i v = spec.VoxelOf(p);
-    if (spec.Contains(v)) {
-      mark(v);
-    } else {
-      ++summary.points_outside;
-    }
+    if (!RasterizePoint(p, spec, mark)) ++summary.points_outside;
   }
   for (const auto& box : obstacles.boxes) {
     // Centres c with min <= c < max: indices ceil((min - o)/r - 1/2) .. .
@@ -92,6 +87,11 @@ RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, OccupancyGrid* gri
 
 RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, SparseOccupancy* map) {
   return RasterizeWith(obstacles, map->spec(), [map](const Eigen::Vector3i& v) { map->Set(v); });
+}
+
+RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, const GridSpec& spec,
+                           const std::function<void(const Eigen::Vector3i&)>& mark) {
+  return RasterizeWith(obstacles, spec, mark);
 }
 
 }  // namespace eva

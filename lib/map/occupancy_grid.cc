@@ -7,6 +7,14 @@
 #include "eva/map/grid_shift.h"
 
 namespace eva {
+namespace {
+
+// The largest squared distance (voxels^2) within r_voxels of a voxel centre.
+int64_t InflationLimit(double r_voxels) {
+  return static_cast<int64_t>(std::floor(r_voxels * r_voxels * (1.0 + 1e-9) + 1e-6));
+}
+
+}  // namespace
 
 OccupancyGrid::OccupancyGrid(const GridSpec& spec) : spec_(spec), cells_(spec.NumVoxels(), 0) {}
 
@@ -25,21 +33,30 @@ void OccupancyGrid::Shift(const Eigen::Vector3i& offset, bool entering) {
   ShiftValues(old.dims, offset, static_cast<uint8_t>(entering ? 1 : 0), &cells_);
 }
 
-int64_t OccupancyGrid::Inflate(double radius_m) {
-  const double r_voxels = radius_m / spec_.resolution_m;
-  if (!(r_voxels >= 1.0) || cells_.empty()) return 0;
+std::vector<Eigen::Vector3i> InflationBall(double radius_m, double resolution_m) {
+  const double r_voxels = radius_m / resolution_m;
+  std::vector<Eigen::Vector3i> ball;
+  if (!(r_voxels >= 1.0)) return ball;
   // Squared distances between voxel centres are integers (in voxels^2); the
   // small tolerance keeps r = 0.1 m at 0.1 m resolution from losing the six
   // face neighbours to rounding.
-  const int64_t limit = static_cast<int64_t>(std::floor(r_voxels * r_voxels * (1.0 + 1e-9) + 1e-6));
+  const int64_t limit = InflationLimit(r_voxels);
   const int reach = static_cast<int>(std::floor(std::sqrt(static_cast<double>(limit))));
-  std::vector<Eigen::Vector3i> ball;  // Offsets within the radius, but the centre.
   for (int dz = -reach; dz <= reach; ++dz)
     for (int dy = -reach; dy <= reach; ++dy)
       for (int dx = -reach; dx <= reach; ++dx) {
         const int64_t d2 = int64_t{dx} * dx + int64_t{dy} * dy + int64_t{dz} * dz;
         if (d2 > 0 && d2 <= limit) ball.emplace_back(dx, dy, dz);
       }
+  return ball;
+}
+
+int64_t OccupancyGrid::Inflate(double radius_m) {
+  const std::vector<Eigen::Vector3i> ball = InflationBall(radius_m, spec_.resolution_m);
+  if (ball.empty() || cells_.empty()) return 0;
+  const int64_t limit = InflationLimit(radius_m / spec_.resolution_m);
+  int reach = 0;
+  for (const Eigen::Vector3i& o : ball) reach = std::max(reach, o.maxCoeff());
   const int64_t occupied = CountOccupied();
   int64_t added = 0;
   if (occupied * static_cast<int64_t>(ball.size()) > 4 * static_cast<int64_t>(cells_.size())) {

@@ -93,7 +93,14 @@ size_t ScalarSize(uint8_t datatype) {
 // the data's size are verified first.
 struct PcdLayout {
   std::string encoding;
+  std::string fields;  // FIELDS, space separated.
   int64_t points = 0;
+  // Binary data: where they start, a point's bytes, and x, y, z's offsets
+  // and PCL types in a point (-1: no such field).
+  uint64_t data_offset = 0;
+  int64_t step = 0;
+  int64_t xyz_offset[3] = {-1, -1, -1};
+  uint8_t xyz_type[3] = {0, 0, 0};
 };
 
 int64_t ParseCount(const std::string& path, const std::string& key, const std::string& value) {
@@ -189,6 +196,7 @@ PcdLayout CheckPcdFile(const std::string& path, uint64_t file_size) {
                 ": PCD header: FIELDS, SIZE, TYPE and COUNT list different numbers of entries");
   }
   int64_t step = 0;
+  std::pair<int64_t, uint8_t> xyz_fields[3] = {{-1, 0}, {-1, 0}, {-1, 0}};
   for (size_t i = 0; i < fields; ++i) {
     const int64_t size = ParseCount(path, "SIZE", header["SIZE"][i]);
     const std::string& type = header["TYPE"][i];
@@ -200,6 +208,14 @@ PcdLayout CheckPcdFile(const std::string& path, uint64_t file_size) {
                   " with SIZE " + header["SIZE"][i]);
     const int64_t count = ParseCount(path, "COUNT", counts[i]);
     if (count < 1 || count > 100000) throw Error(path + ": PCD header: COUNT out of range");
+    for (int a = 0; a < 3; ++a) {
+      // Streamed when float or double (type 0: read through PCL).
+      if (header["FIELDS"][i] == std::string(1, "xyz"[a]) && xyz_fields[a].first < 0) {
+        const uint8_t float_type =
+            size == 4 ? pcl::PCLPointField::FLOAT32 : pcl::PCLPointField::FLOAT64;
+        xyz_fields[a] = {step, type == "F" ? float_type : uint8_t{0}};
+      }
+    }
     step += size * count;
   }
   const int64_t width = ParseCount(path, "WIDTH", header["WIDTH"][0]);
@@ -215,6 +231,15 @@ PcdLayout CheckPcdFile(const std::string& path, uint64_t file_size) {
     throw Error(path + ": PCD header: POINTS differs from WIDTH x HEIGHT");
   }
   layout.encoding = header["DATA"].empty() ? "" : header["DATA"][0];
+  layout.data_offset = data_offset;
+  for (const std::string& name : header["FIELDS"]) {
+    layout.fields += (layout.fields.empty() ? "" : " ") + name;
+  }
+  layout.step = step;
+  for (int a = 0; a < 3; ++a) {
+    layout.xyz_offset[a] = xyz_fields[a].first;
+    layout.xyz_type[a] = xyz_fields[a].second;
+  }
   const uint64_t data = static_cast<uint64_t>(layout.points) * static_cast<uint64_t>(step);
   if (layout.encoding == "binary") {
     if (data_offset + data > file_size) {
@@ -270,13 +295,33 @@ PcdLayout CheckPcdFile(const std::string& path, uint64_t file_size) {
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> ReadPcdPoints(const std::string& path, PcdReadSummary* summary) {
+PcdPoints::PcdPoints(const std::string& path) : path_(path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": no such file");
   const uint64_t file_size = std::filesystem::file_size(path, ec);
   if (file_size == 0) throw Error(path + ": empty file");
   const PcdLayout layout = CheckPcdFile(path, file_size);
+  summary_.points_in_file = layout.points;
+  summary_.encoding = layout.encoding;
+  summary_.file_bytes = file_size;
+  summary_.fields = layout.fields;
+  const bool floats = layout.xyz_type[0] != 0 && layout.xyz_type[1] != 0 && layout.xyz_type[2] != 0;
+  if (layout.encoding == "binary" && floats) {
+    mapped_ = std::make_unique<MappedFile>(path);
+    if (!mapped_->ok()) throw Error(path + ": cannot read the file");
+    data_offset_ = layout.data_offset;
+    step_ = layout.step;
+    for (int a = 0; a < 3; ++a) {
+      xyz_offset_[a] = layout.xyz_offset[a];
+      xyz_type_[a] = layout.xyz_type[a];
+    }
+    summary_.skipped_points = VisitMapped([](const Eigen::Vector3d&) {});
+    return;
+  }
+  ReadThroughPcl();
+}
 
+void PcdPoints::ReadThroughPcl() {
   pcl::PCLPointCloud2 cloud;
   pcl::PCDReader reader;
   // PCL reports its own problems on the console; eva reports one clear message.
@@ -284,16 +329,15 @@ std::vector<Eigen::Vector3d> ReadPcdPoints(const std::string& path, PcdReadSumma
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   int status = -1;
   try {
-    status = reader.read(path, cloud);
+    status = reader.read(path_, cloud);
   } catch (const std::exception& e) {
     pcl::console::setVerbosityLevel(old_level);
-    throw Error(path + ": not a readable PCD file (" + e.what() + ")");
+    throw Error(path_ + ": not a readable PCD file (" + e.what() + ")");
   }
   pcl::console::setVerbosityLevel(old_level);
   if (status < 0) {
-    throw Error(path + ": not a readable PCD file (bad header, or data truncated or corrupt)");
+    throw Error(path_ + ": not a readable PCD file (bad header, or data truncated or corrupt)");
   }
-
   const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};
   std::string names;
   for (const auto& f : cloud.fields) {
@@ -304,38 +348,39 @@ std::vector<Eigen::Vector3d> ReadPcdPoints(const std::string& path, PcdReadSumma
   }
   for (int a = 0; a < 3; ++a) {
     if (xyz[a] == nullptr) {
-      throw Error(path + ": PCD has no '" + std::string(1, "xyz"[a]) + "' field (fields: " + names +
-                  ")");
+      throw Error(path_ + ": PCD has no '" + std::string(1, "xyz"[a]) +
+                  "' field (fields: " + names + ")");
     }
     const size_t size = ScalarSize(xyz[a]->datatype);
     if (size == 0 || xyz[a]->offset + size > cloud.point_step) {
-      throw Error(path + ": PCD field '" + xyz[a]->name + "' has an unsupported type or offset");
+      throw Error(path_ + ": PCD field '" + xyz[a]->name + "' has an unsupported type or offset");
     }
   }
   const int64_t n = static_cast<int64_t>(cloud.width) * cloud.height;
   if (static_cast<uint64_t>(n) * cloud.point_step > cloud.data.size()) {
-    throw Error(path + ": PCD declares " + std::to_string(n) + " points but holds data for fewer");
+    throw Error(path_ + ": PCD declares " + std::to_string(n) + " points but holds data for fewer");
   }
-
-  std::vector<Eigen::Vector3d> points;
-  points.reserve(n);
-  int64_t skipped = 0;
+  points_.reserve(static_cast<size_t>(n));
   for (int64_t i = 0; i < n; ++i) {
     const uint8_t* base = cloud.data.data() + i * cloud.point_step;
     Eigen::Vector3d p;
     for (int a = 0; a < 3; ++a) p[a] = ReadScalar(base + xyz[a]->offset, xyz[a]->datatype);
     if (!p.allFinite()) {
-      ++skipped;
+      ++summary_.skipped_points;
       continue;
     }
-    points.push_back(p);
+    points_.push_back(p);
   }
-  if (summary != nullptr) {
-    summary->points_in_file = n;
-    summary->skipped_points = skipped;
-    summary->encoding = layout.encoding;
-    summary->fields = names;
-  }
+  summary_.points_in_file = n;
+  summary_.fields = names;
+}
+
+std::vector<Eigen::Vector3d> ReadPcdPoints(const std::string& path, PcdReadSummary* summary) {
+  PcdPoints pcd(path);
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(static_cast<size_t>(pcd.summary().points_in_file - pcd.summary().skipped_points));
+  pcd.ForEach([&](const Eigen::Vector3d& p) { points.push_back(p); });
+  if (summary != nullptr) *summary = pcd.summary();
   return points;
 }
 

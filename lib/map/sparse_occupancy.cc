@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <unordered_set>
 
 #include "eva/common/error.h"
 
@@ -51,9 +53,47 @@ int64_t SparseOccupancy::CountOccupied() const {
   return n;
 }
 
+std::optional<int64_t> SparseOccupancy::Inflate(double radius_m, int64_t max_blocks) {
+  const std::vector<Eigen::Vector3i> ball = InflationBall(radius_m, spec_.resolution_m);
+  if (ball.empty()) return 0;
+  int reach = 0;  // Voxels.
+  for (const Eigen::Vector3i& o : ball) reach = std::max(reach, o.maxCoeff());
+  const int block_reach = (reach + kBlockEdge - 1) / kBlockEdge;
+  const Eigen::Vector3i last_block = (spec_.dims - Eigen::Vector3i::Ones()) / kBlockEdge;
+  std::unordered_set<uint64_t> reached;
+  for (const auto& [key, block] : blocks_) {
+    const Eigen::Vector3i b = BlockOfKey(key);
+    const Eigen::Vector3i lo = (b - Eigen::Vector3i::Constant(block_reach)).cwiseMax(0);
+    const Eigen::Vector3i hi = (b + Eigen::Vector3i::Constant(block_reach)).cwiseMin(last_block);
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          reached.insert(Key({x, y, z}));
+          if (static_cast<int64_t>(reached.size()) > max_blocks) return std::nullopt;
+        }
+  }
+  const int64_t before = CountOccupied();
+  const SparseOccupancy source = *this;
+  source.ForEachOccupied(Eigen::Vector3i::Zero(), spec_.dims, [&](const Eigen::Vector3i& v) {
+    for (const Eigen::Vector3i& o : ball) {
+      if (Inside(v + o)) Set(v + o);
+    }
+  });
+  return CountOccupied() - before;
+}
+
 double SparseOccupancy::BlockBytes(int64_t blocks) {
   // The block, and the hash map's node (key, pointer) and bucket.
   return static_cast<double>(blocks) * (sizeof(Block) + 3 * sizeof(void*) + sizeof(uint64_t));
+}
+
+std::string BlocksOverBudget(int64_t blocks, double budget_bytes) {
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << blocks << " blocks of " << SparseOccupancy::kBlockEdge << "^3 voxels ("
+      << SparseOccupancy::BlockBytes(blocks) / 1e9 << " GB), over the memory budget of "
+      << budget_bytes / 1e9 << " GB (raise it with --max-memory-gb or coarsen --resolution)";
+  return msg.str();
 }
 
 double SparseOccupancy::bytes() const { return BlockBytes(blocks()); }

@@ -10,9 +10,9 @@
 #include "eva/common/error.h"
 #include "eva/common/statistics.h"
 #include "eva/map/esdf_interpolator.h"
-#include "eva/map/grid_shift.h"
 #include "eva/path/astar.h"
 #include "eva/sim/ideal_vehicle.h"
+#include "eva/sim/map_window.h"
 #include "eva/sim/planner_registry.h"
 #include "eva/sim/trajectory_metrics.h"
 
@@ -180,10 +180,10 @@ class FlightSimulation {
         windowed_(true_esdf == nullptr),
         goal_(mission.goal_m),
         route_(mission.route),
-        truth_window_(windowed_ ? OccupancyGrid(window) : OccupancyGrid()),
-        truth_window_esdf_(
-            TruthWindowField(*world, &truth_window_, options.sensing.esdf_update_radius_m)),
-        truth_(windowed_ ? truth_window_esdf_ : *true_esdf),
+        truth_window_(windowed_ ? std::make_unique<TrueFieldWindow>(
+                                      world, window, options.sensing.esdf_update_radius_m)
+                                : nullptr),
+        truth_(windowed_ ? truth_window_->field() : *true_esdf),
         sensor_(world, window, options.sensing),
         known_field_(sensor_.known_esdf(), options.reference.interpolation),
         local_field_(sensor_.local_esdf(), options.reference.interpolation),
@@ -208,17 +208,6 @@ class FlightSimulation {
   FlightLog Run();
 
  private:
-  // The true map's field over `window` (filled from the world), or none.
-  // Clamped to the update radius, below which it is kept exact: a true
-  // distance of at most that, continuous (Esdf::ClampTo).
-  static Esdf TruthWindowField(const SparseOccupancy& world, OccupancyGrid* window,
-                               double radius_m) {
-    if (window->cells().empty()) return Esdf();
-    world.CopyInto(window);
-    Esdf field = Esdf::Compute(*window);
-    field.ClampTo(radius_m);
-    return field;
-  }
   // Windowed: moves the window when the vehicle is window_shift_m from its
   // centre, with the true map's field and the sensor's maps.
   void FollowVehicle();
@@ -274,8 +263,8 @@ class FlightSimulation {
   const std::optional<Route> route_;
   double route_progress_m_ = 0.0;       // Arc length reached along route_.
   std::vector<double> reference_arcs_;  // Route arc length at each knot of reference_.
-  OccupancyGrid truth_window_;          // Windowed: the true map in the window, and its field.
-  Esdf truth_window_esdf_;
+  // Windowed: the true map's field in the window (map_window.h).
+  const std::unique_ptr<TrueFieldWindow> truth_window_;
   const EsdfInterpolator truth_;
   Sensor sensor_;
   const EsdfInterpolator known_field_;
@@ -296,7 +285,6 @@ class FlightSimulation {
   double best_distance_ = 0.0, best_distance_t_ = 0.0;
   double last_plan_replan_t_ = -1e9;
   std::vector<double> solve_ms_;
-  std::vector<float> truth_scratch_;  // Windowed: the true field's shifts' buffer.
   double tracking_squares_ = 0.0;
   bool ended_ = false;
   FlightLog log_;
@@ -373,27 +361,11 @@ void FlightSimulation::PlanReference(const std::string& reason) {
 
 void FlightSimulation::FollowVehicle() {
   if (!windowed_) return;
-  const GridSpec& window = sensor_.known_map().spec();
-  const GridSpec& map = world_->spec();
-  const Eigen::Vector3i wanted =
-      world_->OffsetOf(FlightWindow(map, vehicle_->state().position_m, options_));
-  const Eigen::Vector3i offset = wanted - world_->OffsetOf(window);
-  // Moved every window_shift_m, and at once to a border of the map the
-  // vehicle nears (so that a goal there comes inside).
-  const int shift = static_cast<int>(std::lround(options_.window_shift_m / window.resolution_m));
-  bool follow = offset.cwiseAbs().maxCoeff() >= shift;
-  for (int a = 0; a < 3; ++a) {
-    const bool at_border = wanted[a] == 0 || wanted[a] + window.dims[a] == map.dims[a];
-    follow = follow || (offset[a] != 0 && at_border);
-  }
-  if (!follow) return;
+  const Eigen::Vector3i offset = WindowFollowOffset(*world_, sensor_.known_map().spec(),
+                                                    vehicle_->state().position_m, options_);
+  if (offset == Eigen::Vector3i::Zero()) return;
   sensor_.ShiftWindow(offset);
-  truth_window_.Shift(offset);
-  for (const auto& [lo, hi] : EnteringSlabs(window.dims, offset)) {
-    world_->CopyBoxInto(&truth_window_, lo, hi);
-  }
-  truth_window_esdf_.ShiftWindow(truth_window_, offset, options_.sensing.esdf_update_radius_m,
-                                 nullptr, &truth_scratch_, /*clamped=*/true);
+  truth_window_->Shift(offset);
   ++log_.summary.window_shifts;
   map_changed_ = true;
   if (local_) local_->MapChanged();
@@ -401,27 +373,8 @@ void FlightSimulation::FollowVehicle() {
 
 Eigen::Vector3d FlightSimulation::SearchGoal(const Eigen::Vector3d& from) const {
   if (!windowed_) return goal_;
-  const GridSpec& window = sensor_.known_map().spec();
-  const GridSpec& map = world_->spec();
-  // The window's inside: less the margin on every side where it does not
-  // reach the map's own border (there the map ends anyway).
-  const double margin = options_.sensing.esdf_update_radius_m + 0.5;
-  Eigen::Vector3d lo = window.origin_m, hi = window.MaxCorner();
-  for (int a = 0; a < 3; ++a) {
-    if (lo[a] > map.origin_m[a] + 1e-9) lo[a] += margin;
-    if (hi[a] < map.MaxCorner()[a] - 1e-9) hi[a] -= margin;
-  }
-  const Eigen::Vector3d d = goal_ - from;
-  double t = 1.0;  // The segment from -> goal, clipped to the inside.
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] > 0.0 && from[a] + d[a] > hi[a]) t = std::min(t, (hi[a] - from[a]) / d[a]);
-    if (d[a] < 0.0 && from[a] + d[a] < lo[a]) t = std::min(t, (lo[a] - from[a]) / d[a]);
-  }
-  if (t >= 1.0) return goal_;
-  const Eigen::Vector3d target = from + std::max(t, 0.0) * d;
-  const auto traversable =
-      NearestTraversable(sensor_.known_esdf(), target, options_.reference.astar, margin);
-  return traversable ? *traversable : target;
+  return WindowSearchGoal(world_->spec(), sensor_.known_map().spec(), sensor_.known_esdf(), from,
+                          goal_, options_);
 }
 
 MpccState FlightSimulation::PlanFeedState() const {
@@ -568,14 +521,24 @@ FlightLog FlightSimulation::Run() {
     }
   }
   summary.flight_time_s = Now();
-  const TrajectoryMetrics metrics = ComputeTrajectoryMetrics(log_.flown, &truth_);
+  const TrajectoryMetrics metrics =
+      ComputeTrajectoryMetrics(log_.flown, windowed_ ? nullptr : &truth_);
   summary.path_length_m = metrics.path_length_m;
   summary.mean_speed_mps = metrics.mean_speed_mps;
   summary.max_speed_mps = metrics.max_speed_mps;
   summary.max_acc_mps2 = metrics.max_acceleration_mps2;
   summary.jerk_integral = metrics.jerk_integral;
-  summary.min_clearance_m =
-      log_.flown.empty() ? truth_.Distance(vehicle_->state().position_m) : metrics.min_clearance_m;
+  if (windowed_) {
+    // The window's field holds the flight's last stretch only: the clearance
+    // of each sample, read when it was flown.
+    summary.min_clearance_m =
+        log_.clearance_m.empty()
+            ? truth_.Distance(vehicle_->state().position_m)
+            : *std::min_element(log_.clearance_m.begin(), log_.clearance_m.end());
+  } else {
+    summary.min_clearance_m = log_.flown.empty() ? truth_.Distance(vehicle_->state().position_m)
+                                                 : metrics.min_clearance_m;
+  }
   if (route_) {
     std::vector<Eigen::Vector3d> flown = {log_.flown.empty() ? vehicle_->state().position_m
                                                              : log_.flown.samples[0].position_m};

@@ -50,17 +50,9 @@ Sensor::Sensor(std::shared_ptr<const SparseOccupancy> true_map, const GridSpec& 
   std::string error;
   if (!options.IsValid(&error)) throw Error(error);
   offset_ = true_->OffsetOf(window);
-  // The same dilation as OccupancyGrid::Inflate: centres within the radius.
-  const double res = window.resolution_m;
-  const int r = static_cast<int>(std::floor(options.inflation_radius_m / res));
-  const double r2 = std::pow(options.inflation_radius_m / res, 2) + 1e-9;
-  for (int k = -r; k <= r; ++k) {
-    for (int j = -r; j <= r; ++j) {
-      for (int i = -r; i <= r; ++i) {
-        if (i * i + j * j + k * k <= r2) inflation_ball_.emplace_back(i, j, k);
-      }
-    }
-  }
+  // The same dilation as OccupancyGrid::Inflate, the voxel itself included.
+  inflation_ball_ = InflationBall(options.inflation_radius_m, window.resolution_m);
+  inflation_ball_.push_back(Eigen::Vector3i::Zero());
   known_ = OccupancyGrid(window);
   if (options.mode == SensingMode::kFull) {
     true_->CopyInto(&known_);

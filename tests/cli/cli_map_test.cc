@@ -7,6 +7,8 @@
 
 #include "eva/map/esdf_interpolator.h"
 #include "eva/map/map_loader.h"
+#include "eva/map/pcd_io.h"
+#include "eva/map/sparse_occupancy.h"
 #include "test_util.h"
 
 namespace eva {
@@ -84,6 +86,35 @@ TEST(CliMapTest, ReadsEveryShippedMapFormat) {
   }
 }
 
+TEST(CliMapTest, InfoReportsALongMapSparseWithItsBlocksAndReadSpeed) {
+  const std::string dir = test::ScratchDir("cli_sparse_info");
+  auto r = test::RunEva(dir, "map gen band --length 1000 --heading 30 --seed 2 --out band.pcd");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::RunEva(dir, "map info band.pcd --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  PcdReadSummary pcd;
+  const std::vector<Eigen::Vector3d> points = ReadPcdPoints(dir + "/band.pcd", &pcd);
+  EXPECT_EQ(j["storage"], "sparse");
+  EXPECT_GT(j["voxels"].get<int64_t>(), int64_t{1'000'000'000});  // The box's.
+  // Blocks where the points are: at least one per 1.6 m of band, at most a
+  // few per point (the pillars' points, inflated by a voxel).
+  EXPECT_GT(j["blocks"].get<int64_t>(), 1000 / 1.6);
+  EXPECT_LT(j["blocks"].get<int64_t>(), 8 * static_cast<int64_t>(points.size()));
+  EXPECT_DOUBLE_EQ(j["map_bytes"].get<double>(),
+                   SparseOccupancy::BlockBytes(j["blocks"].get<int64_t>()));
+  EXPECT_DOUBLE_EQ(j["file_bytes"].get<double>(),
+                   static_cast<double>(fs::file_size(dir + "/band.pcd")));
+  EXPECT_GT(j["read_mb_per_s"].get<double>(), 0.0);
+  EXPECT_TRUE(j["min_distance"].is_null());
+  EXPECT_EQ(j["occupied_before_inflation"].get<int64_t>(), static_cast<int64_t>(points.size()));
+  EXPECT_GT(j["occupied_voxels"].get<int64_t>(), j["occupied_before_inflation"].get<int64_t>());
+  r = test::RunEva(dir, "map info band.pcd");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("storage          sparse, "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" MB/s)"), std::string::npos) << r.out;
+}
+
 struct BadCase {
   std::string name;
   std::string args;
@@ -98,6 +129,9 @@ TEST(CliMapTest, BadInputExitsTwoWithAClearMessageAndNoOutput) {
   std::ofstream(dir + "/nan.pcd")
       << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
          "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\nnan 0 0\n0 nan 0\n";
+  std::ofstream(dir + "/utm.pcd")
+      << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+         "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n450000 5300000 10\n";
   std::ofstream(dir + "/bad_points.csv") << "0,0,1\n1,one,1\n";
   ASSERT_EQ(test::RunEva(dir, "map gen gate --out ok.pcd").exit_code, 0);
   fs::copy_file(dir + "/ok.pcd", dir + "/cut.pcd");
@@ -112,7 +146,9 @@ TEST(CliMapTest, BadInputExitsTwoWithAClearMessageAndNoOutput) {
       {"zero resolution", "map info ok.pcd --resolution 0", "resolution"},
       {"negative resolution", "map info ok.pcd --resolution -0.1", "resolution"},
       {"flat bounds", "map info ok.pcd --bounds 0 0 0 1 1 0", "bounds"},
-      {"too large", "map info ok.pcd --bounds -1e4 -1e4 0 1e4 1e4 10", "memory budget"},
+      {"over the budget", "map info ok.pcd --bounds -1e4 -1e4 0 1e4 1e4 10 --max-memory-gb 1e-6",
+       "blocks of 16^3 voxels"},
+      {"beyond 1e6 m", "map info utm.pcd", "utm.pcd: the map's obstacles reach"},
       {"bad interp", "map query ok.pcd 0 0 1 --interp cubic", "unknown interpolation"},
       {"bad points line", "map query ok.pcd --points bad_points.csv", "bad_points.csv:2: 'one'"},
       {"slice outside", "map slice ok.yaml --z 7 --out s.png", "outside the map"},

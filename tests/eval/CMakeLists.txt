@@ -1,3 +1,5 @@
 eva_add_test(flight_time_bound_test)
 eva_add_test(trajectory_comparison_test)
 eva_add_test(run_record_test)
+eva_add_test(open_loop_replan_test LABEL integration)
+eva_add_test(window_exactness_test LABEL integration)

@@ -176,9 +176,10 @@ TEST(MapGeneratorsTest, BandPillarsFollowTheRouteOutsideItsLane) {
   MapLoadOptions load;
   load.inflation_radius_m = 0.0;
   const LoadedMap loaded = LoadMap(WriteMap(dir, "band", MapKind::kBand, o), load);
-  EXPECT_EQ(loaded.grid.CountOccupied(), static_cast<int64_t>(map.points.size()));
+  ASSERT_TRUE(loaded.sparse.has_value());  // 120 m of route: a sparse map.
+  EXPECT_EQ(loaded.sparse->CountOccupied(), static_cast<int64_t>(map.points.size()));
   for (const Eigen::Vector3d& p : map.points)
-    EXPECT_TRUE(loaded.grid.IsOccupied(loaded.grid.spec().VoxelOf(p)));
+    EXPECT_TRUE(loaded.sparse->IsOccupied(loaded.spec().VoxelOf(p)));
 }
 
 TEST(MapGeneratorsTest, InvalidOptionsAreRefused) {

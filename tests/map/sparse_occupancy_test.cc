@@ -61,6 +61,15 @@ TEST(SparseOccupancyTest, HoldsTheVoxelsOfTheGridItWasMadeFrom) {
     for (int j = 0; j < 17; ++j)
       for (int i = 5; i < 30; ++i) expected += dense.IsOccupied({i, j, k});
   EXPECT_EQ(static_cast<int64_t>(seen.size()), expected);
+  // A box of more block places than there are blocks is walked over the
+  // blocks, in the same order as the box's walk over its places.
+  std::vector<Eigen::Vector3i> walked, listed;
+  sparse.ForEachOccupied(Eigen::Vector3i::Zero(), s.dims,
+                         [&](const Eigen::Vector3i& v) { walked.push_back(v); });
+  sparse.ForEachOccupied(Eigen::Vector3i::Constant(-1000), Eigen::Vector3i::Constant(100000),
+                         [&](const Eigen::Vector3i& v) { listed.push_back(v); });
+  EXPECT_EQ(listed, walked);
+  EXPECT_EQ(static_cast<int64_t>(walked.size()), dense.CountOccupied());
 }
 
 TEST(SparseOccupancyTest, CopiesAWindowOnItsLatticeAndRefusesOneOffIt) {
@@ -103,6 +112,35 @@ TEST(SparseOccupancyTest, RasterizesTheVoxelsADenseGridGets) {
   EXPECT_EQ(SparseOccupancy::FromGrid(dense).CountOccupied(), sparse.CountOccupied());
   dense.Fill(false);
   EXPECT_EQ(dense.CountOccupied(), 0);
+}
+
+TEST(SparseOccupancyTest, InflatesToTheVoxelsADenseGridInflatesTo) {
+  // A sparse world (stamped) and a dense one (the distance transform) for
+  // each radius; below one voxel nothing changes.
+  for (const double radius_m : {0.05, 0.1, 0.17, 0.35}) {
+    for (const double density : {0.002, 0.2}) {
+      OccupancyGrid dense = test::RandomGrid({40, 35, 20}, 0.1, density, 11);
+      SparseOccupancy sparse = SparseOccupancy::FromGrid(dense);
+      const int64_t added_dense = dense.Inflate(radius_m);
+      const int64_t added_sparse = sparse.Inflate(radius_m).value();
+      EXPECT_EQ(added_sparse, added_dense) << radius_m << " " << density;
+      EXPECT_EQ(added_dense == 0, radius_m < 0.1) << radius_m;
+      OccupancyGrid back(dense.spec());
+      sparse.CopyInto(&back);
+      ASSERT_EQ(back.cells(), dense.cells()) << radius_m << " " << density;
+    }
+  }
+  // Refused, the map unchanged, when it could need more blocks than allowed:
+  // one voxel, 0.35 m at 0.1 m reaches into the 26 blocks around its own.
+  GridSpec spec;
+  spec.resolution_m = 0.1;
+  spec.dims = {64, 64, 64};
+  SparseOccupancy one(spec);
+  one.Set({32, 32, 32});
+  EXPECT_FALSE(one.Inflate(0.35, 26).has_value());
+  EXPECT_EQ(one.CountOccupied(), 1);
+  EXPECT_EQ(one.Inflate(0.35, 27).value(), static_cast<int64_t>(InflationBall(0.35, 0.1).size()));
+  EXPECT_EQ(one.blocks(), 8);  // The voxel sits on a block corner.
 }
 
 TEST(WindowShiftTest, AShiftedGridHoldsTheWorldWhereItStillCoversIt) {

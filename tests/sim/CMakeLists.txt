@@ -1,4 +1,5 @@
 eva_add_test(sensing_test)
+eva_add_test(map_window_test)
 eva_add_test(quadrotor_vehicle_test)
 eva_add_test(flight_test LABEL integration)
 eva_add_test(planner_registry_test)

@@ -9,6 +9,7 @@
 #include "eva/map/map_generators.h"
 #include "eva/sim/flight.h"
 #include "test_util.h"
+#include "window_interior.h"
 
 namespace eva {
 namespace {
@@ -272,14 +273,7 @@ TEST(Sensing, AMovingWindowHoldsWhatTheWholeMapsSensorKnows) {
         for (int j = 0; j < window.dims.y(); ++j)
           for (int i = 0; i < window.dims.x(); ++i) {
             const Eigen::Vector3i v(i, j, k), w = v + at;
-            bool inside = true;
-            for (int a = 0; a < 2; ++a) {
-              if (at[a] > 0 && v[a] < pad) inside = false;
-              if (at[a] + window.dims[a] < spec.dims[a] && v[a] >= window.dims[a] - pad) {
-                inside = false;
-              }
-            }
-            if (!inside) continue;
+            if (!test::InWindowInterior(v, at, window.dims, spec.dims, pad)) continue;
             const float expected = whole.known_esdf().At(w);
             if (std::abs(expected) < o.esdf_update_radius_m) {
               ASSERT_EQ(moving.known_esdf().At(v), expected)

@@ -55,6 +55,13 @@ struct FlightReport {
 // map that does not load.
 FlightReport Fly(const FlightRequest& request);
 
+// The flight itself on `map`: its sparse form flown through a window
+// (flight.h) or its grid. Throws eva::Error as Fly (flight.h), and when a
+// sparse map's blocks and the window's fields need more than
+// memory_budget_bytes (with the figures and the options that change them).
+FlightLog FlyOn(const Map& map, const FlightMission& mission, const FlightOptions& options,
+                double memory_budget_bytes);
+
 // The map's bounds and what set them: {"min": [...], "max": [...], "source": ...}.
 nlohmann::json MapBoundsJson(const Map& map);
 nlohmann::json Vec3Json(const Eigen::Vector3d& v);  // [x, y, z]

@@ -11,8 +11,14 @@
 // holds the use case's points (start, goal, log, route) with the margin
 // around each, while a Map's grid is the one it was loaded with.
 //
-// A value type: copies share the same immutable contents; the field is made
-// once, by whichever copy asks first (thread-safe).
+// A map is held dense (a grid of its box) or, with more than
+// MapLoadOptions::max_dense_voxels voxels, sparse (blocks where obstacles
+// are: flights on it go through a window, any length); the other form and
+// the field are made on demand, a sparse map's dense forms only within the
+// memory budget it was loaded with.
+//
+// A value type: copies share the same immutable contents; what is made on
+// demand is made once, by whichever copy asks first (thread-safe).
 #pragma once
 
 #include <memory>
@@ -24,6 +30,7 @@
 #include "eva/map/map_loader.h"
 #include "eva/map/occupancy_grid.h"
 #include "eva/map/scenario.h"
+#include "eva/map/sparse_occupancy.h"
 
 namespace eva {
 
@@ -38,9 +45,20 @@ class Map {
   // inflated.
   Map(OccupancyGrid true_grid, double inflation_radius_m, MapLoadSummary summary = {},
       std::optional<Scenario> scenario = std::nullopt);
+  // A sparse one; its dense forms are made within memory_budget_bytes.
+  Map(SparseOccupancy true_map, double inflation_radius_m, double memory_budget_bytes,
+      MapLoadSummary summary = {}, std::optional<Scenario> scenario = std::nullopt);
 
+  bool is_sparse() const;
+  // What a sparse map's dense forms and inflation may take (bytes; a dense
+  // map's: unbounded).
+  double memory_budget_bytes() const;
+  const GridSpec& spec() const;
+  // The true map, sparse (a dense map's made on first use).
+  std::shared_ptr<const SparseOccupancy> true_sparse() const;
+  // The true map's grid (a sparse map's made on first use; throws
+  // eva::Error, naming its size and the budget, when it does not fit).
   const OccupancyGrid& true_grid() const;
-  const GridSpec& spec() const { return true_grid().spec(); }
   double inflation_radius_m() const;
   // What was read; its inflate_ms and load_ms cover the inflation once the
   // field has been made (field_summary()), and are otherwise read + voxelize.
@@ -48,7 +66,7 @@ class Map {
   const std::optional<Scenario>& scenario() const;
 
   // The true grid inflated by inflation_radius_m, and its ESDF (made on
-  // first use).
+  // first use; a sparse map's throw as true_grid()).
   const OccupancyGrid& inflated_grid() const;
   const Esdf& field() const;
   const EsdfSummary& field_summary() const;
@@ -56,7 +74,8 @@ class Map {
  private:
   struct Contents;
   explicit Map(std::shared_ptr<Contents> contents);
-  const Contents& Made() const;  // With the inflated grid and its field.
+  const Contents& Made() const;      // With the inflated grid and its field.
+  const Contents& WithGrid() const;  // With the true grid.
 
   std::shared_ptr<Contents> contents_;
 };

@@ -10,14 +10,21 @@
 // log over the same times (the log interpolated at the knots' times, within
 // its span): position error (RMS and max), speed error (mean |planned speed
 // - logged speed|), and the planned and flown mean speed and least clearance.
-// The map is known in full (the true map, inflated as the planner's).
+// The map is known in full (the true map, inflated as the planner's): on a
+// map of more than planner.max_dense_voxels voxels, in the window a flight
+// along the log would hold (map_window.h), moved with the log; A* then heads
+// for where the line to the log's end leaves it, and the true field's
+// clearances read at most sensing.esdf_update_radius_m. A window covering
+// the map gives the whole-map results.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "eva/log/trajectory.h"
 #include "eva/map/occupancy_grid.h"
+#include "eva/map/sparse_occupancy.h"
 #include "eva/path/route.h"
 #include "eva/plan/high_level_mpcc.h"
 #include "eva/sim/flight.h"
@@ -49,6 +56,9 @@ struct OpenLoopSample {
 // `true_map`: obstacles, not inflated. Throws eva::Error when the log's first
 // or last position lies outside the map (with the count of samples outside),
 // or for invalid options.
+std::vector<OpenLoopSample> ReplanOpenLoop(std::shared_ptr<const SparseOccupancy> true_map,
+                                           const Trajectory& log, const OpenLoopOptions& options);
+// The same on a dense map.
 std::vector<OpenLoopSample> ReplanOpenLoop(const OccupancyGrid& true_map, const Trajectory& log,
                                            const OpenLoopOptions& options);
 
@@ -57,6 +67,6 @@ std::vector<OpenLoopSample> ReplanOpenLoop(const OccupancyGrid& true_map, const 
 Route LoggedRoute(const Trajectory& log);
 
 // The number of samples of `log` outside the map's box.
-int SamplesOutsideMap(const OccupancyGrid& map, const Trajectory& log);
+int SamplesOutsideMap(const GridSpec& map, const Trajectory& log);
 
 }  // namespace eva

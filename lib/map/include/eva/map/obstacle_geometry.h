@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 #include <vector>
 
 #include "eva/map/occupancy_grid.h"
@@ -43,5 +44,17 @@ struct RasterizeSummary {
 RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, OccupancyGrid* grid);
 // The same voxels, into a sparse map (sparse_occupancy.h).
 RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, SparseOccupancy* map);
+// The same voxels of `spec`, each passed to mark(v) (once or more).
+RasterizeSummary Rasterize(const ObstacleGeometry& obstacles, const GridSpec& spec,
+                           const std::function<void(const Eigen::Vector3i&)>& mark);
+// One point: marks its voxel and returns true, or false when it lies outside
+// the grid (points streamed from a file rather than held).
+template <typename Mark>
+bool RasterizePoint(const Eigen::Vector3d& p, const GridSpec& spec, Mark&& mark) {
+  const Eigen::Vector3i v = spec.VoxelOf(p);
+  if (!spec.Contains(v)) return false;
+  mark(v);
+  return true;
+}
 
 }  // namespace eva

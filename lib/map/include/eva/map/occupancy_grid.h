@@ -4,6 +4,7 @@
 // not exist at this layer: whatever is not marked occupied is free.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
@@ -52,5 +53,11 @@ class OccupancyGrid {
   GridSpec spec_;
   std::vector<uint8_t> cells_;
 };
+
+// The offsets (in voxels, the centre's excluded) of the voxels whose centres
+// lie within radius_m of a voxel's centre on a lattice of resolution_m: what
+// an inflation by radius_m stamps around each occupied voxel. Empty below one
+// voxel.
+std::vector<Eigen::Vector3i> InflationBall(double radius_m, double resolution_m);
 
 }  // namespace eva

@@ -8,9 +8,15 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <tuple>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "eva/map/grid_spec.h"
@@ -37,6 +43,14 @@ class SparseOccupancy {
   void Set(const Eigen::Vector3i& v);
   bool IsOccupied(const Eigen::Vector3i& v) const;
   int64_t CountOccupied() const;
+  // OccupancyGrid::Inflate's dilation (the same voxels, inside the spec),
+  // stamping InflationBall around each occupied voxel. Returns the number of
+  // voxels newly marked; or, leaving the map as it is, none when the result
+  // could need more than max_blocks blocks (the blocks within the radius of
+  // an occupied one, counted first: a resolution too fine for the radius is
+  // refused at once, not after minutes of stamping).
+  std::optional<int64_t> Inflate(double radius_m,
+                                 int64_t max_blocks = std::numeric_limits<int64_t>::max());
   int64_t blocks() const { return static_cast<int64_t>(blocks_.size()); }
   // Memory the blocks take, with the hash map's share (bytes).
   double bytes() const;
@@ -71,6 +85,11 @@ class SparseOccupancy {
     return (static_cast<uint64_t>(block.x()) << 40) | (static_cast<uint64_t>(block.y()) << 20) |
            static_cast<uint64_t>(block.z());
   }
+  static Eigen::Vector3i BlockOfKey(uint64_t key) {
+    constexpr uint64_t kMask = (uint64_t{1} << 20) - 1;
+    return Eigen::Vector3i(static_cast<int>(key >> 40), static_cast<int>((key >> 20) & kMask),
+                           static_cast<int>(key & kMask));
+  }
   static int Bit(const Eigen::Vector3i& v) {
     return (v.x() & (kBlockEdge - 1)) +
            kBlockEdge * ((v.y() & (kBlockEdge - 1)) + kBlockEdge * (v.z() & (kBlockEdge - 1)));
@@ -88,11 +107,34 @@ class SparseOccupancy {
   std::unordered_map<uint64_t, Block> blocks_;
 };
 
+// "N blocks of 16^3 voxels (X GB), over the memory budget of Y GB (raise it
+// with --max-memory-gb or coarsen --resolution)": the end of a sentence
+// refusing a sparse map.
+std::string BlocksOverBudget(int64_t blocks, double budget_bytes);
+
 template <typename BlockVisit>
 void SparseOccupancy::ForEachBlock(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
                                    BlockVisit&& visit) const {
   if ((hi.array() <= lo.array()).any() || blocks_.empty()) return;
   const Eigen::Vector3i b_lo = lo / kBlockEdge, b_hi = (hi - Eigen::Vector3i::Ones()) / kBlockEdge;
+  const Eigen::Array3d span = (b_hi - b_lo).cast<double>().array() + 1.0;
+  if (span.prod() > static_cast<double>(blocks_.size())) {
+    // Fewer blocks than the box has places: the blocks in it, in the order
+    // the box's walk would visit them (z, then y, then x).
+    std::vector<std::pair<Eigen::Vector3i, const Block*>> inside;
+    for (const auto& [key, block] : blocks_) {
+      const Eigen::Vector3i b = BlockOfKey(key);
+      if ((b.array() >= b_lo.array()).all() && (b.array() <= b_hi.array()).all()) {
+        inside.emplace_back(b, &block);
+      }
+    }
+    std::sort(inside.begin(), inside.end(), [](const auto& a, const auto& b) {
+      return std::make_tuple(a.first.z(), a.first.y(), a.first.x()) <
+             std::make_tuple(b.first.z(), b.first.y(), b.first.x());
+    });
+    for (const auto& [b, block] : inside) visit(Key(b), b * kBlockEdge, *block);
+    return;
+  }
   for (int bz = b_lo.z(); bz <= b_hi.z(); ++bz) {
     for (int by = b_lo.y(); by <= b_hi.y(); ++by) {
       for (int bx = b_lo.x(); bx <= b_hi.x(); ++bx) {

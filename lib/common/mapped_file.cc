@@ -1,4 +1,4 @@
-#include "mapped_file.h"
+#include "eva/common/mapped_file.h"
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <iterator>
 
-namespace eva::internal {
+namespace eva {
 
 MappedFile::MappedFile(const std::string& path) {
   const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -42,4 +42,4 @@ MappedFile::~MappedFile() {
   if (mapping_ != nullptr) munmap(mapping_, bytes_.size());
 }
 
-}  // namespace eva::internal
+}  // namespace eva

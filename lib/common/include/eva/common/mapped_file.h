@@ -1,4 +1,4 @@
-// MappedFile, internal to the log layer: a file's bytes, read-only, mapped
+// MappedFile: a file's bytes, read-only, mapped
 // into memory (mmap) rather than copied into it, so that reading a
 // recording of many gigabytes (a bag with camera or lidar topics) costs
 // the pages the reader touches, which the kernel reclaims at will, not the
@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-namespace eva::internal {
+namespace eva {
 
 class MappedFile {
  public:
@@ -30,4 +30,4 @@ class MappedFile {
   std::string_view bytes_;
 };
 
-}  // namespace eva::internal
+}  // namespace eva
